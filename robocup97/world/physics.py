@@ -1,0 +1,206 @@
+"""The pymunk world: walls, goal boxes, the ball and the robots, stepped deterministically.
+
+Determinism rests on pymunk's own guarantees (RELIABILITY.md): bodies and shapes are
+added in one fixed order, every step uses the same substeps and dt, and the solver
+settings never change. Nothing here draws random numbers.
+
+Ground contact is modelled the way tank-steered cars behave: each robot is tied to an
+invisible kinematic *control body* by a pivot joint (linear grip) and a gear joint
+(turning grip) whose forces are capped by the tyres' grip. Setting the control body's
+velocity to the drive's target makes the robot follow it without sliding sideways,
+while a harder push than the grip allows still shoves it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+
+from robocup97.field import STEP_SECONDS, WORLD, FieldSpec, Plate, RobotSpec, World
+from robocup97.world.drive import DriveTable
+
+BALL_TYPE, ROBOT_TYPE, WALL_TYPE = 1, 2, 3
+_NO_ROBOT = -1
+
+
+def wall_segments(field: FieldSpec) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Inner faces of every wall as (a, b) pairs: field walls, corner panels, goal boxes.
+
+    The end walls leave a mouth of ``goal_width`` open; behind each mouth a goal box of
+    ``goal_depth`` has two side walls and a back wall.
+    """
+    outline = field.wall_outline()
+    hl, gw = field.half_length, field.goal_width / 2.0
+    faces = []
+    for a, b in zip(outline, outline[1:] + outline[:1]):
+        if a[0] == b[0] and abs(a[0]) == hl:  # an end wall: split it at the goal mouth
+            lo, hi = sorted((a[1], b[1]))
+            faces += [((a[0], lo), (a[0], -gw)), ((a[0], gw), (a[0], hi))]
+        else:
+            faces.append((a, b))
+    for sign in (-1, 1):
+        line, back = sign * hl, sign * (hl + field.goal_depth)
+        faces += [((line, -gw), (back, -gw)), ((back, -gw), (back, gw)), ((back, gw), (line, gw))]
+    return faces
+
+
+def inside_field(field: FieldSpec, x: np.ndarray, y: np.ndarray, margin: np.ndarray) -> np.ndarray:
+    """True where a point keeps ``margin`` from the walls (field or goal box interior)."""
+    hl, hw, gw = field.half_length, field.half_width, field.goal_width / 2.0
+    # The corner panels cut the corners: |x| + |y| <= hl + hw - c, tightened by margin*sqrt2.
+    in_field = (
+        (np.abs(x) <= hl - margin)
+        & (np.abs(y) <= hw - margin)
+        & (np.abs(x) + np.abs(y) <= hl + hw - field.corner_panel - margin * math.sqrt(2.0))
+    )
+    in_goal = (np.abs(x) <= hl + field.goal_depth - margin) & (np.abs(y) <= gw - margin)
+    return in_field | in_goal
+
+
+class Physics:
+    """The pymunk space of one match, with numpy views of its bodies after every step."""
+
+    def __init__(self, specs: tuple[RobotSpec, ...], world: World = WORLD) -> None:
+        self.world = world
+        self.specs = specs
+        self.drive = DriveTable(specs)
+        self.space = pymunk.Space()
+        self.space.iterations = world.iterations
+        self._dt = STEP_SECONDS / world.substeps
+        self._build_walls(world.field)
+        self.ball_body = self._build_ball()
+        self.bodies: list[pymunk.Body] = []
+        self.controls: list[pymunk.Body] = []
+        for index, spec in enumerate(specs):
+            self._build_robot(index, spec)
+        #: Robot index of the last robot to start touching the ball, or -1.
+        self.last_touch = _NO_ROBOT
+        #: Ball-contact starts per robot during the current step.
+        self.touches = np.zeros(len(specs), dtype=np.int64)
+        self.space.on_collision(BALL_TYPE, ROBOT_TYPE, begin=self._on_ball_touch)
+        self.robots = np.zeros((len(specs), 6))
+        self.ball = np.zeros(4)
+        self._decay = math.exp(-world.ball.rolling_decay * STEP_SECONDS)
+        self.read()
+
+    # --- construction -------------------------------------------------------------------
+
+    def _build_walls(self, field: FieldSpec) -> None:
+        radius = field.wall_thickness / 2.0
+        static = self.space.static_body
+        shapes = []
+        for (ax, ay), (bx, by) in wall_segments(field):
+            # Offset each face outward by the radius so its inner face lies on the wall.
+            length = math.hypot(bx - ax, by - ay)
+            nx, ny = (by - ay) / length, -(bx - ax) / length  # right-hand normal
+            probe_x, probe_y = (ax + bx) / 2 + nx * 1e-3, (ay + by) / 2 + ny * 1e-3
+            if inside_field(field, np.array([probe_x]), np.array([probe_y]), np.array([0.0]))[0]:
+                nx, ny = -nx, -ny
+            a = (ax + nx * radius, ay + ny * radius)
+            b = (bx + nx * radius, by + ny * radius)
+            seg = pymunk.Segment(static, a, b, radius)
+            seg.elasticity, seg.friction, seg.collision_type = 0.5, 0.6, WALL_TYPE
+            shapes.append(seg)
+        self.space.add(*shapes)
+
+    def _build_ball(self) -> pymunk.Body:
+        spec = self.world.ball
+        body = pymunk.Body(spec.mass, pymunk.moment_for_circle(spec.mass, 0, spec.radius))
+        shape = pymunk.Circle(body, spec.radius)
+        shape.elasticity, shape.friction, shape.collision_type = spec.elasticity, spec.friction, BALL_TYPE
+        self.space.add(body, shape)
+        return body
+
+    def _build_robot(self, index: int, spec: RobotSpec) -> None:
+        hl, hw = spec.length / 2.0, spec.width / 2.0
+        body = pymunk.Body(spec.mass, pymunk.moment_for_box(spec.mass, (spec.length, spec.width)))
+        hull = pymunk.Poly.create_box(body, (spec.length, spec.width))
+        shapes = [hull]
+        t, half = spec.plate_thickness, spec.plate_length / 2.0
+        if spec.plate is Plate.FRONT:
+            shapes.append(pymunk.Poly(body, [(hl, -half), (hl + t, -half), (hl + t, half), (hl, half)]))
+        elif spec.plate is Plate.SIDE:
+            # The goalie's plate runs along its left flank, so it blocks while driving
+            # along the goal line.
+            shapes.append(pymunk.Poly(body, [(-half, hw), (half, hw), (half, hw + t), (-half, hw + t)]))
+        for shape in shapes:
+            shape.elasticity, shape.friction, shape.collision_type = 0.2, 0.7, ROBOT_TYPE
+            shape.robot_index = index
+        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        grip = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
+        grip.max_bias, grip.max_force = 0.0, spec.mass * spec.grip
+        turn = pymunk.GearJoint(control, body, 0.0, 1.0)
+        turn.max_bias, turn.max_force = 0.0, spec.mass * spec.grip * spec.track
+        self.space.add(body, *shapes, control, grip, turn)
+        self.bodies.append(body)
+        self.controls.append(control)
+
+    def _on_ball_touch(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        robot = arbiter.shapes[1].robot_index
+        self.last_touch = robot
+        self.touches[robot] += 1
+
+    # --- placement ----------------------------------------------------------------------
+
+    def place_robot(self, index: int, x: float, y: float, heading: float) -> None:
+        """Put a robot at rest at a pose (used by kick-offs and restarts)."""
+        body, control = self.bodies[index], self.controls[index]
+        body.position, body.angle = (x, y), heading
+        body.velocity, body.angular_velocity = (0.0, 0.0), 0.0
+        control.position, control.angle = (x, y), heading
+        control.velocity, control.angular_velocity = (0.0, 0.0), 0.0
+        self.space.reindex_shapes_for_body(body)
+
+    def place_ball(self, x: float, y: float) -> None:
+        self.ball_body.position = (x, y)
+        self.ball_body.velocity = (0.0, 0.0)
+        self.ball_body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(self.ball_body)
+
+    # --- stepping -----------------------------------------------------------------------
+
+    def step(self, commands: np.ndarray) -> None:
+        """Advance one control step (1/30 s) with drive commands ``(N, 3)``.
+
+        See :meth:`DriveTable.body_velocity` for what the columns mean.
+        """
+        target = self.drive.body_velocity(commands)
+        heading = self.robots[:, 2]
+        cos, sin = np.cos(heading), np.sin(heading)
+        vx = (cos * target[:, 0] - sin * target[:, 1]).tolist()
+        vy = (sin * target[:, 0] + cos * target[:, 1]).tolist()
+        omega = target[:, 2].tolist()
+        for control, cvx, cvy, w in zip(self.controls, vx, vy, omega):
+            control.velocity = (cvx, cvy)
+            control.angular_velocity = w
+        self.touches[:] = 0
+        space_step, dt = self.space.step, self._dt
+        for _ in range(self.world.substeps):
+            space_step(dt)
+        self._roll_ball()
+        self.read()
+
+    def _roll_ball(self) -> None:
+        """Rolling resistance and the speed cap, once per control step."""
+        spec = self.world.ball
+        vx, vy = self.ball_body.velocity
+        speed = math.hypot(vx, vy) * self._decay
+        if speed < spec.rest_speed:
+            self.ball_body.velocity = (0.0, 0.0)
+            return
+        scale = self._decay * min(1.0, spec.max_speed / speed)
+        self.ball_body.velocity = (vx * scale, vy * scale)
+
+    def read(self) -> None:
+        """Copy body states into :attr:`robots` (N, 6) and :attr:`ball` (4,)."""
+        rows = []
+        for body in self.bodies:
+            (x, y), (vx, vy) = body.position, body.velocity
+            rows.append((x, y, body.angle, vx, vy, body.angular_velocity))
+        self.robots[:] = rows
+        # pymunk's angle winds up without bound; observers want it in [-pi, pi).
+        self.robots[:, 2] = (self.robots[:, 2] + math.pi) % math.tau - math.pi
+        (bx, by), (bvx, bvy) = self.ball_body.position, self.ball_body.velocity
+        self.ball[:] = (bx, by, bvx, bvy)
