@@ -1,0 +1,331 @@
+"""Tournament results: tidy pandas tables, their stable column types, and the results folder.
+
+Three tables, one row per thing (see :data:`MATCH_COLUMNS`, :data:`EVENT_COLUMNS`,
+:data:`ROBOT_COLUMNS` for every column's meaning):
+
+* ``matches``: one row per match played (fixture x replay);
+* ``events``: one row per referee event (kick-off, goal, half time, stuck-ball restart, full time);
+* ``robots``: one row per robot per match.
+
+Rows are always sorted by (fixture, replay[, ...]) and built from per-match *records*
+(plain JSON dicts made by the worker that played the match), so the tables do not
+depend on the order in which workers finished.
+
+A results folder (``--out DIR``) holds ``manifest.json``, one record per finished match
+under ``records/`` and, once the run is complete, each table as ``<table>.csv`` and
+``<table>.parquet``. Every file is written atomically (a temporary file in the same
+folder, then :func:`os.replace`): a run killed at any moment leaves each file either
+complete or absent, never half-written, and a failed replace leaves the old file
+intact. Restarting with the same folder plays only the matches whose record is missing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import tempfile
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+#: Statuses a team can end a match with (the teams room's guard sets them).
+STATUSES: tuple[str, ...] = ("OK", "ERROR", "INVALID", "TIMEOUT")
+#: Match results, from the home team's side.
+RESULTS: tuple[str, ...] = ("W", "D", "L")
+#: Referee event kinds.
+EVENT_KINDS: tuple[str, ...] = ("kickoff", "goal", "half_time", "stuck_restart", "full_time")
+SIDES: tuple[str, ...] = ("home", "away")
+#: Which team forfeited: nobody, one side, or both (a match that could not be played at all).
+FORFEITS: tuple[str, ...] = ("none", "home", "away", "both")
+TEAM_SIZE = 5
+AGENTS: tuple[str, ...] = tuple(f"{side}_{k}" for side in SIDES for k in range(TEAM_SIZE))
+
+#: Column -> (dtype, meaning) of the ``matches`` table. Categorical dtypes are filled in per run.
+MATCH_COLUMNS: dict[str, tuple[str, str]] = {
+    "fixture": ("int32", "index of the fixture in the schedule, from 0"),
+    "replay": ("int32", "index of the seeded replay of the whole schedule, from 0"),
+    "seed": ("int64", "the match seed, from SeedSequence(root, spawn_key=(fixture, replay))"),
+    "date": ("datetime64[ms]", "fixture date (NaT when the schedule gives none)"),
+    "stage": ("category", "fixture stage (preliminary, final, ...)"),
+    "home": ("category", "home team reference as written in the schedule"),
+    "away": ("category", "away team reference"),
+    "home_name": ("category", "the home team's own name (e.g. Trackies)"),
+    "away_name": ("category", "the away team's own name"),
+    "home_marks": (
+        "string",
+        "marks on the home team's play, comma-separated (e.g. truth: privileged observations)",
+    ),
+    "away_marks": ("string", "marks on the away team's play"),
+    "home_goals": ("int16", "goals credited to the home team (own goals by the away team included)"),
+    "away_goals": ("int16", "goals credited to the away team"),
+    "home_own_goals": ("int16", "of home_goals, those the away team put into its own goal"),
+    "away_own_goals": ("int16", "of away_goals, those the home team put into its own goal"),
+    "result": ("category", "W / D / L from the home team's side, after the forfeit rule (a forfeit loses)"),
+    "home_status": ("category", "OK / ERROR / INVALID / TIMEOUT"),
+    "away_status": ("category", "OK / ERROR / INVALID / TIMEOUT"),
+    "forfeit": ("category", "none / home / away / both: who forfeited the match"),
+    "error": ("string", "the fault message of a forfeit (empty when none)"),
+    "home_dropout": ("float64", "mean fraction of the home robots' camera frames corrupted by the link"),
+    "away_dropout": ("float64", "same for the away robots"),
+    "steps": ("int32", "control steps played (18,000 for a full ten-minute match)"),
+    "wall_time": ("float64", "seconds of wall-clock time the match took (the only non-reproducible column)"),
+}
+EVENT_COLUMNS: dict[str, tuple[str, str]] = {
+    "fixture": ("int32", "fixture index"),
+    "replay": ("int32", "replay index"),
+    "step": ("int32", "control step of the event"),
+    "time": ("float64", "match time in seconds"),
+    "minute": ("int16", "match minute as a referee writes it: 1 for the first 60 seconds"),
+    "kind": ("category", "kickoff / goal / half_time / stuck_restart / full_time"),
+    "side": (
+        "category",
+        "home / away: the team the event is for (the team credited, for a goal); NA if none",
+    ),
+    "team": ("category", "that team's reference; NA if none"),
+    "robot": ("category", "agent name (home_0 .. away_4) of the robot involved: for a goal the last toucher"),
+    "own_goal": ("bool", "a goal that the robot put into its own team's goal"),
+}
+ROBOT_COLUMNS: dict[str, tuple[str, str]] = {
+    "fixture": ("int32", "fixture index"),
+    "replay": ("int32", "replay index"),
+    "robot": ("category", "agent name, home_0 .. away_4"),
+    "side": ("category", "home / away"),
+    "team": ("category", "team reference"),
+    "role": ("category", "attacker / goalie"),
+    "distance": ("float64", "metres driven"),
+    "touches": ("int32", "ball touches"),
+    "shots": ("int32", "touches that sent the ball toward the opponents' goal"),
+    "frames_corrupted": ("int32", "camera frames the link corrupted (0 for on-board vision)"),
+    "dropout": ("float64", "frames_corrupted / steps"),
+}
+TABLES: dict[str, dict[str, tuple[str, str]]] = {
+    "matches": MATCH_COLUMNS,
+    "events": EVENT_COLUMNS,
+    "robots": ROBOT_COLUMNS,
+}
+
+
+# --- records -> tables --------------------------------------------------------------------------
+
+
+def _categorical(values: Iterable[Any], categories: Sequence[str]) -> pd.Categorical:
+    return pd.Categorical(list(values), categories=list(categories))
+
+
+def tables(
+    records: Iterable[Mapping[str, Any]],
+    *,
+    teams: Sequence[str],
+    stages: Sequence[str],
+) -> dict[str, pd.DataFrame]:
+    """Build the three tables from match records (any order; the rows come out sorted).
+
+    ``teams`` and ``stages`` fix the categories of the team and stage columns, so two runs
+    of one schedule give tables with identical dtypes even when a run saw fewer values.
+    """
+    recs = sorted(records, key=lambda r: (r["fixture"], r["replay"]))
+    m = {
+        "fixture": np.array([r["fixture"] for r in recs], dtype="int32"),
+        "replay": np.array([r["replay"] for r in recs], dtype="int32"),
+        "seed": np.array([r["seed"] for r in recs], dtype="int64"),
+        "date": pd.to_datetime(pd.Series([r.get("date") for r in recs], dtype="object")).astype(
+            "datetime64[ms]"
+        ),
+        "stage": _categorical((r.get("stage", "") for r in recs), stages),
+        "home": _categorical((r["home"] for r in recs), teams),
+        "away": _categorical((r["away"] for r in recs), teams),
+        "home_goals": np.array([r["home_goals"] for r in recs], dtype="int16"),
+        "away_goals": np.array([r["away_goals"] for r in recs], dtype="int16"),
+        "home_own_goals": np.array([r["home_own_goals"] for r in recs], dtype="int16"),
+        "away_own_goals": np.array([r["away_own_goals"] for r in recs], dtype="int16"),
+        "home_name": pd.Categorical([r.get("home_name") or r["home"] for r in recs]),
+        "away_name": pd.Categorical([r.get("away_name") or r["away"] for r in recs]),
+        "home_marks": pd.array([",".join(r.get("home_marks", ())) for r in recs], dtype="string"),
+        "away_marks": pd.array([",".join(r.get("away_marks", ())) for r in recs], dtype="string"),
+        "result": _categorical((result_of(r) for r in recs), RESULTS),
+        "home_status": _categorical((r["home_status"] for r in recs), STATUSES),
+        "away_status": _categorical((r["away_status"] for r in recs), STATUSES),
+        "forfeit": _categorical((r["forfeit"] for r in recs), FORFEITS),
+        "error": pd.array([r.get("error") or "" for r in recs], dtype="string"),
+        "home_dropout": np.array([r["home_dropout"] for r in recs], dtype="float64"),
+        "away_dropout": np.array([r["away_dropout"] for r in recs], dtype="float64"),
+        "steps": np.array([r["steps"] for r in recs], dtype="int32"),
+        "wall_time": np.array([r["wall_time"] for r in recs], dtype="float64"),
+    }
+    matches = pd.DataFrame(m)[list(MATCH_COLUMNS)]
+
+    ev_rows = [(r, e) for r in recs for e in r["events"]]
+    side_of = {r["fixture"]: (r["home"], r["away"]) for r in recs}
+    events = pd.DataFrame(
+        {
+            "fixture": np.array([r["fixture"] for r, _ in ev_rows], dtype="int32"),
+            "replay": np.array([r["replay"] for r, _ in ev_rows], dtype="int32"),
+            "step": np.array([e["step"] for _, e in ev_rows], dtype="int32"),
+            "time": np.array([e["time"] for _, e in ev_rows], dtype="float64"),
+            "minute": np.array([int(e["time"] // 60) + 1 for _, e in ev_rows], dtype="int16"),
+            "kind": _categorical((e["kind"] for _, e in ev_rows), EVENT_KINDS),
+            "side": _categorical((e.get("team") for _, e in ev_rows), SIDES),
+            "team": _categorical(
+                (
+                    side_of[r["fixture"]][SIDES.index(e["team"])] if e.get("team") in SIDES else None
+                    for r, e in ev_rows
+                ),
+                teams,
+            ),
+            "robot": _categorical((e.get("robot") for _, e in ev_rows), AGENTS),
+            "own_goal": np.array([bool(e.get("own_goal")) for _, e in ev_rows], dtype="bool"),
+        }
+    )
+
+    rb_rows = [(r, b) for r in recs for b in r["robots"]]
+    robots = pd.DataFrame(
+        {
+            "fixture": np.array([r["fixture"] for r, _ in rb_rows], dtype="int32"),
+            "replay": np.array([r["replay"] for r, _ in rb_rows], dtype="int32"),
+            "robot": _categorical((b["robot"] for _, b in rb_rows), AGENTS),
+            "side": _categorical((b["robot"].split("_")[0] for _, b in rb_rows), SIDES),
+            "team": _categorical((r[b["robot"].split("_")[0]] for r, b in rb_rows), teams),
+            "role": _categorical((b.get("role") for _, b in rb_rows), ("attacker", "goalie")),
+            "distance": np.array([b["distance"] for _, b in rb_rows], dtype="float64"),
+            "touches": np.array([b["touches"] for _, b in rb_rows], dtype="int32"),
+            "shots": np.array([b["shots"] for _, b in rb_rows], dtype="int32"),
+            "frames_corrupted": np.array([b.get("frames_corrupted", 0) for _, b in rb_rows], dtype="int32"),
+            "dropout": np.array(
+                [b.get("frames_corrupted", 0) / max(r["steps"], 1) for r, b in rb_rows], dtype="float64"
+            ),
+        }
+    )
+    return {"matches": matches, "events": events[list(EVENT_COLUMNS)], "robots": robots[list(ROBOT_COLUMNS)]}
+
+
+def result_of(record: Mapping[str, Any]) -> str:
+    """W / D / L for the home team: a side that forfeits loses whatever the score (both: a loss for home)."""
+    if record["forfeit"] in ("home", "both"):
+        return "L"
+    if record["forfeit"] == "away":
+        return "W"
+    gf, ga = record["home_goals"], record["away_goals"]
+    return "W" if gf > ga else "L" if gf < ga else "D"
+
+
+def reproducible(matches: pd.DataFrame) -> pd.DataFrame:
+    """The ``matches`` table without its wall-clock column: what two runs of one command share exactly."""
+    return matches.drop(columns=["wall_time"])
+
+
+# --- atomic files ------------------------------------------------------------------------------------
+
+_TMP_PREFIX = ".tmp-"
+
+
+def atomic_write(path: str | Path, write: Callable[[Path], None]) -> None:
+    """Create ``path`` by ``write(temp_path)`` then :func:`os.replace`: readers never see a partial file.
+
+    The temporary file sits in the same folder (so the replace is atomic on one file
+    system) and is fsync'ed first. If writing or replacing fails, the temporary file is
+    removed and any previous ``path`` is left as it was.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp_name = tempfile.mkstemp(prefix=_TMP_PREFIX + path.name + ".", dir=path.parent)
+    os.close(fd)
+    tmp = Path(tmp_name)
+    try:
+        write(tmp)
+        with open(tmp, "rb+") as fh:
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+        raise
+
+
+def atomic_write_text(path: str | Path, text: str) -> None:
+    atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def atomic_write_json(path: str | Path, obj: Any) -> None:
+    atomic_write_text(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
+
+
+# --- the results folder --------------------------------------------------------------------------
+
+
+class ResultsFolderError(ValueError):
+    """A results folder that belongs to a different run (other schedule, seed or settings)."""
+
+
+class ResultsFolder:
+    """``--out DIR``: the manifest, one record per finished match, and the finished tables."""
+
+    MANIFEST = "manifest.json"
+    RECORDS = "records"
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self.records_dir = self.root / self.RECORDS
+
+    def record_path(self, fixture: int, replay: int) -> Path:
+        return self.records_dir / f"f{fixture:04d}-r{replay:05d}.json"
+
+    def open(self, manifest: Mapping[str, Any], identity_keys: Sequence[str]) -> None:
+        """Create the folder, or check that its manifest is of the same run, and clear stale temp files.
+
+        ``identity_keys`` name the manifest entries that must match for a resume
+        (schedule text, root seed, settings...); others (command line, versions,
+        replays) are updated to this run's.
+        """
+        self.records_dir.mkdir(parents=True, exist_ok=True)
+        for folder in (self.root, self.records_dir):
+            for stale in folder.glob(_TMP_PREFIX + "*"):
+                stale.unlink()  # left by a run killed mid-write; the real file (if any) is intact
+        path = self.root / self.MANIFEST
+        if path.exists():
+            old = json.loads(path.read_text(encoding="utf-8"))
+            for key in identity_keys:
+                if old.get(key) != manifest.get(key):
+                    raise ResultsFolderError(
+                        f"{self.root}: this results folder holds another run ({key} differs: "
+                        f"{_short(old.get(key))} there, {_short(manifest.get(key))} now); "
+                        "use a new --out folder or the same schedule, seed and settings"
+                    )
+        atomic_write_json(path, manifest)
+
+    def done(self) -> set[tuple[int, int]]:
+        """(fixture, replay) of every finished match."""
+        out = set()
+        for p in self.records_dir.glob("f*-r*.json"):
+            f, r = p.stem.split("-")
+            out.add((int(f[1:]), int(r[1:])))
+        return out
+
+    def save_record(self, record: Mapping[str, Any]) -> None:
+        atomic_write_json(self.record_path(record["fixture"], record["replay"]), record)
+
+    def load_record(self, fixture: int, replay: int) -> dict[str, Any]:
+        return json.loads(self.record_path(fixture, replay).read_text(encoding="utf-8"))
+
+    def write_tables(self, frames: Mapping[str, pd.DataFrame]) -> None:
+        """Each table as CSV and Parquet (pyarrow), atomically."""
+        for name, df in frames.items():
+            atomic_write(self.root / f"{name}.csv", lambda tmp, df=df: df.to_csv(tmp, index=False))
+            atomic_write(
+                self.root / f"{name}.parquet",
+                lambda tmp, df=df: df.to_parquet(tmp, engine="pyarrow", index=False),
+            )
+
+
+def read_tables(root: str | Path) -> dict[str, pd.DataFrame]:
+    """The tables of a finished results folder, from Parquet (dtypes kept)."""
+    root = Path(root)
+    return {name: pd.read_parquet(root / f"{name}.parquet", engine="pyarrow") for name in TABLES}
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) < 60 else text[:57] + "..."

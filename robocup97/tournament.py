@@ -1,0 +1,697 @@
+"""The tournament runner: a schedule -> seeded matches (here, in local processes or on Dask) -> tables.
+
+``python -m robocup97.tournament`` with no arguments replays the Trackies' RoboCup-97
+matches (``tournaments/robocup97.toml``, the paper's Table 1) once and prints the
+simulated scores beside the 1997 ones. ``--help`` lists the options.
+
+From Python::
+
+    from robocup97.tournament import run
+    res = run("robocup97", replays=20, seed=1, workers=2)
+    res.matches, res.events, res.robots     # pandas DataFrames, see robocup97.results
+    print(res.summary())
+
+Determinism: the match of fixture ``f`` in replay ``r`` is seeded from
+``numpy.random.SeedSequence(root_seed, spawn_key=(f, r))`` and nothing else, so the
+tables are the same whichever worker played which match, in whatever order (only the
+``wall_time`` column differs between runs).
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import datetime as dt
+import importlib.metadata
+import math
+import multiprocessing
+import platform
+import sys
+import time
+import traceback
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+from tqdm import tqdm
+
+from robocup97 import results as res_mod
+from robocup97 import schedule as sched_mod
+from robocup97.results import SIDES, ResultsFolder
+from robocup97.schedule import Fixture, MatchSettings, Schedule
+
+#: The schedule run when none is named.
+DEFAULT_SCHEDULE = "robocup97"
+#: Distributions whose versions go into the manifest.
+VERSIONED = (
+    "robocup97",
+    "numpy",
+    "pymunk",
+    "pettingzoo",
+    "gymnasium",
+    "pandas",
+    "pyarrow",
+    "opencv-python-headless",
+    "numba",
+    "dask",
+    "distributed",
+    "tqdm",
+)
+#: Manifest entries that must match for a run to resume into an existing results folder.
+IDENTITY_KEYS = ("schedule_text", "root_seed", "settings", "logs")
+#: z for a two-sided 95% normal interval of a mean.
+Z95 = 1.959964
+
+
+# --- one match ---------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class MatchTask:
+    """Everything a worker needs to play one match (picklable; no live objects)."""
+
+    fixture: int
+    replay: int
+    seed: int
+    home: str
+    away: str
+    settings: MatchSettings
+    date: str | None = None
+    stage: str = ""
+    #: Where to write the match log (None: keep none).
+    log_path: str | None = None
+
+
+def match_seed(root_seed: int, fixture: int, replay: int) -> int:
+    """The seed of one match: 63 bits drawn from ``SeedSequence(root_seed, spawn_key=(fixture, replay))``."""
+    state = np.random.SeedSequence(root_seed, spawn_key=(fixture, replay)).generate_state(1, dtype=np.uint64)
+    return int(state[0] >> np.uint64(1))  # fits a signed 64-bit column
+
+
+def play_match_default(task: MatchTask) -> Any:
+    """Play ``task`` with the match room's :func:`robocup97.match.play_match`."""
+    from robocup97.match import play_match
+    from robocup97.referee import MatchRules
+
+    s = task.settings
+    return play_match(
+        task.home,
+        task.away,
+        seed=task.seed,
+        rules=MatchRules(match_seconds=s.match_seconds, halves=s.halves),
+        noise=s.noise,
+        vision_path=s.vision,
+        record=task.log_path is not None,
+    )
+
+
+def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -> dict[str, Any]:
+    """Play one match and return its record (a JSON-able dict, see :mod:`robocup97.results`).
+
+    A fault the match room does not turn into a team status (for example a team that
+    cannot even be built) still gives a record: both teams ERROR, the match forfeited
+    by both, 0-0, with the traceback kept. The tournament goes on.
+    """
+    start = time.perf_counter()
+    try:
+        result = (play or play_match_default)(task)
+    except Exception:
+        return _record(task, None, time.perf_counter() - start, traceback.format_exc())
+    if task.log_path is not None and getattr(result, "log", None) is not None:
+        # Atomic, like every results file: a killed run never leaves half a log.
+        res_mod.atomic_write(task.log_path, result.log.save)
+    return _record(task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None)
+
+
+def _get(obj: Any, name: str, default: Any = None) -> Any:
+    return obj.get(name, default) if isinstance(obj, Mapping) else getattr(obj, name, default)
+
+
+def _event_dict(e: Any) -> dict[str, Any]:
+    team = _get(e, "team")
+    team = getattr(team, "value", team)
+    return {
+        "step": int(_get(e, "step")),
+        "time": float(_get(e, "time")),
+        "kind": str(_get(e, "kind")),
+        "team": None if team is None else str(team),
+        "robot": _get(e, "robot"),
+        "own_goal": bool(_get(e, "own_goal", False)),
+    }
+
+
+def _robot_dicts(robots: Any) -> list[dict[str, Any]]:
+    """Per-robot stats in agent order, from a list (world order) or a dict keyed by agent name."""
+    if isinstance(robots, Mapping):
+        items = [(agent, robots[agent]) for agent in res_mod.AGENTS if agent in robots]
+    else:
+        items = list(zip(res_mod.AGENTS, robots or [], strict=False))
+    out = []
+    for agent, stats in items:
+        role = _get(stats, "role")
+        out.append(
+            {
+                "robot": agent,
+                "role": None if role is None else str(getattr(role, "value", role)),
+                "distance": float(_get(stats, "distance", 0.0)),
+                "touches": int(_get(stats, "touches", 0)),
+                "shots": int(_get(stats, "shots", 0)),
+                "frames_corrupted": int(_get(stats, "frames_corrupted", 0)),
+            }
+        )
+    return out
+
+
+def _status(value: Any) -> str:
+    return str(getattr(value, "value", value) or "OK").upper()
+
+
+def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -> dict[str, Any]:
+    base = {
+        "fixture": task.fixture,
+        "replay": task.replay,
+        "seed": task.seed,
+        "home": task.home,
+        "away": task.away,
+        "date": task.date,
+        "stage": task.stage,
+        "wall_time": float(wall_time),
+    }
+    if result is None:
+        return base | {
+            "home_goals": 0,
+            "away_goals": 0,
+            "home_own_goals": 0,
+            "away_own_goals": 0,
+            "home_status": "ERROR",
+            "away_status": "ERROR",
+            "forfeit": "both",
+            "error": crash,
+            "home_dropout": 0.0,
+            "away_dropout": 0.0,
+            "steps": 0,
+            "events": [],
+            "robots": [],
+        }
+    events = [_event_dict(e) for e in _get(result, "events", [])]
+    robots = _robot_dicts(_get(result, "robots", []))
+    steps = int(_get(result, "steps", 0))
+    own = {
+        s: sum(1 for e in events if e["kind"] == "goal" and e["team"] == s and e["own_goal"]) for s in SIDES
+    }
+    dropout = {
+        s: float(
+            np.mean([b["frames_corrupted"] for b in robots if b["robot"].startswith(s)] or [0])
+            / max(steps, 1)
+        )
+        for s in SIDES
+    }
+    statuses = {s: _status(_get(result, f"{s}_status")) for s in SIDES}
+    forfeit = _get(result, "forfeit")
+    forfeit = str(getattr(forfeit, "value", forfeit)) if forfeit else None
+    if forfeit not in res_mod.FORFEITS:
+        bad = [s for s in SIDES if statuses[s] != "OK"]
+        forfeit = "both" if len(bad) == 2 else bad[0] if bad else "none"
+    error = _get(result, "error")
+    names = {s: str(_get(result, s) or getattr(task, s)) for s in SIDES}
+    marks = {s: [str(m) for m in _get(result, f"{s}_marks", ()) or ()] for s in SIDES}
+    for s in SIDES:
+        if _get(result, f"{s}_uses_truth", False) and "truth" not in marks[s]:
+            marks[s].append("truth")
+    return base | {
+        "home_name": names["home"],
+        "away_name": names["away"],
+        "home_marks": marks["home"],
+        "away_marks": marks["away"],
+        "home_goals": int(_get(result, "home_goals")),
+        "away_goals": int(_get(result, "away_goals")),
+        "home_own_goals": own["home"],
+        "away_own_goals": own["away"],
+        "home_status": statuses["home"],
+        "away_status": statuses["away"],
+        "forfeit": forfeit,
+        "error": None if error is None else str(error),
+        "home_dropout": dropout["home"],
+        "away_dropout": dropout["away"],
+        "steps": steps,
+        "events": events,
+        "robots": robots,
+    }
+
+
+# --- the run ---------------------------------------------------------------------------------------
+
+
+@dataclass
+class TournamentResult:
+    """A finished run: the schedule, the three tables and the views printed by the CLI."""
+
+    schedule: Schedule
+    root_seed: int
+    replays: int
+    matches: pd.DataFrame
+    events: pd.DataFrame
+    robots: pd.DataFrame
+    out: Path | None = None
+    #: Matches played by this call (the rest came from the results folder).
+    played: int = 0
+    elapsed: float = 0.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def table1(self, replay: int = 0) -> pd.DataFrame:
+        """One replay of the schedule in the shape of the paper's Table 1 (home team first)."""
+        return table1(self, replay)
+
+    def summary(self) -> pd.DataFrame:
+        """Per fixture over all replays: W/D/L %, goals for/against with 95% intervals, own goals, 1997."""
+        return summary(self)
+
+
+def _manifest(
+    schedule: Schedule,
+    root_seed: int,
+    replays: int,
+    tasks: Sequence[MatchTask],
+    logs: bool,
+    command: Sequence[str] | None,
+) -> dict[str, Any]:
+    versions = {"python": platform.python_version()}
+    for dist in VERSIONED:
+        try:
+            versions[dist] = importlib.metadata.version(dist)
+        except importlib.metadata.PackageNotFoundError:
+            versions[dist] = None
+    return {
+        "format": 1,
+        "schedule": {"name": schedule.name, "source": schedule.source},
+        "schedule_text": schedule.text,
+        "root_seed": root_seed,
+        "settings": asdict(schedule.settings),
+        "logs": logs,
+        "replays": replays,
+        "matches": [
+            {"fixture": t.fixture, "replay": t.replay, "seed": t.seed, "home": t.home, "away": t.away}
+            for t in tasks
+        ],
+        "versions": versions,
+        "command": list(command) if command is not None else list(sys.argv),
+        "written": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+    }
+
+
+def _check_count(name: str, value: Any, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def run(
+    schedule: Schedule | str | Path = DEFAULT_SCHEDULE,
+    *,
+    replays: int = 1,
+    seed: int = 0,
+    workers: int = 1,
+    scheduler: Any = None,
+    out: str | Path | None = None,
+    vision: str | None = None,
+    noise: str | None = None,
+    match_seconds: float | None = None,
+    logs: bool = False,
+    progress: bool | None = False,
+    play: Callable[[MatchTask], Any] | None = None,
+    command: Sequence[str] | None = None,
+) -> TournamentResult:
+    """Play every fixture of ``schedule`` ``replays`` times and return the tables.
+
+    ``schedule``: a :class:`Schedule`, a path to a TOML file, or a shipped schedule's name.
+    ``seed``: the root seed (int >= 0). ``workers``: local processes (1 plays in this
+    process). ``scheduler``: a Dask distributed scheduler address (``"tcp://host:8786"``) or
+    a ``distributed.Client``; the matches are mapped over its workers (which must have
+    robocup97 installed). ``out``: a results folder (written atomically; an existing folder
+    of the same run is resumed: only missing matches are played). ``vision``, ``noise``,
+    ``match_seconds``: override the schedule's settings. ``logs``: keep each match's log
+    under ``out/logs/`` for :mod:`robocup97.replay`. ``progress``: a progress bar on stderr
+    (``None``: only when stderr is a terminal). ``play``: the function playing one
+    :class:`MatchTask` (default :func:`play_match_default`; must be picklable for workers).
+    """
+    sched = schedule if isinstance(schedule, Schedule) else sched_mod.load(schedule)
+    sched = sched.with_settings(vision=vision, noise=noise, match_seconds=match_seconds)
+    replays = _check_count("replays", replays, 1)
+    seed = _check_count("seed", seed, 0)
+    workers = _check_count("workers", workers, 1)
+    if logs and out is None:
+        raise ValueError("logs=True needs an out folder to keep the logs in")
+
+    folder = ResultsFolder(out) if out is not None else None
+    tasks = [
+        MatchTask(
+            f.index,
+            r,
+            match_seed(seed, f.index, r),
+            f.home,
+            f.away,
+            sched.settings,
+            f.date.isoformat() if f.date else None,
+            f.stage,
+            str(folder.root / "logs" / f"f{f.index:04d}-r{r:05d}.npz") if (folder and logs) else None,
+        )
+        for r in range(replays)
+        for f in sched.fixtures
+    ]
+    records: dict[tuple[int, int], dict[str, Any]] = {}
+    if folder is not None:
+        folder.open(_manifest(sched, seed, replays, tasks, logs, command), IDENTITY_KEYS)
+        if logs:
+            (folder.root / "logs").mkdir(exist_ok=True)
+        wanted = {(t.fixture, t.replay) for t in tasks}
+        for key in sorted(folder.done() & wanted):
+            records[key] = folder.load_record(*key)
+    pending = [t for t in tasks if (t.fixture, t.replay) not in records]
+
+    start = time.perf_counter()
+    bar = tqdm(
+        total=len(tasks),
+        initial=len(records),
+        unit="match",
+        desc=sched.name[:30],
+        disable=(None if progress is None else not progress),
+        dynamic_ncols=True,
+    )
+    try:
+        for rec in _execute(pending, play, workers, scheduler):
+            if folder is not None:
+                folder.save_record(rec)
+            records[(rec["fixture"], rec["replay"])] = rec
+            bar.update(1)
+    finally:
+        bar.close()
+    elapsed = time.perf_counter() - start
+
+    frames = res_mod.tables(
+        records.values(), teams=sched.teams(), stages=tuple(dict.fromkeys(f.stage for f in sched.fixtures))
+    )
+    if folder is not None:
+        folder.write_tables(frames)
+    return TournamentResult(
+        sched,
+        seed,
+        replays,
+        frames["matches"],
+        frames["events"],
+        frames["robots"],
+        folder.root if folder else None,
+        len(pending),
+        elapsed,
+    )
+
+
+def _execute(
+    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int, scheduler: Any
+) -> Iterable[dict[str, Any]]:
+    """Records of ``tasks`` as they finish: in this process, in a process pool, or on Dask."""
+    if not tasks:
+        return
+    if scheduler is not None:
+        yield from _execute_dask(tasks, play, scheduler)
+    elif workers == 1:
+        for t in tasks:
+            yield play_task(t, play)
+    else:
+        # spawn: a clean interpreter per worker (no inherited threads or locks from the parent).
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx) as pool:
+            futures = [pool.submit(play_task, t, play) for t in tasks]
+            try:
+                for fut in cf.as_completed(futures):
+                    yield fut.result()
+            finally:
+                for fut in futures:
+                    fut.cancel()
+
+
+def _execute_dask(
+    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, scheduler: Any
+) -> Iterable[dict[str, Any]]:
+    from distributed import Client, as_completed
+
+    own = not isinstance(scheduler, Client)
+    client = Client(scheduler, set_as_default=False) if own else scheduler
+    try:
+        futures = client.map(play_task, list(tasks), play=play, pure=False)
+        try:
+            for fut in as_completed(futures, loop=client.loop):
+                yield fut.result()
+        finally:
+            client.cancel(futures)
+    finally:
+        if own:
+            client.close()
+
+
+# --- views -----------------------------------------------------------------------------------------
+
+
+def _fixture(res: TournamentResult, index: int) -> Fixture:
+    return res.schedule.fixtures[index]
+
+
+def _date_text(d: dt.date | None) -> str:
+    return f"{d.day} {d.strftime('%B')}" if d else ""
+
+
+def scorers(events: pd.DataFrame, teams: tuple[str, str]) -> str:
+    """Goal scorers of one match: ``12' rmit_raiders 3`` per goal; own goals marked ``(own goal)``."""
+    parts = []
+    for e in events[events["kind"] == "goal"].itertuples():
+        robot = str(e.robot) if isinstance(e.robot, str) else "?"
+        side, _, number = robot.partition("_")
+        scorer_team = teams[SIDES.index(side)] if side in SIDES else "?"
+        parts.append(f"{e.minute}' {scorer_team} {number}" + (" (own goal)" if e.own_goal else ""))
+    return ", ".join(parts)
+
+
+def table1(res: TournamentResult, replay: int = 0) -> pd.DataFrame:
+    """The paper's Table 1 shape: date, stage, teams, simulated and 1997 scores, results, scorers."""
+    m = res.matches[res.matches["replay"] == replay]
+    rows = []
+    for row in m.itertuples():
+        f = _fixture(res, int(row.fixture))
+        ev = res.events[(res.events["fixture"] == row.fixture) & (res.events["replay"] == replay)]
+        p = f.played_1997
+        status = "" if row.forfeit == "none" else f"forfeit: {row.forfeit}"
+        rows.append(
+            {
+                "date": _date_text(f.date),
+                "stage": f.stage,
+                "home": f.home,
+                "opponent": f.away,
+                "simulated": f"{row.home_goals}-{row.away_goals}",
+                "1997": p.score if p else "",
+                "result": {"W": "win", "D": "draw", "L": "loss"}[row.result],
+                "1997 result": {"W": "win", "D": "draw", "L": "loss"}[p.result] if p else "",
+                "scorers (simulated)": scorers(ev, (f.home, f.away)) or "-",
+                "1997 own goals": (f"{p.home_own_goals} by {f.away}" if p.home_own_goals else "")
+                + (f"{p.away_own_goals} by {f.home}" if p.away_own_goals else "")
+                if p
+                else "",
+                "status": status,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def _interval(values: np.ndarray) -> tuple[float, float, float]:
+    """Mean and its 95% normal-approximation interval (NaN bounds for fewer than two values)."""
+    mean = float(values.mean()) if len(values) else math.nan
+    if len(values) < 2:
+        return mean, math.nan, math.nan
+    half = Z95 * float(values.std(ddof=1)) / math.sqrt(len(values))
+    return mean, mean - half, mean + half
+
+
+def summary(res: TournamentResult) -> pd.DataFrame:
+    """Per fixture over the replays (home team's side), with where the 1997 result falls.
+
+    ``p_1997_result``: share of replays with the same W/D/L as 1997; ``p_1997_score``: with the
+    same score; ``gd_1997_percentile``: mid-rank percentile of the 1997 goal difference in
+    the simulated goal differences (50 = the 1997 result is typical, near 0 or 100 = it is
+    rare in the simulation, one way or the other).
+    """
+    rows = []
+    for f in res.schedule.fixtures:
+        m = res.matches[res.matches["fixture"] == f.index]
+        gf = m["home_goals"].to_numpy(dtype=float)
+        ga = m["away_goals"].to_numpy(dtype=float)
+        n = len(m)
+        gf_mean, gf_lo, gf_hi = _interval(gf)
+        ga_mean, ga_lo, ga_hi = _interval(ga)
+        goals = gf.sum() + ga.sum()
+        own = float(m["home_own_goals"].sum() + m["away_own_goals"].sum())
+        row = {
+            "fixture": f.index,
+            "date": _date_text(f.date),
+            "stage": f.stage,
+            "home": f.home,
+            "away": f.away,
+            "replays": n,
+            "win %": 100.0 * float((m["result"] == "W").mean()) if n else math.nan,
+            "draw %": 100.0 * float((m["result"] == "D").mean()) if n else math.nan,
+            "loss %": 100.0 * float((m["result"] == "L").mean()) if n else math.nan,
+            "goals for": gf_mean,
+            "gf lo95": gf_lo,
+            "gf hi95": gf_hi,
+            "goals against": ga_mean,
+            "ga lo95": ga_lo,
+            "ga hi95": ga_hi,
+            "own-goal share": own / goals if goals else math.nan,
+            "forfeits": int((m["forfeit"] != "none").sum()),
+        }
+        p = f.played_1997
+        if p is not None and n:
+            gd = gf - ga
+            actual = p.home_goals - p.away_goals
+            row |= {
+                "1997": p.score,
+                "p_1997_result": float((m["result"] == p.result).mean()),
+                "p_1997_score": float(((gf == p.home_goals) & (ga == p.away_goals)).mean()),
+                "gd_1997_percentile": 100.0 * float(((gd < actual).sum() + 0.5 * (gd == actual).sum()) / n),
+            }
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def format_frame(df: pd.DataFrame, fmt: str) -> str:
+    """``text`` (aligned columns), ``markdown`` (a pipe table), ``csv`` or ``json`` (records)."""
+    if fmt == "csv":
+        return df.to_csv(index=False)
+    if fmt == "json":
+        return df.to_json(orient="records", indent=1)
+    shown = df.copy()
+    for col in shown.columns:
+        if pd.api.types.is_float_dtype(shown[col]):
+            shown[col] = shown[col].map(lambda v: "" if pd.isna(v) else f"{v:.2f}")
+    if fmt == "markdown":
+        cells = [
+            [str(c) for c in shown.columns],
+            *[[str(v) for v in r] for r in shown.itertuples(index=False)],
+        ]
+        head = "| " + " | ".join(cells[0]) + " |"
+        rule = "|" + "|".join("---" for _ in cells[0]) + "|"
+        body = ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in cells[1:]]
+        return "\n".join([head, rule, *body])
+    if fmt == "text":
+        return shown.to_string(index=False)
+    raise ValueError(f"unknown format {fmt!r}; expected one of text, markdown, csv, json")
+
+
+FORMATS = ("text", "markdown", "csv", "json")
+
+
+# --- the command -------------------------------------------------------------------------------------
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m robocup97.tournament",
+        description="Replay RoboCup-97 middle-size matches. With no arguments: the Trackies' five matches "
+        "(the paper's Table 1) once, ten-minute 5-vs-5 matches, simulated scores beside the 1997 ones.",
+        epilog=f"Shipped schedules: {', '.join(sched_mod.shipped())}. Results tables are described in "
+        "robocup97.results; docs/tournament.md has a pandas example.",
+    )
+    p.add_argument(
+        "schedule",
+        nargs="?",
+        default=DEFAULT_SCHEDULE,
+        help="a schedule TOML file or the name of a shipped one (default: %(default)s)",
+    )
+    p.add_argument(
+        "--replays",
+        type=int,
+        default=1,
+        metavar="N",
+        help="seeded replays of the whole schedule; N > 1 prints a per-fixture summary (default: 1)",
+    )
+    p.add_argument(
+        "--seed", type=int, default=0, help="root seed (int >= 0) of every match seed (default: 0)"
+    )
+    p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default: 1)")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) to map the matches over",
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="results folder: CSV + Parquet tables, manifest.json; rerun with it to resume",
+    )
+    p.add_argument(
+        "--logs",
+        action="store_true",
+        help="keep every match's log in DIR/logs (needs --out) for python -m robocup97.replay",
+    )
+    p.add_argument("--vision", choices=sched_mod.VISION_PATHS, help="override the schedule's vision path")
+    p.add_argument("--noise", help="override the schedule's noise profile (e.g. clean, robocup97)")
+    p.add_argument(
+        "--match-seconds",
+        type=float,
+        metavar="S",
+        help="override the match length in seconds of play (e.g. 30 for a quick look)",
+    )
+    p.add_argument("--format", choices=FORMATS, default="text", help="output format (default: %(default)s)")
+    p.add_argument(
+        "--no-progress", action="store_true", help="no progress bar (it is off anyway when not a terminal)"
+    )
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    argv_list = list(sys.argv if argv is None else ["python -m robocup97.tournament", *argv])
+    try:
+        res = run(
+            args.schedule,
+            replays=args.replays,
+            seed=args.seed,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            out=args.out,
+            vision=args.vision,
+            noise=args.noise,
+            match_seconds=args.match_seconds,
+            logs=args.logs,
+            progress=False if args.no_progress else None,
+            command=argv_list,
+        )
+    except (ValueError, res_mod.ResultsFolderError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    s = res.schedule.settings
+    if args.format == "text":
+        print(
+            f"{res.schedule.name}\n{len(res.schedule.fixtures)} fixtures x {res.replays} replay(s), "
+            f"{s.match_seconds:g} s matches, noise {s.noise!r}, vision {s.vision!r}, "
+            f"root seed {res.root_seed}\n"
+        )
+    view = res.summary() if res.replays > 1 else res.table1()
+    print(format_frame(view, args.format))
+    forfeits = res.matches[res.matches["forfeit"] != "none"]
+    if args.format == "text":
+        for row in forfeits.itertuples():
+            first = (row.error or "").strip().splitlines()
+            print(
+                f"forfeit: fixture {row.fixture} replay {row.replay} ({row.forfeit}): "
+                f"{first[-1] if first else 'no message'}"
+            )
+        print(
+            f"\n{res.played} match(es) played in {res.elapsed:.1f} s"
+            + (f"; results in {res.out}" if res.out else "")
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,76 @@
+"""A stand-in for ``robocup97.match.play_match`` used by the runner's tests.
+
+It draws a plausible match result from the task's seed alone (numpy Generator), so the
+runner's scheduling, seeding, storage and resume can be tested in milliseconds,
+independently of the simulator. Team ``"crasher"`` raises, like a broken team.
+"""
+
+from __future__ import annotations
+
+import time
+from types import SimpleNamespace
+
+import numpy as np
+
+from robocup97.field import STEP_SECONDS
+
+
+def fake_play(task):
+    if "crasher" in (task.home, task.away):
+        raise RuntimeError("crasher's act raised at step 3")
+    rng = np.random.default_rng(task.seed)
+    steps = task.settings.match_steps
+    goals = {"home": 0, "away": 0}
+    events = [SimpleNamespace(step=0, time=0.0, kind="kickoff", team="home", robot=None, own_goal=False)]
+    for step in sorted(rng.integers(1, steps, size=rng.poisson(2.0)).tolist()):
+        team = "home" if rng.random() < 0.5 else "away"
+        own = bool(rng.random() < 0.2)
+        scorer_side = ({"home": "away", "away": "home"}[team]) if own else team
+        goals[team] += 1
+        events.append(
+            SimpleNamespace(
+                step=step,
+                time=step * STEP_SECONDS,
+                kind="goal",
+                team=team,
+                robot=f"{scorer_side}_{int(rng.integers(5))}",
+                own_goal=own,
+            )
+        )
+    events.append(
+        SimpleNamespace(
+            step=steps, time=steps * STEP_SECONDS, kind="full_time", team=None, robot=None, own_goal=False
+        )
+    )
+    robots = [
+        {
+            "distance": float(rng.uniform(0, 50)),
+            "touches": int(rng.integers(20)),
+            "shots": int(rng.integers(5)),
+            "frames_corrupted": int(rng.integers(steps // 4 + 1)),
+            "role": "goalie" if k % 5 == 0 else "attacker",
+        }
+        for k in range(10)
+    ]
+    return SimpleNamespace(
+        home=task.home,
+        away=task.away,
+        seed=task.seed,
+        home_goals=goals["home"],
+        away_goals=goals["away"],
+        home_status="OK",
+        away_status="OK",
+        forfeit=None,
+        error=None,
+        events=events,
+        robots=robots,
+        steps=steps,
+        wall_time=0.001,
+        log=None,
+    )
+
+
+def slow_fake_play(task):
+    """Like :func:`fake_play` but slow enough for a run to be killed mid-way."""
+    time.sleep(0.15)
+    return fake_play(task)

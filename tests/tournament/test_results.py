@@ -1,0 +1,115 @@
+from __future__ import annotations
+
+import os
+
+import pandas as pd
+import pytest
+
+from robocup97 import results
+from robocup97.results import ResultsFolder, ResultsFolderError, atomic_write_text
+
+
+def test_atomic_write_keeps_the_old_file_when_the_replace_fails(tmp_path, monkeypatch):
+    target = tmp_path / "matches.csv"
+    atomic_write_text(target, "old contents\n")
+
+    def broken_replace(src, dst):
+        raise OSError("disk full (simulated)")
+
+    monkeypatch.setattr(os, "replace", broken_replace)
+    with pytest.raises(OSError, match="simulated"):
+        atomic_write_text(target, "new contents\n")
+    monkeypatch.undo()
+    assert target.read_text() == "old contents\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["matches.csv"]  # no temp file left behind
+
+
+def test_atomic_write_keeps_the_old_file_when_the_writer_fails(tmp_path):
+    target = tmp_path / "t.parquet"
+    atomic_write_text(target, "v1")
+
+    def half_write(tmp):
+        tmp.write_text("partial")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        results.atomic_write(target, half_write)
+    assert target.read_text() == "v1"
+    assert len(list(tmp_path.iterdir())) == 1
+
+
+def _record(fixture, replay, **kw):
+    rec = {
+        "fixture": fixture,
+        "replay": replay,
+        "seed": 7,
+        "home": "a",
+        "away": "b",
+        "date": "1997-08-25",
+        "stage": "final",
+        "home_goals": 2,
+        "away_goals": 1,
+        "home_own_goals": 1,
+        "away_own_goals": 0,
+        "home_status": "OK",
+        "away_status": "OK",
+        "forfeit": "none",
+        "error": None,
+        "home_dropout": 0.1,
+        "away_dropout": 0.0,
+        "steps": 90,
+        "wall_time": 0.5,
+        "events": [
+            {"step": 10, "time": 61.0, "kind": "goal", "team": "home", "robot": "away_2", "own_goal": True},
+            {"step": 90, "time": 3.0, "kind": "full_time", "team": None, "robot": None, "own_goal": False},
+        ],
+        "robots": [
+            {
+                "robot": f"{s}_{k}",
+                "role": "attacker",
+                "distance": 1.0,
+                "touches": 2,
+                "shots": 0,
+                "frames_corrupted": 9,
+            }
+            for s in ("home", "away")
+            for k in range(5)
+        ],
+    }
+    return rec | kw
+
+
+def test_tables_are_typed_sorted_and_survive_parquet(tmp_path):
+    recs = [_record(1, 0), _record(0, 1), _record(0, 0, forfeit="away", away_status="ERROR", home_goals=0)]
+    t = results.tables(recs, teams=("a", "b", "c"), stages=("final",))
+    m, e, r = t["matches"], t["events"], t["robots"]
+    assert list(m.columns) == list(results.MATCH_COLUMNS)
+    assert list(e.columns) == list(results.EVENT_COLUMNS)
+    assert list(r.columns) == list(results.ROBOT_COLUMNS)
+    assert list(zip(m["fixture"], m["replay"], strict=True)) == [(0, 0), (0, 1), (1, 0)]
+    assert m["result"].tolist() == ["W", "W", "W"]  # the away forfeit wins it for home, 0-1 or not
+    assert list(m["home"].cat.categories) == ["a", "b", "c"]
+    assert str(m["home_goals"].dtype) == "int16" and str(m["seed"].dtype) == "int64"
+    assert e.loc[e["kind"] == "goal", "minute"].tolist() == [2, 2, 2]
+    assert e.loc[e["kind"] == "goal", "team"].tolist() == ["a"] * 3
+    assert e["side"].isna().sum() == 3  # full time belongs to no team
+    assert r["dropout"].iloc[0] == pytest.approx(0.1)
+    assert len(r) == 30
+    folder = ResultsFolder(tmp_path)
+    folder.write_tables(t)
+    back = results.read_tables(tmp_path)
+    for name in t:
+        pd.testing.assert_frame_equal(back[name], t[name])
+        assert (tmp_path / f"{name}.csv").exists()
+
+
+def test_results_folder_refuses_another_runs_folder(tmp_path):
+    folder = ResultsFolder(tmp_path)
+    folder.open({"root_seed": 1, "schedule_text": "x"}, ("root_seed", "schedule_text"))
+    folder.save_record(_record(0, 0))
+    (folder.records_dir / ".tmp-f0001-r00000.json.abc").write_text("{half")  # a killed write
+    folder.open({"root_seed": 1, "schedule_text": "x", "command": ["new"]}, ("root_seed", "schedule_text"))
+    assert folder.done() == {(0, 0)}
+    assert not list(folder.records_dir.glob(".tmp-*"))
+    with pytest.raises(ResultsFolderError, match="root_seed differs"):
+        folder.open({"root_seed": 2, "schedule_text": "x"}, ("root_seed", "schedule_text"))
