@@ -1,0 +1,28 @@
+"""robocup97: RoboCup-97 middle-size league matches after the Osaka 'Trackies' paper.
+
+``parallel_env(**kwargs)`` builds the PettingZoo ParallelEnv (see
+:class:`robocup97.env.RoboCup97Env`); teams plug in through :mod:`robocup97.teams`, and
+``python -m robocup97.tournament`` replays the paper's Table 1.
+"""
+
+from __future__ import annotations
+
+from robocup97.env import ENV_ID, RoboCup97Env, env, parallel_env
+from robocup97.errors import ActionError
+from robocup97.lineup import Lineup
+from robocup97.referee import Event, EventKind, MatchRules
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ENV_ID",
+    "ActionError",
+    "Event",
+    "EventKind",
+    "Lineup",
+    "MatchRules",
+    "RoboCup97Env",
+    "__version__",
+    "env",
+    "parallel_env",
+]

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from enum import Enum
+from enum import Enum, StrEnum
 
 # --- the clock ---------------------------------------------------------------------------
 
@@ -49,7 +49,7 @@ class Colour(tuple, Enum):
     ROBOT = (15, 15, 15)
 
 
-class Side(str, Enum):
+class Side(StrEnum):
     """A goal, named by its colour (H: one goal blue, the other yellow)."""
 
     BLUE = "blue"
@@ -158,12 +158,12 @@ class BallSpec:
 # --- robots ------------------------------------------------------------------------------
 
 
-class Role(str, Enum):
+class Role(StrEnum):
     ATTACKER = "attacker"
     GOALIE = "goalie"
 
 
-class Drive(str, Enum):
+class Drive(StrEnum):
     """PWS: two independent motors, tank-steered (the Trackies' RC cars, H).
     HOLONOMIC: omnidirectional drive (RMIT Raiders and UTTORI United won awards for it, H).
     """
@@ -172,7 +172,7 @@ class Drive(str, Enum):
     HOLONOMIC = "holonomic"
 
 
-class VisionLink(str, Enum):
+class VisionLink(StrEnum):
     """REMOTE: the image goes over a UHF radio video link to a remote PC (Trackies, H).
     ONBOARD: camera and computer on the robot, no link noise (USC Dreamteam, H).
     """
@@ -181,7 +181,7 @@ class VisionLink(str, Enum):
     ONBOARD = "onboard"
 
 
-class Plate(str, Enum):
+class Plate(StrEnum):
     """Where the ball-pushing plate sits (H: attacker in front, goalie on its side)."""
 
     FRONT = "front"

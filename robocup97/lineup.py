@@ -33,11 +33,11 @@ class Lineup:
                 raise ValueError(f"Lineup {self.name!r}: robots[{k}] must be a RobotSpec, got {spec!r}")
         for k, mode in enumerate(self.observations):
             if not isinstance(mode, str):
-                raise ValueError(
-                    f"Lineup {self.name!r}: observations[{k}] must be a mode name, got {mode!r}"
-                )
+                raise ValueError(f"Lineup {self.name!r}: observations[{k}] must be a mode name, got {mode!r}")
 
     @classmethod
-    def uniform(cls, name: str, robots: tuple[RobotSpec, ...] | None = None, observation: str = "truth") -> Lineup:
+    def uniform(
+        cls, name: str, robots: tuple[RobotSpec, ...] | None = None, observation: str = "truth"
+    ) -> Lineup:
         """A line-up whose five robots all use one observation mode."""
         return cls(name, robots or cls.robots, (observation,) * TEAM_SIZE)

@@ -26,7 +26,7 @@ import numpy as np
 from gymnasium import spaces
 
 from robocup97.field import WORLD, RobotSpec, World
-from robocup97.world.snapshot import HEADING, OMEGA, VX, VY, X, Y, Snapshot
+from robocup97.world.snapshot import HEADING, OMEGA, VX, Snapshot, X, Y
 
 
 @dataclass(frozen=True)
@@ -58,7 +58,7 @@ class ObservationMode(ABC):
     def space(self, robot: int) -> spaces.Space:
         """The observation space of ``robot`` (a world robot index in :attr:`robots`)."""
 
-    def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:
+    def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:  # noqa: B027 - optional hook
         """Forget per-match memory (trackers, noise channels). Draw only from ``rng``."""
 
     @abstractmethod
@@ -116,30 +116,53 @@ TRUTH_SIZE = sum(n for _, n in TRUTH_LAYOUT)
 _POSITION_BOUND, _SPEED_BOUND, _TURN_BOUND = 6.0, 10.0, 20.0
 
 
+#: Per-robot quantities of the world table a truth vector is gathered from.
+_ROBOT_FIELDS = 7  # x, y, cos, sin, vx, vy, omega
+_SIGNED = np.array([1, 1, 1, 1, 1, 1, 0], dtype=bool)  # omega is the same in a turned frame
+
+
 @register
 class TruthObservation(ObservationMode):
-    """Privileged global state as a float32 vector (see :data:`TRUTH_LAYOUT`)."""
+    """Privileged global state as a float32 vector (see :data:`TRUTH_LAYOUT`).
+
+    Each step builds one world table per attacking direction (the field as seen by a
+    team attacking +x and by one attacking -x), then gathers every observer's vector
+    from it with a single precomputed index: no per-robot Python work.
+    """
 
     name = "truth"
 
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:
         super().__init__(context, robots)
-        low, high = self._bounds()
-        self._space = spaces.Box(low, high, dtype=np.float32)
-        self._low, self._high = low, high
+        self._low, self._high = self._bounds()
+        self._space = spaces.Box(self._low, self._high, dtype=np.float32)
         team = np.asarray(context.team)
         n = len(team)
-        # For each observing robot: its teammates' and its opponents' world indices.
-        self._mates = np.array([[j for j in range(n) if team[j] == team[i] and j != i] for i in robots])
-        self._rivals = np.array([[j for j in range(n) if team[j] != team[i]] for i in robots])
-        self._index = np.array(robots, dtype=np.int64)
+        self._n = n
+        width = n * _ROBOT_FIELDS + 5  # robots, ball (4), half fraction
+        self._width = width
+        # Table row 0: attacking +x (identity); row 1: attacking -x (field turned by pi).
+        signed = np.concatenate([np.tile(_SIGNED, n), [True] * 4, [False]])
+        self._frame = np.ones((2, width))
+        self._frame[1, signed] = -1.0
+        gather = []
+        for i in robots:
+            own = [i * _ROBOT_FIELDS + f for f in range(_ROBOT_FIELDS)]
+            ball = [n * _ROBOT_FIELDS + f for f in range(4)]
+            mates = [j for j in range(n) if team[j] == team[i] and j != i]
+            rivals = [j for j in range(n) if team[j] != team[i]]
+            others = [j * _ROBOT_FIELDS + f for j in mates + rivals for f in range(4)]
+            gather.append(own + ball + others + [width - 1])
+        self._gather = np.array(gather, dtype=np.intp)
+        self._robots = np.array(robots, dtype=np.intp)
+        self._table = np.empty(width)
+        self._gather_for: tuple | None = None
+        self._no_info: list[dict[str, Any]] = [{} for _ in robots]
 
     @staticmethod
     def _bounds() -> tuple[np.ndarray, np.ndarray]:
         p, v, w = _POSITION_BOUND, _SPEED_BOUND, _TURN_BOUND
-        high = np.array(
-            [p, p, 1, 1, v, v, w] + [p, p, v, v] + [p, p, 1, 1] * 9 + [1], dtype=np.float32
-        )
+        high = np.array([p, p, 1, 1, v, v, w] + [p, p, v, v] + [p, p, 1, 1] * 9 + [1], dtype=np.float32)
         low = -high
         low[-1] = 0.0
         return low, high
@@ -148,36 +171,27 @@ class TruthObservation(ObservationMode):
         return self._space
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        robots, ball = snapshot.robots, snapshot.ball
-        # Attacking frame: a team that attacks the blue goal (-x) sees the field turned.
-        sign = np.array([snapshot.attacks[t].sign for t in snapshot.team], dtype=np.float64)
-        pose = robots[:, [X, Y]] * sign[:, None]
-        # Turning the field by pi negates both axes; heading turns by pi too.
-        cos, sin = np.cos(robots[:, HEADING]) * sign, np.sin(robots[:, HEADING]) * sign
-        vel = robots[:, [VX, VY]] * sign[:, None]
-        i = self._index
-        s = sign[i]
-        out = np.empty((len(i), TRUTH_SIZE))
-        out[:, 0:2] = pose[i]
-        out[:, 2] = cos[i]
-        out[:, 3] = sin[i]
-        out[:, 4:6] = vel[i]
-        out[:, 6] = robots[i, OMEGA]
-        out[:, 7:9] = ball[None, 0:2] * s[:, None]
-        out[:, 9:11] = ball[None, 2:4] * s[:, None]
-        others = np.concatenate([self._mates, self._rivals], axis=1)  # (k, 9)
-        # Positions and headings of the others, in the *observer's* frame sign.
-        ox = robots[others, X] * s[:, None]
-        oy = robots[others, Y] * s[:, None]
-        oc = np.cos(robots[others, HEADING]) * s[:, None]
-        osn = np.sin(robots[others, HEADING]) * s[:, None]
-        out[:, 11:47] = np.stack([ox, oy, oc, osn], axis=2).reshape(len(i), 36)
-        out[:, 47] = snapshot_half_fraction(snapshot)
+        robots, n = snapshot.robots, self._n
+        table = self._table
+        per_robot = table[: n * _ROBOT_FIELDS].reshape(n, _ROBOT_FIELDS)
+        per_robot[:, 0:2] = robots[:, X : Y + 1]
+        per_robot[:, 2] = np.cos(robots[:, HEADING])
+        per_robot[:, 3] = np.sin(robots[:, HEADING])
+        per_robot[:, 4:7] = robots[:, VX : OMEGA + 1]
+        table[n * _ROBOT_FIELDS : -1] = snapshot.ball
+        table[-1] = min(max(snapshot.half_fraction, 0.0), 1.0)
+        frames = self._frame * table  # (2, width): both attacking directions at once
+        out = frames.take(self._flat_gather(snapshot))
         np.clip(out, self._low, self._high, out=out)
-        obs = out.astype(np.float32)
-        return list(obs), [{} for _ in i]
+        return list(out.astype(np.float32)), self._no_info
 
-
-def snapshot_half_fraction(snapshot: Snapshot) -> float:
-    """Fraction of the current half already played, from the snapshot's clock fields."""
-    return float(min(max(snapshot.half_fraction, 0.0), 1.0))
+    def _flat_gather(self, snapshot: Snapshot) -> np.ndarray:
+        """Indices into the flattened (2, width) tables: an observer whose team attacks
+        the blue goal (-x) reads row 1. Cached per side assignment (it changes only at
+        half-time)."""
+        if snapshot.attacks != self._gather_for:
+            flipped = np.array([side.sign < 0 for side in snapshot.attacks], dtype=np.intp)
+            rows = flipped[snapshot.team[self._robots]]
+            self._gather_cache = rows[:, None] * self._width + self._gather
+            self._gather_for = snapshot.attacks
+        return self._gather_cache

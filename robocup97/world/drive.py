@@ -15,8 +15,11 @@ grip-limited joints, so pushes, collisions and acceleration stay physical.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from robocup97.field import Drive, RobotSpec
 
@@ -25,7 +28,7 @@ PWS_PRIMITIVES: np.ndarray = np.array(
     [(left, right) for left in (-1, 0, 1) for right in (-1, 0, 1)], dtype=np.float64
 )
 PWS_PRIMITIVE_NAMES: tuple[str, ...] = tuple(
-    f"left-{'back stop fwd'.split()[int(left) + 1]}/right-{'back stop fwd'.split()[int(right) + 1]}"
+    f"left-{['back', 'stop', 'fwd'][int(left) + 1]}/right-{['back', 'stop', 'fwd'][int(right) + 1]}"
     for left, right in PWS_PRIMITIVES
 )
 PWS_STOP: int = 4
@@ -40,7 +43,7 @@ def action_space(spec: RobotSpec) -> spaces.Space:
 
 
 class DriveTable:
-    """Per-robot drive constants as arrays, so all robots are driven in one numpy pass."""
+    """Per-robot drive constants as arrays, so all robots are driven in one compiled pass."""
 
     def __init__(self, specs: tuple[RobotSpec, ...]) -> None:
         self.is_pws = np.array([s.drive is Drive.PWS for s in specs])
@@ -54,20 +57,27 @@ class DriveTable:
         ``commands`` is ``(N, 3)``: for a PWS robot its first two columns are the
         (left, right) motor commands of its primitive (see :data:`PWS_PRIMITIVES`); for
         a holonomic robot the three are forward, leftward and turn fractions.
-        Tank steering moves a PWS body at the mean of its track speeds and turns it at
-        their difference over the track width; a holonomic translation is clipped to
-        the unit disc so a diagonal is no faster than straight.
         """
-        out = np.empty_like(commands)
-        pws, holo = self.is_pws, ~self.is_pws
-        left = commands[pws, 0] * self.max_speed[pws]
-        right = commands[pws, 1] * self.max_speed[pws]
-        out[pws, 0] = 0.5 * (left + right)
-        out[pws, 1] = 0.0
-        out[pws, 2] = (right - left) / self.track[pws]
-        if holo.any():
-            planar = commands[holo, :2]
-            norm = np.maximum(np.hypot(planar[:, 0], planar[:, 1]), 1.0)
-            out[holo, :2] = planar / norm[:, None] * self.max_speed[holo, None]
-            out[holo, 2] = commands[holo, 2] * self.max_turn_rate[holo]
+        out = np.empty((len(commands), 3))
+        for i in range(len(commands)):
+            out[i] = target_velocity(
+                commands[i], self.is_pws[i], self.max_speed[i], self.track[i], self.max_turn_rate[i]
+            )
         return out
+
+
+@njit(cache=True)
+def target_velocity(
+    command: np.ndarray, is_pws: bool, max_speed: float, track: float, max_turn_rate: float
+) -> tuple[float, float, float]:
+    """One robot's target (forward, leftward, turn) for its command (see DriveTable).
+
+    Tank steering moves a PWS body at the mean of its two track speeds and turns it at
+    their difference over the track width; it never moves sideways. A holonomic
+    translation is clipped to the unit disc, so a diagonal is no faster than straight.
+    """
+    if is_pws:
+        left, right = command[0] * max_speed, command[1] * max_speed
+        return 0.5 * (left + right), 0.0, (right - left) / track
+    norm = max(math.hypot(command[0], command[1]), 1.0)
+    return command[0] / norm * max_speed, command[1] / norm * max_speed, command[2] * max_turn_rate

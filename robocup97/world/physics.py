@@ -17,12 +17,19 @@ import math
 
 import numpy as np
 import pymunk
+import pymunk.batch as batch
+from numba import njit
 
 from robocup97.field import STEP_SECONDS, WORLD, FieldSpec, Plate, RobotSpec, World
-from robocup97.world.drive import DriveTable
+from robocup97.world.drive import DriveTable, target_velocity
 
 BALL_TYPE, ROBOT_TYPE, WALL_TYPE = 1, 2, 3
 _NO_ROBOT = -1
+_Fields = batch.BodyFields
+#: Everything read back after a step, and what is written before one, in one batch call
+#: each (pymunk.batch), instead of ~60 attribute accesses a step.
+_READ = _Fields.BODY_ID | _Fields.POSITION | _Fields.ANGLE | _Fields.VELOCITY | _Fields.ANGULAR_VELOCITY
+_WRITE = _Fields.VELOCITY | _Fields.ANGULAR_VELOCITY
 
 
 def wall_segments(field: FieldSpec) -> list[tuple[tuple[float, float], tuple[float, float]]]:
@@ -83,6 +90,7 @@ class Physics:
         self.robots = np.zeros((len(specs), 6))
         self.ball = np.zeros(4)
         self._decay = math.exp(-world.ball.rolling_decay * STEP_SECONDS)
+        self._setup_batches()
         self.read()
 
     # --- construction -------------------------------------------------------------------
@@ -152,55 +160,121 @@ class Physics:
         control.position, control.angle = (x, y), heading
         control.velocity, control.angular_velocity = (0.0, 0.0), 0.0
         self.space.reindex_shapes_for_body(body)
+        self.read()
 
     def place_ball(self, x: float, y: float) -> None:
         self.ball_body.position = (x, y)
         self.ball_body.velocity = (0.0, 0.0)
         self.ball_body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.ball_body)
+        self.read()
+
+    # --- batched state exchange ------------------------------------------------------------
+
+    def _setup_batches(self) -> None:
+        """Find each body's row in pymunk's native body order, and the field columns."""
+        self._read_buffer = batch.Buffer()
+        batch.get_space_bodies(self.space, _READ, self._read_buffer)
+        self._ids = np.frombuffer(self._read_buffer.int_buf(), dtype=np.uintp).copy()
+        row = {int(body_id): k for k, body_id in enumerate(self._ids)}
+        self._ball_row = row[self.ball_body.id]
+        self._robot_rows = np.array([row[b.id] for b in self.bodies], dtype=np.intp)
+        self._control_rows = np.array([row[b.id] for b in self.controls], dtype=np.intp)
+        layout = batch.get_body_layout(_READ)
+        self._stride = layout.float_stride
+        px, _ = layout[_Fields.POSITION]
+        angle, _ = layout[_Fields.ANGLE]
+        vel, _ = layout[_Fields.VELOCITY]
+        omega, _ = layout[_Fields.ANGULAR_VELOCITY]
+        #: Columns of a read record giving x, y, heading, vx, vy, omega (snapshot order).
+        self._robot_columns = np.array([px, px + 1, angle, vel, vel + 1, omega])
+        self._ball_columns = np.array([px, px + 1, vel, vel + 1])
+        self._velocity_columns = np.array([vel, vel + 1, omega])
+        write = batch.get_body_layout(_WRITE)
+        wv, _ = write[_Fields.VELOCITY]
+        wo, _ = write[_Fields.ANGULAR_VELOCITY]
+        self._write_order = np.argsort([wv, wv + 1, wo])
+        self._velocities = np.zeros((len(self._ids), write.float_stride))
+        self._write_buffer = batch.Buffer()
+        self._write_buffer.set_float_buf(self._velocities)
+
+    def read(self) -> None:
+        """Copy every body's state from pymunk into :attr:`robots` (N, 6) and :attr:`ball` (4,)."""
+        buffer = self._read_buffer
+        buffer.clear()
+        batch.get_space_bodies(self.space, _READ, buffer)
+        ids = np.frombuffer(buffer.int_buf(), dtype=np.uintp)
+        if not np.array_equal(ids, self._ids):  # pymunk reordered its bodies: never expected
+            raise RuntimeError("pymunk body order changed; the batched read would mix bodies up")
+        self._raw = np.frombuffer(buffer.float_buf(), dtype=np.float64).reshape(-1, self._stride).copy()
+        _unpack(
+            self._raw,
+            self._robot_rows,
+            self._robot_columns,
+            self._ball_row,
+            self._ball_columns,
+            self.robots,
+            self.ball,
+        )
 
     # --- stepping -----------------------------------------------------------------------
 
     def step(self, commands: np.ndarray) -> None:
         """Advance one control step (1/30 s) with drive commands ``(N, 3)``.
 
-        See :meth:`DriveTable.body_velocity` for what the columns mean.
+        See :meth:`DriveTable.body_velocity` for what the columns mean. The control
+        bodies get the drive's target velocity (turned into the world frame by each
+        robot's heading), the ball loses speed to rolling resistance, and pymunk takes
+        ``world.substeps`` equal substeps.
         """
-        target = self.drive.body_velocity(commands)
-        heading = self.robots[:, 2]
-        cos, sin = np.cos(heading), np.sin(heading)
-        vx = (cos * target[:, 0] - sin * target[:, 1]).tolist()
-        vy = (sin * target[:, 0] + cos * target[:, 1]).tolist()
-        omega = target[:, 2].tolist()
-        for control, cvx, cvy, w in zip(self.controls, vx, vy, omega):
-            control.velocity = (cvx, cvy)
-            control.angular_velocity = w
+        d, ball = self.drive, self.world.ball
+        _prepare_velocities(
+            commands, d.is_pws, d.max_speed, d.track, d.max_turn_rate, self.robots[:, 2], self._raw,
+            self._velocity_columns, self._control_rows, self._ball_row, self._decay, ball.rest_speed,
+            ball.max_speed, self._write_order, self._velocities,
+        )  # fmt: skip
+        batch.set_space_bodies(self.space, _WRITE, self._write_buffer)
         self.touches[:] = 0
         space_step, dt = self.space.step, self._dt
         for _ in range(self.world.substeps):
             space_step(dt)
-        self._roll_ball()
         self.read()
 
-    def _roll_ball(self) -> None:
-        """Rolling resistance and the speed cap, once per control step."""
-        spec = self.world.ball
-        vx, vy = self.ball_body.velocity
-        speed = math.hypot(vx, vy) * self._decay
-        if speed < spec.rest_speed:
-            self.ball_body.velocity = (0.0, 0.0)
-            return
-        scale = self._decay * min(1.0, spec.max_speed / speed)
-        self.ball_body.velocity = (vx * scale, vy * scale)
 
-    def read(self) -> None:
-        """Copy body states into :attr:`robots` (N, 6) and :attr:`ball` (4,)."""
-        rows = []
-        for body in self.bodies:
-            (x, y), (vx, vy) = body.position, body.velocity
-            rows.append((x, y, body.angle, vx, vy, body.angular_velocity))
-        self.robots[:] = rows
-        # pymunk's angle winds up without bound; observers want it in [-pi, pi).
-        self.robots[:, 2] = (self.robots[:, 2] + math.pi) % math.tau - math.pi
-        (bx, by), (bvx, bvy) = self.ball_body.position, self.ball_body.velocity
-        self.ball[:] = (bx, by, bvx, bvy)
+@njit(cache=True)
+def _unpack(raw, robot_rows, robot_columns, ball_row, ball_columns, robots, ball):
+    """Batched records -> snapshot arrays; headings wrapped to [-pi, pi) (pymunk winds them up)."""
+    for i in range(len(robot_rows)):
+        for k in range(6):
+            robots[i, k] = raw[robot_rows[i], robot_columns[k]]
+        robots[i, 2] = (robots[i, 2] + math.pi) % (2.0 * math.pi) - math.pi
+    for k in range(4):
+        ball[k] = raw[ball_row, ball_columns[k]]
+
+
+@njit(cache=True)
+def _prepare_velocities(
+    commands, is_pws, max_speed, track, max_turn_rate, heading, raw, velocity_columns, control_rows,
+    ball_row, decay, rest_speed, ball_max_speed, write_order, out,
+):  # fmt: skip
+    """The velocity records written before a step: every body keeps its velocity, the
+    control bodies take their robot's drive target in the world frame, and the ball
+    rolls (exponential decay, rest threshold, speed cap)."""
+    for b in range(out.shape[0]):
+        for j in range(3):
+            out[b, j] = raw[b, velocity_columns[write_order[j]]]
+    v = np.empty(3)
+    for i in range(len(control_rows)):
+        forward, left, turn = target_velocity(
+            commands[i], is_pws[i], max_speed[i], track[i], max_turn_rate[i]
+        )
+        c, s = math.cos(heading[i]), math.sin(heading[i])
+        v[0], v[1], v[2] = c * forward - s * left, s * forward + c * left, turn
+        for j in range(3):
+            out[control_rows[i], j] = v[write_order[j]]
+    vx, vy = raw[ball_row, velocity_columns[0]], raw[ball_row, velocity_columns[1]]
+    speed = math.hypot(vx, vy) * decay
+    scale = 0.0 if speed < rest_speed else decay * min(1.0, ball_max_speed / speed)
+    v[0], v[1], v[2] = vx * scale, vy * scale, raw[ball_row, velocity_columns[2]]
+    for j in range(3):
+        out[ball_row, j] = v[write_order[j]]

@@ -1,0 +1,327 @@
+"""The PettingZoo face of the simulator: ``RoboCup97Env`` and ``parallel_env``.
+
+The env owns no physics, rules or vision of its own; it wires the rooms together each
+step (actions -> drive commands -> physics -> referee -> snapshot -> observations) and
+speaks the PettingZoo Parallel API.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import numbers
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from pettingzoo import ParallelEnv
+from pettingzoo.utils import parallel_to_aec, wrappers
+
+from robocup97.errors import ActionError
+from robocup97.field import STEP_SECONDS, WORLD, Drive, World
+from robocup97.lineup import TEAM_SIZE, Lineup
+from robocup97.observations import ObservationContext, ObservationMode, mode_class
+from robocup97.referee import TEAM_NAMES, Event, KickoffFormation, MatchRules, Referee
+from robocup97.world.drive import PWS_PRIMITIVES, action_space
+from robocup97.world.physics import Physics
+from robocup97.world.snapshot import Snapshot
+
+ENV_ID = "robocup97_v0"
+
+
+def agent_name(side: int, number: int) -> str:
+    return f"{TEAM_NAMES[side]}_{number}"
+
+
+class RoboCup97Env(ParallelEnv):
+    """A RoboCup-97 middle-size match: five robots a side, ten minutes, the 1997 field.
+
+    **Agents.** ``home_0`` ... ``home_4`` and ``away_0`` ... ``away_4``; robot ``k`` of a
+    :class:`~robocup97.lineup.Lineup` is ``<side>_<k>``. The home side defends the blue
+    goal in the first half (``MatchRules.home_defends``); sides swap at half-time.
+
+    **Action space** (per robot, by its drive): PWS robots take ``Discrete(9)``, the
+    paper's nine primitives (each motor back/stop/forward, see
+    :mod:`robocup97.world.drive`); holonomic robots take ``Box(-1, 1, (3,))`` (forward,
+    leftward, turn, as fractions of their maxima). Anything else raises
+    :class:`~robocup97.errors.ActionError` naming the robot and the value.
+
+    **Observation space** (per robot, by the mode its line-up names): ``truth`` is a
+    ``Box`` of 48 floats in the robot's attacking frame (see
+    :data:`robocup97.observations.TRUTH_LAYOUT`); ``state``, ``blobs`` and ``pixels``
+    come from the robot's own camera (:mod:`robocup97.vision`).
+
+    **Rewards.** Zero-sum goal rewards: +1 to every robot of the side credited with a
+    goal (own goals count for the other side), -1 to every robot of the other side.
+
+    **Starting state.** Kick-off formation (:class:`robocup97.referee.StandardKickoff`),
+    home kicking off, positions jittered from the seeded generator.
+
+    **Episode end.** Every agent is truncated at full time (``rules.match_steps``, 18,000
+    steps of 1/30 s by default, or ``max_cycles`` if given). Nothing terminates early.
+
+    **Infos.** ``step``, ``time`` (s), ``half``, ``score`` ({"home", "away"}), ``events``
+    (this step's :class:`~robocup97.referee.Event` s), plus the observation mode's keys
+    (vision modes add ``frame_corrupted``).
+
+    **Arguments.** ``home``, ``away``: :class:`~robocup97.lineup.Lineup` (default: a
+    goalie and four attackers, ``truth``); ``rules``: :class:`~robocup97.referee.MatchRules`;
+    ``noise``: transmission-noise profile name for the vision modes; ``observation_options``:
+    settings handed to the observation modes; ``world``: :class:`~robocup97.field.World`;
+    ``kickoff``: a kick-off formation strategy; ``render_mode``: ``"rgb_array"`` or
+    ``"human"``; ``max_cycles``: override the match length in steps.
+
+    **Version history.** v0: first release.
+    """
+
+    metadata = {
+        "name": ENV_ID,
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 30,
+        "is_parallelizable": True,
+    }
+
+    def __init__(
+        self,
+        home: Lineup | None = None,
+        away: Lineup | None = None,
+        rules: MatchRules | None = None,
+        noise: str = "clean",
+        observation_options: Mapping[str, Any] | None = None,
+        world: World = WORLD,
+        kickoff: KickoffFormation | None = None,
+        render_mode: str | None = None,
+        max_cycles: int | None = None,
+    ) -> None:
+        self.lineups = (home or Lineup("home"), away or Lineup("away"))
+        for side, lineup in zip(TEAM_NAMES, self.lineups):
+            if not isinstance(lineup, Lineup):
+                raise ValueError(f"{side} must be a robocup97.Lineup, got {lineup!r}")
+        self.rules = rules or MatchRules()
+        if max_cycles is not None:
+            if not isinstance(max_cycles, numbers.Integral) or max_cycles < 1:
+                raise ValueError(f"max_cycles must be a whole number >= 1, got {max_cycles!r}")
+            self.rules = dataclasses.replace(self.rules, match_seconds=max_cycles * STEP_SECONDS)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
+            )
+        self.render_mode = render_mode
+        self.world = world
+        self.kickoff = kickoff
+        self.possible_agents = [agent_name(t, k) for t in (0, 1) for k in range(TEAM_SIZE)]
+        self.agents: list[str] = []
+        self.specs = tuple(spec for lineup in self.lineups for spec in lineup.robots)
+        self.team = np.repeat(np.arange(2), TEAM_SIZE)
+        self._is_pws = [spec.drive is Drive.PWS for spec in self.specs]
+        self.action_spaces = {a: action_space(s) for a, s in zip(self.possible_agents, self.specs)}
+        context = ObservationContext(self.specs, self.team, world, noise, dict(observation_options or {}))
+        self.modes: list[ObservationMode] = []
+        self._mode_of = [0] * len(self.specs)
+        wanted = [mode for lineup in self.lineups for mode in lineup.observations]
+        for name in dict.fromkeys(wanted):  # first-seen order: deterministic
+            robots = [i for i, m in enumerate(wanted) if m == name]
+            for i in robots:
+                self._mode_of[i] = len(self.modes)
+            self.modes.append(mode_class(name)(context, robots))
+        self.observation_spaces = {
+            a: self.modes[self._mode_of[i]].space(i) for i, a in enumerate(self.possible_agents)
+        }
+        self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.specs),), dtype=np.float64)
+        self._commands = np.zeros((len(self.specs), 3))
+        self.np_random: np.random.Generator | None = None
+        self.physics: Physics | None = None
+        self._viewer: Any = None
+
+    # --- PettingZoo API -------------------------------------------------------------------
+
+    def observation_space(self, agent: str) -> spaces.Space:
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Space:
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict | None = None
+    ) -> tuple[dict[str, Any], dict[str, dict]]:
+        if seed is not None or self.np_random is None:
+            self.np_random, _ = seeding.np_random(_check_seed(seed))
+        # Independent child streams: kick-offs and each observation mode (noise) draw
+        # from their own, so adding a vision mode never changes the kick-off jitter.
+        kickoff_rng, *mode_rngs = self.np_random.spawn(1 + len(self.modes))
+        self.physics = Physics(self.specs, self.world)
+        self.referee = Referee(
+            self.rules, self.specs, self.team, tuple(self.possible_agents), self.world, self.kickoff
+        )
+        self._step = 0
+        self.agents = list(self.possible_agents)
+        events = self.referee.start(self.physics, kickoff_rng)
+        snapshot = self.snapshot()
+        for mode, rng in zip(self.modes, mode_rngs):
+            mode.reset(snapshot, rng)
+        observations, infos = self._observe(snapshot, events)
+        return observations, infos
+
+    def step(
+        self, actions: Mapping[str, Any]
+    ) -> tuple[dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool], dict[str, dict]]:
+        if not self.agents:
+            raise RuntimeError("the match is over: call reset() before step()")
+        self._set_commands(actions)
+        self.physics.step(self._commands)
+        self._step += 1
+        events, (home_goals, away_goals) = self.referee.judge(self._step, self.physics)
+        snapshot = self.snapshot()
+        observations, infos = self._observe(snapshot, events)
+        diff = float(home_goals - away_goals)
+        rewards = dict.fromkeys(self.possible_agents[:TEAM_SIZE], diff)
+        rewards.update(dict.fromkeys(self.possible_agents[TEAM_SIZE:], -diff))
+        over = self._step >= self.rules.match_steps
+        terminations = dict.fromkeys(self.possible_agents, False)
+        truncations = dict.fromkeys(self.possible_agents, over)
+        if over:
+            self.agents = []
+        if self.render_mode == "human":
+            self.render()
+        return observations, rewards, terminations, truncations, infos
+
+    def _set_commands(self, actions: Mapping[str, Any]) -> None:
+        if not isinstance(actions, Mapping):
+            raise ActionError("<all>", actions, "a dict from agent name to action")
+        if actions.keys() != self.action_spaces.keys():
+            missing = [a for a in self.possible_agents if a not in actions]
+            unknown = [a for a in actions if a not in self.action_spaces]
+            if unknown:
+                raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
+            raise ActionError(missing[0], None, "an action for every robot (missing)")
+        commands = self._commands
+        for i, agent in enumerate(self.possible_agents):
+            action = actions[agent]
+            if self._is_pws[i]:
+                # bool is an int subclass but no primitive; numpy ints are fine.
+                if (
+                    not isinstance(action, numbers.Integral)
+                    or isinstance(action, bool)
+                    or not 0 <= action < 9
+                ):
+                    action = _integral_array(action, agent)
+                commands[i, :2] = PWS_PRIMITIVES[action]
+            else:
+                commands[i] = _holonomic(action, agent)
+
+    def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
+        obs: list[Any] = [None] * len(self.specs)
+        extra: list[dict] = [{}] * len(self.specs)
+        for mode in self.modes:
+            values, infos = mode.observe(snapshot)
+            for i, value, info in zip(mode.robots, values, infos):
+                obs[i], extra[i] = value, info
+        score = {"home": self.referee.score[0], "away": self.referee.score[1]}
+        events = tuple(events)
+        base = {"step": self._step, "time": snapshot.time, "half": self.referee.half, "events": events}
+        infos = {a: {**base, "score": dict(score), **extra[i]} for i, a in enumerate(self.possible_agents)}
+        return dict(zip(self.possible_agents, obs)), infos
+
+    # --- beyond PettingZoo -----------------------------------------------------------------
+
+    def snapshot(self) -> Snapshot:
+        """A detached copy of the world now (what vision and observations read)."""
+        half_start = self.rules.half_starts()[self.referee.half]
+        half_len = self.rules.match_steps / self.rules.halves
+        return Snapshot(
+            step=self._step,
+            time=self._step * STEP_SECONDS,
+            ball=self.physics.ball.copy(),
+            robots=self.physics.robots.copy(),
+            team=self.team,
+            specs=self.specs,
+            attacks=self.referee.attacks,
+            half_fraction=(self._step - half_start) / half_len,
+            world=self.world,
+        )
+
+    def state(self) -> np.ndarray:
+        """Global state: ball (x, y, vx, vy) then each robot's (x, y, heading, vx, vy, omega)."""
+        return np.concatenate([self.physics.ball, self.physics.robots.ravel()])
+
+    def state_hash(self) -> str:
+        """A digest of the exact physical state and score, for replay checks."""
+        digest = hashlib.blake2b(digest_size=16)
+        digest.update(self.physics.ball.tobytes())
+        digest.update(self.physics.robots.tobytes())
+        digest.update(np.array([self._step, *self.referee.score], dtype=np.int64).tobytes())
+        return digest.hexdigest()
+
+    @property
+    def events(self) -> list[Event]:
+        """Every event of the match so far."""
+        return list(self.referee.events)
+
+    @property
+    def score(self) -> dict[str, int]:
+        return {"home": self.referee.score[0], "away": self.referee.score[1]}
+
+    def robot_stats(self) -> dict[str, np.ndarray]:
+        """Per-robot totals so far: ``distance`` driven (m), ball ``touches``, ``shots``."""
+        ref = self.referee
+        return {"distance": ref.distance.copy(), "touches": ref.touches.copy(), "shots": ref.shots.copy()}
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode is None:
+            return None
+        from robocup97.render import compose_frame, show
+
+        views = [view for mode in self.modes for view in mode.views()]
+        frame = compose_frame(self.snapshot(), self.score, views, self.possible_agents)
+        if self.render_mode == "rgb_array":
+            return frame
+        self._viewer = show(frame, self._viewer)
+        return None
+
+    def close(self) -> None:
+        if self._viewer is not None:
+            from robocup97.render import close_viewer
+
+            close_viewer(self._viewer)
+            self._viewer = None
+
+
+def _check_seed(seed: Any) -> int | None:
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise ValueError(f"seed must be a whole number >= 0 or None, got {seed!r}")
+    return int(seed)
+
+
+def _integral_array(action: Any, agent: str) -> int:
+    """Accept a 0-d integer array for a PWS robot; refuse everything else clearly."""
+    expected = "an int primitive id in [0, 9) (see robocup97.world.drive)"
+    if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
+        value = int(action)
+        if 0 <= value < 9:
+            return value
+    raise ActionError(agent, action, expected)
+
+
+def _holonomic(action: Any, agent: str) -> np.ndarray:
+    expected = "3 finite floats in [-1, 1] (forward, leftward, turn)"
+    try:
+        value = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ActionError(agent, action, expected) from None
+    if value.shape != (3,) or not np.isfinite(value).all() or np.abs(value).max() > 1.0:
+        raise ActionError(agent, action, expected)
+    return value
+
+
+def parallel_env(**kwargs: Any) -> RoboCup97Env:
+    """Build a :class:`RoboCup97Env` (PettingZoo Parallel API); see its docstring for arguments."""
+    return RoboCup97Env(**kwargs)
+
+
+def env(**kwargs: Any):
+    """The AEC (turn-by-turn) view of :func:`parallel_env`, with PettingZoo's order checks."""
+    return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))

@@ -1,0 +1,294 @@
+"""The referee: match clock, kick-offs, goals and own goals, the stuck-ball rule, events.
+
+Pure match logic over the world: it reads the physics' numpy views and its last-touch
+record, and re-places bodies through :class:`~robocup97.world.physics.Physics` at
+kick-offs and restarts. Rules the 1997 sources leave open are settings of
+:class:`MatchRules`, each documented as an assumption.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+
+from robocup97.field import MATCH_SECONDS, STEP_SECONDS, WORLD, RobotSpec, Role, Side, World
+from robocup97.world.physics import Physics, inside_field
+from robocup97.world.snapshot import AWAY, HOME
+
+TEAM_NAMES = ("home", "away")
+
+
+class EventKind(StrEnum):
+    KICKOFF = "kickoff"
+    GOAL = "goal"
+    HALF_TIME = "half_time"
+    STUCK_RESTART = "stuck_restart"
+    FULL_TIME = "full_time"
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something the referee saw. For a goal, ``team`` is the side credited with it and
+    ``robot`` the agent that touched the ball last (an opponent of ``team`` if
+    ``own_goal``). For a kick-off, ``team`` kicks off; for a restart, ``team`` is None."""
+
+    step: int
+    time: float
+    kind: EventKind
+    team: str | None = None
+    robot: str | None = None
+    own_goal: bool = False
+
+
+@dataclass(frozen=True)
+class MatchRules:
+    """How a match is run. Values not in the 1997 sources are marked L."""
+
+    #: Playing time (H: ten minutes).
+    match_seconds: float = MATCH_SECONDS
+    #: Number of halves (L). Sides swap at each half-time when ``swap_sides`` is set.
+    halves: int = 2
+    swap_sides: bool = True
+    #: The goal the home team defends in the first half.
+    home_defends: Side = Side.BLUE
+    #: Stuck-ball rule (L; 1997 referees restarted a pinned ball by hand): if the ball
+    #: stays within ``stuck_radius`` metres of one point for ``stuck_seconds``, it is
+    #: dropped on the nearest neutral spot and robots within ``stuck_clearance`` of the
+    #: spot are moved back to that distance.
+    stuck_seconds: float = 10.0
+    stuck_radius: float = 0.25
+    stuck_clearance: float = 0.6
+    #: A touch counts as a shot when the ball then heads into the mouth of the goal the
+    #: toucher attacks at no less than this speed (m/s) (L).
+    shot_speed: float = 0.5
+    #: Random offset (m) of kick-off positions, so seeded replays differ (L).
+    kickoff_jitter: float = 0.05
+
+    def __post_init__(self) -> None:
+        checks = {
+            "match_seconds": self.match_seconds > 0 and math.isfinite(self.match_seconds),
+            "stuck_seconds": self.stuck_seconds > 0,
+            "stuck_radius": self.stuck_radius > 0,
+            "stuck_clearance": self.stuck_clearance >= 0,
+            "shot_speed": self.shot_speed >= 0,
+            "kickoff_jitter": 0 <= self.kickoff_jitter <= 0.5,
+        }
+        for name, ok in checks.items():
+            if not ok:
+                raise ValueError(f"MatchRules.{name} is {getattr(self, name)!r}: out of range")
+        if not isinstance(self.halves, int) or isinstance(self.halves, bool) or self.halves < 1:
+            raise ValueError(f"MatchRules.halves must be a whole number >= 1, got {self.halves!r}")
+        if self.match_steps < self.halves:
+            raise ValueError(f"MatchRules: {self.match_seconds} s is too short for {self.halves} halves")
+        if not isinstance(self.home_defends, Side):
+            raise ValueError(f"MatchRules.home_defends must be a Side, got {self.home_defends!r}")
+
+    @property
+    def match_steps(self) -> int:
+        return round(self.match_seconds / STEP_SECONDS)
+
+    def half_starts(self) -> tuple[int, ...]:
+        """First step of each half."""
+        return tuple(self.match_steps * h // self.halves for h in range(self.halves))
+
+    def attacks(self, half: int) -> tuple[Side, Side]:
+        """The goals (home, away) attack in ``half`` (0-based)."""
+        home_defends = self.home_defends
+        if self.swap_sides and half % 2 == 1:
+            home_defends = home_defends.other
+        return (home_defends.other, home_defends)
+
+
+#: ``formation(kicking_team, attacks, specs, team, world, rng) -> poses (N, 3)``.
+KickoffFormation = Callable[
+    [int, tuple[Side, Side], tuple[RobotSpec, ...], np.ndarray, World, np.random.Generator], np.ndarray
+]
+
+
+@dataclass(frozen=True)
+class StandardKickoff:
+    """Kick-off formation (H for small-size 1997, M for middle-size): every robot in its
+    own half, only the kicker near the centre circle, the ball on the centre spot.
+
+    Goalies stand on their goal line, turned along it with the side plate to the field;
+    attackers take formation spots (ours, L), the kicking team's first attacker just
+    behind the ball facing the goal it attacks. ``jitter`` (m; twice that in radians)
+    is a seeded random offset of every pose.
+    """
+
+    jitter: float = 0.05
+
+    def __call__(
+        self,
+        kicking_team: int,
+        attacks: tuple[Side, Side],
+        specs: tuple[RobotSpec, ...],
+        team: np.ndarray,
+        world: World,
+        rng: np.random.Generator,
+    ) -> np.ndarray:
+        field, ball = world.field, world.ball
+        poses = np.zeros((len(specs), 3))
+        for t in (HOME, AWAY):
+            attack_sign = attacks[t].sign
+            own = -attack_sign  # the sign of x in the team's own half
+            members = [i for i in range(len(specs)) if team[i] == t]
+            goalies = [i for i in members if specs[i].role is Role.GOALIE]
+            attackers = [i for i in members if specs[i].role is not Role.GOALIE]
+            for k, i in enumerate(goalies):
+                y = (k - (len(goalies) - 1) / 2) * 0.5
+                x = own * (field.half_length - specs[i].width / 2 - 0.1)
+                # Left flank (heading + 90 degrees) faces the field: -90 deg at -x, +90 at +x.
+                poses[i] = (x, y, own * math.pi / 2)
+            if t == kicking_team:
+                kicker = specs[attackers[0]].length / 2 + ball.radius + 0.05 if attackers else 0.0
+                spots = [(kicker, 0.0), (1.0, 1.2), (1.0, -1.2), (2.2, 0.6), (2.2, -0.6)]
+            else:
+                ring = field.centre_circle_radius + 0.35
+                spots = [(ring, 0.6), (ring, -0.6), (1.6, 1.4), (1.6, -1.4), (2.4, 0.0)]
+            heading = 0.0 if attack_sign > 0 else math.pi
+            for (dx, dy), i in zip(spots, attackers):
+                poses[i] = (own * dx, own * dy, heading)
+        noise = rng.uniform(-self.jitter, self.jitter, size=poses.shape)
+        noise[:, 2] *= 2.0
+        return poses + noise
+
+
+class Referee:
+    """Runs one match's rules over a :class:`Physics`; emits :class:`Event` s."""
+
+    def __init__(
+        self,
+        rules: MatchRules,
+        specs: tuple[RobotSpec, ...],
+        team: np.ndarray,
+        agents: tuple[str, ...],
+        world: World = WORLD,
+        formation: KickoffFormation | None = None,
+    ) -> None:
+        self.rules, self.specs, self.team, self.agents, self.world = rules, specs, team, agents, world
+        self.formation = formation or StandardKickoff(rules.kickoff_jitter)
+        self._half_starts = rules.half_starts()
+        self._stuck_steps = max(1, round(rules.stuck_seconds / STEP_SECONDS))
+        self._margin = np.array([s.radius for s in specs])
+        self._prev_xy = np.zeros((len(specs), 2))
+        self.reset_counters()
+
+    def reset_counters(self) -> None:
+        self.score = [0, 0]
+        self.half = 0
+        self.events: list[Event] = []
+        self.distance = np.zeros(len(self.specs))
+        self.touches = np.zeros(len(self.specs), dtype=np.int64)
+        self.shots = np.zeros(len(self.specs), dtype=np.int64)
+
+    @property
+    def attacks(self) -> tuple[Side, Side]:
+        return self.rules.attacks(self.half)
+
+    def start(self, physics: Physics, rng: np.random.Generator) -> list[Event]:
+        """Start the match: clear counters and kick off (home team)."""
+        self.reset_counters()
+        self._rng = rng
+        return [self._kickoff(physics, 0, HOME)]
+
+    def _event(self, step: int, kind: EventKind, **kw: object) -> Event:
+        event = Event(step, step * STEP_SECONDS, kind, **kw)
+        self.events.append(event)
+        return event
+
+    def _kickoff(self, physics: Physics, step: int, kicking_team: int) -> Event:
+        poses = self.formation(kicking_team, self.attacks, self.specs, self.team, self.world, self._rng)
+        for i, (x, y, h) in enumerate(poses):
+            physics.place_robot(i, float(x), float(y), float(h))
+        physics.place_ball(0.0, 0.0)
+        physics.last_touch = -1
+        self._prev_xy[:] = physics.robots[:, :2]
+        self._anchor, self._anchor_step = (0.0, 0.0), step
+        return self._event(step, EventKind.KICKOFF, team=TEAM_NAMES[kicking_team])
+
+    def judge(self, step: int, physics: Physics) -> tuple[list[Event], tuple[int, int]]:
+        """Apply the rules after physics step ``step`` (1-based: steps played so far).
+
+        Returns the step's events and the goals credited this step to (home, away).
+        """
+        events: list[Event] = []
+        goals = [0, 0]
+        xy = physics.robots[:, :2]
+        self.distance += np.hypot(*(xy - self._prev_xy).T)
+        self._prev_xy[:] = xy
+        if physics.touches.any():
+            self._count_touches(physics)
+        bx, by = physics.ball[0], physics.ball[1]
+        field, radius = self.world.field, self.world.ball.radius
+        if abs(bx) > field.half_length + radius and abs(by) < field.goal_width / 2:
+            events += self._goal(step, physics, Side.BLUE if bx < 0 else Side.YELLOW, goals)
+        elif math.hypot(bx - self._anchor[0], by - self._anchor[1]) > self.rules.stuck_radius:
+            self._anchor, self._anchor_step = (bx, by), step
+        elif step - self._anchor_step >= self._stuck_steps:
+            events.append(self._restart(step, physics))
+        if step in self._half_starts[1:]:
+            self.half += 1
+            events.append(self._event(step, EventKind.HALF_TIME))
+            # The side that did not kick off the first half kicks off the next (L).
+            events.append(self._kickoff(physics, step, self.half % 2))
+        if step >= self.rules.match_steps:
+            events.append(self._event(step, EventKind.FULL_TIME))
+        return events, (goals[0], goals[1])
+
+    def _count_touches(self, physics: Physics) -> None:
+        touched = np.flatnonzero(physics.touches)
+        self.touches[touched] += physics.touches[touched]
+        vx, vy = physics.ball[2], physics.ball[3]
+        if math.hypot(vx, vy) < self.rules.shot_speed:
+            return
+        field = self.world.field
+        for i in touched:
+            goal_x = self.attacks[int(self.team[i])].sign * field.half_length
+            dx = goal_x - physics.ball[0]
+            if dx * vx <= 0:  # moving away from the goal it attacks
+                continue
+            y_at_line = physics.ball[1] + vy * dx / vx
+            if abs(y_at_line) < field.goal_width / 2:
+                self.shots[i] += 1
+
+    def _goal(self, step: int, physics: Physics, goal: Side, goals: list[int]) -> list[Event]:
+        # The team that attacks this goal is credited, whoever touched the ball last.
+        credited = HOME if self.attacks[HOME] is goal else AWAY
+        toucher = physics.last_touch
+        own_goal = toucher >= 0 and int(self.team[toucher]) != credited
+        goals[credited] += 1
+        self.score[credited] += 1
+        event = self._event(
+            step,
+            EventKind.GOAL,
+            team=TEAM_NAMES[credited],
+            robot=self.agents[toucher] if toucher >= 0 else None,
+            own_goal=own_goal,
+        )
+        return [event, self._kickoff(physics, step, 1 - credited)]  # the conceding side kicks off
+
+    def _restart(self, step: int, physics: Physics) -> Event:
+        spots = np.array(self.world.field.neutral_spots())
+        bx, by = physics.ball[0], physics.ball[1]
+        sx, sy = spots[np.argmin(np.hypot(spots[:, 0] - bx, spots[:, 1] - by))]
+        physics.place_ball(float(sx), float(sy))
+        clearance = self.rules.stuck_clearance
+        for i, (x, y, h) in enumerate(physics.robots[:, :3]):
+            dx, dy = x - sx, y - sy
+            d = math.hypot(dx, dy)
+            if d >= clearance:
+                continue
+            if d < 1e-9:
+                dx, dy, d = 1.0, 0.0, 1.0
+            nx, ny = sx + dx / d * clearance, sy + dy / d * clearance
+            if not inside_field(self.world.field, np.array([nx]), np.array([ny]), self._margin[i : i + 1])[0]:
+                nx, ny = sx - dx / d * clearance, sy - dy / d * clearance
+            physics.place_robot(i, nx, ny, float(h))
+        self._prev_xy[:] = physics.robots[:, :2]
+        self._anchor, self._anchor_step = (float(sx), float(sy)), step
+        return self._event(step, EventKind.STUCK_RESTART)

@@ -1,0 +1,175 @@
+"""The PettingZoo contract, determinism over whole trajectories, and bad input."""
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from pettingzoo.test import api_test, max_cycles_test, parallel_api_test, render_test
+from pettingzoo.utils import parallel_to_aec
+
+import robocup97
+from robocup97 import ActionError, Lineup, robocup97_v0
+from robocup97.field import ATTACKER, Drive, RobotSpec
+from robocup97.referee import MatchRules
+
+SHORT = MatchRules(match_seconds=10.0)
+
+
+def test_parallel_api():
+    parallel_api_test(robocup97.parallel_env(rules=SHORT), num_cycles=200)
+
+
+def test_aec_api():
+    api_test(parallel_to_aec(robocup97.parallel_env(rules=SHORT)), num_cycles=50)
+
+
+def test_max_cycles():
+    max_cycles_test(robocup97_v0)
+
+
+def test_render_modes():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # matplotlib's Agg backend cannot show a window
+        render_test(lambda render_mode=None: robocup97_v0.env(rules=SHORT, render_mode=render_mode))
+    frame = robocup97.parallel_env(rules=SHORT, render_mode="rgb_array")
+    frame.reset(seed=0)
+    image = frame.render()
+    assert image.dtype == np.uint8 and image.shape[2] == 3 and image.shape[1] > 600
+
+
+def test_env_card_and_id():
+    env = robocup97.parallel_env()
+    assert env.metadata["name"] == robocup97.ENV_ID == "robocup97_v0"
+    for heading in (
+        "Agents",
+        "Action space",
+        "Observation space",
+        "Rewards",
+        "Episode end",
+        "Version history",
+    ):
+        assert heading in robocup97.RoboCup97Env.__doc__
+    assert env.possible_agents == [f"home_{k}" for k in range(5)] + [f"away_{k}" for k in range(5)]
+
+
+def play(seed, steps, action_seed=123, rules=SHORT, lineups=None):
+    env = robocup97.parallel_env(rules=rules, **(lineups or {}))
+    obs, infos = env.reset(seed=seed)
+    rng = np.random.default_rng(action_seed)
+    trace = [(obs, infos)]
+    for _ in range(steps):
+        if not env.agents:
+            obs, infos = env.reset()
+        actions = {a: int(rng.integers(0, 9)) for a in env.possible_agents}
+        trace.append(env.step(actions))
+    return trace, env
+
+
+def assert_same(a, b):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for k in a:
+            assert_same(a[k], b[k])
+    elif isinstance(a, (tuple, list)):
+        assert len(a) == len(b)
+        for x, y in zip(a, b):
+            assert_same(x, y)
+    elif isinstance(a, np.ndarray):
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+    else:
+        assert a == b
+
+
+def test_whole_trajectory_is_deterministic():
+    """Two envs, one seed, thousands of seeded steps: equal at every step (not just the first)."""
+    rules = MatchRules(match_seconds=60.0, stuck_seconds=3.0)
+    (t1, e1), (t2, e2) = play(7, 2500, rules=rules), play(7, 2500, rules=rules)
+    for step, (x, y) in enumerate(zip(t1, t2)):
+        assert_same(x, y), step
+    assert e1.state_hash() == e2.state_hash()
+    (_t3, e3) = play(8, 2500, rules=rules)
+    assert e3.state_hash() != e1.state_hash()
+
+
+def test_different_seed_different_kickoff():
+    a, b = robocup97.parallel_env(), robocup97.parallel_env()
+    a.reset(seed=1)
+    b.reset(seed=2)
+    assert not np.array_equal(a.state(), b.state())
+
+
+@pytest.mark.parametrize("seed", [-1, "abc", 1.5, True, [1]])
+def test_bad_seed_is_refused(seed):
+    with pytest.raises(ValueError, match="seed"):
+        robocup97.parallel_env().reset(seed=seed)
+
+
+@pytest.mark.parametrize("bad", [9, -1, 3.5, float("nan"), None, "4", True, np.array([1, 2])])
+def test_bad_pws_action_names_robot_and_value(env, bad):
+    actions = dict.fromkeys(env.possible_agents, 4)
+    actions["away_3"] = bad
+    with pytest.raises(ActionError) as info:
+        env.step(actions)
+    assert info.value.agent == "away_3" and "away_3" in str(info.value)
+
+
+def test_numpy_integer_actions_are_accepted(env):
+    actions = {a: np.int64(8) for a in env.possible_agents}
+    actions["home_1"] = np.array(2)
+    env.step(actions)
+
+
+def test_missing_and_unknown_agents(env):
+    actions = dict.fromkeys(env.possible_agents, 4)
+    del actions["home_4"]
+    with pytest.raises(ActionError, match="home_4"):
+        env.step(actions)
+    actions["home_4"], actions["referee"] = 4, 4
+    with pytest.raises(ActionError, match="referee"):
+        env.step(actions)
+
+
+@pytest.mark.parametrize("bad", [[0, 0, 2.0], [math.nan, 0, 0], [1, 1], "fast", None])
+def test_bad_holonomic_action(bad):
+    holo = RobotSpec(drive=Drive.HOLONOMIC)
+    env = robocup97.parallel_env(rules=SHORT, away=Lineup("omni", (holo,) * 5))
+    env.reset(seed=0)
+    actions = {a: 4 for a in env.possible_agents[:5]} | {a: np.zeros(3) for a in env.possible_agents[5:]}
+    env.step(actions)
+    actions["away_0"] = bad
+    with pytest.raises(ActionError, match="away_0"):
+        env.step(actions)
+
+
+def test_infos_carry_score_clock_and_events(env):
+    *_, infos = env.step(dict.fromkeys(env.possible_agents, 4))
+    info = infos["away_1"]
+    assert info["step"] == 1 and math.isclose(info["time"], 1 / 30)
+    assert info["score"] == {"home": 0, "away": 0} and info["half"] == 0 and info["events"] == ()
+
+
+def test_truth_observation_is_in_attacking_frame():
+    env = robocup97.parallel_env(
+        rules=SHORT, home=Lineup("a", (ATTACKER,) * 5), away=Lineup("b", (ATTACKER,) * 5)
+    )
+    obs, _ = env.reset(seed=0)
+    snap = env.snapshot()
+    for agent, i in (("home_0", 0), ("away_0", 5)):
+        sign = snap.attacks[snap.team[i]].sign
+        x, y, cos, _sin = obs[agent][:4]
+        assert np.isclose(x, sign * snap.robots[i, 0], atol=1e-5) and np.isclose(
+            y, sign * snap.robots[i, 1], atol=1e-5
+        )
+        assert cos > 0.9  # every kicker faces the goal it attacks, in its own frame
+    assert env.observation_space("home_0").contains(obs["home_0"])
+
+
+def test_step_after_full_time_is_refused():
+    env = robocup97.parallel_env(max_cycles=3)
+    env.reset(seed=0)
+    for _ in range(3):
+        env.step(dict.fromkeys(env.possible_agents, 4))
+    assert env.agents == []
+    with pytest.raises(RuntimeError, match="reset"):
+        env.step(dict.fromkeys(env.possible_agents, 4))

@@ -1,0 +1,118 @@
+"""The referee: goals for the right side, own goals, kick-offs, stuck ball, halves."""
+
+import math
+
+import numpy as np
+import pytest
+
+import robocup97
+from robocup97.field import WORLD, Role, Side
+from robocup97.referee import EventKind, MatchRules, StandardKickoff
+
+STOP = {f"{side}_{k}": 4 for side in ("home", "away") for k in range(5)}
+
+
+def roll_ball(env, x, y, vx, vy, touched_by=-1, steps=60):
+    """Put the ball somewhere moving; optionally mark who touched it last."""
+    env.physics.place_ball(x, y)
+    env.physics.ball_body.velocity = (vx, vy)
+    env.physics.read()
+    env.physics.last_touch = touched_by
+    events = []
+    for _ in range(steps):
+        _, rewards, *_rest, infos = env.step(STOP)
+        events += infos["home_0"]["events"]
+        if any(e.kind is EventKind.GOAL for e in events):
+            return events, rewards
+    return events, rewards
+
+
+def clear_goal_mouths(env):
+    """Move the goalies off their lines so a rolled ball reaches the goal."""
+    for i, spec in enumerate(env.specs):
+        if spec.role is Role.GOALIE:
+            env.physics.place_robot(i, 0.0, 2.0 if i < 5 else -2.0, 0.0)
+
+
+@pytest.mark.parametrize("goal, credited", [(Side.YELLOW, "home"), (Side.BLUE, "away")])
+def test_ball_into_each_goal_scores_for_the_attacking_side(env, goal, credited):
+    clear_goal_mouths(env)
+    x0 = goal.sign * (WORLD.field.half_length - 0.8)
+    toucher = 1 if credited == "home" else 6
+    events, rewards = roll_ball(env, x0, 0.0, goal.sign * 3.0, 0.0, touched_by=toucher)
+    goals = [e for e in events if e.kind is EventKind.GOAL]
+    assert len(goals) == 1 and goals[0].team == credited and not goals[0].own_goal
+    assert env.score[credited] == 1
+    sign = 1 if credited == "home" else -1
+    assert rewards["home_0"] == sign and rewards["away_3"] == -sign
+
+
+def test_own_goal_is_recorded_and_credited_to_the_other_side(env):
+    clear_goal_mouths(env)
+    # home defends blue (-x) in the first half; home_2 knocks the ball into its own goal
+    events, _rewards = roll_ball(env, -WORLD.field.half_length + 0.8, 0.1, -3.0, 0.0, touched_by=2)
+    goal = next(e for e in events if e.kind is EventKind.GOAL)
+    assert goal.own_goal and goal.team == "away" and goal.robot == "home_2"
+    assert env.score == {"home": 0, "away": 1}
+
+
+def test_kickoff_formation_after_a_goal(env):
+    clear_goal_mouths(env)
+    events, _ = roll_ball(env, WORLD.field.half_length - 0.8, 0.0, 3.0, 0.0, touched_by=1)
+    kickoff = [e for e in events if e.kind is EventKind.KICKOFF]
+    assert kickoff and kickoff[-1].team == "away"  # the conceding side kicks off
+    snap = env.snapshot()
+    assert np.allclose(snap.ball[:2], 0.0, atol=0.01)
+    home_x, away_x = snap.robots[:5, 0], snap.robots[5:, 0]
+    assert (home_x < 0.05).all() and (away_x > -0.05).all()  # everyone in their own half
+    near_centre = np.hypot(snap.robots[:, 0], snap.robots[:, 1]) < WORLD.field.centre_circle_radius
+    assert near_centre.sum() == 1 and near_centre[5:].sum() == 1  # only the away kicker
+
+
+def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot():
+    rules = MatchRules(match_seconds=60.0, stuck_seconds=2.0)
+    env = robocup97.parallel_env(rules=rules)
+    env.reset(seed=3)
+    env.physics.place_ball(1.9, 1.2)  # nearest neutral spot: (2.055, 1.14375)
+    for i in range(10):  # park robots in their own half, away from the ball
+        env.physics.place_robot(i, -3.0 + 0.3 * i, -1.8 if i % 2 else 1.8, 0.0)
+    events = []
+    for _ in range(int(2.5 * 30)):
+        *_, infos = env.step(STOP)
+        events += infos["home_0"]["events"]
+    restarts = [e for e in events if e.kind is EventKind.STUCK_RESTART]
+    assert len(restarts) == 1 and math.isclose(restarts[0].time, 2.0, abs_tol=0.05)
+    spot = (WORLD.field.half_length / 2, WORLD.field.half_width / 2)
+    assert np.allclose(env.snapshot().ball[:2], spot, atol=0.02)
+
+
+def test_half_time_swaps_sides_and_full_time_ends(short_rules):
+    env = robocup97.parallel_env(rules=short_rules)
+    env.reset(seed=1)
+    assert env.snapshot().attacks == (Side.YELLOW, Side.BLUE)
+    kinds = []
+    while env.agents:
+        *_, truncations, infos = env.step(STOP)
+        kinds += [e.kind for e in infos["home_0"]["events"]]
+    assert kinds.count(EventKind.HALF_TIME) == 1 and kinds[-1] is EventKind.FULL_TIME
+    assert env.snapshot().attacks == (Side.BLUE, Side.YELLOW)
+    assert all(truncations.values())
+
+
+def test_kickoff_is_seeded_and_injectable():
+    rng = lambda: np.random.default_rng(4)  # noqa: E731
+    env = robocup97.parallel_env()
+    formation = StandardKickoff(jitter=0.0)
+    a = formation(0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, rng())
+    b = formation(0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, rng())
+    assert np.array_equal(a, b)
+    fixed = robocup97.parallel_env(kickoff=lambda *args: a)
+    fixed.reset(seed=9)
+    assert np.allclose(fixed.snapshot().robots[:, :2], a[:, :2])
+
+
+def test_rules_refuse_impossible_settings():
+    with pytest.raises(ValueError, match="halves"):
+        MatchRules(halves=0)
+    with pytest.raises(ValueError, match="match_seconds"):
+        MatchRules(match_seconds=-1)

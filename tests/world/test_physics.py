@@ -1,0 +1,133 @@
+"""The pymunk world: tank-steered cars, holonomic robots, walls that hold, determinism."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from robocup97.field import ATTACKER, GOALIE, WORLD, Drive, RobotSpec
+from robocup97.world.drive import PWS_PRIMITIVES
+from robocup97.world.physics import Physics, inside_field, wall_segments
+
+SPECS = (GOALIE,) + (ATTACKER,) * 4 + (GOALIE,) + (ATTACKER,) * 4
+FAR = [(-3.5 + 0.7 * k, 2.0) for k in range(10)]
+
+
+def lone_robot(spec=ATTACKER, heading=0.0):
+    """Robot 0 at the centre; the others parked along a touch line."""
+    physics = Physics((spec,) + (ATTACKER,) * 9)
+    for i, (x, y) in enumerate(FAR):
+        physics.place_robot(i, x, y, 0.0)
+    physics.place_robot(0, 0.0, -0.5, heading)
+    physics.place_ball(3.0, -1.5)
+    return physics
+
+
+def drive(physics, primitive, steps):
+    commands = np.zeros((10, 3))
+    commands[0, :2] = PWS_PRIMITIVES[primitive]
+    for _ in range(steps):
+        physics.step(commands)
+
+
+def test_forward_drives_along_heading_at_top_speed():
+    p = lone_robot(heading=math.pi / 2)
+    drive(p, 8, 60)  # two seconds
+    x, y, _h, vx, vy, _ = p.robots[0]
+    assert abs(x) < 0.01 and y > -0.5 + 1.5
+    assert math.isclose(math.hypot(vx, vy), ATTACKER.max_speed, rel_tol=0.02)
+
+
+def test_spin_turns_on_the_spot():
+    p = lone_robot()
+    drive(p, 2, 15)  # left back, right forward: spin left
+    x, y, h = p.robots[0, :3]
+    assert math.hypot(x, y + 0.5) < 0.02
+    assert h > 1.0
+
+
+def test_reverse_backs_up():
+    p = lone_robot()
+    drive(p, 0, 30)
+    assert p.robots[0, 0] < -0.6
+
+
+def test_arc_does_not_slide_sideways():
+    p = lone_robot()
+    commands = np.zeros((10, 3))
+    commands[0, :2] = (0, 1)
+    lateral = []
+    for _ in range(90):
+        p.step(commands)
+        _x, _y, h, vx, vy, _ = p.robots[0]
+        lateral.append(-math.sin(h) * vx + math.cos(h) * vy)
+    assert max(abs(v) for v in lateral[10:]) < 0.1 * ATTACKER.max_speed
+
+
+def test_holonomic_robot_strafes():
+    p = lone_robot(spec=RobotSpec(drive=Drive.HOLONOMIC))
+    commands = np.zeros((10, 3))
+    commands[0] = (0.0, 1.0, 0.0)  # leftward
+    for _ in range(30):
+        p.step(commands)
+    x, y, h = p.robots[0, :3]
+    assert y > -0.5 + 0.6 and abs(x) < 0.02 and abs(h) < 0.02
+
+
+def test_pushing_plate_moves_the_ball():
+    p = lone_robot()
+    p.place_ball(0.4, -0.5)
+    drive(p, 8, 45)
+    assert p.ball[0] > 1.0
+    assert p.touches.sum() >= 0 and p.last_touch == 0
+
+
+def test_walls_are_closed_and_goal_boxes_open():
+    faces = wall_segments(WORLD.field)
+    assert len(faces) == 8 + 2 + 6  # 8 outline faces (end walls split in two) + 2 goal boxes
+    f = WORLD.field
+    inside = inside_field(
+        f, np.array([0, f.half_length + 0.2, f.half_length + 0.2]), np.array([0, 0, 1.5]), np.zeros(3)
+    )
+    assert inside.tolist() == [True, True, False]
+
+
+def test_same_commands_same_trajectory_bit_for_bit():
+    rng = np.random.default_rng(5)
+    plan = PWS_PRIMITIVES[rng.integers(0, 9, (600, 10))]
+    runs = []
+    for _ in range(2):
+        p = Physics(SPECS)
+        for i in range(10):
+            p.place_robot(i, -3 + 0.6 * i, 0.3 * (i % 3), 0.4 * i)
+        p.place_ball(0.1, 0.1)
+        commands = np.zeros((10, 3))
+        trace = []
+        for row in plan:
+            commands[:, :2] = row
+            p.step(commands)
+            trace.append(np.concatenate([p.ball, p.robots.ravel()]))
+        runs.append(np.array(trace))
+    assert np.array_equal(runs[0], runs[1])
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    angle=st.floats(0, 2 * math.pi),
+    x=st.floats(-3.9, 3.9),
+    y=st.floats(-2.1, 2.1),
+)
+def test_ball_at_top_speed_never_leaves_the_field(angle, x, y):
+    """The ball fired at its speed cap at walls, corners and goal frames stays inside."""
+    p = Physics(SPECS)
+    for i in range(10):
+        p.place_robot(i, -3.5 + 0.75 * i, 2.1 if i % 2 else -2.1, 0.0)
+    if not inside_field(WORLD.field, np.array([x]), np.array([y]), np.array([WORLD.ball.radius]))[0]:
+        return
+    p.place_ball(x, y)
+    p.ball_body.velocity = (20 * math.cos(angle), 20 * math.sin(angle))  # capped to max_speed
+    commands = np.zeros((10, 3))
+    for _ in range(150):
+        p.step(commands)
+        assert inside_field(WORLD.field, p.ball[:1], p.ball[1:2], np.array([0.5 * WORLD.ball.radius]))[0]
