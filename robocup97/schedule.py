@@ -400,8 +400,7 @@ def _fixture(
     _only_keys(raw, {"date", "stage", "home", "away", "played_1997"}, source, where)
     home = _team(raw, "home", source, where, check)
     away = _team(raw, "away", source, where, check)
-    if home == away:
-        raise ScheduleError(source, f"{where}.away", f"a team cannot play itself ({home!r})")
+    # A team may meet itself (a mirror match): play_match builds two separate team objects.
     date = _date(raw["date"], source, f"{where}.date") if "date" in raw else None
     played = _played(raw["played_1997"], source, f"{where}.played_1997") if "played_1997" in raw else None
     return Fixture(index, home, away, date, _string(raw, "stage", source, where), played)

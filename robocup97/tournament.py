@@ -133,10 +133,11 @@ def _get(obj: Any, name: str, default: Any = None) -> Any:
 def _event_dict(e: Any) -> dict[str, Any]:
     team = _get(e, "team")
     team = getattr(team, "value", team)
+    kind = _get(e, "kind")
     return {
         "step": int(_get(e, "step")),
         "time": float(_get(e, "time")),
-        "kind": str(_get(e, "kind")),
+        "kind": str(getattr(kind, "value", kind)),  # EventKind is a str enum: take its value, not str()
         "team": None if team is None else str(team),
         "robot": _get(e, "robot"),
         "own_goal": bool(_get(e, "own_goal", False)),
@@ -463,7 +464,10 @@ def _date_text(d: dt.date | None) -> str:
 
 
 def scorers(events: pd.DataFrame, teams: tuple[str, str]) -> str:
-    """Goal scorers of one match: ``12' rmit_raiders 3`` per goal; own goals marked ``(own goal)``."""
+    """Goal scorers of one match: ``12' Trackies 3`` per goal (minute, scorer's team, robot number).
+
+    An own goal names the robot that put the ball into its own goal, marked ``(own goal)``.
+    """
     parts = []
     for e in events[events["kind"] == "goal"].itertuples():
         robot = str(e.robot) if isinstance(e.robot, str) else "?"
@@ -473,34 +477,51 @@ def scorers(events: pd.DataFrame, teams: tuple[str, str]) -> str:
     return ", ".join(parts)
 
 
+_RESULT_WORDS = {"W": "win", "D": "draw", "L": "loss"}
+
+
 def table1(res: TournamentResult, replay: int = 0) -> pd.DataFrame:
-    """The paper's Table 1 shape: date, stage, teams, simulated and 1997 scores, results, scorers."""
+    """The paper's Table 1 shape, home team first: date, stage, opponent, simulated and 1997 scores
+    and results, the simulated goal scorers (own goals marked) and any forfeit.
+
+    Columns with nothing to show (no dates, no 1997 results in the schedule) are left out.
+    """
     m = res.matches[res.matches["replay"] == replay]
     rows = []
     for row in m.itertuples():
         f = _fixture(res, int(row.fixture))
         ev = res.events[(res.events["fixture"] == row.fixture) & (res.events["replay"] == replay)]
+        names = (str(row.home_name), str(row.away_name))
         p = f.played_1997
-        status = "" if row.forfeit == "none" else f"forfeit: {row.forfeit}"
+        own_1997 = []
+        if p and p.home_own_goals:
+            own_1997.append(f"{p.home_own_goals} own goal{'s' * (p.home_own_goals > 1)} by {names[1]}")
+        if p and p.away_own_goals:
+            own_1997.append(f"{p.away_own_goals} own goal{'s' * (p.away_own_goals > 1)} by {names[0]}")
         rows.append(
             {
                 "date": _date_text(f.date),
                 "stage": f.stage,
-                "home": f.home,
-                "opponent": f.away,
+                "team": names[0],
+                "opponent": names[1],
                 "simulated": f"{row.home_goals}-{row.away_goals}",
+                "result": _RESULT_WORDS[row.result],
                 "1997": p.score if p else "",
-                "result": {"W": "win", "D": "draw", "L": "loss"}[row.result],
-                "1997 result": {"W": "win", "D": "draw", "L": "loss"}[p.result] if p else "",
-                "scorers (simulated)": scorers(ev, (f.home, f.away)) or "-",
-                "1997 own goals": (f"{p.home_own_goals} by {f.away}" if p.home_own_goals else "")
-                + (f"{p.away_own_goals} by {f.home}" if p.away_own_goals else "")
-                if p
-                else "",
-                "status": status,
+                "1997 result": _RESULT_WORDS[p.result] if p else "",
+                "1997 own goals": ", ".join(own_1997),
+                "simulated scorers": scorers(ev, names) or "-",
+                "forfeit": ""
+                if row.forfeit == "none"
+                else f"{row.forfeit} ({row.home_status}/{row.away_status})",
             }
         )
-    return pd.DataFrame(rows)
+    table = pd.DataFrame(rows)
+    keep = [
+        c for c in table.columns if c in ("team", "opponent", "simulated", "result") or (table[c] != "").any()
+    ]
+    if any(f.played_1997 for f in res.schedule.fixtures):
+        keep = [c for c in table.columns if c in keep or c.startswith("1997")]
+    return table[keep]
 
 
 def _interval(values: np.ndarray) -> tuple[float, float, float]:

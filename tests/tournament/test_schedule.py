@@ -79,7 +79,6 @@ def test_a_good_schedule_and_string_dates():
         (GOOD.replace("match_seconds = 30.0", "halves = 0"), "settings.halves", ">= 1"),
         (GOOD.replace("match_seconds = 30.0", 'vision = "laser"'), "settings.vision", "geometric"),
         (GOOD.replace("match_seconds = 30.0", 'noise = "loud"'), "settings.noise", "robocup97"),
-        (GOOD.replace('"b"', '"a"'), "fixture[0].away", "cannot play itself"),
         (GOOD + "[fixture.played_1997]\nhome_goals = 1\naway_goals = -1\n", "played_1997.away_goals", ">= 0"),
         (
             GOOD + "[fixture.played_1997]\nhome_goals = 1\naway_goals = 0\nhome_own_goals = 2\n",

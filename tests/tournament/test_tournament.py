@@ -84,12 +84,12 @@ def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):
     assert len(t) == 5
     assert t["1997"].tolist() == ["1-0", "2-2", "1-0", "0-0", "0-1"]
     assert t["date"].tolist()[0] == "25 August"
-    assert t["1997 own goals"].tolist()[1] == "2 by usc_dreamteam"
+    assert t["1997 own goals"].tolist()[1] == "2 own goals by usc_dreamteam"  # fake teams keep their refs
     sims = [tuple(map(int, s.split("-"))) for s in t["simulated"]]
     assert sims == list(zip(res.matches["home_goals"], res.matches["away_goals"], strict=True))
     goals = res.events[res.events["kind"] == "goal"]
-    assert sum(s.count("'") for s in t["scorers (simulated)"]) == len(goals)
-    assert sum(s.count("(own goal)") for s in t["scorers (simulated)"]) == int(goals["own_goal"].sum())
+    assert sum(s.count("'") for s in t["simulated scorers"]) == len(goals)
+    assert sum(s.count("(own goal)") for s in t["simulated scorers"]) == int(goals["own_goal"].sum())
 
 
 def test_summary_over_replays(short_schedule):
