@@ -115,7 +115,11 @@ class RoboCup97Env(ParallelEnv):
         self.agents: list[str] = []
         self.specs = tuple(spec for lineup in self.lineups for spec in lineup.robots)
         self.team = np.repeat(np.arange(2), TEAM_SIZE)
-        self._is_pws = [spec.drive is Drive.PWS for spec in self.specs]
+        pws = [spec.drive is Drive.PWS for spec in self.specs]
+        self._pws_agents = [(i, a) for i, a in enumerate(self.possible_agents) if pws[i]]
+        self._holonomic_agents = [(i, a) for i, a in enumerate(self.possible_agents) if not pws[i]]
+        self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
+        self._primitives = np.zeros(len(self._pws_agents), dtype=np.intp)
         self.action_spaces = {a: action_space(s) for a, s in zip(self.possible_agents, self.specs)}
         context = ObservationContext(self.specs, self.team, world, noise, dict(observation_options or {}))
         self.modes: list[ObservationMode] = []
@@ -131,6 +135,7 @@ class RoboCup97Env(ParallelEnv):
         }
         self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.specs),), dtype=np.float64)
         self._commands = np.zeros((len(self.specs), 3))
+        self._half_starts = self.rules.half_starts()
         self.np_random: np.random.Generator | None = None
         self.physics: Physics | None = None
         self._viewer: Any = None
@@ -196,39 +201,44 @@ class RoboCup97Env(ParallelEnv):
             if unknown:
                 raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
             raise ActionError(missing[0], None, "an action for every robot (missing)")
-        commands = self._commands
-        for i, agent in enumerate(self.possible_agents):
+        primitives = self._primitives
+        for k, (i, agent) in enumerate(self._pws_agents):
             action = actions[agent]
-            if self._is_pws[i]:
-                # bool is an int subclass but no primitive; numpy ints are fine.
-                if (
-                    not isinstance(action, numbers.Integral)
-                    or isinstance(action, bool)
-                    or not 0 <= action < 9
-                ):
-                    action = _integral_array(action, agent)
-                commands[i, :2] = PWS_PRIMITIVES[action]
-            else:
-                commands[i] = _holonomic(action, agent)
+            # Plain ints take the fast path; numpy ints and 0-d integer arrays are checked
+            # fully. bool is an int subclass but no primitive.
+            if type(action) is not int or not 0 <= action < 9:
+                action = _primitive(action, agent)
+            primitives[k] = action
+        self._commands[self._pws_rows, :2] = PWS_PRIMITIVES[primitives]
+        for i, agent in self._holonomic_agents:
+            self._commands[i] = _holonomic(actions[agent], agent)
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
         obs: list[Any] = [None] * len(self.specs)
-        extra: list[dict] = [{}] * len(self.specs)
+        extra: list[dict] = [None] * len(self.specs)
         for mode in self.modes:
             values, infos = mode.observe(snapshot)
             for i, value, info in zip(mode.robots, values, infos):
                 obs[i], extra[i] = value, info
-        score = {"home": self.referee.score[0], "away": self.referee.score[1]}
-        events = tuple(events)
-        base = {"step": self._step, "time": snapshot.time, "half": self.referee.half, "events": events}
-        infos = {a: {**base, "score": dict(score), **extra[i]} for i, a in enumerate(self.possible_agents)}
+        base = {
+            "step": self._step,
+            "time": snapshot.time,
+            "half": self.referee.half,
+            "score": {"home": self.referee.score[0], "away": self.referee.score[1]},
+            "events": tuple(events),
+        }
+        # One shallow copy per agent (the score dict is shared within a step).
+        infos = {a: base.copy() for a in self.possible_agents}
+        for agent, entry in zip(self.possible_agents, extra):
+            if entry:
+                infos[agent].update(entry)
         return dict(zip(self.possible_agents, obs)), infos
 
     # --- beyond PettingZoo -----------------------------------------------------------------
 
     def snapshot(self) -> Snapshot:
         """A detached copy of the world now (what vision and observations read)."""
-        half_start = self.rules.half_starts()[self.referee.half]
+        half_start = self._half_starts[self.referee.half]
         half_len = self.rules.match_steps / self.rules.halves
         return Snapshot(
             step=self._step,
@@ -296,14 +306,13 @@ def _check_seed(seed: Any) -> int | None:
     return int(seed)
 
 
-def _integral_array(action: Any, agent: str) -> int:
-    """Accept a 0-d integer array for a PWS robot; refuse everything else clearly."""
-    expected = "an int primitive id in [0, 9) (see robocup97.world.drive)"
+def _primitive(action: Any, agent: str) -> int:
+    """A PWS primitive id from an int, numpy int or 0-d integer array; else a clear error."""
     if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
-        value = int(action)
-        if 0 <= value < 9:
-            return value
-    raise ActionError(agent, action, expected)
+        action = action.item()
+    if isinstance(action, numbers.Integral) and not isinstance(action, bool) and 0 <= action < 9:
+        return int(action)
+    raise ActionError(agent, action, "an int primitive id in [0, 9) (see robocup97.world.drive)")
 
 
 def _holonomic(action: Any, agent: str) -> np.ndarray:

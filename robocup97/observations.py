@@ -17,6 +17,7 @@ A new mode subclasses :class:`ObservationMode` and calls :func:`register`.
 from __future__ import annotations
 
 import importlib
+import math
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -24,6 +25,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
 from robocup97.field import WORLD, RobotSpec, World
 from robocup97.world.snapshot import HEADING, OMEGA, VX, Snapshot, X, Y
@@ -118,16 +120,15 @@ _POSITION_BOUND, _SPEED_BOUND, _TURN_BOUND = 6.0, 10.0, 20.0
 
 #: Per-robot quantities of the world table a truth vector is gathered from.
 _ROBOT_FIELDS = 7  # x, y, cos, sin, vx, vy, omega
-_SIGNED = np.array([1, 1, 1, 1, 1, 1, 0], dtype=bool)  # omega is the same in a turned frame
 
 
 @register
 class TruthObservation(ObservationMode):
     """Privileged global state as a float32 vector (see :data:`TRUTH_LAYOUT`).
 
-    Each step builds one world table per attacking direction (the field as seen by a
-    team attacking +x and by one attacking -x), then gathers every observer's vector
-    from it with a single precomputed index: no per-robot Python work.
+    Each step one compiled pass builds the world table in both attacking directions
+    (the field as a team attacking +x sees it, and turned by pi for a team attacking
+    -x) and gathers every observer's vector from it through a precomputed index.
     """
 
     name = "truth"
@@ -138,13 +139,7 @@ class TruthObservation(ObservationMode):
         self._space = spaces.Box(self._low, self._high, dtype=np.float32)
         team = np.asarray(context.team)
         n = len(team)
-        self._n = n
         width = n * _ROBOT_FIELDS + 5  # robots, ball (4), half fraction
-        self._width = width
-        # Table row 0: attacking +x (identity); row 1: attacking -x (field turned by pi).
-        signed = np.concatenate([np.tile(_SIGNED, n), [True] * 4, [False]])
-        self._frame = np.ones((2, width))
-        self._frame[1, signed] = -1.0
         gather = []
         for i in robots:
             own = [i * _ROBOT_FIELDS + f for f in range(_ROBOT_FIELDS)]
@@ -155,8 +150,8 @@ class TruthObservation(ObservationMode):
             gather.append(own + ball + others + [width - 1])
         self._gather = np.array(gather, dtype=np.intp)
         self._robots = np.array(robots, dtype=np.intp)
-        self._table = np.empty(width)
-        self._gather_for: tuple | None = None
+        self._table = np.empty((2, width))
+        self._flipped_for: tuple | None = None
         self._no_info: list[dict[str, Any]] = [{} for _ in robots]
 
     @staticmethod
@@ -171,27 +166,48 @@ class TruthObservation(ObservationMode):
         return self._space
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        robots, n = snapshot.robots, self._n
-        table = self._table
-        per_robot = table[: n * _ROBOT_FIELDS].reshape(n, _ROBOT_FIELDS)
-        per_robot[:, 0:2] = robots[:, X : Y + 1]
-        per_robot[:, 2] = np.cos(robots[:, HEADING])
-        per_robot[:, 3] = np.sin(robots[:, HEADING])
-        per_robot[:, 4:7] = robots[:, VX : OMEGA + 1]
-        table[n * _ROBOT_FIELDS : -1] = snapshot.ball
-        table[-1] = min(max(snapshot.half_fraction, 0.0), 1.0)
-        frames = self._frame * table  # (2, width): both attacking directions at once
-        out = frames.take(self._flat_gather(snapshot))
-        np.clip(out, self._low, self._high, out=out)
-        return list(out.astype(np.float32)), self._no_info
-
-    def _flat_gather(self, snapshot: Snapshot) -> np.ndarray:
-        """Indices into the flattened (2, width) tables: an observer whose team attacks
-        the blue goal (-x) reads row 1. Cached per side assignment (it changes only at
-        half-time)."""
-        if snapshot.attacks != self._gather_for:
+        if snapshot.attacks != self._flipped_for:  # sides change only at half-time
             flipped = np.array([side.sign < 0 for side in snapshot.attacks], dtype=np.intp)
-            rows = flipped[snapshot.team[self._robots]]
-            self._gather_cache = rows[:, None] * self._width + self._gather
-            self._gather_for = snapshot.attacks
-        return self._gather_cache
+            self._flipped, self._flipped_for = flipped[snapshot.team[self._robots]], snapshot.attacks
+        out = np.empty(self._gather.shape, dtype=np.float32)  # fresh: callers may keep it
+        _truth_vectors(
+            snapshot.robots, snapshot.ball, snapshot.half_fraction, self._flipped, self._gather,
+            self._low, self._high, self._table, out,
+        )  # fmt: skip
+        return list(out), self._no_info
+
+
+@njit(cache=True)
+def _truth_vectors(robots, ball, half_fraction, flipped, gather, low, high, table, out):  # noqa: ANN001
+    """Fill the (2, width) world table and gather, clip and store every observer's vector.
+
+    Row 0 is the field as a team attacking +x sees it; row 1 is turned by pi (x, y,
+    headings and velocities negated; turn rates unchanged).
+    """
+    n = robots.shape[0]
+    for j in range(n):
+        x, y, h, vx, vy, w = (
+            robots[j, 0],
+            robots[j, 1],
+            robots[j, 2],
+            robots[j, 3],
+            robots[j, 4],
+            robots[j, 5],
+        )
+        base = j * 7
+        values = (x, y, math.cos(h), math.sin(h), vx, vy)
+        for f in range(6):
+            table[0, base + f] = values[f]
+            table[1, base + f] = -values[f]
+        table[0, base + 6] = w
+        table[1, base + 6] = w
+    for f in range(4):
+        table[0, n * 7 + f] = ball[f]
+        table[1, n * 7 + f] = -ball[f]
+    fraction = min(max(half_fraction, 0.0), 1.0)
+    table[0, n * 7 + 4] = fraction
+    table[1, n * 7 + 4] = fraction
+    for r in range(gather.shape[0]):
+        row = flipped[r]
+        for c in range(gather.shape[1]):
+            out[r, c] = min(max(table[row, gather[r, c]], low[c]), high[c])

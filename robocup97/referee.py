@@ -172,7 +172,7 @@ class Referee:
     ) -> None:
         self.rules, self.specs, self.team, self.agents, self.world = rules, specs, team, agents, world
         self.formation = formation or StandardKickoff(rules.kickoff_jitter)
-        self._half_starts = rules.half_starts()
+        self._half_times = frozenset(rules.half_starts()[1:])
         self._stuck_steps = max(1, round(rules.stuck_seconds / STEP_SECONDS))
         self._margin = np.array([s.radius for s in specs])
         self._prev_xy = np.zeros((len(specs), 2))
@@ -219,7 +219,8 @@ class Referee:
         events: list[Event] = []
         goals = [0, 0]
         xy = physics.robots[:, :2]
-        self.distance += np.hypot(*(xy - self._prev_xy).T)
+        moved = xy - self._prev_xy
+        self.distance += np.sqrt(np.einsum("ij,ij->i", moved, moved))
         self._prev_xy[:] = xy
         if physics.touches.any():
             self._count_touches(physics)
@@ -231,7 +232,7 @@ class Referee:
             self._anchor, self._anchor_step = (bx, by), step
         elif step - self._anchor_step >= self._stuck_steps:
             events.append(self._restart(step, physics))
-        if step in self._half_starts[1:]:
+        if step in self._half_times:
             self.half += 1
             events.append(self._event(step, EventKind.HALF_TIME))
             # The side that did not kick off the first half kicks off the next (L).

@@ -1,9 +1,10 @@
 """Full-match speed of the env in ``truth`` mode against a bare pymunk loop, same run.
 
-The bare loop steps the very same pymunk space (same bodies, substeps and dt) with
-nothing else: no drive, referee, observations or PettingZoo dicts. The ratio is the
-env's overhead factor; the issue's targets are a full match under 2 s and a ratio of
-at most 4.
+The bare loop replays the very same motion in the same pymunk space: it writes the
+body velocities the env wrote at each step (recorded in an unmeasured run) with one
+batched pymunk call and takes the same substeps; no drive, referee, observations or
+PettingZoo dicts. The ratio is the env's overhead factor; the issue's targets are a full
+match under 2 s and a ratio of at most 4.
 """
 
 from __future__ import annotations
@@ -12,31 +13,45 @@ import statistics
 import time
 
 import numpy as np
+import pymunk.batch
 
 import robocup97
 from robocup97.field import STEP_SECONDS
+from robocup97.world import physics
 
 
-def env_match(steps: int, seed: int) -> float:
-    """Seconds for one match of ``steps`` through the Parallel API with random actions."""
+def _random_plan(steps: int, seed: int) -> list[list[int]]:
+    return np.random.default_rng(seed).integers(0, 9, size=(steps, 10)).tolist()
+
+
+def env_match(steps: int, seed: int, record: bool = False) -> tuple[float, list[np.ndarray]]:
+    """Seconds for one match of ``steps`` through the Parallel API with random actions,
+    and (if ``record``) the velocity records the env wrote to pymunk at each step."""
     env = robocup97.parallel_env(max_cycles=steps)
     env.reset(seed=seed)
     agents = env.possible_agents
-    primitives = np.random.default_rng(seed).integers(0, 9, size=(steps, len(agents))).tolist()
+    written = []
     start = time.perf_counter()
-    for row in primitives:
+    for row in _random_plan(steps, seed):
         env.step(dict(zip(agents, row)))
-    return time.perf_counter() - start
+        if record:
+            written.append(env.physics._velocities.copy())
+    return time.perf_counter() - start, written
 
 
-def bare_pymunk(steps: int, seed: int) -> float:
-    """Seconds for the same number of steps of the same pymunk space, physics only."""
+def bare_pymunk(steps: int, seed: int, written: list[np.ndarray]) -> float:
+    """Seconds for pymunk alone to replay the same motion of the same bodies."""
     env = robocup97.parallel_env(max_cycles=steps)
     env.reset(seed=seed)
     space, substeps = env.physics.space, env.world.substeps
     dt = STEP_SECONDS / substeps
+    velocities = np.zeros_like(written[0])
+    buffer = pymunk.batch.Buffer()
+    buffer.set_float_buf(velocities)
     start = time.perf_counter()
-    for _ in range(steps):
+    for record in written:
+        velocities[:] = record
+        pymunk.batch.set_space_bodies(space, physics._WRITE, buffer)
         for _ in range(substeps):
             space.step(dt)
     return time.perf_counter() - start
@@ -47,7 +62,9 @@ def run(quick: bool = False) -> None:
     repeats = 3 if quick else 5
     env_times, bare_times, ratios = [], [], []
     for r in range(repeats):
-        e, b = env_match(steps, r), bare_pymunk(steps, r)
+        _, written = env_match(steps, r, record=True)
+        e, _ = env_match(steps, r)
+        b = bare_pymunk(steps, r, written)
         env_times.append(e)
         bare_times.append(b)
         ratios.append(e / b)

@@ -176,6 +176,7 @@ class Physics:
         self._read_buffer = batch.Buffer()
         batch.get_space_bodies(self.space, _READ, self._read_buffer)
         self._ids = np.frombuffer(self._read_buffer.int_buf(), dtype=np.uintp).copy()
+        self._id_bytes = self._ids.tobytes()
         row = {int(body_id): k for k, body_id in enumerate(self._ids)}
         self._ball_row = row[self.ball_body.id]
         self._robot_rows = np.array([row[b.id] for b in self.bodies], dtype=np.intp)
@@ -203,8 +204,7 @@ class Physics:
         buffer = self._read_buffer
         buffer.clear()
         batch.get_space_bodies(self.space, _READ, buffer)
-        ids = np.frombuffer(buffer.int_buf(), dtype=np.uintp)
-        if not np.array_equal(ids, self._ids):  # pymunk reordered its bodies: never expected
+        if buffer.int_buf()[:] != self._id_bytes:  # pymunk reordered its bodies: never expected
             raise RuntimeError("pymunk body order changed; the batched read would mix bodies up")
         self._raw = np.frombuffer(buffer.float_buf(), dtype=np.float64).reshape(-1, self._stride).copy()
         _unpack(
