@@ -1,0 +1,404 @@
+"""Robot cameras: their settings, their pixel geometry, and the renderer that draws what they see.
+
+Two cameras, both rendered from a :class:`~robocup97.world.snapshot.Snapshot` (never from
+the display):
+
+* :class:`PerspectiveCamera`, the attackers' forward-facing wide-lens SONY CCD (paper,
+  section 2.1). A pinhole camera whose downward look is an *off-centre sensor*: the
+  optical axis stays horizontal and the image is shifted down by ``f * tan(pitch)``.
+  Such a camera (a shift lens) keeps vertical edges vertical, so every image column is
+  one vertical plane through the lens, which is what makes both the renderer and the
+  geometric fast path cheap. For the settings used here it frames the same field of
+  view as a camera tilted down by ``pitch``.
+* :class:`OmniCamera`, the goalie's omnidirectional mirror (section 2.1, ref. [10]): an
+  equiangular mirror, whose image radius grows linearly with the elevation of the ray,
+  from ``elevation_min`` at the centre to ``elevation_max`` at the rim. Up in the image is
+  the robot's heading, left is its left.
+
+Both are described to the renderer the same way, as *ray tables*: every pixel belongs
+to one vertical plane through the lens (a horizontal *bearing* relative to the heading)
+and has one *slope* (height gained per metre of horizontal travel). The renderer casts
+one 2-D ray per bearing against walls, goal mouths, robots and the ball, then shades
+each pixel along its slope (:func:`render_rays`).
+
+Scene conventions (see ``docs/vision.md``): the goal is drawn as its 1.5 x 0.5 m mouth,
+an opaque coloured plane in the goal line, seen only from the field side (the inside of
+the goal box is the goal colour in reality, and all of it lies behind the mouth); robots
+are black boxes of their footprint, as tall as their camera (the camera sits on top);
+the field lines are not drawn (the colour tracker ignores white); above the walls is the
+hall, a neutral grey.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numba import njit
+
+from robocup97.field import WORLD, Colour, FieldSpec, World
+from robocup97.world.physics import wall_segments
+
+#: RGB of the hall above the walls (L: a neutral grey that no colour threshold accepts).
+HALL_RGB: tuple[int, int, int] = (128, 128, 128)
+#: RGB outside the omnidirectional mirror's disc (the camera housing).
+HOUSING_RGB: tuple[int, int, int] = (128, 128, 128)
+
+#: Colour indices used by the renderer and the scene tables.
+(
+    CARPET_ID,
+    WALL_ID,
+    BALL_ID,
+    BLUE_GOAL_ID,
+    YELLOW_GOAL_ID,
+    ROBOT_ID,
+    HALL_ID,
+    HOUSING_ID,
+) = range(8)
+#: Palette indexed by the colour ids above.
+PALETTE: np.ndarray = np.array(
+    [
+        Colour.CARPET.value,
+        Colour.WALL.value,
+        Colour.BALL.value,
+        Colour.BLUE_GOAL.value,
+        Colour.YELLOW_GOAL.value,
+        Colour.ROBOT.value,
+        HALL_RGB,
+        HOUSING_RGB,
+    ],
+    dtype=np.float64,
+)
+
+
+@dataclass(frozen=True)
+class PerspectiveCamera:
+    """The attacker's forward wide-lens camera (FACTS 12: wide lens, field of view L).
+
+    ``width`` x ``height`` pixels; ``hfov_deg`` the horizontal field of view (L: the
+    paper says only "wide lens", 90-120 degrees is typical); ``pitch_deg`` how far the
+    image centre looks below the horizon (L: chosen so a ball touching the plate is in
+    view); ``forward_offset`` how far ahead of the robot's centre the lens sits (L).
+    At 96 x 72 a ball is at least two pixels wide up to about 4 m away.
+    """
+
+    width: int = 96
+    height: int = 72
+    hfov_deg: float = 100.0
+    pitch_deg: float = 25.0
+    forward_offset: float = 0.10
+
+    def __post_init__(self) -> None:
+        if self.width < 8 or self.height < 8:
+            raise ValueError(
+                f"PerspectiveCamera: width and height must be >= 8, got {self.width}x{self.height}"
+            )
+        if not 20.0 <= self.hfov_deg <= 160.0:
+            raise ValueError(f"PerspectiveCamera.hfov_deg must be in [20, 160], got {self.hfov_deg!r}")
+        if not -30.0 <= self.pitch_deg <= 60.0:
+            raise ValueError(f"PerspectiveCamera.pitch_deg must be in [-30, 60], got {self.pitch_deg!r}")
+
+    @property
+    def focal(self) -> float:
+        """Focal length in pixels."""
+        return (self.width / 2.0) / math.tan(math.radians(self.hfov_deg) / 2.0)
+
+    @property
+    def centre_u(self) -> float:
+        """Image column of the optical axis (continuous pixel coordinates, 0 = left edge)."""
+        return self.width / 2.0
+
+    @property
+    def horizon_v(self) -> float:
+        """Image row of the horizon (continuous; 0 = top edge)."""
+        return self.height / 2.0 - self.focal * math.tan(math.radians(self.pitch_deg))
+
+    @cached_property
+    def rays(self) -> RayTable:
+        """The per-pixel ray table of this camera."""
+        f, u0, vh = self.focal, self.centre_u, self.horizon_v
+        cols = np.arange(self.width) + 0.5
+        rows = np.arange(self.height) + 0.5
+        # Column u looks along bearing atan((u0 - u) / f) (left positive); row v at slope
+        # (vh - v) * cos(bearing) / f, since v = vh - f * slope / cos(bearing).
+        bearing = np.arctan((u0 - cols) / f)
+        slope = (vh - rows)[:, None] * np.cos(bearing)[None, :] / f
+        column = np.broadcast_to(np.arange(self.width, dtype=np.int32)[None, :], (self.height, self.width))
+        return RayTable(bearing, np.ascontiguousarray(column).ravel(), slope.ravel(), self.height, self.width)
+
+
+@dataclass(frozen=True)
+class OmniCamera:
+    """The goalie's omnidirectional mirror camera (FACTS 13), an equiangular mirror (L).
+
+    The image is ``size`` x ``size``; the mirror disc fills it. The centre sees
+    ``elevation_min_deg`` below the horizon, the rim ``elevation_max_deg`` above it (L:
+    chosen so the goalie sees a ball at its side and the far goal's crossbar).
+    ``bearings`` is the angular resolution the renderer casts rays at.
+    """
+
+    size: int = 96
+    elevation_min_deg: float = -60.0
+    elevation_max_deg: float = 12.0
+    bearings: int = 360
+    forward_offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.size < 16:
+            raise ValueError(f"OmniCamera.size must be >= 16, got {self.size!r}")
+        if not -89.0 <= self.elevation_min_deg < self.elevation_max_deg <= 60.0:
+            raise ValueError(
+                "OmniCamera: need -89 <= elevation_min_deg < elevation_max_deg <= 60, got "
+                f"{self.elevation_min_deg!r}, {self.elevation_max_deg!r}"
+            )
+
+    @property
+    def radius(self) -> float:
+        """Radius of the mirror disc in pixels."""
+        return self.size / 2.0
+
+    @property
+    def elevation_min(self) -> float:
+        return math.radians(self.elevation_min_deg)
+
+    @property
+    def elevation_max(self) -> float:
+        return math.radians(self.elevation_max_deg)
+
+    @property
+    def pixels_per_radian(self) -> float:
+        """Image radius gained per radian of elevation (the mirror is equiangular)."""
+        return self.radius / (self.elevation_max - self.elevation_min)
+
+    @cached_property
+    def rays(self) -> RayTable:
+        c, n = self.radius, self.bearings
+        xs = np.arange(self.size) + 0.5
+        dx = xs[None, :] - c
+        dy = xs[:, None] - c
+        rho = np.hypot(dx, dy)
+        # Up is forward and left is left: bearing (CCW from the heading) of pixel (x, y).
+        bearing = np.arctan2(-dx, -dy)
+        elevation = self.elevation_min + rho / self.pixels_per_radian
+        slope = np.tan(np.clip(elevation, -1.55, 1.55))
+        bins = np.round(bearing / (2 * math.pi) * n).astype(np.int64) % n
+        bins[rho >= c] = -1  # outside the mirror: the housing
+        bin_bearing = np.arange(n) * (2 * math.pi / n)
+        bin_bearing = np.where(bin_bearing > math.pi, bin_bearing - 2 * math.pi, bin_bearing)
+        return RayTable(bin_bearing, bins.astype(np.int32).ravel(), slope.ravel(), self.size, self.size)
+
+
+@dataclass(frozen=True, eq=False)
+class RayTable:
+    """Per-pixel rays of a camera: ``column[p]`` indexes ``bearing`` (-1: no ray), ``slope[p]``."""
+
+    bearing: np.ndarray
+    column: np.ndarray
+    slope: np.ndarray
+    height: int
+    width: int
+
+
+#: The default cameras (the learning engineer's training world reads these too).
+ATTACKER_CAMERA = PerspectiveCamera()
+GOALIE_CAMERA = OmniCamera()
+
+
+# --- the scene ------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """The static scene of a field as renderer tables: wall faces and goal mouths.
+
+    ``walls`` is ``(K, 5)``: ax, ay, bx, by, colour id; the two goal mouths are faces
+    coloured by their goal (drawn only up to ``goal_height`` and only from the field side).
+    """
+
+    walls: np.ndarray
+    wall_height: float
+    goal_height: float
+    half_length: float
+
+    @classmethod
+    def of(cls, world: World = WORLD) -> Scene:
+        field: FieldSpec = world.field
+        rows = [(ax, ay, bx, by, WALL_ID) for (ax, ay), (bx, by) in wall_segments(field)]
+        gw = field.goal_width / 2.0
+        hl = field.half_length
+        rows.append((-hl, -gw, -hl, gw, BLUE_GOAL_ID))
+        rows.append((hl, -gw, hl, gw, YELLOW_GOAL_ID))
+        return cls(np.array(rows, dtype=np.float64), field.wall_height, field.goal_height, hl)
+
+
+# --- the renderer ---------------------------------------------------------------------------
+
+_BIG = 1e9
+
+
+@njit(cache=True)
+def _ray_segment(ox, oy, dx, dy, ax, ay, bx, by):
+    """Distance along the unit ray (o, d) to the segment a-b, or a huge value."""
+    ex, ey = bx - ax, by - ay
+    den = dx * ey - dy * ex
+    if abs(den) < 1e-12:
+        return _BIG
+    wx, wy = ax - ox, ay - oy
+    t = (wx * ey - wy * ex) / den
+    s = (wx * dy - wy * dx) / den
+    if t > 1e-9 and -1e-9 <= s <= 1.0 + 1e-9:
+        return t
+    return _BIG
+
+
+@njit(cache=True)
+def _ray_box(ox, oy, dx, dy, cx, cy, heading, half_l, half_w):
+    """Entry and exit distances of the ray through an oriented rectangle (entry > exit: miss)."""
+    c, s = math.cos(heading), math.sin(heading)
+    # The ray in the box frame.
+    px, py = (ox - cx) * c + (oy - cy) * s, -(ox - cx) * s + (oy - cy) * c
+    qx, qy = dx * c + dy * s, -dx * s + dy * c
+    t0, t1 = -_BIG, _BIG
+    for p, q, h in ((px, qx, half_l), (py, qy, half_w)):
+        if abs(q) < 1e-12:
+            if p < -h or p > h:
+                return _BIG, -_BIG
+        else:
+            a, b = (-h - p) / q, (h - p) / q
+            if a > b:
+                a, b = b, a
+            t0, t1 = max(t0, a), min(t1, b)
+    return t0, t1
+
+
+@njit(cache=True)
+def render_rays(
+    out,
+    bearing,
+    column,
+    slope,
+    cam_x,
+    cam_y,
+    cam_z,
+    heading,
+    walls,
+    wall_height,
+    goal_height,
+    half_length,
+    robots,
+    self_index,
+    ball_x,
+    ball_y,
+    ball_r,
+):
+    """Draw one camera frame into ``out`` (``(P,)`` uint8 colour ids, one per pixel).
+
+    ``bearing``/``column``/``slope`` are the camera's :class:`RayTable`; ``walls`` the
+    scene's wall table; ``robots`` is ``(N, 6)``: x, y, heading, length, width, height
+    (robot ``self_index`` is the camera's own body and is not drawn). Colour ids are
+    those of :data:`PALETTE`. Occlusion is exact: each pixel takes the nearest surface
+    along its ray.
+    """
+    nb = bearing.shape[0]
+    nr = robots.shape[0]
+    # Per bearing: the wall hit, the robot spans and the ball's horizontal geometry.
+    wall_t = np.empty(nb)
+    wall_c = np.empty(nb, np.int64)
+    rob_in = np.empty((nb, nr))
+    rob_out = np.empty((nb, nr))
+    ball_tc = np.empty(nb)
+    ball_dp = np.empty(nb)
+    field_side = abs(cam_x) < half_length
+    for k in range(nb):
+        th = heading + bearing[k]
+        dx, dy = math.cos(th), math.sin(th)
+        best, colour = _BIG, WALL_ID
+        for w in range(walls.shape[0]):
+            cid = int(walls[w, 4])
+            if cid != WALL_ID and not field_side:
+                continue
+            t = _ray_segment(cam_x, cam_y, dx, dy, walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3])
+            if t < best:
+                best, colour = t, cid
+        wall_t[k], wall_c[k] = best, colour
+        for j in range(nr):
+            if j == self_index:
+                rob_in[k, j], rob_out[k, j] = _BIG, -_BIG
+                continue
+            a, b = _ray_box(
+                cam_x,
+                cam_y,
+                dx,
+                dy,
+                robots[j, 0],
+                robots[j, 1],
+                robots[j, 2],
+                0.5 * robots[j, 3],
+                0.5 * robots[j, 4],
+            )
+            if b < 0.0 or a > b:
+                a, b = _BIG, -_BIG
+            rob_in[k, j], rob_out[k, j] = max(a, 0.0), b
+        wx, wy = ball_x - cam_x, ball_y - cam_y
+        tc = wx * dx + wy * dy
+        ball_tc[k] = tc
+        ball_dp[k] = abs(-wx * dy + wy * dx)
+    zr = cam_z - ball_r  # camera height above the ball centre
+    for p in range(out.shape[0]):
+        k = column[p]
+        if k < 0:
+            out[p] = HOUSING_ID
+            continue
+        s = slope[p]
+        # Nearest opaque hit: start with the floor (if looking down) or the wall.
+        t_best = _BIG
+        colour = HALL_ID
+        if s < 0.0:
+            t_best = -cam_z / s
+            colour = CARPET_ID
+        tw = wall_t[k]
+        if tw < t_best:
+            z = cam_z + s * tw
+            limit = wall_height if wall_c[k] == WALL_ID else goal_height
+            if 0.0 <= z <= limit:
+                t_best, colour = tw, wall_c[k]
+            elif z > limit:
+                # Over the wall (or the crossbar): the hall beyond.
+                t_best, colour = tw, HALL_ID
+        for j in range(nr):
+            a, b = rob_in[k, j], rob_out[k, j]
+            if a >= t_best or a > b:
+                continue
+            hgt = robots[j, 5]
+            za = cam_z + s * a
+            if 0.0 <= za <= hgt:
+                t_best, colour = a, ROBOT_ID
+            elif za > hgt and s < 0.0:
+                t_top = (hgt - cam_z) / s  # where the ray comes down through the top face
+                if t_top <= b and t_top < t_best:
+                    t_best, colour = t_top, ROBOT_ID
+        dp = ball_dp[k]
+        if dp < ball_r:
+            # Ray-sphere along the 3-D ray (horizontal distance t, height cam_z + s t).
+            tc = ball_tc[k]
+            qa = 1.0 + s * s
+            qb = -2.0 * tc + 2.0 * s * zr
+            qc = tc * tc + dp * dp + zr * zr - ball_r * ball_r
+            disc = qb * qb - 4.0 * qa * qc
+            if disc >= 0.0:
+                t = (-qb - math.sqrt(disc)) / (2.0 * qa)
+                if 0.0 < t < t_best:
+                    t_best, colour = t, BALL_ID
+        out[p] = colour
+
+
+def robot_table(snapshot_robots: np.ndarray, specs) -> np.ndarray:
+    """``(N, 6)`` x, y, heading, length, width, height of every robot body, for the kernels."""
+    table = np.empty((len(specs), 6))
+    table[:, :3] = snapshot_robots[:, :3]
+    table[:, 3] = [s.length for s in specs]
+    table[:, 4] = [s.width for s in specs]
+    table[:, 5] = [s.camera_height for s in specs]
+    return table

@@ -1,0 +1,378 @@
+"""The paper's discrete states (section 4.1 and 5.1), made from tracker blobs.
+
+Numbering (stable; :func:`describe_state` names any id in words):
+
+* **ball substate** ``0..11``: ``position * 3 + size`` for a seen ball, position
+  0 left / 1 centre / 2 right, size 0 small (far) / 1 medium / 2 large (near); then
+  ``9`` unseen, ``10`` lost-into-left, ``11`` lost-into-right.
+* **goal substate** ``0..29``: ``position * 9 + size * 3 + orientation`` for a seen goal,
+  orientation 0 seen-from-left (its left post looks taller), 1 frontal, 2 seen-from-right;
+  then ``27`` unseen, ``28`` lost-into-left, ``29`` lost-into-right.
+* **shooting state** ``0..359`` = ``ball_sub * 30 + goal_sub``.
+* **opponent substate** ``0..11``: like the ball's (section 5.1: "in the same manner to the
+  substate of the ball"): ``position * 3 + size``, ``9`` unseen, ``10`` lost-into-left,
+  ``11`` lost-into-right. The opponent is the largest black region (all robots are black;
+  the paper ignored several robots in view, and so do the states).
+* **occluded** (section 5.1): the ball is not seen now, was seen last frame (or was
+  already occluded), and a robot now stands where the ball was (same position class).
+
+"Lost into left/right" is memory: a seen ball (goal, robot) that disappears while in the
+left (right) third becomes lost-into-left (right) and stays so until seen again; one that
+vanishes from the centre (behind a robot, or a black-and-white frame) becomes unseen.
+
+Classification uses angles, so it does not depend on the image resolution: the
+*position* is the bearing of the blob centre (the middle third of the perspective image,
+``|bearing| <= atan(width / 6 / f)``; within +-30 degrees for the mirror), the *size* the
+blob's angular height in radians (bounding-box height over focal length, or the mirror's
+elevation span; for the ball the larger of width and height, so a ball cut by the image
+edge or a robot keeps its size), the *orientation* the log ratio of the post heights.
+The thresholds are the fields of :class:`StateThresholds` (L: chosen so that "large"
+means about within reach, "small" across the half).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from robocup97.field import ATTACKER
+from robocup97.vision import geometry as g
+from robocup97.vision.camera import ATTACKER_CAMERA
+
+BALL_STATES = 12
+GOAL_STATES = 30
+OPPONENT_STATES = 12
+SHOOTING_STATES = BALL_STATES * GOAL_STATES
+
+BALL_UNSEEN, BALL_LOST_LEFT, BALL_LOST_RIGHT = 9, 10, 11
+GOAL_UNSEEN, GOAL_LOST_LEFT, GOAL_LOST_RIGHT = 27, 28, 29
+OPP_UNSEEN, OPP_LOST_LEFT, OPP_LOST_RIGHT = 9, 10, 11
+LEFT, CENTRE, RIGHT = 0, 1, 2
+SMALL, MEDIUM, LARGE = 0, 1, 2
+FROM_LEFT, FRONTAL, FROM_RIGHT = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class StateThresholds:
+    """Where one class ends and the next begins (all L, see the module docstring).
+
+    Sizes are angular heights in radians (about object size / distance): the ball
+    (0.21 m) is *large* within about 0.7 m and *medium* within about 2.1 m, the goal
+    (0.5 m high) within 1.4 m / 3.6 m, a robot (0.3 m) within 1 m / 2.5 m.
+    """
+
+    ball_medium: float = 0.10
+    ball_large: float = 0.30
+    goal_medium: float = 0.14
+    goal_large: float = 0.35
+    robot_medium: float = 0.12
+    robot_large: float = 0.30
+    #: |log(left post height / right post height)| above which the goal is seen at an angle.
+    orientation_log_ratio: float = 0.2
+    #: Half-width of the centre sector of the mirror camera (radians).
+    omni_centre_half_angle: float = math.radians(30.0)
+
+
+THRESHOLDS = StateThresholds()
+#: Half-width of the centre third of the default perspective camera (radians).
+PERSP_CENTRE_HALF_ANGLE: float = math.atan((ATTACKER_CAMERA.width / 6.0) / ATTACKER_CAMERA.focal)
+
+_BM, _BL = THRESHOLDS.ball_medium, THRESHOLDS.ball_large
+_GM, _GL = THRESHOLDS.goal_medium, THRESHOLDS.goal_large
+_RM, _RL = THRESHOLDS.robot_medium, THRESHOLDS.robot_large
+_ORIENT = THRESHOLDS.orientation_log_ratio
+# Body numbers of the default attacker (from robocup97.field), as numba constants.
+ATTACKER_CAMERA_HEIGHT: float = ATTACKER.camera_height
+ATTACKER_LENGTH: float = ATTACKER.length
+ATTACKER_WIDTH: float = ATTACKER.width
+
+
+# --- classifiers --------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def position_class(bearing, centre_half_angle):
+    """0 left, 1 centre, 2 right, from the bearing (CCW positive, so left is positive)."""
+    if bearing > centre_half_angle:
+        return LEFT
+    if bearing < -centre_half_angle:
+        return RIGHT
+    return CENTRE
+
+
+@njit(cache=True)
+def size_class(size, medium_from, large_from):
+    """0 small (far), 1 medium, 2 large (near), from an angular size in radians."""
+    if size >= large_from:
+        return LARGE
+    if size >= medium_from:
+        return MEDIUM
+    return SMALL
+
+
+@njit(cache=True)
+def orientation_class(left_h, right_h, log_ratio):
+    """0 seen-from-left (left post taller), 1 frontal, 2 seen-from-right."""
+    if left_h <= 0.0 or right_h <= 0.0:
+        return FROM_LEFT if left_h > right_h else (FROM_RIGHT if right_h > left_h else FRONTAL)
+    q = math.log(left_h / right_h)
+    if q > log_ratio:
+        return FROM_LEFT
+    if q < -log_ratio:
+        return FROM_RIGHT
+    return FRONTAL
+
+
+@njit(cache=True)
+def lost_substate(prev_sub, n_seen, unseen):
+    """The substate of an object not seen now, given its previous substate.
+
+    ``n_seen`` is the number of seen substates (9 or 27, laid out position-major);
+    ``unseen`` the id of "unseen" (lost-left and lost-right follow it).
+    """
+    if 0 <= prev_sub < n_seen:
+        pos = prev_sub // (n_seen // 3)
+        if pos == LEFT:
+            return unseen + 1
+        if pos == RIGHT:
+            return unseen + 2
+        return unseen
+    if prev_sub == unseen + 1 or prev_sub == unseen + 2:
+        return prev_sub
+    return unseen
+
+
+@njit(cache=True)
+def ball_substate(seen, bearing, size, prev_sub, centre_half_angle, medium_from, large_from):
+    """Ball substate 0..11 from the ball blob's bearing and angular size (see module doc)."""
+    if seen:
+        return position_class(bearing, centre_half_angle) * 3 + size_class(size, medium_from, large_from)
+    return lost_substate(prev_sub, 9, BALL_UNSEEN)
+
+
+@njit(cache=True)
+def goal_substate(
+    seen, bearing, size, left_h, right_h, prev_sub, centre_half_angle, medium_from, large_from, log_ratio
+):
+    """Goal substate 0..29 from the goal blob (bearing, angular height, post heights)."""
+    if seen:
+        return (
+            position_class(bearing, centre_half_angle) * 9
+            + size_class(size, medium_from, large_from) * 3
+            + orientation_class(left_h, right_h, log_ratio)
+        )
+    return lost_substate(prev_sub, 27, GOAL_UNSEEN)
+
+
+@njit(cache=True)
+def opponent_substate(seen, bearing, size, prev_sub, centre_half_angle, medium_from, large_from):
+    """Opponent substate 0..11 (like the ball's) from the largest black blob."""
+    if seen:
+        return position_class(bearing, centre_half_angle) * 3 + size_class(size, medium_from, large_from)
+    return lost_substate(prev_sub, 9, OPP_UNSEEN)
+
+
+@njit(cache=True)
+def occluded_situation(ball_seen, prev_ball_sub, prev_occluded, opp_sub):
+    """Section 5.1's "occluded": the ball vanished where an opponent now is (from the previous state)."""
+    if ball_seen or opp_sub >= 9:
+        return False
+    opp_pos = opp_sub // 3
+    if 0 <= prev_ball_sub < 9:
+        return prev_ball_sub // 3 == opp_pos
+    return prev_occluded
+
+
+@njit(cache=True)
+def blob_size(blob, f, is_ball):
+    """Angular size (radians) of a perspective blob: height / f (ball: max of width, height)."""
+    h = blob[g.Y1] - blob[g.Y0]
+    if is_ball:
+        h = max(h, blob[g.X1] - blob[g.X0])
+    return h / f
+
+
+# --- the shared kernels for the default attacker camera ------------------------------------------
+
+
+@njit(cache=True)
+def shooting_state(rx, ry, rh, bx, by, goal_sign, prev_ball_sub, prev_goal_sub):
+    """The shooting state of a default attacker, from its pose and the ball, with no other robots.
+
+    ``(rx, ry, rh)`` robot centre and heading (radians, CCW from +x); ``(bx, by)`` the
+    ball; ``goal_sign`` -1 for the blue goal at -x or +1 for the yellow goal at +x (the
+    goal it shoots at); ``prev_*_sub`` the previous substates (use 9 and 27 at the start).
+    Returns ``(state_id, ball_sub, goal_sub)`` with ``state_id = ball_sub * 30 + goal_sub``.
+    Same camera, field and thresholds as the env's geometric path with ``clean`` noise.
+    """
+    sil = np.zeros((0, g.SIL_SIZE))
+    ball = np.zeros(g.BLOB_SIZE)
+    goal = np.zeros(g.BLOB_SIZE)
+    cam_x, cam_y = g.camera_pose(rx, ry, rh, g.P_OFFSET)
+    cz = ATTACKER_CAMERA_HEIGHT
+    g.persp_ball(
+        cam_x, cam_y, cz, rh, bx, by, g.BALL_R, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil, g.HALF_LENGTH, ball
+    )
+    g.persp_goal(
+        cam_x,
+        cam_y,
+        cz,
+        rh,
+        goal_sign * g.HALF_LENGTH,
+        g.GOAL_HALF_W,
+        g.GOAL_H,
+        g.PF,
+        g.PU0,
+        g.PVH,
+        g.PW,
+        g.PH,
+        sil,
+        goal,
+    )
+    b = ball_substate(
+        ball[g.SEEN] > 0,
+        ball[g.BEARING],
+        blob_size(ball, g.PF, True),
+        prev_ball_sub,
+        PERSP_CENTRE_HALF_ANGLE,
+        _BM,
+        _BL,
+    )
+    q = goal_substate(
+        goal[g.SEEN] > 0,
+        goal[g.BEARING],
+        blob_size(goal, g.PF, False),
+        goal[g.LEFT_H],
+        goal[g.RIGHT_H],
+        prev_goal_sub,
+        PERSP_CENTRE_HALF_ANGLE,
+        _GM,
+        _GL,
+        _ORIENT,
+    )
+    return b * GOAL_STATES + q, b, q
+
+
+@njit(cache=True)
+def avoid_state(
+    rx, ry, rh, bx, by, goal_sign, ox, oy, oh, prev_ball_sub, prev_goal_sub, prev_opp_sub, prev_occluded
+):
+    """Shooting state plus one opponent robot (a default attacker body at (ox, oy) heading oh).
+
+    The opponent can hide the ball and the goal's posts. Returns
+    ``(state_id, ball_sub, goal_sub, opp_sub, occluded)``; start with prev 9, 27, 9, False.
+    """
+    robots = np.empty((2, 6))
+    robots[0, 0], robots[0, 1], robots[0, 2] = rx, ry, rh
+    robots[1, 0], robots[1, 1], robots[1, 2] = ox, oy, oh
+    for k in range(2):
+        robots[k, 3], robots[k, 4], robots[k, 5] = ATTACKER_LENGTH, ATTACKER_WIDTH, ATTACKER_CAMERA_HEIGHT
+    sil = np.zeros((2, g.SIL_SIZE))
+    ball = np.zeros(g.BLOB_SIZE)
+    goal = np.zeros(g.BLOB_SIZE)
+    opp = np.zeros((1, g.BLOB_SIZE))
+    cam_x, cam_y = g.camera_pose(rx, ry, rh, g.P_OFFSET)
+    cz = ATTACKER_CAMERA_HEIGHT
+    g.persp_silhouettes(cam_x, cam_y, cz, rh, robots, 0, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil)
+    g.persp_ball(
+        cam_x, cam_y, cz, rh, bx, by, g.BALL_R, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil, g.HALF_LENGTH, ball
+    )
+    g.persp_goal(
+        cam_x,
+        cam_y,
+        cz,
+        rh,
+        goal_sign * g.HALF_LENGTH,
+        g.GOAL_HALF_W,
+        g.GOAL_H,
+        g.PF,
+        g.PU0,
+        g.PVH,
+        g.PW,
+        g.PH,
+        sil,
+        goal,
+    )
+    g.robot_blobs(sil, opp, g.PF, g.PU0, g.PVH, False)
+    b = ball_substate(
+        ball[g.SEEN] > 0,
+        ball[g.BEARING],
+        blob_size(ball, g.PF, True),
+        prev_ball_sub,
+        PERSP_CENTRE_HALF_ANGLE,
+        _BM,
+        _BL,
+    )
+    q = goal_substate(
+        goal[g.SEEN] > 0,
+        goal[g.BEARING],
+        blob_size(goal, g.PF, False),
+        goal[g.LEFT_H],
+        goal[g.RIGHT_H],
+        prev_goal_sub,
+        PERSP_CENTRE_HALF_ANGLE,
+        _GM,
+        _GL,
+        _ORIENT,
+    )
+    o = opponent_substate(
+        opp[0, g.SEEN] > 0,
+        opp[0, g.BEARING],
+        blob_size(opp[0], g.PF, False),
+        prev_opp_sub,
+        PERSP_CENTRE_HALF_ANGLE,
+        _RM,
+        _RL,
+    )
+    occ = occluded_situation(ball[g.SEEN] > 0, prev_ball_sub, prev_occluded, o)
+    return b * GOAL_STATES + q, b, q, o, occ
+
+
+# --- naming ---------------------------------------------------------------------------------------
+
+_POS = ("left", "centre", "right")
+_SIZE = ("small", "medium", "large")
+_ORIENT_NAMES = ("seen from the left", "frontal", "seen from the right")
+
+
+def describe_ball(sub: int) -> str:
+    """The ball substate in words, e.g. ``"ball centre large"``."""
+    _check(sub, BALL_STATES, "ball substate")
+    if sub < 9:
+        return f"ball {_POS[sub // 3]} {_SIZE[sub % 3]}"
+    return ("ball unseen", "ball lost into left", "ball lost into right")[sub - 9]
+
+
+def describe_goal(sub: int) -> str:
+    """The goal substate in words, e.g. ``"goal left medium frontal"``."""
+    _check(sub, GOAL_STATES, "goal substate")
+    if sub < 27:
+        return f"goal {_POS[sub // 9]} {_SIZE[(sub // 3) % 3]} {_ORIENT_NAMES[sub % 3]}"
+    return ("goal unseen", "goal lost into left", "goal lost into right")[sub - 27]
+
+
+def describe_opponent(sub: int) -> str:
+    _check(sub, OPPONENT_STATES, "opponent substate")
+    if sub < 9:
+        return f"opponent {_POS[sub // 3]} {_SIZE[sub % 3]}"
+    return ("opponent unseen", "opponent lost into left", "opponent lost into right")[sub - 9]
+
+
+def describe_state(state_id: int) -> str:
+    """A shooting state id 0..359 in words: ``"ball centre large, goal centre small frontal"``."""
+    _check(state_id, SHOOTING_STATES, "shooting state id")
+    return f"{describe_ball(state_id // GOAL_STATES)}, {describe_goal(state_id % GOAL_STATES)}"
+
+
+def split_state(state_id: int) -> tuple[int, int]:
+    """``(ball_sub, goal_sub)`` of a shooting state id."""
+    _check(state_id, SHOOTING_STATES, "shooting state id")
+    return state_id // GOAL_STATES, state_id % GOAL_STATES
+
+
+def _check(value: int, n: int, what: str) -> None:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value < n:
+        raise ValueError(f"{what} must be an int in [0, {n}), got {value!r}")
