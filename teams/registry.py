@@ -1,0 +1,11 @@
+"""Short names of the shipped teams -> ``module:attr`` (what :func:`robocup97.teams.load_team` resolves)."""
+
+from __future__ import annotations
+
+SHIPPED: dict[str, str] = {
+    "trackies": "robocup97_teams.trackies:Trackies",
+    "usc_dreamteam": "robocup97_teams.usc_dreamteam:UscDreamteam",
+    "rmit_raiders": "robocup97_teams.rmit_raiders:RmitRaiders",
+    "uttori_united": "robocup97_teams.uttori_united:UttoriUnited",
+    "spirit_of_bolivia": "robocup97_teams.spirit_of_bolivia:SpiritOfBolivia",
+}

@@ -1,0 +1,217 @@
+"""Osaka University "Trackies" (RoboCup-97): four learned attackers and a rule-based goalie.
+
+Known (the paper; ``shared/design/FACTS.md`` 11-18, 21):
+
+* Five radio-controlled PWS cars under the *remote brain*: every camera image goes
+  over a UHF video link to a PC (so the link noise of 1997 applies, ``REMOTE``).
+* Four attackers (Nikko "Black Beast"): a wide-lens forward camera, a plate in front,
+  driven by the Q-learned policies of sections 4 and 5: *shooting*, and *shooting while
+  avoiding an opponent* when one is in view; each action is one of the nine
+  primitives held until the observed state changes.
+* One goalie (Kyosho "Blizzard"): omnidirectional vision, plate on its side, "a set
+  of rules ... as a goal keeping behavior". The rules themselves are not published.
+
+Ours (assumptions): the goalie's rules below, its parameters, and, while no learned
+table is shipped in ``teams/data/``, the hand-written attacker stand-in, which the
+results mark as such (:attr:`Trackies.marks`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from robocup97_teams._skills import (
+    HALF_GOAL,
+    HALF_LENGTH,
+    OMNIDIRECTIONAL,
+    Brain,
+    TruthEyes,
+    bearing,
+    clip,
+    distance,
+    pose_from_goal,
+    pws_primitive,
+    steer_pws,
+    to_robot,
+    to_world,
+    wrap,
+)
+
+from robocup97.field import ATTACKER, GOALIE
+from robocup97.lineup import Lineup
+from robocup97.teams import Team
+from robocup97.world.drive import PWS_STOP
+
+
+@dataclass(frozen=True)
+class GoalieRules:
+    """Settings of the goalie's rules (all L: ours). Distances in metres, angles in rad."""
+
+    #: How far in front of the goal line the goalie keeps its centre (its kick-off spot).
+    line_offset: float = 0.25
+    #: Lateral error it tolerates before moving along the line.
+    deadband: float = 0.06
+    #: Heading error beyond which it stops and turns back along the line.
+    realign: float = math.radians(35.0)
+    #: How strongly it steers back onto the line while moving (rad per metre off it).
+    line_gain: float = 1.5
+    #: Smoothing of the ball-velocity estimate from successive frames (0-1, 1 = none).
+    velocity_smoothing: float = 0.5
+    #: Ball speed (m/s) towards the goal above which it blocks the predicted crossing.
+    shot_speed: float = 0.3
+    #: A ball slower than this (m/s) ...
+    stopped_speed: float = 0.08
+    #: ... within this distance of the goalie is cleared.
+    clear_radius: float = 0.7
+    #: A clearance ends when the ball is this far from the goal line, or after
+    clear_distance: float = 1.2
+    clear_steps: int = 60
+    #: Steps it keeps its last action when it cannot see its own goal.
+    blind_hold: int = 5
+
+
+class RuleGoalie(Brain):
+    """The goalie's rules, applied every frame to what the omnidirectional camera shows.
+
+    It finds its pose from the two posts of its own goal (always in view: the mirror sees
+    all round) and places the ball in the same frame. Then, in order:
+
+    1. **Blind.** If its own goal is not in view (a corrupted frame), it keeps its last
+       action for up to ``blind_hold`` frames, then stops.
+    2. **Clear.** If the ball has stopped (slower than ``stopped_speed``) within
+       ``clear_radius`` of it and in front of the goal line, it turns to the ball and
+       drives through it, until the ball is ``clear_distance`` out or ``clear_steps``
+       have passed; then it returns to its line.
+    3. **Realign.** Its heading must run along the goal line with the side plate facing
+       the field; if it is off by more than ``realign``, it turns on the spot.
+    4. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
+       goal line) to the point between the ball and the goal centre; when the ball comes
+       at the goal faster than ``shot_speed`` it goes to where the ball will cross the
+       line instead. Either target is kept within the goal mouth. It steers back onto
+       the line as it moves and stops within ``deadband`` of the target.
+    """
+
+    def __init__(self, eyes: object, rules: GoalieRules = GoalieRules()) -> None:
+        self.eyes, self.rules = eyes, rules
+        self.reset(None)
+
+    def reset(self, rng: object) -> None:
+        self.last_ball: tuple[float, float] | None = None
+        self.velocity = (0.0, 0.0)
+        self.clearing = 0
+        self.blind = 0
+        self.last_action = PWS_STOP
+
+    def act(self, observation: object, info: dict) -> int:
+        action = self._decide(self.eyes.see(observation))
+        self.last_action = action
+        return action
+
+    def _decide(self, view: object) -> int:
+        r = self.rules
+        if view.own_goal is None:
+            self.blind += 1
+            return self.last_action if self.blind <= r.blind_hold else PWS_STOP
+        self.blind = 0
+        pose = pose_from_goal(view.own_goal, target=False)
+        x, y, heading = pose
+        ball = None if view.ball is None else to_world(pose, view.ball)
+        self._track(ball)
+        line_x = -HALF_LENGTH + r.line_offset
+        if ball is not None:
+            speed = math.hypot(*self.velocity)
+            near = math.hypot(ball[0] - x, ball[1] - y) < r.clear_radius
+            if self.clearing == 0 and speed < r.stopped_speed and near and ball[0] > -HALF_LENGTH:
+                self.clearing = r.clear_steps
+            if self.clearing > 0:
+                self.clearing -= 1
+                if ball[0] > -HALF_LENGTH + r.clear_distance:
+                    self.clearing = 0
+                else:
+                    forward, turn = steer_pws(to_robot(pose, ball), math.radians(25.0))
+                    return pws_primitive(forward, turn)
+        else:
+            self.clearing = 0
+        # Along the line with the plate (left flank) to the field: heading -90 degrees.
+        error = wrap(heading + math.pi / 2.0)
+        if abs(error) > r.realign:
+            return pws_primitive(0.0, -1.0 if error > 0 else 1.0)
+        target_y = self._target_y(ball, line_x)
+        dy = target_y - y
+        # Facing -y, driving forward moves towards -y.
+        forward = 0.0 if abs(dy) < r.deadband else -1.0 if dy > 0 else 1.0
+        # Steer back onto the line: facing -y, turning left (CCW) heads towards +x.
+        wanted = -math.pi / 2.0 + clip(r.line_gain * (line_x - x), -0.6, 0.6) * (forward or 1.0)
+        turn = clip(2.0 * wrap(wanted - heading))
+        if forward == 0.0:
+            turn = 0.0 if abs(error) < r.realign / 2 else turn
+        return pws_primitive(forward, turn * 0.6)
+
+    def _track(self, ball: tuple[float, float] | None) -> None:
+        a = self.rules.velocity_smoothing
+        if ball is not None and self.last_ball is not None:
+            vx = (ball[0] - self.last_ball[0]) * 30.0
+            vy = (ball[1] - self.last_ball[1]) * 30.0
+            self.velocity = (a * vx + (1 - a) * self.velocity[0], a * vy + (1 - a) * self.velocity[1])
+        elif ball is None:
+            self.velocity = (0.0, 0.0)
+        self.last_ball = ball
+
+    def _target_y(self, ball: tuple[float, float] | None, line_x: float) -> float:
+        if ball is None:
+            return 0.0
+        bx, by = ball
+        vx, vy = self.velocity
+        if vx < -self.rules.shot_speed and bx > line_x:
+            target = by + vy * (line_x - bx) / vx
+        elif bx > line_x + 1e-6:
+            # On the segment from the goal centre to the ball, where it crosses the line.
+            target = by * (line_x + HALF_LENGTH) / (bx + HALF_LENGTH)
+        else:
+            target = by
+        return clip(target, -HALF_GOAL, HALF_GOAL)
+
+
+class Trackies(Team):
+    """Osaka "Trackies": robot 0 the rule-based goalie, robots 1-4 learned attackers."""
+
+    name = "Trackies"
+    colours = ((255, 255, 255), (200, 0, 0))
+
+    def __init__(self, goalie: GoalieRules = GoalieRules()) -> None:
+        self.goalie_rules = goalie
+        self.brains = [RuleGoalie(TruthEyes(OMNIDIRECTIONAL), goalie)] + [
+            _StandInAttacker() for _ in range(4)
+        ]
+
+    def lineup(self) -> Lineup:
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+
+    def reset(self, seed: int) -> None:
+        rngs = np.random.default_rng(seed).spawn(len(self.brains))
+        for brain, rng in zip(self.brains, rngs, strict=True):
+            brain.reset(rng)
+
+    def act(self, observations, infos):
+        return [brain.act(o, i) for brain, o, i in zip(self.brains, observations, infos, strict=True)]
+
+    @property
+    def marks(self) -> tuple[str, ...]:
+        return ("stand-in attackers",)
+
+
+class _StandInAttacker(Brain):
+    def __init__(self) -> None:
+        self.eyes = TruthEyes()
+
+    def act(self, observation: object, info: dict) -> int:
+        view = self.eyes.see(observation)
+        if view.ball is None:
+            return pws_primitive(0.0, 1.0)
+        f, t = steer_pws(view.ball, 0.4)
+        return pws_primitive(f, t)
+
+
+__all__ = ["GoalieRules", "RuleGoalie", "Trackies", "bearing", "distance"]

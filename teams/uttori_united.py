@@ -1,0 +1,140 @@
+"""UTTORI United (Utsunomiya Univ., Toyo Univ., RIKEN; RoboCup-97): omnidirectional positional play.
+
+Known (``shared/design/FACTS.md``, opponents): the Engineering Challenge Award for
+omnidirectional driving mechanisms (``HOLONOMIC``). Their strategy is not documented
+(**L**). They lost 0-1 to the Trackies in an exhibition match.
+
+Ours (assumptions, all of it): the robots keep a pose estimate (odometry from their own
+commands, fixed whenever a goal's two posts are in view) and play positions, which an
+omnidirectional drive makes cheap, since a robot can face the ball while it moves
+anywhere. A keeper strafes along its line predicting shots; two defenders hold zones in
+their own half and engage only a ball that enters them; two attackers *orbit*: they
+strafe round the ball to the point behind it on the line to the goal, facing the ball
+all the while, then push through it. Vision: a remote brain with a radio video link like
+the Trackies' (``REMOTE``, L: the Japanese 1997 teams we know of worked that way).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from robocup97_teams._skills import (
+    HALF_LENGTH,
+    WIDE_LENS,
+    Brain,
+    BrainTeam,
+    Eyes,
+    HolonomicKeeper,
+    KeeperSettings,
+    Odometry,
+    View,
+    attack_point,
+    bearing,
+    clip,
+    distance,
+    eyes_for,
+    holonomic,
+    to_robot,
+    to_world,
+)
+
+from robocup97.field import ATTACKER, Drive, Role, VisionLink
+from robocup97.lineup import Lineup
+
+#: An omnidirectional-drive robot watched over a radio video link (body numbers as the attacker's, L).
+UTTORI_ROBOT = dataclasses.replace(ATTACKER, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
+UTTORI_KEEPER = dataclasses.replace(UTTORI_ROBOT, role=Role.GOALIE)
+UTTORI_KEEPER_SETTINGS = KeeperSettings()
+
+
+class Orbiter(Brain):
+    """Attacker (or a defender with a ``zone``): strafe to the point ``offset`` m behind the
+    ball on the goal line through it, facing the ball, then push through at ``speed``.
+
+    With a ``zone`` ((x, y) in the attacking frame, radius m) it engages only a ball
+    inside the zone and otherwise returns to the zone's centre, facing the ball.
+    """
+
+    def __init__(
+        self,
+        eyes: Eyes,
+        speed: float,
+        offset: float = 0.4,
+        zone: tuple[float, float, float] | None = None,
+    ) -> None:
+        super().__init__(eyes)
+        self.odometry = Odometry(UTTORI_ROBOT)
+        self.speed, self.offset, self.zone = speed, offset, zone
+
+    def _move(self, target: tuple[float, float], face: float) -> tuple[float, float, float]:
+        d = distance(target) or 1.0
+        scale = min(1.0, 2.5 * d) * self.speed / d
+        return holonomic(target[0] * scale, target[1] * scale, clip(2.0 * face))
+
+    def decide(self, view: View, info: dict) -> tuple[float, float, float]:
+        pose, ball = self.odometry.pose, view.ball
+        if ball is None:
+            if pose is not None and self.zone is not None:
+                return self._move(to_robot(pose, self.zone[:2]), 0.8)
+            return holonomic(0.0, 0.0, 0.8)
+        if pose is None:  # no pose yet: plain egocentric attack
+            target = attack_point(view, self.offset, 0.3)
+            return self._move(target, bearing(ball))
+        bx, by = to_world(pose, ball)
+        if self.zone is not None:
+            zx, zy, zr = self.zone
+            if math.hypot(bx - zx, by - zy) > zr:
+                return self._move(to_robot(pose, (zx, zy)), bearing(ball))
+        gx, gy = HALF_LENGTH - bx, -by
+        g = math.hypot(gx, gy) or 1.0
+        ux, uy = gx / g, gy / g
+        # Where the robot stands along and across the ball-to-goal line.
+        rx, ry = pose[0] - bx, pose[1] - by
+        along, across = rx * ux + ry * uy, -rx * uy + ry * ux
+        if along < -0.5 * self.offset and abs(across) < 0.25:
+            # Behind the ball and on the line: push through it towards the goal.
+            return self._move(to_robot(pose, (bx + ux * 0.3, by + uy * 0.3)), bearing(ball))
+        # Orbit: go to the point behind the ball, passing wide of it when on the wrong side.
+        side = 1.0 if across >= 0 else -1.0
+        wide = self.offset if along > -0.5 * self.offset else 0.0
+        px = bx - ux * self.offset - uy * side * wide
+        py = by - uy * self.offset + ux * side * wide
+        return self._move(to_robot(pose, (px, py)), bearing(ball))
+
+
+class UttoriUnited(BrainTeam):
+    """Robot 0 keeper, robots 1-2 zone defenders, robots 3-4 orbiting attackers.
+
+    Strength settings: ``speed`` (fraction of top speed), ``zone_radius`` (m, how far a
+    defender leaves its spot), ``keeper`` (:class:`KeeperSettings`), ``think_every``.
+    """
+
+    name = "UTTORI United"
+    colours = ((255, 140, 0), (0, 0, 128))
+    observation = "truth"
+
+    def __init__(
+        self,
+        speed: float = 0.8,
+        zone_radius: float = 1.3,
+        keeper: KeeperSettings = UTTORI_KEEPER_SETTINGS,
+        think_every: int = 1,
+    ) -> None:
+        self.speed, self.zone_radius, self.keeper = speed, zone_radius, keeper
+        super().__init__(think_every)
+
+    def lineup(self) -> Lineup:
+        return Lineup(self.name, (UTTORI_KEEPER,) + (UTTORI_ROBOT,) * 4, (self.observation,) * 5)
+
+    def make_brains(self) -> list[Brain]:
+        def eyes() -> Eyes:
+            return eyes_for(self.observation, WIDE_LENS)
+
+        spots = ((-2.4, 0.9), (-2.4, -0.9))
+        return [
+            HolonomicKeeper(eyes(), UTTORI_KEEPER, self.keeper),
+            *(Orbiter(eyes(), self.speed, zone=(x, y, self.zone_radius)) for x, y in spots),
+            Orbiter(eyes(), self.speed),
+            Orbiter(eyes(), self.speed),
+        ]
