@@ -202,7 +202,7 @@ class RoboCup97Env(ParallelEnv):
                 raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
             raise ActionError(missing[0], None, "an action for every robot (missing)")
         primitives = self._primitives
-        for k, (i, agent) in enumerate(self._pws_agents):
+        for k, (_, agent) in enumerate(self._pws_agents):
             action = actions[agent]
             # Plain ints take the fast path; numpy ints and 0-d integer arrays are checked
             # fully. bool is an int subclass but no primitive.

@@ -28,7 +28,7 @@ from gymnasium import spaces
 from numba import njit
 
 from robocup97.field import WORLD, RobotSpec, World
-from robocup97.world.snapshot import HEADING, OMEGA, VX, Snapshot, X, Y
+from robocup97.world.snapshot import Snapshot
 
 
 @dataclass(frozen=True)
@@ -178,7 +178,7 @@ class TruthObservation(ObservationMode):
 
 
 @njit(cache=True)
-def _truth_vectors(robots, ball, half_fraction, flipped, gather, low, high, table, out):  # noqa: ANN001
+def _truth_vectors(robots, ball, half_fraction, flipped, gather, low, high, table, out):
     """Fill the (2, width) world table and gather, clip and store every observer's vector.
 
     Row 0 is the field as a team attacking +x sees it; row 1 is turned by pi (x, y,

@@ -33,9 +33,8 @@ def main(argv: list[str] | None = None) -> int:
     unknown = sorted(set(args.area) - set(known))
     if unknown:
         parser.error(f"unknown area {', '.join(unknown)}; expected any of {', '.join(known)}")
-    print(
-        f"# robocup97 benchmarks on {platform.processor() or platform.machine()}, Python {platform.python_version()}"
-    )
+    machine = platform.processor() or platform.machine()
+    print(f"# robocup97 benchmarks on {machine}, Python {platform.python_version()}")
     for area in args.area or known:
         print(f"\n## {area}")
         sys.stdout.flush()
