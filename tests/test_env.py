@@ -173,3 +173,29 @@ def test_step_after_full_time_is_refused():
     assert env.agents == []
     with pytest.raises(RuntimeError, match="reset"):
         env.step(dict.fromkeys(env.possible_agents, 4))
+
+
+HASH_SCRIPT = """
+import numpy as np, robocup97
+env = robocup97.parallel_env(max_cycles=900)
+env.reset(seed=21)
+rng = np.random.default_rng(5)
+while env.agents:
+    env.step({a: int(rng.integers(0, 9)) for a in env.possible_agents})
+print(env.state_hash())
+"""
+
+
+def test_same_seed_same_match_in_a_fresh_process():
+    """Bit-identical in another interpreter (fresh pymunk, numba cache, hash seed)."""
+    import os
+    import subprocess
+    import sys
+
+    local = {}
+    exec(HASH_SCRIPT.replace("print(env.state_hash())", "local['hash'] = env.state_hash()"), {"local": local})
+    environment = {**os.environ, "PYTHONHASHSEED": "12345"}
+    other = subprocess.run(
+        [sys.executable, "-c", HASH_SCRIPT], capture_output=True, text=True, check=True, env=environment
+    )
+    assert other.stdout.strip() == local["hash"]
