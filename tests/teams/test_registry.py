@@ -1,0 +1,83 @@
+"""Every shipped team: registered, loadable by every route, and able to play every other.
+
+The tests iterate over the registry, so a newly registered team is covered automatically.
+"""
+
+from __future__ import annotations
+
+import importlib
+import itertools
+from pathlib import Path
+
+import pytest
+import robocup97_teams
+from robocup97_teams.registry import SHIPPED
+
+from robocup97.field import Drive, Role
+from robocup97.match import Status, play_match
+from robocup97.referee import MatchRules
+from robocup97.teams import Team, load_team, shipped_teams, uses_truth
+
+SHORT = MatchRules(match_seconds=4.0)
+NAMES = tuple(SHIPPED)
+
+
+def test_the_1997_field_is_registered():
+    assert set(NAMES) == {"trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia"}
+    assert shipped_teams() == SHIPPED
+
+
+def test_every_team_module_on_disk_is_registered():
+    folder = Path(robocup97_teams.__file__).parent
+    modules = {p.stem for p in folder.glob("*.py") if not p.stem.startswith("_") and p.stem != "registry"}
+    assert modules == {ref.split(":")[0].rsplit(".", 1)[1] for ref in SHIPPED.values()}
+
+
+@pytest.fixture
+def entry_points(tmp_path, monkeypatch):
+    """A real distribution on sys.path that registers every shipped team under 'ep_<name>'."""
+    dist = tmp_path / "user_teams-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: user-teams\nVersion: 1.0\n")
+    lines = ["[robocup97.teams]"] + [f"ep_{name} = {ref}" for name, ref in SHIPPED.items()]
+    (dist / "entry_points.txt").write_text("\n".join(lines) + "\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    importlib.invalidate_caches()
+    return {f"ep_{name}": name for name in SHIPPED}
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_loads_by_every_route(name, entry_points):
+    module, attr = SHIPPED[name].split(":")
+    path = Path(importlib.import_module(module).__file__)
+    routes = [name, SHIPPED[name], f"{path}:{attr}", f"ep_{name}"]
+    teams = [load_team(ref) for ref in routes]
+    assert all(isinstance(t, Team) for t in teams)
+    assert len({t.name for t in teams}) == 1
+    assert len({id(t) for t in teams}) == len(routes)  # each load is a fresh team
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_line_up_matches_what_is_known(name):
+    team = load_team(name)
+    lineup = team.lineup()
+    assert lineup.name == team.name
+    assert not uses_truth(lineup), f"{name}: shipped teams see through their own cameras"
+    assert set(lineup.observations) <= {"state", "blobs"}
+    assert sum(spec.role is Role.GOALIE for spec in lineup.robots) == 1
+    drives = {spec.drive for spec in lineup.robots}
+    if name in ("rmit_raiders", "uttori_united"):
+        assert drives == {Drive.HOLONOMIC}
+    else:
+        assert drives == {Drive.PWS}
+    assert (team.__doc__ or "") and (importlib.import_module(SHIPPED[name].split(":")[0]).__doc__ or "")
+
+
+@pytest.mark.parametrize(("home", "away"), list(itertools.combinations(NAMES, 2)))
+def test_plays_every_other_team(home, away):
+    for h, a in ((home, away), (away, home)):
+        result = play_match(h, a, seed=7, rules=SHORT, noise="robocup97")
+        assert result.home_status is Status.OK and result.away_status is Status.OK, result.error
+        assert result.steps == SHORT.match_steps
+        assert sum(r["distance"] for r in result.robots[:5]) > 0.5
+        assert sum(r["distance"] for r in result.robots[5:]) > 0.5

@@ -1,0 +1,161 @@
+"""The Team protocol's loader: every route, and clear load-time errors for broken teams."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+
+from robocup97.lineup import Lineup
+from robocup97.teams import Team, TeamLoadError, available_teams, check_team, load_team
+
+GOOD = """
+from robocup97.field import ATTACKER, GOALIE
+from robocup97.lineup import Lineup
+from robocup97.teams import Team
+
+
+class Spinners(Team):
+    name = "Spinners"
+
+    def __init__(self, direction: int = 2) -> None:
+        self.direction = direction
+
+    def lineup(self):
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+
+    def act(self, observations, infos):
+        return [self.direction] * 5
+
+
+def make():
+    return Spinners(6)
+
+
+INSTANCE = Spinners()
+"""
+
+
+def _write(tmp_path, name: str, text: str):
+    path = tmp_path / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def test_a_file_reference_loads_a_class_a_factory_and_an_instance(tmp_path):
+    path = _write(tmp_path, "spin.py", GOOD)
+    team = load_team(f"{path}:Spinners")
+    assert isinstance(team, Team) and team.name == "Spinners" and team.direction == 2
+    assert load_team(f"{path}:make").direction == 6
+    assert load_team(f"{path}:INSTANCE").direction == 2
+    assert load_team(f"{path}:Spinners", direction=8).direction == 8
+
+
+def test_two_user_files_of_one_name_do_not_collide(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = _write(tmp_path / "a", "team.py", GOOD)
+    b = _write(tmp_path / "b", "team.py", GOOD.replace('name = "Spinners"', 'name = "Other"'))
+    assert load_team(f"{a}:Spinners").name == "Spinners"
+    assert load_team(f"{b}:Spinners").name == "Other"
+
+
+def test_a_module_reference_loads(tmp_path, monkeypatch):
+    _write(tmp_path, "user_spinners_mod.py", GOOD)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    assert load_team("user_spinners_mod:Spinners").name == "Spinners"
+
+
+def test_a_team_object_is_checked_and_returned():
+    team = load_team("spirit_of_bolivia")
+    assert load_team(team) is team
+
+
+def test_a_duck_typed_team_keeps_the_protocol():
+    from robocup97.field import ATTACKER, GOALIE
+
+    class Duck:
+        name = "Ducks"
+
+        def lineup(self):
+            return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+
+        def reset(self, seed):
+            pass
+
+        def act(self, observations, infos):
+            return [4] * 5
+
+        def close(self):
+            pass
+
+    duck = Duck()
+    assert check_team(duck) is duck
+
+
+@pytest.mark.parametrize(
+    ("text", "attr", "message"),
+    [
+        ("class Broken(:\n    pass\n", "Broken", r"syntax error in .*broken\.py line 1"),
+        ("raise ImportError('no numpy for you')\n", "X", "no numpy for you"),
+        (GOOD, "Missing", "has no attribute 'Missing'; teams defined there: INSTANCE, Spinners"),
+        ("X = 1\n", "Y", "it defines no Team"),
+        (
+            GOOD.replace("def act(self, observations, infos):", "def act(self):"),
+            "Spinners",
+            r"act has signature \(\); expected act\(self, observations, infos\)",
+        ),
+        (
+            GOOD.replace("def act(", "def not_act(").replace("INSTANCE = Spinners()", ""),
+            "Spinners",
+            "does not implement act",
+        ),
+        (GOOD.replace("def act(", "def not_act("), "Spinners", "Can't instantiate abstract class Spinners"),
+        (GOOD.replace("return Lineup(", "return (").replace("), (", ", (", 1), "Spinners", "must return"),
+        (GOOD.replace('("truth",)', '("x-ray",)'), "Spinners", "observation mode 'x-ray'"),
+        (GOOD.replace('name = "Spinners"', "name = ''"), "Spinners", "name must be a non-empty string"),
+        (GOOD, "Spinners.nope", "has no attribute 'Spinners.nope'"),
+    ],
+)
+def test_a_broken_team_file_fails_at_load_time_naming_it(tmp_path, text, attr, message):
+    path = _write(tmp_path, "broken.py", text)
+    ref = f"{path}:{attr}"
+    with pytest.raises(TeamLoadError, match=message) as info:
+        load_team(ref)
+    assert info.value.reference == ref
+    assert str(path) in str(info.value)
+
+
+def test_bad_constructor_parameters_are_a_load_error():
+    with pytest.raises(TeamLoadError, match="unexpected keyword"):
+        load_team("rmit_raiders", warp_drive=True)
+    with pytest.raises(TeamLoadError, match="think_every"):
+        load_team("usc_dreamteam", think_every=0)
+
+
+@pytest.mark.parametrize(
+    ("ref", "message"),
+    [
+        ("", "empty"),
+        ("no_such_team", "known short names: trackies, usc_dreamteam"),
+        ("no_such_package.module:Team", "no module named 'no_such_package.module'"),
+        ("robocup97.field:NoTeam", "module 'robocup97.field' has no attribute 'NoTeam'"),
+        ("robocup97.field:", "nothing after ':'"),
+        ("missing/dir/team.py:Team", "no such file"),
+        ("teams/trackies.py", "needs the attribute"),
+        ("robocup97.field:ATTACKER", "has no method lineup"),
+    ],
+)
+def test_bad_references_name_what_was_asked_and_what_exists(ref, message):
+    with pytest.raises(TeamLoadError, match=message):
+        load_team(ref)
+
+
+def test_available_teams_lists_the_shipped_ones_first():
+    assert available_teams()[:5] == (
+        "trackies",
+        "usc_dreamteam",
+        "rmit_raiders",
+        "uttori_united",
+        "spirit_of_bolivia",
+    )
