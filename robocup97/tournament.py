@@ -62,8 +62,10 @@ VERSIONED = (
 )
 #: Manifest entries that must match for a run to resume into an existing results folder.
 IDENTITY_KEYS = ("schedule_text", "root_seed", "settings", "logs")
-#: z for a two-sided 95% normal interval of a mean.
-Z95 = 1.959964
+#: Bootstrap resamples of each summary interval.
+BOOTSTRAP_RESAMPLES = 2000
+#: spawn_key component of the summary's bootstrap generator (apart from any match seed's replay index).
+SUMMARY_STREAM = 2**32
 
 
 # --- one match ---------------------------------------------------------------------------------
@@ -524,39 +526,54 @@ def table1(res: TournamentResult, replay: int = 0) -> pd.DataFrame:
     return table[keep]
 
 
-def _interval(values: np.ndarray) -> tuple[float, float, float]:
-    """Mean and its 95% normal-approximation interval (NaN bounds for fewer than two values)."""
-    mean = float(values.mean()) if len(values) else math.nan
-    if len(values) < 2:
+def _interval(values: np.ndarray, rng: np.random.Generator) -> tuple[float, float, float]:
+    """Mean and its 95% percentile-bootstrap interval (NaN bounds for fewer than two values).
+
+    A bootstrap, not a normal interval: goal counts are small, skewed integers, and a
+    normal interval of a mean of 0s and 1s would reach below zero.
+    """
+    n = len(values)
+    mean = float(values.mean()) if n else math.nan
+    if n < 2:
         return mean, math.nan, math.nan
-    half = Z95 * float(values.std(ddof=1)) / math.sqrt(len(values))
-    return mean, mean - half, mean + half
+    means = values[rng.integers(0, n, size=(BOOTSTRAP_RESAMPLES, n))].mean(axis=1)
+    lo, hi = np.quantile(means, [0.025, 0.975])
+    return mean, float(lo), float(hi)
 
 
 def summary(res: TournamentResult) -> pd.DataFrame:
-    """Per fixture over the replays (home team's side), with where the 1997 result falls.
+    """Per fixture over the replays, from the home team's side, and where the 1997 result falls.
 
-    ``p_1997_result``: share of replays with the same W/D/L as 1997; ``p_1997_score``: with the
-    same score; ``gd_1997_percentile``: mid-rank percentile of the 1997 goal difference in
-    the simulated goal differences (50 = the 1997 result is typical, near 0 or 100 = it is
-    rare in the simulation, one way or the other).
+    Columns: ``win %``/``draw %``/``loss %`` (after the forfeit rule); ``goals for`` and
+    ``goals against`` (means) with ``gf lo95``/``gf hi95``, ``ga lo95``/``ga hi95`` (95%
+    percentile-bootstrap intervals of the mean, resampled with a generator seeded from the
+    root seed and the fixture, so a summary is reproducible); ``own-goal share`` (own goals
+    over all goals of the fixture); ``forfeits`` (matches with a forfeit); and, for a
+    fixture with a 1997 result, ``1997`` (its score), ``p_1997_result`` (share of replays
+    with the 1997 W/D/L), ``p_1997_score`` (with the 1997 score) and ``gd_1997_percentile``
+    (mid-rank percentile of the 1997 goal difference among the simulated ones: 50 = typical
+    of the simulation, near 0 or 100 = rare in it, one way or the other).
     """
     rows = []
     for f in res.schedule.fixtures:
         m = res.matches[res.matches["fixture"] == f.index]
+        rng = np.random.default_rng(
+            np.random.SeedSequence(res.root_seed, spawn_key=(f.index, SUMMARY_STREAM))
+        )
         gf = m["home_goals"].to_numpy(dtype=float)
         ga = m["away_goals"].to_numpy(dtype=float)
         n = len(m)
-        gf_mean, gf_lo, gf_hi = _interval(gf)
-        ga_mean, ga_lo, ga_hi = _interval(ga)
+        gf_mean, gf_lo, gf_hi = _interval(gf, rng)
+        ga_mean, ga_lo, ga_hi = _interval(ga, rng)
         goals = gf.sum() + ga.sum()
         own = float(m["home_own_goals"].sum() + m["away_own_goals"].sum())
+        names = (str(m["home_name"].iloc[0]), str(m["away_name"].iloc[0])) if n else (f.home, f.away)
         row = {
             "fixture": f.index,
             "date": _date_text(f.date),
             "stage": f.stage,
-            "home": f.home,
-            "away": f.away,
+            "team": names[0],
+            "opponent": names[1],
             "replays": n,
             "win %": 100.0 * float((m["result"] == "W").mean()) if n else math.nan,
             "draw %": 100.0 * float((m["result"] == "D").mean()) if n else math.nan,
@@ -569,6 +586,10 @@ def summary(res: TournamentResult) -> pd.DataFrame:
             "ga hi95": ga_hi,
             "own-goal share": own / goals if goals else math.nan,
             "forfeits": int((m["forfeit"] != "none").sum()),
+            "1997": "",
+            "p_1997_result": math.nan,
+            "p_1997_score": math.nan,
+            "gd_1997_percentile": math.nan,
         }
         p = f.played_1997
         if p is not None and n:
@@ -582,6 +603,42 @@ def summary(res: TournamentResult) -> pd.DataFrame:
             }
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def summary_view(summary_frame: pd.DataFrame) -> pd.DataFrame:
+    """The summary for reading: intervals as ``0.40 [0.20, 0.65]``, percentages rounded."""
+    s = summary_frame
+
+    def ci(mean: str, lo: str, hi: str) -> pd.Series:
+        return pd.Series(
+            [
+                f"{m:.2f}" + ("" if pd.isna(a) else f" [{a:.2f}, {b:.2f}]")
+                for m, a, b in zip(s[mean], s[lo], s[hi], strict=True)
+            ]
+        )
+
+    view = pd.DataFrame(
+        {
+            "date": s["date"],
+            "stage": s["stage"],
+            "opponent": s["opponent"],
+            "n": s["replays"],
+            "W/D/L %": [
+                f"{w:.0f}/{d:.0f}/{lo:.0f}"
+                for w, d, lo in zip(s["win %"], s["draw %"], s["loss %"], strict=True)
+            ],
+            "goals for [95%]": ci("goals for", "gf lo95", "gf hi95"),
+            "against [95%]": ci("goals against", "ga lo95", "ga hi95"),
+            "own goals %": [("" if pd.isna(v) else f"{100 * v:.0f}") for v in s["own-goal share"]],
+            "forfeits": s["forfeits"],
+            "1997": s["1997"],
+            "P(1997 result) %": [("" if pd.isna(v) else f"{100 * v:.0f}") for v in s["p_1997_result"]],
+            "P(1997 score) %": [("" if pd.isna(v) else f"{100 * v:.0f}") for v in s["p_1997_score"]],
+            "1997 GD percentile": [("" if pd.isna(v) else f"{v:.0f}") for v in s["gd_1997_percentile"]],
+        }
+    )
+    keep = [c for c in view.columns if not (view[c].astype(str) == "").all()]
+    return view[keep]
 
 
 def format_frame(df: pd.DataFrame, fmt: str) -> str:
@@ -697,7 +754,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             f"{s.match_seconds:g} s matches, noise {s.noise!r}, vision {s.vision!r}, "
             f"root seed {res.root_seed}\n"
         )
-    view = res.summary() if res.replays > 1 else res.table1()
+    if res.replays > 1:
+        view = res.summary() if args.format in ("csv", "json") else summary_view(res.summary())
+    else:
+        view = res.table1()
     print(format_frame(view, args.format))
     forfeits = res.matches[res.matches["forfeit"] != "none"]
     if args.format == "text":

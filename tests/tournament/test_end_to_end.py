@@ -153,3 +153,40 @@ def test_replay_writes_an_mp4_that_opencv_opens(logged, tmp_path):
         assert float(np.std(frame)) > 10  # a picture, not a blank frame
     finally:
         cap.release()
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run(
+        [sys.executable, "-m", "robocup97.tournament", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+
+
+def test_cli_formats_summary_and_no_progress_bar_off_a_terminal(tmp_path):
+    path = tmp_path / "user.toml"
+    path.write_text(USER_SCHEDULE)
+    proc = _cli(str(path), "--replays", "2", "--format", "markdown", "--seed", "3")
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[0].startswith("| stage | opponent | n | W/D/L % |") and lines[1].startswith("|---|")
+    assert len(lines) == 4 and "| Crasher | 2 | 100/0/0 |" in lines[2]
+    assert proc.stderr == ""  # no progress bar when stderr is not a terminal
+    as_csv = _cli(str(path), "--replays", "2", "--format", "csv", "--seed", "3", "--out", str(tmp_path / "o"))
+    summary = pd.read_csv(pd.io.common.StringIO(as_csv.stdout))
+    assert summary["forfeits"].tolist() == [2, 0] and summary["replays"].tolist() == [2, 2]
+    tables = results.read_tables(tmp_path / "o")
+    assert len(tables["matches"]) == 4 and len(tables["robots"]) == 40
+    as_json = _cli(str(path), "--format", "json", "--match-seconds", "1")
+    assert as_json.returncode == 0 and '"simulated":"0-0"' in as_json.stdout.replace(" ", "")
+
+
+def test_cli_errors_exit_2_with_the_reason(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(USER_SCHEDULE.replace("match_seconds", "match_second"))
+    proc = _cli(str(bad))
+    assert proc.returncode == 2 and "settings.match_second: unknown key" in proc.stderr
+    assert "seed must be an integer >= 0" in _cli("--seed", "-4").stderr
+    assert "neither a .toml file nor a shipped schedule" in _cli("robocup98").stderr

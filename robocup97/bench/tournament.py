@@ -1,0 +1,91 @@
+"""Tournament speed: one Table 1 replay on one core, and replays on one vs two worker processes.
+
+Figures, all measured in one run of this module:
+
+* **Table 1 on one core**: ``run("robocup97")`` in this process (five matches of the
+  schedule's length, the fast ``geometric`` vision path), median of repeats, with the
+  runner's own overhead (wall time not spent inside ``play_match``).
+* **Throughput**: ``--replays R`` of Table 1 on 1 worker (in-process) and on 2 worker
+  processes, in matches per second, and their ratio (the issue's target: >= 1.8 on
+  2 cores; spawning the two workers is included in their time).
+
+Issue targets: Table 1 (five 10-minute matches) under 15 s on one core; 2 workers >= 1.8x
+the throughput of one. ``quick`` shortens the matches (30 s) and the replays (4).
+``python -m robocup97.bench.tournament --match-seconds S --replays R`` sets them by hand.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+from robocup97.field import MATCH_SECONDS
+from robocup97.tournament import run as run_tournament
+
+
+def _table1(match_seconds: float, repeats: int) -> None:
+    walls, overheads, per_match = [], [], []
+    for k in range(repeats):
+        start = time.perf_counter()
+        res = run_tournament("robocup97", seed=k, match_seconds=match_seconds)
+        wall = time.perf_counter() - start
+        played = float(res.matches["wall_time"].sum())
+        walls.append(wall)
+        overheads.append(wall - played)
+        per_match.append(played / len(res.matches))
+    wall = statistics.median(walls)
+    print(
+        f"Table 1 replay, 5 x {match_seconds:g} s matches, 1 core: median {wall:.2f} s over {repeats} run(s) "
+        f"(runs: {', '.join(f'{w:.2f}' for w in walls)}); per match {statistics.median(per_match):.2f} s; "
+        f"runner overhead {statistics.median(overheads):.2f} s"
+    )
+    if match_seconds != MATCH_SECONDS:
+        scale = MATCH_SECONDS / match_seconds
+        print(f"  (scaled to 600 s matches: about {wall * scale:.0f} s; target < 15 s)")
+    else:
+        print(f"  target < 15 s: {'met' if wall < 15 else 'NOT met'}")
+
+
+def _throughput(match_seconds: float, replays: int) -> None:
+    rates = {}
+    for workers in (1, 2):
+        start = time.perf_counter()
+        res = run_tournament(
+            "robocup97", replays=replays, seed=100, workers=workers, match_seconds=match_seconds
+        )
+        wall = time.perf_counter() - start
+        rates[workers] = len(res.matches) / wall
+        print(
+            f"--replays {replays} ({len(res.matches)} matches of {match_seconds:g} s), {workers} worker(s): "
+            f"{wall:.1f} s, {rates[workers]:.2f} matches/s"
+        )
+    ratio = rates[2] / rates[1]
+    print(f"  2 workers / 1 worker throughput: {ratio:.2f}x (target >= 1.8x; cores here: {os.cpu_count()})")
+
+
+def run(quick: bool = False, *, match_seconds: float | None = None, replays: int | None = None) -> None:
+    seconds = match_seconds or (30.0 if quick else MATCH_SECONDS)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average before: {load:.2f} on {os.cpu_count()} cores (a busy machine slows every figure)")
+    _table1(seconds, 1 if quick else 3)
+    _throughput(seconds, replays or (4 if quick else 20))
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(
+        prog="python -m robocup97.bench.tournament", description=__doc__.splitlines()[0]
+    )
+    p.add_argument("--quick", action="store_true", help="30 s matches, 4 replays")
+    p.add_argument("--match-seconds", type=float, help="match length (default: 600, or 30 with --quick)")
+    p.add_argument(
+        "--replays", type=int, help="replays for the throughput figure (default: 20, or 4 with --quick)"
+    )
+    args = p.parse_args(argv)
+    run(args.quick, match_seconds=args.match_seconds, replays=args.replays)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
