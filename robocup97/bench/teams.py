@@ -1,0 +1,92 @@
+"""Teams benchmark: each shipped team's ``act`` cost per step, and what the teams add to a match.
+
+For each of the paper's five fixtures (Trackies against each 1997 opponent) it times
+
+* the env alone: the same line-ups and observation modes stepped with pre-drawn random
+  actions (so no policy runs at all), and
+* the match: :func:`robocup97.match.play_match` with both teams,
+
+in the same run, and reports the median of ``repeats`` runs of each, the ratio of the
+two (the target: teams must not double the env-alone time, ratio < 2) and each team's
+mean ``act`` time per step (all five robots). ``python -m robocup97.bench teams [--quick]``.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from robocup97 import parallel_env
+from robocup97.match import play_match
+from robocup97.referee import MatchRules
+from robocup97.teams import load_team
+from robocup97.world.drive import action_space
+
+OPPONENTS = ("rmit_raiders", "usc_dreamteam", "uttori_united", "spirit_of_bolivia")
+
+
+def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise: str) -> float:
+    """Wall time of one match of the env alone, stepped with pre-drawn random actions."""
+    lineups = [load_team(home).lineup(), load_team(away).lineup()]
+    env = parallel_env(
+        home=lineups[0],
+        away=lineups[1],
+        rules=rules,
+        noise=noise,
+        observation_options={"vision_path": "geometric"},
+    )
+    rng = np.random.default_rng(seed)
+    steps = rules.match_steps
+    agents = list(env.possible_agents)
+    specs = lineups[0].robots + lineups[1].robots
+    # Pre-draw every action so the timed loop holds nothing but the env.
+    columns = []
+    for spec in specs:
+        space = action_space(spec)
+        if hasattr(space, "n"):
+            columns.append([int(a) for a in rng.integers(0, space.n, size=steps)])
+        else:
+            columns.append(list(rng.uniform(-1.0, 1.0, size=(steps, 3))))
+    plan = [dict(zip(agents, row, strict=True)) for row in zip(*columns, strict=True)]
+    start = time.perf_counter()
+    env.reset(seed=seed)
+    for actions in plan:
+        env.step(actions)
+    return time.perf_counter() - start
+
+
+def run(quick: bool = False) -> None:
+    seconds = 60.0 if quick else 600.0
+    repeats = 1 if quick else 3
+    rules = MatchRules(match_seconds=seconds)
+    noise = "robocup97"
+    print(
+        f"teams: {seconds:.0f} s matches ({rules.match_steps} steps), noise {noise!r}, geometric vision, "
+        f"median of {repeats}"
+    )
+    header = ("env alone s", "match s", "ratio", "home act us", "away act us")
+    print(f"{'fixture':38s} " + " ".join(f"{h:>11s}" for h in header))
+    act_cost: dict[str, list[float]] = {}
+    ratios = []
+    for opponent in OPPONENTS:
+        env_times, match_times, home_us, away_us = [], [], [], []
+        for r in range(repeats):
+            env_times.append(env_alone_seconds("trackies", opponent, rules, seed=r, noise=noise))
+            result = play_match("trackies", opponent, seed=r, rules=rules, noise=noise)
+            match_times.append(result.wall_time)
+            home_us.append(result.home_act_seconds / result.steps * 1e6)
+            away_us.append(result.away_act_seconds / result.steps * 1e6)
+            act_cost.setdefault(result.home, []).append(home_us[-1])
+            act_cost.setdefault(result.away, []).append(away_us[-1])
+        e, m = statistics.median(env_times), statistics.median(match_times)
+        ratios.append(m / e)
+        print(
+            f"{'Trackies v ' + result.away:38s} {e:11.2f} {m:11.2f} {m / e:11.2f} "
+            f"{statistics.median(home_us):11.0f} {statistics.median(away_us):11.0f}"
+        )
+    print("mean act cost per step (five robots), median over runs:")
+    for team, costs in act_cost.items():
+        print(f"  {team:24s} {statistics.median(costs):7.0f} us")
+    print(f"worst match/env-alone ratio {max(ratios):.2f} (target < 2)")

@@ -1,0 +1,67 @@
+"""The Trackies goalie keeps out balls rolled at its goal from a spread of angles."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from robocup97_teams.trackies import Trackies
+
+from robocup97 import parallel_env
+from robocup97.field import WORLD
+from robocup97.referee import MatchRules
+
+SHOTS = 18
+SETTLE_STEPS = 20  # the goalie takes its line before the shot
+SHOT_STEPS = 150  # five seconds for the ball to arrive or be stopped
+
+
+def _rolled_shots(with_goalie: bool, seed: int = 0) -> int:
+    """Goals conceded by the home (blue, -x) goal from SHOTS rolled balls."""
+    team = Trackies()
+    env = parallel_env(
+        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+    )
+    rng = np.random.default_rng(seed)
+    goal_x = -WORLD.field.half_length
+    angles = np.linspace(-math.radians(60), math.radians(60), SHOTS)
+    conceded = 0
+    for k, angle in enumerate(angles):
+        observations, infos = env.reset(seed=k)
+        team.reset(k)
+        physics = env.physics
+        for i in range(1, 10):  # everybody else parked far up the field, out of the way
+            physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+        if not with_goalie:
+            physics.place_robot(0, 3.0, 0.0, 0.0)
+        distance = rng.uniform(2.0, 3.0)
+        bx, by = goal_x + distance * math.cos(angle), distance * math.sin(angle)
+        aim = (goal_x, rng.uniform(-0.6, 0.6) * WORLD.field.goal_width / 1.5)
+        speed = rng.uniform(1.6, 2.4)
+        start = env.score["away"]
+        for step in range(SETTLE_STEPS + SHOT_STEPS):
+            if step < SETTLE_STEPS:
+                physics.place_ball(bx, by)
+            elif step == SETTLE_STEPS:
+                dx, dy = aim[0] - bx, aim[1] - by
+                norm = math.hypot(dx, dy)
+                physics.ball_body.velocity = (dx / norm * speed, dy / norm * speed)
+                physics.read()
+            team_actions = team.act(
+                [observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)]
+            )
+            actions = dict.fromkeys(env.agents, 4)
+            if with_goalie:
+                actions["home_0"] = team_actions[0]
+            observations, _, _, _, infos = env.step(actions)
+            if env.score["away"] > start:
+                conceded += 1
+                break
+    return conceded
+
+
+def test_goalie_blocks_far_more_than_an_empty_goal():
+    empty = _rolled_shots(with_goalie=False)
+    kept = _rolled_shots(with_goalie=True)
+    assert empty >= 0.7 * SHOTS, f"the rolled balls must mostly score into an empty goal ({empty}/{SHOTS})"
+    assert kept <= empty / 3, f"goalie conceded {kept}/{SHOTS}, empty goal {empty}/{SHOTS}"
