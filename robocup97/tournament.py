@@ -698,8 +698,8 @@ def plot(res: TournamentResult, path: str | Path | None = None) -> Any:
     ax_goals.grid(axis="x", alpha=0.3)
     settings = res.schedule.settings
     fig.suptitle(
-        f"{res.schedule.name}: {int(s['replays'].max())} seeded replays, {settings.match_seconds:g} s matches, "
-        f"noise {settings.noise!r}, vision {settings.vision!r}",
+        f"{res.schedule.name}: {int(s['replays'].max())} seeded replays, "
+        f"{settings.match_seconds:g} s matches, noise {settings.noise!r}, vision {settings.vision!r}",
         fontsize=10,
     )
     fig.tight_layout()
