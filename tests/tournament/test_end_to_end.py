@@ -82,8 +82,12 @@ def test_a_faulting_team_forfeits_with_its_status_and_the_tournament_goes_on(use
     assert len(res.robots) == 20 and set(res.robots["role"]) == {"goalie", "attacker"}
 
 
-def test_real_matches_identical_with_two_workers_and_on_dask_processes(user_schedule):
+def test_real_matches_identical_with_two_workers_and_on_dask_processes():
     distributed = pytest.importorskip("distributed")
+    text = USER_SCHEDULE
+    if SHIPPED_TEAMS:  # the shipped teams must be as reproducible across processes as a user's
+        text += '[[fixture]]\nhome = "trackies"\naway = "usc_dreamteam"\n'
+    user_schedule = schedule.parse(text, source="user.toml")
     local = run(user_schedule, replays=2, seed=5)
     two = run(user_schedule, replays=2, seed=5, workers=2)
     with distributed.LocalCluster(
