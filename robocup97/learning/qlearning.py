@@ -1,0 +1,128 @@
+"""Tabular Q-learning with held primitives (paper, sections 3.1 and 4.1), as numba kernels.
+
+An *action* in the paper is one of the nine PWS primitives held until the observed
+state changes (its answer to the state-action deviation problem). So the update of
+equation (2),
+
+    Q(s, a) <- (1 - alpha) Q(s, a) + alpha (r + gamma max_a' Q(s', a')),
+
+happens once per *state change*, not once per 33 ms step, and gamma discounts per
+action. A primitive that never changes the state (stopping in front of a wall) would
+be held forever; :attr:`LearningSettings.max_hold_steps` ends such an action after a
+fixed time as a transition back into the same state, which is how it learns that
+stopping there is worth less than moving.
+
+The kernels take the table and a ``numpy.random.Generator`` and are called from the
+numba training loops in :mod:`robocup97.learning.trainer`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numba import njit
+
+from robocup97.world.drive import PWS_PRIMITIVES
+
+N_ACTIONS: int = len(PWS_PRIMITIVES)
+
+
+@dataclass(frozen=True)
+class LearningSettings:
+    """How Q-learning learns and explores. gamma is the paper's (H); the rest are ours (L)."""
+
+    #: Discount per action (H: "we set the value at slightly less than 1 (gamma = 0.8)").
+    gamma: float = 0.8
+    #: Learning rate alpha of equation (2).
+    alpha: float = 0.25
+    #: epsilon-greedy exploration: probability of a uniformly random primitive.
+    epsilon: float = 0.2
+    #: Boltzmann exploration instead when > 0 (temperature in units of Q).
+    temperature: float = 0.0
+    #: Longest a primitive is held without a state change (steps; 90 = 3 s) before it
+    #: counts as a transition into the same state.
+    max_hold_steps: int = 90
+    #: Longest training episode (steps; 900 = 30 s) before the robot is placed again.
+    episode_steps: int = 900
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.gamma < 1.0:
+            raise ValueError(f"gamma must be in [0, 1), got {self.gamma!r}")
+        if not 0.0 < self.alpha <= 1.0:
+            raise ValueError(f"alpha must be in (0, 1], got {self.alpha!r}")
+        if not 0.0 <= self.epsilon <= 1.0:
+            raise ValueError(f"epsilon must be in [0, 1], got {self.epsilon!r}")
+        if self.temperature < 0.0:
+            raise ValueError(f"temperature must be >= 0, got {self.temperature!r}")
+        if self.max_hold_steps < 1 or self.episode_steps < 1:
+            raise ValueError("max_hold_steps and episode_steps must be >= 1")
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@njit(cache=True)
+def greedy_action(q: np.ndarray, s: int, rng: np.random.Generator, exclude: int = -1) -> int:
+    """argmax_a Q(s, a), ties broken uniformly at random (an unvisited row is all ties).
+
+    ``exclude`` (if >= 0) is left out: the primitive that was just held for
+    ``max_hold_steps`` without changing the state, so a greedy robot cannot stay stuck.
+    """
+    row = q[s]
+    first = 1 if exclude == 0 else 0
+    best = row[first]
+    count = 1
+    choice = first
+    for a in range(first + 1, row.shape[0]):
+        if a == exclude:
+            continue
+        v = row[a]
+        if v > best:
+            best, count, choice = v, 1, a
+        elif v == best:
+            count += 1
+            # Reservoir sampling keeps each tied action with probability 1/count.
+            if rng.random() * count < 1.0:
+                choice = a
+    return choice
+
+
+@njit(cache=True)
+def select_action(
+    q: np.ndarray, s: int, epsilon: float, temperature: float, rng: np.random.Generator, exclude: int = -1
+) -> int:
+    """Exploring choice: Boltzmann when ``temperature > 0``, else epsilon-greedy (see ``exclude``
+    in :func:`greedy_action`; exploration may still pick it)."""
+    n = q.shape[1]
+    if temperature > 0.0:
+        row = q[s]
+        top = row.max()
+        weights = np.empty(n)
+        total = 0.0
+        for a in range(n):
+            weights[a] = math.exp((row[a] - top) / temperature)
+            total += weights[a]
+        pick = rng.random() * total
+        for a in range(n):
+            pick -= weights[a]
+            if pick < 0.0:
+                return a
+        return n - 1
+    if rng.random() < epsilon:
+        return min(int(rng.random() * n), n - 1)
+    return greedy_action(q, s, rng, exclude)
+
+
+@njit(cache=True)
+def q_update(
+    q: np.ndarray, s: int, a: int, reward: float, s_next: int, terminal: bool, alpha: float, gamma: float
+) -> float:
+    """Equation (2) in place; returns the absolute change of Q(s, a)."""
+    target = reward
+    if not terminal:
+        target += gamma * q[s_next].max()
+    change = alpha * (target - q[s, a])
+    q[s, a] += change
+    return abs(change)

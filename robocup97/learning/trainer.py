@@ -1,0 +1,353 @@
+"""The numba training and evaluation loops of the shooting task (paper, section 4).
+
+One robot, the ball and the goal it attacks (+x, yellow) in the training world of
+:mod:`robocup97.learning.trainworld`; the robot sees through the vision engineer's
+shooting-state kernel (:mod:`robocup97.learning.senses`), holds each primitive until
+that state changes (:mod:`robocup97.learning.qlearning`), and starts its episodes from
+the sets of a LEM schedule (:mod:`robocup97.learning.lem`).
+
+Rewards follow the paper: 1 when the ball enters the goal (terminal), else 0. An own
+goal ends the episode with 0. An episode that runs out of time is cut without an
+update (a truncation, not a failure the robot caused).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from numba import njit
+from tqdm import tqdm
+
+from robocup97.field import ATTACKER, WORLD, RobotSpec, World
+from robocup97.learning.lem import ANYWHERE, SET_NAMES, LemCriterion, delta_q_step, schedule, set_value
+from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
+from robocup97.learning.qtable import QTable, make_meta
+from robocup97.learning.senses import (
+    BALL_UNSEEN,
+    BALL_VISIBLE,
+    GOAL_UNSEEN,
+    SHOOTING_STATES,
+    goal_set,
+    shooting_state,
+    start_sets,
+)
+from robocup97.learning.trainworld import (
+    GOAL_SCORED,
+    PLAYING,
+    TrainParams,
+    place_uniform,
+    train_params,
+    world_step,
+)
+
+#: The robot attacks the goal at +x in the training world.
+TARGET_SIGN = 1.0
+#: Policies of :func:`run_episodes`.
+GREEDY, RANDOM = 0, 1
+
+
+@njit(cache=True)
+def observe(robot: np.ndarray, ball: np.ndarray, memory: np.ndarray) -> int:
+    """The robot's shooting state now; ``memory`` holds the previous ball and goal substates."""
+    state, ball_sub, goal_sub = shooting_state(
+        robot[0], robot[1], robot[2], ball[0], ball[1], TARGET_SIGN, memory[0], memory[1]
+    )
+    memory[0] = ball_sub
+    memory[1] = goal_sub
+    return state
+
+
+@njit(cache=True)
+def start_episode(
+    robot: np.ndarray,
+    ball: np.ndarray,
+    memory: np.ndarray,
+    code: int,
+    p: TrainParams,
+    rng: np.random.Generator,
+) -> int:
+    """Place robot and ball for a new episode starting in set ``code``; returns the first state.
+
+    Draws uniform placements until the goal's apparent size is that of the set
+    (rejection sampling, so every start of the set is as likely as on the field).
+    """
+    while True:
+        place_uniform(robot, ball, p, rng)
+        memory[0] = BALL_UNSEEN
+        memory[1] = GOAL_UNSEEN
+        state = observe(robot, ball, memory)
+        if code == ANYWHERE or (memory[0] < BALL_VISIBLE and goal_set(memory[1]) == code):
+            return state
+
+
+#: Slots of the integer carry of :func:`train_loop` (loop state kept between chunks).
+C_PHASE, C_PHASE_START, C_UNUSED, C_STATE, C_ACTION, C_HOLD, C_CLOCK, C_STEPS, C_STARTED = range(9)
+N_CARRY = 9
+
+
+def new_carry() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Fresh loop state for :func:`train_loop`: ints, floats, robot, ball, vision memory."""
+    return (
+        np.zeros(N_CARRY, dtype=np.int64),
+        np.array([0.0, 1.0]),
+        np.zeros(6),
+        np.zeros(4),
+        np.zeros(2, dtype=np.int64),
+    )
+
+
+@njit(cache=True)
+def train_loop(
+    q: np.ndarray,
+    p: TrainParams,
+    rng: np.random.Generator,
+    carry: np.ndarray,
+    carry_f: np.ndarray,
+    robot: np.ndarray,
+    ball: np.ndarray,
+    memory: np.ndarray,
+    n_windows: int,
+    window: int,
+    phases: np.ndarray,
+    switches: np.ndarray,
+    state_set: np.ndarray,
+    alpha: float,
+    gamma: float,
+    epsilon: float,
+    temperature: float,
+    max_hold: int,
+    episode_steps: int,
+    tolerance: float,
+    smoothing: int,
+    min_steps: int,
+):
+    """Q-learning for ``n_windows * window`` more steps; updates ``q`` and the carry in place.
+
+    Call it repeatedly with the same carry (see :func:`new_carry`) to train in chunks.
+    Returns per-window arrays: sum of max Q over S1+S2+S3, Delta Q (sum of |updates|
+    to those states in the window), the start set in use, goals, episodes. ``switches``
+    receives the step of each schedule switch.
+    """
+    sum_q = np.zeros(n_windows)
+    delta_q = np.zeros(n_windows)
+    phase_of = np.zeros(n_windows, dtype=np.int64)
+    goals = np.zeros(n_windows, dtype=np.int64)
+    episodes = np.zeros(n_windows, dtype=np.int64)
+    phase = carry[C_PHASE]
+    if carry[C_STARTED] == 0:
+        carry[C_STARTED] = 1
+        carry_f[0] = set_value(q, state_set, phases[phase])
+        s = start_episode(robot, ball, memory, phases[phase], p, rng)
+        carry[C_STATE] = s
+        carry[C_ACTION] = select_action(q, s, epsilon, temperature, rng)
+        carry[C_HOLD] = 0
+        carry[C_CLOCK] = 0
+    s, a, hold, clock = carry[C_STATE], carry[C_ACTION], carry[C_HOLD], carry[C_CLOCK]
+    phase_start, done = carry[C_PHASE_START], carry[C_STEPS]
+    previous, smoothed = carry_f[0], carry_f[1]
+    change = 0.0
+    for w in range(n_windows):
+        for _ in range(window):
+            outcome = world_step(robot, ball, a, TARGET_SIGN, p)
+            hold += 1
+            clock += 1
+            restart = False
+            if outcome != PLAYING:
+                d = q_update(q, s, a, 1.0 if outcome == GOAL_SCORED else 0.0, s, True, alpha, gamma)
+                if state_set[s] > 0:
+                    change += d
+                if outcome == GOAL_SCORED:
+                    goals[w] += 1
+                restart = True
+            else:
+                s_next = observe(robot, ball, memory)
+                if s_next != s or hold >= max_hold:
+                    # A primitive that never changed the state led nowhere: no bootstrap.
+                    d = q_update(q, s, a, 0.0, s_next, s_next == s, alpha, gamma)
+                    if state_set[s] > 0:
+                        change += d
+                    stuck = a if s_next == s else -1
+                    s = s_next
+                    a = select_action(q, s, epsilon, temperature, rng, stuck)
+                    hold = 0
+                restart = clock >= episode_steps
+            if restart:
+                episodes[w] += 1
+                s = start_episode(robot, ball, memory, phases[phase], p, rng)
+                a = select_action(q, s, epsilon, temperature, rng)
+                hold = 0
+                clock = 0
+        done += window
+        sum_q[w] = set_value(q, state_set, ANYWHERE)
+        delta_q[w] = change
+        change = 0.0
+        phase_of[w] = phases[phase]
+        if phase + 1 < phases.shape[0]:
+            current = set_value(q, state_set, phases[phase])
+            switch, smoothed = delta_q_step(
+                previous, current, smoothed, done - phase_start, tolerance, smoothing, min_steps
+            )
+            previous = current
+            if switch:
+                switches[phase] = done
+                phase += 1
+                phase_start = done
+                smoothed = 1.0
+                previous = set_value(q, state_set, phases[phase])
+                # The next episode starts from the new set.
+                s = start_episode(robot, ball, memory, phases[phase], p, rng)
+                a = select_action(q, s, epsilon, temperature, rng)
+                hold = 0
+                clock = 0
+    carry[C_PHASE], carry[C_PHASE_START], carry[C_STEPS] = phase, phase_start, done
+    carry[C_STATE], carry[C_ACTION], carry[C_HOLD], carry[C_CLOCK] = s, a, hold, clock
+    carry_f[0], carry_f[1] = previous, smoothed
+    return sum_q, delta_q, phase_of, goals, episodes
+
+
+@njit(cache=True)
+def run_episodes(
+    q: np.ndarray,
+    p: TrainParams,
+    rng: np.random.Generator,
+    code: int,
+    n_episodes: int,
+    policy: int,
+    max_hold: int,
+    episode_steps: int,
+):
+    """Play ``n_episodes`` from set ``code`` with the greedy held-primitive policy or a random one.
+
+    Returns (scored?, steps taken) per episode; an episode ends at a goal, an own goal
+    or after ``episode_steps``.
+    """
+    scored = np.zeros(n_episodes, dtype=np.bool_)
+    steps = np.zeros(n_episodes, dtype=np.int64)
+    robot = np.zeros(6)
+    ball = np.zeros(4)
+    memory = np.zeros(2, dtype=np.int64)
+    n_actions = q.shape[1]
+    for e in range(n_episodes):
+        s = start_episode(robot, ball, memory, code, p, rng)
+        a = greedy_action(q, s, rng) if policy == GREEDY else int(rng.random() * n_actions)
+        hold = 0
+        for t in range(episode_steps):
+            outcome = world_step(robot, ball, a, TARGET_SIGN, p)
+            hold += 1
+            steps[e] = t + 1
+            if outcome != PLAYING:
+                scored[e] = outcome == GOAL_SCORED
+                break
+            s_next = observe(robot, ball, memory)
+            if s_next != s or hold >= max_hold:
+                stuck = a if s_next == s else -1
+                s = s_next
+                a = greedy_action(q, s, rng, stuck) if policy == GREEDY else int(rng.random() * n_actions)
+                hold = 0
+    return scored, steps
+
+
+# --- the Python face of the trainer ------------------------------------------------------
+
+DEFAULT_SETTINGS = LearningSettings()
+DEFAULT_CRITERION = LemCriterion()
+#: Name of the state numbering the shooting tables use (rows = the vision's shooting ids).
+SHOOTING_SPACE = "shooting"
+
+
+@dataclass
+class TrainingRun:
+    """A trained table, its learning curve (one row per window) and the schedule's switch steps."""
+
+    table: QTable
+    curve: pd.DataFrame
+    switches: list[int]
+
+
+def check_seed(seed: object) -> int:
+    """A seed must be a non-negative int (bools and floats are refused)."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be an int >= 0, got {seed!r}")
+    return int(seed)
+
+
+def train_shooting(
+    steps: int,
+    seed: int,
+    schedule_name: str = "lem",
+    settings: LearningSettings = DEFAULT_SETTINGS,
+    criterion: LemCriterion = DEFAULT_CRITERION,
+    robot: RobotSpec = ATTACKER,
+    world: World = WORLD,
+    progress: bool = False,
+    label: str | None = None,
+) -> TrainingRun:
+    """Learn the shooting behaviour from scratch for ``steps`` 33 ms steps (rounded up to whole windows).
+
+    Every random draw comes from ``numpy.random.default_rng(seed)``, so the same
+    arguments give the same table, bit for bit.
+    """
+    seed = check_seed(seed)
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
+        raise ValueError(f"steps must be an int >= 1, got {steps!r}")
+    phases = schedule(schedule_name)
+    params = train_params(robot, world)
+    state_set = start_sets(SHOOTING_STATES)
+    q = np.zeros((SHOOTING_STATES, N_ACTIONS))
+    rng = np.random.default_rng(seed)
+    window = criterion.window
+    n_windows = -(-int(steps) // window)
+    switches = np.full(max(len(phases) - 1, 0), -1, dtype=np.int64)
+    carry = new_carry()
+    parts = []
+    chunk = max(1, n_windows // 40)
+    bar = tqdm(
+        total=n_windows * window,
+        unit="step",
+        unit_scale=True,
+        desc=label or schedule_name,
+        disable=not progress,
+    )
+    done = 0
+    while done < n_windows:
+        todo = min(chunk, n_windows - done)
+        parts.append(
+            train_loop(
+                q, params, rng, *carry, todo, window, phases, switches, state_set,
+                settings.alpha, settings.gamma, settings.epsilon, settings.temperature,
+                settings.max_hold_steps, settings.episode_steps,
+                criterion.tolerance, criterion.smoothing, criterion.min_steps,
+            )
+        )  # fmt: skip
+        done += todo
+        bar.update(todo * window)
+    bar.close()
+    sum_q, delta_q, phase_of, goals, episodes = (np.concatenate(cols) for cols in zip(*parts))
+    curve = pd.DataFrame(
+        {
+            "step": (np.arange(n_windows) + 1) * window,
+            "sum_max_q": sum_q,
+            "delta_q": delta_q,
+            "start_set": [SET_NAMES[int(c)] for c in phase_of],
+            "goals": goals,
+            "episodes": episodes,
+        }
+    )
+    switch_steps = [int(x) for x in switches if x >= 0]
+    meta = make_meta(
+        SHOOTING_SPACE,
+        q,
+        gamma=settings.gamma,
+        steps=n_windows * window,
+        seed=seed,
+        task="shoot",
+        schedule=schedule_name,
+        schedule_sets=[SET_NAMES[int(c)] for c in phases],
+        switches=switch_steps,
+        settings=settings.as_dict(),
+        criterion=criterion.as_dict(),
+        robot=robot.role.value,
+    )
+    return TrainingRun(QTable(q, meta), curve, switch_steps)

@@ -1,0 +1,293 @@
+"""The fast training world: one PWS attacker, the ball, the walls and the goals, in numba.
+
+Q-learning needs millions of 33 ms steps, which the pymunk match world cannot give in
+minutes. This world is a compact re-implementation of the *same* bodies, built only
+from the shared definitions:
+
+* field, goals and walls from :class:`robocup97.field.FieldSpec` (the wall faces are
+  :func:`robocup97.world.physics.wall_segments`, the very list pymunk is built from);
+* ball size, rolling decay, rest speed and speed cap from :class:`~robocup97.field.BallSpec`;
+* robot footprint, top speed, track, grip, plate from :class:`~robocup97.field.RobotSpec`;
+* the substeps from :class:`~robocup97.field.World`; elasticities read off the shapes
+  of a real :class:`~robocup97.world.physics.Physics`, so they cannot drift apart;
+* the primitives from :data:`robocup97.world.drive.PWS_PRIMITIVES` and the tank-steering
+  law of :class:`~robocup97.world.drive.DriveTable`.
+
+What is approximate, and why it is good enough for learning to shoot:
+
+* the robot's box is a capsule (two discs of the robot's half-width, spanning its
+  length) plus the plate as a thin segment in front, not pymunk's polygon;
+* the robot follows the drive's target velocity with the same grip limits as pymunk's
+  pivot and gear joints (linear acceleration <= grip, angular <= grip*track*m/I) but
+  without a constraint solver;
+* the ball bounces off walls and robot with pymunk's combined elasticities (products of
+  the two shapes'), without friction or spin; the robot is treated as much heavier than
+  the ball (it gets the ball's momentum change scaled by the mass ratio).
+
+A test (``tests/learning/test_transfer.py``) checks that a table learned here scores in
+the full pymunk env.
+
+World state arrays: ``robot`` is ``x, y, heading, vx, vy, omega`` and ``ball`` is
+``x, y, vx, vy``, as in :class:`robocup97.world.snapshot.Snapshot`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from robocup97.field import ATTACKER, STEP_SECONDS, WORLD, RobotSpec, World
+from robocup97.world.drive import PWS_PRIMITIVES
+from robocup97.world.physics import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, Physics, wall_segments
+
+#: Outcome codes of :func:`world_step`.
+PLAYING, GOAL_SCORED, OWN_GOAL = 0, 1, 2
+
+
+class TrainParams(NamedTuple):
+    """Every number the numba world needs, derived from the shared specs by :func:`train_params`."""
+
+    dt: float
+    substeps: int
+    half_length: float
+    half_width: float
+    goal_half_width: float
+    goal_depth: float
+    corner_panel: float
+    ball_radius: float
+    ball_decay: float
+    ball_rest_speed: float
+    ball_max_speed: float
+    ball_robot_mass_ratio: float
+    e_ball_wall: float
+    e_ball_robot: float
+    robot_core: float
+    robot_half_width: float
+    robot_max_speed: float
+    robot_track: float
+    robot_grip: float
+    robot_turn_grip: float
+    plate_x: float
+    plate_half_length: float
+    plate_half_thickness: float
+    #: Wall faces ``(K, 4)``: ax, ay, bx, by.
+    walls: np.ndarray
+    #: ``(9, 2)`` left/right motor commands of the primitives.
+    primitives: np.ndarray
+
+
+def train_params(robot: RobotSpec = ATTACKER, world: World = WORLD) -> TrainParams:
+    """The training world's numbers for ``robot`` in ``world``."""
+    field, ball = world.field, world.ball
+    probe = Physics((robot,), world)
+    elasticity = {shape.collision_type: shape.elasticity for shape in probe.space.shapes}
+    moment = robot.mass * (robot.length**2 + robot.width**2) / 12.0  # pymunk.moment_for_box
+    return TrainParams(
+        dt=STEP_SECONDS / world.substeps,
+        substeps=world.substeps,
+        half_length=field.half_length,
+        half_width=field.half_width,
+        goal_half_width=field.goal_width / 2.0,
+        goal_depth=field.goal_depth,
+        corner_panel=field.corner_panel,
+        ball_radius=ball.radius,
+        ball_decay=math.exp(-ball.rolling_decay * STEP_SECONDS),
+        ball_rest_speed=ball.rest_speed,
+        ball_max_speed=ball.max_speed,
+        ball_robot_mass_ratio=ball.mass / robot.mass,
+        e_ball_wall=elasticity[BALL_TYPE] * elasticity[WALL_TYPE],
+        e_ball_robot=elasticity[BALL_TYPE] * elasticity[ROBOT_TYPE],
+        robot_core=max(robot.length - robot.width, 0.0) / 2.0,
+        robot_half_width=robot.width / 2.0,
+        robot_max_speed=robot.max_speed,
+        robot_track=robot.track,
+        robot_grip=robot.grip,
+        robot_turn_grip=robot.mass * robot.grip * robot.track / moment,
+        plate_x=robot.length / 2.0 + robot.plate_thickness / 2.0,
+        plate_half_length=robot.plate_length / 2.0,
+        plate_half_thickness=robot.plate_thickness / 2.0,
+        walls=np.array([(a[0], a[1], b[0], b[1]) for a, b in wall_segments(field)], dtype=np.float64),
+        primitives=np.ascontiguousarray(PWS_PRIMITIVES, dtype=np.float64),
+    )
+
+
+@njit(cache=True)
+def _closest_on_segment(px, py, ax, ay, bx, by):
+    ex, ey = bx - ax, by - ay
+    length2 = ex * ex + ey * ey
+    t = 0.0
+    if length2 > 0.0:
+        t = ((px - ax) * ex + (py - ay) * ey) / length2
+        t = min(max(t, 0.0), 1.0)
+    return ax + t * ex, ay + t * ey
+
+
+@njit(cache=True)
+def _wall_contact(px, py, radius, walls):
+    """Deepest wall penetration of a disc: (depth, nx, ny) with n pointing into the field."""
+    depth, nx, ny = 0.0, 0.0, 0.0
+    for k in range(walls.shape[0]):
+        cx, cy = _closest_on_segment(px, py, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3])
+        dx, dy = px - cx, py - cy
+        dist = math.sqrt(dx * dx + dy * dy)
+        if dist < radius and radius - dist > depth and dist > 1e-12:
+            depth, nx, ny = radius - dist, dx / dist, dy / dist
+    return depth, nx, ny
+
+
+@njit(cache=True)
+def inside_walls(x: float, y: float, margin: float, p: TrainParams) -> bool:
+    """True where a disc of radius ``margin`` at (x, y) is clear of every wall (field or goal box)."""
+    hl, hw = p.half_length, p.half_width
+    in_field = (
+        abs(x) <= hl - margin
+        and abs(y) <= hw - margin
+        and abs(x) + abs(y) <= hl + hw - p.corner_panel - margin * math.sqrt(2.0)
+    )
+    return in_field
+
+
+@njit(cache=True)
+def _robot_walls(robot, p):
+    """Push the robot's capsule out of the walls and stop its motion into them."""
+    for end in (-1.0, 1.0):
+        for _ in range(2):
+            c, s = math.cos(robot[2]), math.sin(robot[2])
+            px, py = robot[0] + end * p.robot_core * c, robot[1] + end * p.robot_core * s
+            depth, nx, ny = _wall_contact(px, py, p.robot_half_width, p.walls)
+            if depth <= 0.0:
+                break
+            robot[0] += depth * nx
+            robot[1] += depth * ny
+            vn = robot[3] * nx + robot[4] * ny
+            if vn < 0.0:
+                robot[3] -= vn * nx
+                robot[4] -= vn * ny
+
+
+@njit(cache=True)
+def _ball_robot(robot, ball, p):
+    """Ball against the robot's capsule and plate; True if they touched."""
+    c, s = math.cos(robot[2]), math.sin(robot[2])
+    rb = p.ball_radius
+    # Capsule core segment.
+    ax, ay = robot[0] - p.robot_core * c, robot[1] - p.robot_core * s
+    bx, by = robot[0] + p.robot_core * c, robot[1] + p.robot_core * s
+    qx, qy = _closest_on_segment(ball[0], ball[1], ax, ay, bx, by)
+    reach = rb + p.robot_half_width
+    # Plate segment across the nose.
+    fx, fy = robot[0] + p.plate_x * c, robot[1] + p.plate_x * s
+    ux, uy = -s * p.plate_half_length, c * p.plate_half_length
+    wx, wy = _closest_on_segment(ball[0], ball[1], fx - ux, fy - uy, fx + ux, fy + uy)
+    d1 = math.hypot(ball[0] - qx, ball[1] - qy) - reach
+    d2 = math.hypot(ball[0] - wx, ball[1] - wy) - (rb + p.plate_half_thickness)
+    if d1 >= 0.0 and d2 >= 0.0:
+        return False
+    if d2 < d1:
+        qx, qy, depth, reach = wx, wy, -d2, rb + p.plate_half_thickness
+    else:
+        depth = -d1
+    dx, dy = ball[0] - qx, ball[1] - qy
+    dist = math.hypot(dx, dy)
+    if dist < 1e-12:
+        nx, ny = c, s
+    else:
+        nx, ny = dx / dist, dy / dist
+    ball[0] += depth * nx
+    ball[1] += depth * ny
+    # Velocity of the robot's surface at the contact point.
+    cx, cy = ball[0] - reach * nx, ball[1] - reach * ny
+    vpx = robot[3] - robot[5] * (cy - robot[1])
+    vpy = robot[4] + robot[5] * (cx - robot[0])
+    vn = (ball[2] - vpx) * nx + (ball[3] - vpy) * ny
+    if vn < 0.0:
+        impulse = -(1.0 + p.e_ball_robot) * vn
+        ball[2] += impulse * nx
+        ball[3] += impulse * ny
+        robot[3] -= p.ball_robot_mass_ratio * impulse * nx
+        robot[4] -= p.ball_robot_mass_ratio * impulse * ny
+    return True
+
+
+@njit(cache=True)
+def _ball_walls(ball, p):
+    depth, nx, ny = _wall_contact(ball[0], ball[1], p.ball_radius, p.walls)
+    if depth > 0.0:
+        ball[0] += depth * nx
+        ball[1] += depth * ny
+        vn = ball[2] * nx + ball[3] * ny
+        if vn < 0.0:
+            ball[2] -= (1.0 + p.e_ball_wall) * vn * nx
+            ball[3] -= (1.0 + p.e_ball_wall) * vn * ny
+
+
+@njit(cache=True)
+def world_step(
+    robot: np.ndarray, ball: np.ndarray, primitive: int, target_sign: float, p: TrainParams
+) -> int:
+    """Advance one 33 ms control step holding ``primitive``; returns PLAYING/GOAL_SCORED/OWN_GOAL.
+
+    ``target_sign`` is +1 when the robot attacks the goal at +x (yellow), -1 for blue.
+    A goal is the referee's: the whole ball behind the goal line, inside the mouth.
+    """
+    left = p.primitives[primitive, 0] * p.robot_max_speed
+    right = p.primitives[primitive, 1] * p.robot_max_speed
+    forward = 0.5 * (left + right)
+    turn = (right - left) / p.robot_track
+    dt = p.dt
+    dv_max, dw_max = p.robot_grip * dt, p.robot_turn_grip * dt
+    for _ in range(p.substeps):
+        c, s = math.cos(robot[2]), math.sin(robot[2])
+        dvx, dvy = forward * c - robot[3], forward * s - robot[4]
+        dv = math.hypot(dvx, dvy)
+        if dv > dv_max:
+            dvx, dvy = dvx * dv_max / dv, dvy * dv_max / dv
+        robot[3] += dvx
+        robot[4] += dvy
+        robot[5] += min(max(turn - robot[5], -dw_max), dw_max)
+        robot[0] += robot[3] * dt
+        robot[1] += robot[4] * dt
+        robot[2] += robot[5] * dt
+        _robot_walls(robot, p)
+        ball[0] += ball[2] * dt
+        ball[1] += ball[3] * dt
+        _ball_robot(robot, ball, p)
+        _ball_walls(ball, p)
+    robot[2] = (robot[2] + math.pi) % (2.0 * math.pi) - math.pi
+    # Rolling resistance and speed cap once per control step, as physics.Physics does.
+    speed = math.hypot(ball[2], ball[3]) * p.ball_decay
+    if speed < p.ball_rest_speed:
+        ball[2] = 0.0
+        ball[3] = 0.0
+    else:
+        scale = p.ball_decay * min(1.0, p.ball_max_speed / speed)
+        ball[2] *= scale
+        ball[3] *= scale
+    if abs(ball[0]) > p.half_length + p.ball_radius and abs(ball[1]) < p.goal_half_width:
+        return GOAL_SCORED if ball[0] * target_sign > 0.0 else OWN_GOAL
+    return PLAYING
+
+
+@njit(cache=True)
+def place_uniform(robot: np.ndarray, ball: np.ndarray, p: TrainParams, rng: np.random.Generator) -> None:
+    """Robot pose and ball position uniformly over the field, clear of walls and of each other."""
+    robot_reach = p.robot_core + p.robot_half_width + p.plate_half_thickness * 2.0
+    while True:
+        x = (2.0 * rng.random() - 1.0) * p.half_length
+        y = (2.0 * rng.random() - 1.0) * p.half_width
+        if inside_walls(x, y, robot_reach, p):
+            break
+    robot[0], robot[1] = x, y
+    robot[2] = (2.0 * rng.random() - 1.0) * math.pi
+    robot[3] = robot[4] = robot[5] = 0.0
+    # Keep the ball clear of the robot's enclosing circle (plate included).
+    clear = robot_reach + p.ball_radius
+    while True:
+        bx = (2.0 * rng.random() - 1.0) * p.half_length
+        by = (2.0 * rng.random() - 1.0) * p.half_width
+        if inside_walls(bx, by, p.ball_radius, p) and math.hypot(bx - x, by - y) > clear:
+            break
+    ball[0], ball[1], ball[2], ball[3] = bx, by, 0.0, 0.0
