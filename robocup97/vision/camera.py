@@ -192,13 +192,35 @@ class OmniCamera:
 
 @dataclass(frozen=True, eq=False)
 class RayTable:
-    """Per-pixel rays of a camera: ``column[p]`` indexes ``bearing`` (-1: no ray), ``slope[p]``."""
+    """Per-pixel rays of a camera: ``column[p]`` indexes ``bearing`` (-1: no ray), ``slope[p]``.
+
+    ``bearing`` holds the relative bearing (radians, in (-pi, pi]) of each ray plane;
+    ``order`` sorts it (``sorted_bearing = bearing[order]``) so the renderer can find the
+    planes an object subtends by binary search.
+    """
 
     bearing: np.ndarray
     column: np.ndarray
     slope: np.ndarray
     height: int
     width: int
+
+    @cached_property
+    def order(self) -> np.ndarray:
+        return np.argsort(self.bearing, kind="stable")
+
+    def kernel_args(self) -> tuple:
+        """The table as the tuple :func:`render_stack` takes."""
+        order = self.order
+        return (
+            self.bearing,
+            order,
+            np.ascontiguousarray(self.bearing[order]),
+            self.column,
+            self.slope,
+            self.height,
+            self.width,
+        )
 
 
 #: The default cameras (the learning engineer's training world reads these too).
@@ -221,6 +243,7 @@ class Scene:
     wall_height: float
     goal_height: float
     half_length: float
+    half_width: float
 
     @classmethod
     def of(cls, world: World = WORLD) -> Scene:
@@ -230,7 +253,13 @@ class Scene:
         hl = field.half_length
         rows.append((-hl, -gw, -hl, gw, BLUE_GOAL_ID))
         rows.append((hl, -gw, hl, gw, YELLOW_GOAL_ID))
-        return cls(np.array(rows, dtype=np.float64), field.wall_height, field.goal_height, hl)
+        return cls(
+            np.array(rows, dtype=np.float64), field.wall_height, field.goal_height, hl, field.half_width
+        )
+
+    def kernel_args(self) -> tuple:
+        """The scene as the tuple :func:`render_stack` takes."""
+        return (self.walls, self.wall_height, self.goal_height, self.half_length, self.half_width)
 
 
 # --- the renderer ---------------------------------------------------------------------------
@@ -254,9 +283,38 @@ def _ray_segment(ox, oy, dx, dy, ax, ay, bx, by):
 
 
 @njit(cache=True)
-def _ray_box(ox, oy, dx, dy, cx, cy, heading, half_l, half_w):
-    """Entry and exit distances of the ray through an oriented rectangle (entry > exit: miss)."""
-    c, s = math.cos(heading), math.sin(heading)
+def _angle_span(cam_x, cam_y, heading, xs, ys, n):
+    """Bearing interval [lo, hi] (relative to the heading, may pass +-pi) covered by points."""
+    ref = math.atan2(ys[0] - cam_y, xs[0] - cam_x) - heading
+    ref = math.atan2(math.sin(ref), math.cos(ref))
+    lo, hi = 0.0, 0.0
+    for i in range(1, n):
+        a = math.atan2(ys[i] - cam_y, xs[i] - cam_x) - heading - ref
+        a = math.atan2(math.sin(a), math.cos(a))
+        lo, hi = min(lo, a), max(hi, a)
+    return ref + lo - 1e-6, ref + hi + 1e-6
+
+
+@njit(cache=True)
+def _bearing_slice(sorted_bearing, lo, hi, part):
+    """Index range of ``sorted_bearing`` inside [lo, hi]; ``part`` 1 is the wrapped remainder."""
+    two_pi = 2.0 * math.pi
+    if part == 0:
+        a, b = max(lo, -math.pi), min(hi, math.pi)
+    elif lo < -math.pi:
+        a, b = lo + two_pi, math.pi
+    elif hi > math.pi:
+        a, b = -math.pi, hi - two_pi
+    else:
+        return 0, 0
+    if b < a:
+        return 0, 0
+    return np.searchsorted(sorted_bearing, a), np.searchsorted(sorted_bearing, b, side="right")
+
+
+@njit(cache=True)
+def _ray_box(ox, oy, dx, dy, cx, cy, c, s, half_l, half_w):
+    """Entry and exit distances of the ray through a rectangle turned by (cos, sin) (entry > exit: miss)."""
     # The ray in the box frame.
     px, py = (ox - cx) * c + (oy - cy) * s, -(ox - cx) * s + (oy - cy) * c
     qx, qy = dx * c + dy * s, -dx * s + dy * c
@@ -274,9 +332,23 @@ def _ray_box(ox, oy, dx, dy, cx, cy, heading, half_l, half_w):
 
 
 @njit(cache=True)
+def lighting_gain(x, y, depth, half_length, half_width):
+    """Brightness factor of the hall lights at field point (x, y): 1 at the centre spot.
+
+    Uneven lighting (paper, section 7): the light falls off quadratically towards the
+    walls and is ``1 - depth`` in the corners. Multiplying RGB keeps hue and saturation
+    and lowers the HSV value, so a colour threshold can fail near the edges.
+    """
+    r2 = 0.5 * ((x / half_length) ** 2 + (y / half_width) ** 2)
+    return 1.0 - depth * min(r2, 1.0)
+
+
+@njit(cache=True)
 def render_rays(
     out,
     bearing,
+    order,
+    sorted_bearing,
     column,
     slope,
     cam_x,
@@ -287,111 +359,213 @@ def render_rays(
     wall_height,
     goal_height,
     half_length,
+    half_width,
     robots,
     self_index,
     ball_x,
     ball_y,
     ball_r,
+    palette,
+    light_depth,
 ):
-    """Draw one camera frame into ``out`` (``(P,)`` uint8 colour ids, one per pixel).
+    """Draw one camera frame into ``out`` (``(H, W, 3)`` uint8 RGB, ``W`` = ray table width).
 
     ``bearing``/``column``/``slope`` are the camera's :class:`RayTable`; ``walls`` the
     scene's wall table; ``robots`` is ``(N, 6)``: x, y, heading, length, width, height
-    (robot ``self_index`` is the camera's own body and is not drawn). Colour ids are
-    those of :data:`PALETTE`. Occlusion is exact: each pixel takes the nearest surface
-    along its ray.
+    (robot ``self_index`` is the camera's own body and is not drawn); ``palette`` the
+    RGB of each colour id (:data:`PALETTE`). Occlusion is exact: each pixel takes the
+    nearest surface along its ray. Lighting (:func:`lighting_gain`) is evaluated where
+    the ray meets the floor or a wall, and at the centre of the ball, a robot or a goal.
     """
     nb = bearing.shape[0]
     nr = robots.shape[0]
-    # Per bearing: the wall hit, the robot spans and the ball's horizontal geometry.
+    width = out.shape[1]
+    # Per bearing: the wall hit, the robots the ray passes through (nearest first) and
+    # the ball's horizontal geometry.
     wall_t = np.empty(nb)
     wall_c = np.empty(nb, np.int64)
-    rob_in = np.empty((nb, nr))
-    rob_out = np.empty((nb, nr))
+    hit_n = np.zeros(nb, np.int64)
+    hit_j = np.empty((nb, nr), np.int64)
+    hit_in = np.empty((nb, nr))
+    hit_out = np.empty((nb, nr))
     ball_tc = np.empty(nb)
     ball_dp = np.empty(nb)
+    dir_x = np.empty(nb)
+    dir_y = np.empty(nb)
     field_side = abs(cam_x) < half_length
     for k in range(nb):
         th = heading + bearing[k]
         dx, dy = math.cos(th), math.sin(th)
-        best, colour = _BIG, WALL_ID
-        for w in range(walls.shape[0]):
-            cid = int(walls[w, 4])
-            if cid != WALL_ID and not field_side:
-                continue
-            t = _ray_segment(cam_x, cam_y, dx, dy, walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3])
-            if t < best:
-                best, colour = t, cid
-        wall_t[k], wall_c[k] = best, colour
-        for j in range(nr):
-            if j == self_index:
-                rob_in[k, j], rob_out[k, j] = _BIG, -_BIG
-                continue
-            a, b = _ray_box(
-                cam_x,
-                cam_y,
-                dx,
-                dy,
-                robots[j, 0],
-                robots[j, 1],
-                robots[j, 2],
-                0.5 * robots[j, 3],
-                0.5 * robots[j, 4],
-            )
-            if b < 0.0 or a > b:
-                a, b = _BIG, -_BIG
-            rob_in[k, j], rob_out[k, j] = max(a, 0.0), b
+        dir_x[k], dir_y[k] = dx, dy
+        wall_t[k], wall_c[k] = _BIG, HALL_ID
         wx, wy = ball_x - cam_x, ball_y - cam_y
-        tc = wx * dx + wy * dy
-        ball_tc[k] = tc
+        ball_tc[k] = wx * dx + wy * dy
         ball_dp[k] = abs(-wx * dy + wy * dx)
-    zr = cam_z - ball_r  # camera height above the ball centre
-    for p in range(out.shape[0]):
-        k = column[p]
-        if k < 0:
-            out[p] = HOUSING_ID
+    # Each wall face and robot is only tested along the bearings it subtends.
+    px = np.empty(4)
+    py = np.empty(4)
+    for w in range(walls.shape[0]):
+        cid = int(walls[w, 4])
+        if cid != WALL_ID and not field_side:
             continue
-        s = slope[p]
-        # Nearest opaque hit: start with the floor (if looking down) or the wall.
-        t_best = _BIG
-        colour = HALL_ID
-        if s < 0.0:
-            t_best = -cam_z / s
-            colour = CARPET_ID
-        tw = wall_t[k]
-        if tw < t_best:
-            z = cam_z + s * tw
-            limit = wall_height if wall_c[k] == WALL_ID else goal_height
-            if 0.0 <= z <= limit:
-                t_best, colour = tw, wall_c[k]
-            elif z > limit:
-                # Over the wall (or the crossbar): the hall beyond.
-                t_best, colour = tw, HALL_ID
-        for j in range(nr):
-            a, b = rob_in[k, j], rob_out[k, j]
-            if a >= t_best or a > b:
+        px[0], py[0], px[1], py[1] = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3]
+        lo, hi = _angle_span(cam_x, cam_y, heading, px, py, 2)
+        for part in range(2):
+            i0, i1 = _bearing_slice(sorted_bearing, lo, hi, part)
+            for i in range(i0, i1):
+                k = order[i]
+                t = _ray_segment(cam_x, cam_y, dir_x[k], dir_y[k], px[0], py[0], px[1], py[1])
+                if t < wall_t[k]:
+                    wall_t[k], wall_c[k] = t, cid
+    for j in range(nr):
+        if j == self_index:
+            continue
+        co, so = math.cos(robots[j, 2]), math.sin(robots[j, 2])
+        hl_, hw_ = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
+        for q in range(4):
+            a = 1.0 if q == 0 or q == 3 else -1.0
+            b = 1.0 if q < 2 else -1.0
+            px[q] = robots[j, 0] + a * hl_ * co - b * hw_ * so
+            py[q] = robots[j, 1] + a * hl_ * so + b * hw_ * co
+        lo, hi = _angle_span(cam_x, cam_y, heading, px, py, 4)
+        for part in range(2):
+            i0, i1 = _bearing_slice(sorted_bearing, lo, hi, part)
+            for i in range(i0, i1):
+                k = order[i]
+                a, b = _ray_box(
+                    cam_x, cam_y, dir_x[k], dir_y[k], robots[j, 0], robots[j, 1], co, so, hl_, hw_
+                )
+                if b < 0.0 or a > b or a > wall_t[k]:
+                    continue
+                a = max(a, 0.0)
+                # Insertion sort by entry distance.
+                m = hit_n[k]
+                while m > 0 and hit_in[k, m - 1] > a:
+                    hit_in[k, m], hit_out[k, m], hit_j[k, m] = (
+                        hit_in[k, m - 1],
+                        hit_out[k, m - 1],
+                        hit_j[k, m - 1],
+                    )
+                    m -= 1
+                hit_in[k, m], hit_out[k, m], hit_j[k, m] = a, b, j
+                hit_n[k] += 1
+    zr = cam_z - ball_r  # camera height above the ball centre
+    g_ball = lighting_gain(ball_x, ball_y, light_depth, half_length, half_width)
+    g_goal = lighting_gain(half_length, 0.0, light_depth, half_length, half_width)
+    rob_gain = np.empty(nr)
+    for j in range(nr):
+        rob_gain[j] = lighting_gain(robots[j, 0], robots[j, 1], light_depth, half_length, half_width)
+    inv_l2 = 0.5 / (half_length * half_length)
+    inv_w2 = 0.5 / (half_width * half_width)
+    height = column.shape[0] // width
+    lit = light_depth != 0.0
+    for row in range(height):
+        for col in range(width):
+            p = row * width + col
+            k = column[p]
+            if k < 0:
+                for c in range(3):
+                    out[row, col, c] = np.uint8(palette[HOUSING_ID, c])
                 continue
-            hgt = robots[j, 5]
-            za = cam_z + s * a
-            if 0.0 <= za <= hgt:
-                t_best, colour = a, ROBOT_ID
-            elif za > hgt and s < 0.0:
-                t_top = (hgt - cam_z) / s  # where the ray comes down through the top face
-                if t_top <= b and t_top < t_best:
-                    t_best, colour = t_top, ROBOT_ID
-        dp = ball_dp[k]
-        if dp < ball_r:
-            # Ray-sphere along the 3-D ray (horizontal distance t, height cam_z + s t).
-            tc = ball_tc[k]
-            qa = 1.0 + s * s
-            qb = -2.0 * tc + 2.0 * s * zr
-            qc = tc * tc + dp * dp + zr * zr - ball_r * ball_r
-            disc = qb * qb - 4.0 * qa * qc
-            if disc >= 0.0:
-                t = (-qb - math.sqrt(disc)) / (2.0 * qa)
-                if 0.0 < t < t_best:
-                    t_best, colour = t, BALL_ID
-        out[p] = colour
+            s = slope[p]
+            # Nearest opaque hit: start with the floor (if looking down), then the wall.
+            t_best = _BIG
+            colour = HALL_ID
+            gain = 1.0
+            if s < 0.0:
+                t_best = -cam_z / s
+                colour = CARPET_ID
+            tw = wall_t[k]
+            if tw < t_best:
+                z = cam_z + s * tw
+                limit = wall_height if wall_c[k] == WALL_ID else goal_height
+                if 0.0 <= z <= limit:
+                    t_best, colour = tw, wall_c[k]
+                elif z > limit:
+                    # Over the wall (or the crossbar): the hall beyond.
+                    t_best, colour = tw, HALL_ID
+            for q in range(hit_n[k]):
+                a = hit_in[k, q]
+                if a >= t_best:
+                    break
+                hgt = robots[hit_j[k, q], 5]
+                za = cam_z + s * a
+                if 0.0 <= za <= hgt:
+                    t_best, colour = a, ROBOT_ID
+                    gain = rob_gain[hit_j[k, q]]
+                    break
+                if za > hgt and s < 0.0:
+                    t_top = (hgt - cam_z) / s  # where the ray comes down through the top face
+                    if t_top <= hit_out[k, q] and t_top < t_best:
+                        t_best, colour = t_top, ROBOT_ID
+                        gain = rob_gain[hit_j[k, q]]
+                        break
+            dp = ball_dp[k]
+            if dp < ball_r:
+                # Ray-sphere along the 3-D ray (horizontal distance t, height cam_z + s t).
+                tc = ball_tc[k]
+                qa = 1.0 + s * s
+                qb = -2.0 * tc + 2.0 * s * zr
+                qc = tc * tc + dp * dp + zr * zr - ball_r * ball_r
+                disc = qb * qb - 4.0 * qa * qc
+                if disc >= 0.0:
+                    t = (-qb - math.sqrt(disc)) / (2.0 * qa)
+                    if 0.0 < t < t_best:
+                        t_best, colour, gain = t, BALL_ID, g_ball
+            if lit:
+                if colour <= WALL_ID:  # carpet or wall: lit where the ray lands
+                    hx, hy = cam_x + t_best * dir_x[k], cam_y + t_best * dir_y[k]
+                    r2 = hx * hx * inv_l2 + hy * hy * inv_w2
+                    gain = 1.0 - light_depth * min(r2, 1.0)
+                elif BLUE_GOAL_ID <= colour <= YELLOW_GOAL_ID:
+                    gain = g_goal
+                for c in range(3):
+                    out[row, col, c] = np.uint8(min(palette[colour, c] * gain, 255.0))
+            else:
+                for c in range(3):
+                    out[row, col, c] = np.uint8(palette[colour, c])
+
+
+@njit(cache=True)
+def render_stack(
+    stack, row0, omni, p_tab, o_tab, cams, robots, scene, ball_x, ball_y, ball_r, palette, light_depth
+):
+    """Render every robot's camera into its band of ``stack`` (rows ``row0[k]`` on).
+
+    ``p_tab``/``o_tab`` are the perspective and mirror :meth:`RayTable.kernel_args`,
+    ``scene`` is :meth:`Scene.kernel_args`; ``cams`` is ``(n, 4)``: lens x, y, height and
+    the robot index (whose body is not drawn); ``omni[k]`` picks the mirror table.
+    """
+    walls, wall_height, goal_height, half_length, half_width = scene
+    for k in range(cams.shape[0]):
+        r0 = row0[k]
+        tab = o_tab if omni[k] else p_tab
+        bearing, order, sorted_bearing, column, slope, rows, cols = tab
+        j = int(cams[k, 3])
+        render_rays(
+            stack[r0 : r0 + rows, :cols],
+            bearing,
+            order,
+            sorted_bearing,
+            column,
+            slope,
+            cams[k, 0],
+            cams[k, 1],
+            cams[k, 2],
+            robots[j, 2],
+            walls,
+            wall_height,
+            goal_height,
+            half_length,
+            half_width,
+            robots,
+            j,
+            ball_x,
+            ball_y,
+            ball_r,
+            palette,
+            light_depth,
+        )
 
 
 def robot_table(snapshot_robots: np.ndarray, specs) -> np.ndarray:

@@ -12,13 +12,15 @@ Every kernel is ``@njit(cache=True)`` with scalar and array arguments only, so o
 numba code (the learning engineer's training world) calls the very same functions the
 env uses. Signatures are documented in ``docs/vision-kernel-api.md``.
 
-Blob vector (``float64[12]``), written into ``out``:
-``seen`` (0/1), ``cx, cy`` (centre of the bounding box), ``x0, y0, x1, y1`` (bounding
-box, ``x1``/``y1`` exclusive), ``area`` (pixels), ``left_h, right_h`` (extent of the blob
-at its leftmost and rightmost columns: the goal's apparent post heights; for the
-omnidirectional camera, the elevation span in pixels at the two bearing ends),
-``bearing`` (radians, CCW from the heading, of the blob centre), ``elevation``
-(radians above the horizon, of the blob centre).
+Blob vector (``float64[13]``), written into ``out``:
+``seen`` (0/1), ``cx, cy`` (the blob's centre: bounding-box centre for the perspective
+camera, centroid for the mirror), ``x0, y0, x1, y1`` (bounding box, ``x1``/``y1``
+exclusive), ``area`` (pixels), ``left_h, right_h`` (extent of the blob at its leftmost
+and rightmost columns: the goal's apparent post heights; for the mirror, the radial
+extent at the two bearing ends, left = counter-clockwise), ``bearing`` (radians, CCW
+from the heading, of the blob centre), ``elevation`` (radians above the horizon, of the
+blob centre), ``span`` (pixels: the blob's apparent height, i.e. bounding-box height,
+for the ball the larger of width and height; for the mirror the largest radial extent).
 """
 
 from __future__ import annotations
@@ -32,20 +34,9 @@ from robocup97.field import WORLD
 from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA
 
 BLOB_FIELDS: tuple[str, ...] = (
-    "seen",
-    "cx",
-    "cy",
-    "x0",
-    "y0",
-    "x1",
-    "y1",
-    "area",
-    "left_h",
-    "right_h",
-    "bearing",
-    "elevation",
-)
-SEEN, CX, CY, X0, Y0, X1, Y1, AREA, LEFT_H, RIGHT_H, BEARING, ELEVATION = range(12)
+    "seen", "cx", "cy", "x0", "y0", "x1", "y1", "area", "left_h", "right_h", "bearing", "elevation", "span",
+)  # fmt: skip
+SEEN, CX, CY, X0, Y0, X1, Y1, AREA, LEFT_H, RIGHT_H, BEARING, ELEVATION, SPAN = range(13)
 BLOB_SIZE = len(BLOB_FIELDS)
 
 #: Smallest blob, in pixels, that the tracker reports (L: below it a region is noise).
@@ -67,6 +58,12 @@ BALL_R: float = WORLD.ball.radius
 HALF_LENGTH: float = WORLD.field.half_length
 GOAL_HALF_W: float = WORLD.field.goal_width / 2.0
 GOAL_H: float = WORLD.field.goal_height
+
+#: What a robot's tracker reports each frame: one blob per slot (see :func:`all_blobs`).
+SLOTS: tuple[str, ...] = ("ball", "target goal", "own goal", "robot 1", "robot 2", "robot 3")
+SLOT_BALL, SLOT_TARGET, SLOT_OWN, SLOT_ROBOTS = 0, 1, 2, 3
+N_SLOTS = len(SLOTS)
+N_ROBOT_SLOTS = N_SLOTS - SLOT_ROBOTS
 
 #: Columns of a silhouette row (see :func:`persp_silhouettes`).
 S_VIS, S_U0, S_U1, S_VT, S_VB, S_DIST, S_BLO, S_BHI, S_ELO, S_EHI = range(10)
@@ -284,6 +281,7 @@ def persp_ball(cam_x, cam_y, cam_z, heading, bx, by, r, f, u0, vh, width, height
     out[CX], out[CY] = 0.5 * (lo[best] + hi[best]), 0.5 * (y0b + y1b)
     out[AREA] = best_area
     out[LEFT_H] = out[RIGHT_H] = y1b - y0b
+    out[SPAN] = max(y1b - y0b, hi[best] - lo[best])
     out[BEARING], out[ELEVATION] = persp_direction(out[CX], out[CY], f, u0, vh)
 
 
@@ -368,6 +366,7 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
     out[CX], out[CY] = 0.5 * (xl + xr), 0.5 * (out[Y0] + out[Y1])
     out[AREA] = area
     out[LEFT_H], out[RIGHT_H] = hl_, hr_
+    out[SPAN] = out[Y1] - out[Y0]
     out[BEARING], out[ELEVATION] = persp_direction(out[CX], out[CY], f, u0, vh)
 
 
@@ -375,8 +374,8 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
 
 
 @njit(cache=True)
-def robot_blobs(sil, out, f, u0, vh, omni):
-    """Merge overlapping robot silhouettes into black blobs, largest first, into ``out`` (K, 12).
+def robot_blobs(sil, out, f, u0, vh):
+    """Merge overlapping robot silhouettes into black blobs, largest first, into ``out`` (K, 13).
 
     Touching black bodies make one region for the tracker, so overlapping boxes are
     merged (their bounding boxes joined). Returns the number of blobs written (<= K).
@@ -432,11 +431,8 @@ def robot_blobs(sil, out, f, u0, vh, omni):
         o[X0], o[Y0], o[X1], o[Y1] = box[best, 0], box[best, 1], box[best, 2], box[best, 3]
         o[CX], o[CY] = 0.5 * (o[X0] + o[X1]), 0.5 * (o[Y0] + o[Y1])
         o[AREA] = best_area
-        o[LEFT_H] = o[RIGHT_H] = o[Y1] - o[Y0]
-        if omni:
-            o[BEARING], o[ELEVATION] = omni_direction(o[CX], o[CY], f, u0, vh)
-        else:
-            o[BEARING], o[ELEVATION] = persp_direction(o[CX], o[CY], f, u0, vh)
+        o[LEFT_H] = o[RIGHT_H] = o[SPAN] = o[Y1] - o[Y0]
+        o[BEARING], o[ELEVATION] = persp_direction(o[CX], o[CY], f, u0, vh)
         k += 1
     return k
 
@@ -445,9 +441,14 @@ def robot_blobs(sil, out, f, u0, vh, omni):
 
 
 @njit(cache=True)
-def omni_point(bearing, elevation, radius, emin, emax):
-    """Image point (x, y) of a ray; the mirror is equiangular (radius linear in elevation)."""
-    rho = radius * (elevation - emin) / (emax - emin)
+def omni_radius(elevation, radius, emin, emax):
+    """Image radius (pixels from the centre) of a ray at ``elevation``: the mirror is equiangular."""
+    return radius * (elevation - emin) / (emax - emin)
+
+
+@njit(cache=True)
+def omni_point(bearing, rho, radius):
+    """Image point (x, y) at image radius ``rho`` along ``bearing`` (up = heading, left = left)."""
     return radius - rho * math.sin(bearing), radius - rho * math.cos(bearing)
 
 
@@ -457,3 +458,333 @@ def omni_direction(x, y, radius, emin, emax):
     dx, dy = x - radius, y - radius
     rho = math.hypot(dx, dy)
     return math.atan2(-dx, -dy), emin + rho / radius * (emax - emin)
+
+
+@njit(cache=True)
+def _wrap(a):
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+@njit(cache=True)
+def _near(a, ref):
+    """``a`` shifted by whole turns to lie within pi of ``ref``."""
+    return ref + _wrap(a - ref)
+
+
+@njit(cache=True)
+def _rect_distance(px, py, ox, oy, oh, half_l, half_w):
+    """Distance from point (px, py) to an oriented rectangle (0 inside)."""
+    c, s = math.cos(oh), math.sin(oh)
+    lx, ly = (px - ox) * c + (py - oy) * s, -(px - ox) * s + (py - oy) * c
+    dx, dy = max(abs(lx) - half_l, 0.0), max(abs(ly) - half_w, 0.0)
+    return math.hypot(dx, dy)
+
+
+@njit(cache=True)
+def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, emin, emax, out):
+    """Mirror-image footprint of every robot body, into ``out`` (N, 10) (see :func:`persp_silhouettes`).
+
+    Per row: visible, bounding box (u0, u1, v_top, v_bottom), distance to the body's
+    centre, bearing interval (lo <= hi, unwrapped about the body's centre bearing) and
+    the elevation interval it covers (from its nearest foot up to its top edge).
+    """
+    c, s = math.cos(heading), math.sin(heading)
+    fw = np.empty(4)
+    lf = np.empty(4)
+    for j in range(robots.shape[0]):
+        for q in range(SIL_SIZE):
+            out[j, q] = 0.0
+        if j == self_index:
+            continue
+        ox, oy, oh = robots[j, 0], robots[j, 1], robots[j, 2]
+        hl_, hw_ = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
+        _footprint_camera(cam_x, cam_y, c, s, ox, oy, oh, hl_, hw_, fw, lf)
+        wx, wy = ox - cam_x, oy - cam_y
+        bc = math.atan2(-wx * s + wy * c, wx * c + wy * s)
+        blo, bhi, dfar = 1e18, -1e18, 0.0
+        for i in range(4):
+            b = _near(math.atan2(lf[i], fw[i]), bc)
+            blo, bhi = min(blo, b), max(bhi, b)
+            dfar = max(dfar, math.hypot(fw[i], lf[i]))
+        dnear = max(_rect_distance(cam_x, cam_y, ox, oy, oh, hl_, hw_), NEAR)
+        hgt = robots[j, 5]
+        elo = math.atan2(-cam_z, dnear)
+        ehi = math.atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
+        elo, ehi = max(elo, emin), min(ehi, emax)
+        if ehi <= elo:
+            continue
+        out[j, S_VIS] = 1.0
+        out[j, S_DIST] = math.hypot(wx, wy)
+        out[j, S_BLO], out[j, S_BHI] = blo, bhi
+        out[j, S_ELO], out[j, S_EHI] = elo, ehi
+        _polar_bbox(blo, bhi, elo, ehi, radius, emin, emax, out[j, S_U0 : S_VB + 1])
+
+
+@njit(cache=True)
+def _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box):
+    """Bounding box (u0, u1, v0, v1) of the image region bearing [b0, b1] x elevation [e0, e1]."""
+    r0, r1 = omni_radius(e0, radius, emin, emax), omni_radius(e1, radius, emin, emax)
+    u0, u1, v0, v1 = 1e18, -1e18, 1e18, -1e18
+    n = 6
+    for i in range(n + 1):
+        b = b0 + (b1 - b0) * i / n
+        for r in (r0, r1):
+            x, y = omni_point(b, r, radius)
+            u0, u1, v0, v1 = min(u0, x), max(u1, x), min(v0, y), max(v1, y)
+    box[0], box[1], box[2], box[3] = u0, u1, v0, v1
+
+
+@njit(cache=True)
+def _polar_blob(b0, b1, e0, e1, radius, emin, emax, out):
+    """Blob of the annular sector bearing [b0, b1] x elevation [e0, e1] (a ball or a robot)."""
+    r0, r1 = omni_radius(e0, radius, emin, emax), omni_radius(e1, radius, emin, emax)
+    d = b1 - b0
+    area = 0.5 * (r1 * r1 - r0 * r0) * d
+    if area < MIN_AREA or r1 <= r0:
+        return
+    # Centroid of an annular sector: radius 2/3 (r1^3 - r0^3)/(r1^2 - r0^2) * sinc(d/2).
+    half = 0.5 * d
+    sinc = math.sin(half) / half if half > 1e-9 else 1.0
+    rc = 2.0 / 3.0 * (r1**3 - r0**3) / (r1 * r1 - r0 * r0) * sinc
+    bm = 0.5 * (b0 + b1)
+    box = np.empty(4)
+    _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box)
+    out[SEEN] = 1.0
+    out[CX], out[CY] = omni_point(bm, rc, radius)
+    out[X0], out[X1], out[Y0], out[Y1] = box[0], box[1], box[2], box[3]
+    out[AREA] = area
+    out[LEFT_H] = out[RIGHT_H] = out[SPAN] = r1 - r0
+    out[BEARING], out[ELEVATION] = omni_direction(out[CX], out[CY], radius, emin, emax)
+
+
+@njit(cache=True)
+def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, half_length, out):
+    """Blob of the ball in the mirror camera; nearer robots hide it (see :func:`persp_ball`).
+
+    A robot covering the ball's whole bearing range leaves only the part above the
+    robot's top edge; one covering part of it and reaching above the ball hides those
+    bearings; the largest visible piece is the blob.
+    """
+    _clear(out)
+    if abs(bx) > half_length:
+        return
+    c, s = math.cos(heading), math.sin(heading)
+    wx, wy = bx - cam_x, by - cam_y
+    fwd, left = wx * c + wy * s, -wx * s + wy * c
+    dh = math.hypot(fwd, left)
+    if dh <= r * 1.05:
+        return
+    beta = math.atan2(left, fwd)
+    gamma = math.asin(r / dh)
+    zc = r - cam_z
+    eps = math.atan2(zc, dh)
+    delta = math.asin(min(r / math.hypot(dh, zc), 1.0))
+    e0, e1 = eps - delta, eps + delta
+    lo = np.empty(sil.shape[0] + 2)
+    hi = np.empty(sil.shape[0] + 2)
+    lo[0], hi[0] = beta - gamma, beta + gamma
+    n = 1
+    for j in range(sil.shape[0]):
+        if sil[j, S_VIS] == 0.0 or sil[j, S_DIST] >= dh:
+            continue
+        mid = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
+        shift = _near(mid, beta) - mid
+        a, b = sil[j, S_BLO] + shift, sil[j, S_BHI] + shift
+        if b <= beta - gamma or a >= beta + gamma:
+            continue
+        if a <= beta - gamma and b >= beta + gamma:
+            e0 = max(e0, sil[j, S_EHI])
+        elif sil[j, S_EHI] >= e1:
+            n = _subtract(lo, hi, n, a, b)
+    e0, e1 = max(e0, emin), min(e1, emax)
+    if e1 <= e0 or n == 0:
+        return
+    best, width = 0, -1.0
+    for i in range(n):
+        if hi[i] - lo[i] > width:
+            best, width = i, hi[i] - lo[i]
+    _polar_blob(lo[best], hi[best], e0, e1, radius, emin, emax, out)
+
+
+@njit(cache=True)
+def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, sil, out):
+    """Blob of a goal mouth in the mirror camera, integrated over 32 strips across the mouth.
+
+    ``left_h``/``right_h`` are the radial extents at the counter-clockwise and clockwise
+    ends (the nearer post spans more); nearer robots hide the mouth below their top edge.
+    """
+    _clear(out)
+    sign = 1.0 if goal_x > 0 else -1.0
+    if cam_x * sign >= abs(goal_x):
+        return
+    c, s = math.cos(heading), math.sin(heading)
+    n = 33
+    bs = np.empty(n)
+    rb = np.empty(n)
+    rt = np.empty(n)
+    ref = 0.0
+    for i in range(n):
+        py = half_w - 2.0 * half_w * i / (n - 1)
+        wx, wy = goal_x - cam_x, py - cam_y
+        fwd, left = wx * c + wy * s, -wx * s + wy * c
+        b = math.atan2(left, fwd)
+        ref = b if i == 0 else _near(b, ref)
+        bs[i] = ref
+        d = math.hypot(wx, wy)
+        eb, et = math.atan2(-cam_z, d), math.atan2(goal_h - cam_z, d)
+        for j in range(sil.shape[0]):
+            if sil[j, S_VIS] == 0.0 or sil[j, S_DIST] >= d:
+                continue
+            mid = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
+            shift = _near(mid, ref) - mid
+            if sil[j, S_BLO] + shift <= ref <= sil[j, S_BHI] + shift:
+                eb = max(eb, sil[j, S_EHI])
+        eb, et = max(eb, emin), min(et, emax)
+        if et > eb:
+            rb[i], rt[i] = omni_radius(eb, radius, emin, emax), omni_radius(et, radius, emin, emax)
+        else:
+            rb[i], rt[i] = 0.0, 0.0
+    area, sx, sy, span = 0.0, 0.0, 0.0, 0.0
+    u0, u1, v0, v1 = 1e18, -1e18, 1e18, -1e18
+    first, last = -1, -1
+    for i in range(n):
+        if rt[i] <= rb[i]:
+            continue
+        if first < 0:
+            first = i
+        last = i
+        span = max(span, rt[i] - rb[i])
+        for r in (rb[i], rt[i]):
+            x, y = omni_point(bs[i], r, radius)
+            u0, u1, v0, v1 = min(u0, x), max(u1, x), min(v0, y), max(v1, y)
+        if i + 1 < n and rt[i + 1] > rb[i + 1]:
+            d = abs(bs[i + 1] - bs[i])
+            r0, r1 = 0.5 * (rb[i] + rb[i + 1]), 0.5 * (rt[i] + rt[i + 1])
+            a = 0.5 * (r1 * r1 - r0 * r0) * d
+            rc = 2.0 / 3.0 * (r1**3 - r0**3) / (r1 * r1 - r0 * r0)
+            x, y = omni_point(0.5 * (bs[i] + bs[i + 1]), rc, radius)
+            area += a
+            sx += a * x
+            sy += a * y
+    if first < 0 or area < MIN_AREA:
+        return
+    out[SEEN] = 1.0
+    out[CX], out[CY] = sx / area, sy / area
+    out[X0], out[X1], out[Y0], out[Y1] = u0, u1, v0, v1
+    out[AREA] = area
+    # The counter-clockwise end (larger bearing) is the left one.
+    if bs[first] >= bs[last]:
+        out[LEFT_H], out[RIGHT_H] = rt[first] - rb[first], rt[last] - rb[last]
+    else:
+        out[LEFT_H], out[RIGHT_H] = rt[last] - rb[last], rt[first] - rb[first]
+    out[SPAN] = span
+    out[BEARING], out[ELEVATION] = omni_direction(out[CX], out[CY], radius, emin, emax)
+
+
+@njit(cache=True)
+def omni_robot_blobs(sil, out, radius, emin, emax):
+    """Black blobs of the mirror camera, largest first, into ``out`` (K, 13); returns the count.
+
+    Bodies whose image regions overlap make one region, as for the tracker: their
+    bearing and elevation intervals are joined.
+    """
+    n = sil.shape[0]
+    box = np.zeros((n, 5))  # bearing lo, hi, elevation lo, hi, area
+    alive = np.zeros(n, np.bool_)
+    for j in range(n):
+        if sil[j, S_VIS] > 0.0:
+            box[j, 0], box[j, 1], box[j, 2], box[j, 3] = (
+                sil[j, S_BLO],
+                sil[j, S_BHI],
+                sil[j, S_ELO],
+                sil[j, S_EHI],
+            )
+            r0 = omni_radius(box[j, 2], radius, emin, emax)
+            r1 = omni_radius(box[j, 3], radius, emin, emax)
+            box[j, 4] = 0.5 * (r1 * r1 - r0 * r0) * (box[j, 1] - box[j, 0])
+            alive[j] = box[j, 4] >= MIN_AREA
+    merged = True
+    while merged:
+        merged = False
+        for a in range(n):
+            if not alive[a]:
+                continue
+            for b in range(a + 1, n):
+                if not alive[b]:
+                    continue
+                mid = 0.5 * (box[b, 0] + box[b, 1])
+                shift = _near(mid, 0.5 * (box[a, 0] + box[a, 1])) - mid
+                b0, b1 = box[b, 0] + shift, box[b, 1] + shift
+                if box[a, 0] <= b1 and b0 <= box[a, 1] and box[a, 2] <= box[b, 3] and box[b, 2] <= box[a, 3]:
+                    box[a, 0], box[a, 1] = min(box[a, 0], b0), max(box[a, 1], b1)
+                    box[a, 2], box[a, 3] = min(box[a, 2], box[b, 2]), max(box[a, 3], box[b, 3])
+                    box[a, 4] += box[b, 4]
+                    alive[b] = False
+                    merged = True
+    for q in range(out.shape[0]):
+        _clear(out[q])
+    k = 0
+    while k < out.shape[0]:
+        best, best_area = -1, 0.0
+        for j in range(n):
+            if alive[j] and box[j, 4] > best_area:
+                best, best_area = j, box[j, 4]
+        if best < 0:
+            break
+        alive[best] = False
+        _polar_blob(box[best, 0], box[best, 1], box[best, 2], box[best, 3], radius, emin, emax, out[k])
+        if out[k, SEEN] > 0.0:
+            out[k, AREA] = best_area
+            k += 1
+    return k
+
+
+# --- every robot, one step -------------------------------------------------------------------
+
+
+@njit(cache=True)
+def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, out):
+    """The geometric tracker output of every observing robot for one step, into ``out`` (n, 6, 13).
+
+    ``cams`` is ``(n, 6)``: lens x, y, height, robot index, mirror flag (0/1) and the x
+    of the goal the robot attacks (its own goal is at minus that). ``robots`` is the
+    ``(N, 6)`` body table; ``persp`` = (f, u0, v_horizon, width, height), ``omni`` =
+    (radius, elevation_min, elevation_max). Slots: :data:`SLOTS`.
+    """
+    f, u0, vh, pw, ph = persp
+    radius, emin, emax = omni
+    sil = np.empty((robots.shape[0], SIL_SIZE))
+    for k in range(cams.shape[0]):
+        cx, cy, cz = cams[k, 0], cams[k, 1], cams[k, 2]
+        j = int(cams[k, 3])
+        heading = robots[j, 2]
+        gx = cams[k, 5]
+        o = out[k]
+        if cams[k, 4] > 0.0:
+            omni_silhouettes(cx, cy, cz, heading, robots, j, radius, emin, emax, sil)
+            omni_ball(
+                cx,
+                cy,
+                cz,
+                heading,
+                ball_x,
+                ball_y,
+                ball_r,
+                radius,
+                emin,
+                emax,
+                sil,
+                half_length,
+                o[SLOT_BALL],
+            )
+            omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
+            omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
+            omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
+        else:
+            persp_silhouettes(cx, cy, cz, heading, robots, j, f, u0, vh, pw, ph, sil)
+            persp_ball(
+                cx, cy, cz, heading, ball_x, ball_y, ball_r, f, u0, vh, pw, ph, sil, half_length, o[SLOT_BALL]
+            )
+            persp_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_TARGET])
+            persp_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_OWN])
+            robot_blobs(sil, o[SLOT_ROBOTS:], f, u0, vh)

@@ -79,6 +79,7 @@ class StateThresholds:
 THRESHOLDS = StateThresholds()
 #: Half-width of the centre third of the default perspective camera (radians).
 PERSP_CENTRE_HALF_ANGLE: float = math.atan((ATTACKER_CAMERA.width / 6.0) / ATTACKER_CAMERA.focal)
+OMNI_CENTRE_HALF_ANGLE: float = THRESHOLDS.omni_centre_half_angle
 
 _BM, _BL = THRESHOLDS.ball_medium, THRESHOLDS.ball_large
 _GM, _GL = THRESHOLDS.goal_medium, THRESHOLDS.goal_large
@@ -187,15 +188,76 @@ def occluded_situation(ball_seen, prev_ball_sub, prev_occluded, opp_sub):
 
 
 @njit(cache=True)
-def blob_size(blob, f, is_ball):
-    """Angular size (radians) of a perspective blob: height / f (ball: max of width, height)."""
-    h = blob[g.Y1] - blob[g.Y0]
-    if is_ball:
-        h = max(h, blob[g.X1] - blob[g.X0])
-    return h / f
+def blob_size(blob, scale):
+    """Angular size (radians) of a blob: its span over the camera's pixels per radian.
+
+    ``scale`` is the focal length for a perspective camera, the mirror's pixels per
+    radian of elevation for the omnidirectional one.
+    """
+    return blob[g.SPAN] / scale
+
+
+# --- from blobs to states ------------------------------------------------------------------------
+
+#: Columns of a state row (the ``state`` observation): see :func:`substates`.
+STATE_FIELDS: tuple[str, ...] = ("shooting_state", "ball", "goal", "opponent", "occluded")
+#: Columns of a robot's tracker memory.
+MEMORY_FIELDS: tuple[str, ...] = ("ball", "goal", "opponent", "occluded")
+#: Memory of a robot that has seen nothing yet.
+FRESH_MEMORY: tuple[int, int, int, int] = (BALL_UNSEEN, GOAL_UNSEEN, OPP_UNSEEN, 0)
+
+
+@njit(cache=True)
+def substates(blobs, omni, scale, memory, out):
+    """States of one robot from its tracker blobs (``(6, 13)``, slots of ``geometry.SLOTS``).
+
+    ``omni`` selects the mirror's centre sector, ``scale`` is the camera's pixels per
+    radian (:func:`blob_size`); ``memory`` (int64[4]: previous ball, goal, opponent
+    substates and occluded flag) is read and updated. ``out`` (int64[5]) receives
+    shooting state id, ball, goal and opponent substates and the occluded flag.
+    """
+    centre = OMNI_CENTRE_HALF_ANGLE if omni else PERSP_CENTRE_HALF_ANGLE
+    ball, goal, opp = blobs[g.SLOT_BALL], blobs[g.SLOT_TARGET], blobs[g.SLOT_ROBOTS]
+    b = ball_substate(ball[g.SEEN] > 0, ball[g.BEARING], blob_size(ball, scale), memory[0], centre, _BM, _BL)
+    q = goal_substate(
+        goal[g.SEEN] > 0, goal[g.BEARING], blob_size(goal, scale), goal[g.LEFT_H], goal[g.RIGHT_H], memory[1],
+        centre, _GM, _GL, _ORIENT,
+    )  # fmt: skip
+    o = opponent_substate(opp[g.SEEN] > 0, opp[g.BEARING], blob_size(opp, scale), memory[2], centre, _RM, _RL)
+    occ = occluded_situation(ball[g.SEEN] > 0, memory[0], memory[3] > 0, o)
+    memory[0], memory[1], memory[2], memory[3] = b, q, o, 1 if occ else 0
+    out[0], out[1], out[2], out[3], out[4] = b * GOAL_STATES + q, b, q, o, 1 if occ else 0
+
+
+@njit(cache=True)
+def all_substates(blobs, omni, persp_scale, omni_scale, memory, out):
+    """:func:`substates` for every robot of a step: blobs (n, 6, 13), memory (n, 4), out (n, 5)."""
+    for k in range(blobs.shape[0]):
+        substates(blobs[k], omni[k], omni_scale if omni[k] else persp_scale, memory[k], out[k])
 
 
 # --- the shared kernels for the default attacker camera ------------------------------------------
+
+
+@njit(cache=True)
+def _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory):
+    """Geometric blobs and states of a default attacker (robot 0 of ``robots``) shooting at goal_sign."""
+    cams = np.empty((1, 6))
+    cams[0, 0], cams[0, 1] = g.camera_pose(rx, ry, rh, g.P_OFFSET)
+    cams[0, 2], cams[0, 3], cams[0, 4], cams[0, 5] = (
+        ATTACKER_CAMERA_HEIGHT,
+        0.0,
+        0.0,
+        goal_sign * g.HALF_LENGTH,
+    )
+    blobs = np.empty((1, g.N_SLOTS, g.BLOB_SIZE))
+    g.all_blobs(
+        cams, robots, bx, by, g.BALL_R, g.GOAL_HALF_W, g.GOAL_H, g.HALF_LENGTH,
+        (g.PF, g.PU0, g.PVH, g.PW, g.PH), (g.OR_, g.OEMIN, g.OEMAX), blobs,
+    )  # fmt: skip
+    out = np.empty(5, np.int64)
+    substates(blobs[0], False, g.PF, memory, out)
+    return out
 
 
 @njit(cache=True)
@@ -208,52 +270,12 @@ def shooting_state(rx, ry, rh, bx, by, goal_sign, prev_ball_sub, prev_goal_sub):
     Returns ``(state_id, ball_sub, goal_sub)`` with ``state_id = ball_sub * 30 + goal_sub``.
     Same camera, field and thresholds as the env's geometric path with ``clean`` noise.
     """
-    sil = np.zeros((0, g.SIL_SIZE))
-    ball = np.zeros(g.BLOB_SIZE)
-    goal = np.zeros(g.BLOB_SIZE)
-    cam_x, cam_y = g.camera_pose(rx, ry, rh, g.P_OFFSET)
-    cz = ATTACKER_CAMERA_HEIGHT
-    g.persp_ball(
-        cam_x, cam_y, cz, rh, bx, by, g.BALL_R, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil, g.HALF_LENGTH, ball
-    )
-    g.persp_goal(
-        cam_x,
-        cam_y,
-        cz,
-        rh,
-        goal_sign * g.HALF_LENGTH,
-        g.GOAL_HALF_W,
-        g.GOAL_H,
-        g.PF,
-        g.PU0,
-        g.PVH,
-        g.PW,
-        g.PH,
-        sil,
-        goal,
-    )
-    b = ball_substate(
-        ball[g.SEEN] > 0,
-        ball[g.BEARING],
-        blob_size(ball, g.PF, True),
-        prev_ball_sub,
-        PERSP_CENTRE_HALF_ANGLE,
-        _BM,
-        _BL,
-    )
-    q = goal_substate(
-        goal[g.SEEN] > 0,
-        goal[g.BEARING],
-        blob_size(goal, g.PF, False),
-        goal[g.LEFT_H],
-        goal[g.RIGHT_H],
-        prev_goal_sub,
-        PERSP_CENTRE_HALF_ANGLE,
-        _GM,
-        _GL,
-        _ORIENT,
-    )
-    return b * GOAL_STATES + q, b, q
+    robots = np.empty((1, 6))
+    robots[0, 0], robots[0, 1], robots[0, 2] = rx, ry, rh
+    robots[0, 3], robots[0, 4], robots[0, 5] = ATTACKER_LENGTH, ATTACKER_WIDTH, ATTACKER_CAMERA_HEIGHT
+    memory = np.array([prev_ball_sub, prev_goal_sub, OPP_UNSEEN, 0], np.int64)
+    out = _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory)
+    return out[0], out[1], out[2]
 
 
 @njit(cache=True)
@@ -270,65 +292,9 @@ def avoid_state(
     robots[1, 0], robots[1, 1], robots[1, 2] = ox, oy, oh
     for k in range(2):
         robots[k, 3], robots[k, 4], robots[k, 5] = ATTACKER_LENGTH, ATTACKER_WIDTH, ATTACKER_CAMERA_HEIGHT
-    sil = np.zeros((2, g.SIL_SIZE))
-    ball = np.zeros(g.BLOB_SIZE)
-    goal = np.zeros(g.BLOB_SIZE)
-    opp = np.zeros((1, g.BLOB_SIZE))
-    cam_x, cam_y = g.camera_pose(rx, ry, rh, g.P_OFFSET)
-    cz = ATTACKER_CAMERA_HEIGHT
-    g.persp_silhouettes(cam_x, cam_y, cz, rh, robots, 0, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil)
-    g.persp_ball(
-        cam_x, cam_y, cz, rh, bx, by, g.BALL_R, g.PF, g.PU0, g.PVH, g.PW, g.PH, sil, g.HALF_LENGTH, ball
-    )
-    g.persp_goal(
-        cam_x,
-        cam_y,
-        cz,
-        rh,
-        goal_sign * g.HALF_LENGTH,
-        g.GOAL_HALF_W,
-        g.GOAL_H,
-        g.PF,
-        g.PU0,
-        g.PVH,
-        g.PW,
-        g.PH,
-        sil,
-        goal,
-    )
-    g.robot_blobs(sil, opp, g.PF, g.PU0, g.PVH, False)
-    b = ball_substate(
-        ball[g.SEEN] > 0,
-        ball[g.BEARING],
-        blob_size(ball, g.PF, True),
-        prev_ball_sub,
-        PERSP_CENTRE_HALF_ANGLE,
-        _BM,
-        _BL,
-    )
-    q = goal_substate(
-        goal[g.SEEN] > 0,
-        goal[g.BEARING],
-        blob_size(goal, g.PF, False),
-        goal[g.LEFT_H],
-        goal[g.RIGHT_H],
-        prev_goal_sub,
-        PERSP_CENTRE_HALF_ANGLE,
-        _GM,
-        _GL,
-        _ORIENT,
-    )
-    o = opponent_substate(
-        opp[0, g.SEEN] > 0,
-        opp[0, g.BEARING],
-        blob_size(opp[0], g.PF, False),
-        prev_opp_sub,
-        PERSP_CENTRE_HALF_ANGLE,
-        _RM,
-        _RL,
-    )
-    occ = occluded_situation(ball[g.SEEN] > 0, prev_ball_sub, prev_occluded, o)
-    return b * GOAL_STATES + q, b, q, o, occ
+    memory = np.array([prev_ball_sub, prev_goal_sub, prev_opp_sub, 1 if prev_occluded else 0], np.int64)
+    out = _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory)
+    return out[0], out[1], out[2], out[3], out[4] > 0
 
 
 # --- naming ---------------------------------------------------------------------------------------
