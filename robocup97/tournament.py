@@ -371,7 +371,13 @@ def run(
             (folder.root / "logs").mkdir(exist_ok=True)
         wanted = {(t.fixture, t.replay) for t in tasks}
         for key in sorted(folder.done() & wanted):
-            records[key] = folder.load_record(*key)
+            rec = folder.load_record(*key)
+            if rec.get("seed") != match_seed(seed, *key):
+                raise res_mod.ResultsFolderError(
+                    f"{folder.record_path(*key)}: seed {rec.get('seed')!r} is not this run's "
+                    f"{match_seed(seed, *key)}; the folder was changed by hand or by another run"
+                )
+            records[key] = rec
     pending = [t for t in tasks if (t.fixture, t.replay) not in records]
 
     start = time.perf_counter()
