@@ -1,0 +1,194 @@
+"""What spoils a robot's picture: the UHF video link (bursty dropouts) and uneven hall lighting.
+
+The Trackies lost goals to "noise on image transmission and uneven lighting condition on
+the field. Especially there were a plenty of noise sources around the field and the image
+became black and white so often" (paper, section 7). Two effects, named in profiles:
+
+* **The link** (remote-brain robots only; on-board cameras have no radio link): a
+  Gilbert-Elliott channel per robot, a two-state Markov chain (good / bad) stepped once
+  per frame. A frame sent while the channel is bad is corrupted in one of three ways:
+  *black and white* (the colour carrier is lost: every pixel becomes its luma, so the
+  tracker finds no coloured region; black robots stay black), *snow* (a fraction of the
+  pixels are replaced by bright noise), or *repeat* (the frame is lost and the receiver
+  shows the last one again). The long-run fraction of bad frames is
+  ``p_bad / (p_bad + p_good)`` and a burst lasts ``1 / p_good`` frames on average.
+* **Lighting** (everyone): the light falls off towards the walls, down to ``1 - depth``
+  in the corners (:func:`robocup97.vision.camera.lighting_gain`); colour thresholds can
+  fail near the edges.
+
+The same corruption sequence drives both vision paths: the pixel path corrupts the
+image, the geometric path applies the equivalent effect to the blobs (no colour blob in
+a black-and-white frame; snow thins every blob by the snow density; a repeat returns
+the last frame's blobs).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from robocup97.vision import geometry as g
+
+CLEAN_FRAME, BLACK_AND_WHITE, SNOW, REPEAT = range(4)
+FRAME_KINDS: tuple[str, ...] = ("clean", "black_and_white", "snow", "repeat")
+
+
+@dataclass(frozen=True)
+class LinkNoise:
+    """A Gilbert-Elliott video link: per-frame transition probabilities and what bad frames do."""
+
+    #: P(good -> bad) per frame.
+    p_bad: float = 0.0
+    #: P(bad -> good) per frame.
+    p_good: float = 1.0
+    #: How a bad frame is spoilt: probabilities of black-and-white, snow and repeat (sum 1).
+    black_and_white: float = 1.0
+    snow: float = 0.0
+    repeat: float = 0.0
+    #: Fraction of pixels replaced in a snow frame.
+    snow_density: float = 0.15
+
+    def __post_init__(self) -> None:
+        for name in ("p_bad", "p_good", "black_and_white", "snow", "repeat", "snow_density"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"LinkNoise.{name} must be a probability in [0, 1], got {v!r}")
+        if self.p_good == 0.0 and self.p_bad > 0.0:
+            raise ValueError("LinkNoise.p_good must be > 0 when p_bad > 0 (the link would stay bad forever)")
+        total = self.black_and_white + self.snow + self.repeat
+        if abs(total - 1.0) > 1e-9:
+            raise ValueError(f"LinkNoise: black_and_white + snow + repeat must be 1, got {total!r}")
+
+    @property
+    def bad_fraction(self) -> float:
+        """Long-run fraction of frames sent while the channel is bad (all of them corrupted)."""
+        return 0.0 if self.p_bad == 0.0 else self.p_bad / (self.p_bad + self.p_good)
+
+    @property
+    def mean_burst_frames(self) -> float:
+        return 1.0 / self.p_good if self.p_good > 0 else float("inf")
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Uneven hall lighting: brightness ``1 - depth`` in the corners, 1 on the centre spot."""
+
+    depth: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.depth < 1.0:
+            raise ValueError(f"Lighting.depth must be in [0, 1), got {self.depth!r}")
+
+
+@dataclass(frozen=True)
+class NoiseProfile:
+    """A named combination of link noise and lighting (pass its name as the env's ``noise``)."""
+
+    name: str
+    link: LinkNoise = field(default_factory=LinkNoise)
+    lighting: Lighting = field(default_factory=Lighting)
+    description: str = ""
+
+
+#: The shipped profiles. ``robocup97`` (all L, to be calibrated against Table 1):
+#: "so often" read as a bad spell every few seconds: p_bad = 0.01 per frame (a mean good
+#: run of 100 frames, 3.3 s), bursts of 1 / 0.1 = 10 frames (0.33 s), so 1/11 = 9.1 % of
+#: the frames are bad; "became black and white" is the commonest failure (60 %), snow
+#: 30 %, lost frames 10 %. The hall's 1000-2000 lux (FACTS 4) is a 2:1 spread: depth 0.5.
+PROFILES: dict[str, NoiseProfile] = {
+    "clean": NoiseProfile("clean", description="perfect link, even lighting"),
+    "robocup97": NoiseProfile(
+        "robocup97",
+        LinkNoise(p_bad=0.01, p_good=0.10, black_and_white=0.6, snow=0.3, repeat=0.1, snow_density=0.15),
+        Lighting(depth=0.5),
+        description="RoboCup-97 hall: bursty UHF link (9 % bad frames, mostly black and white), uneven light",
+    ),
+}
+
+
+def profile(name: str | NoiseProfile) -> NoiseProfile:
+    """The profile called ``name`` (or ``name`` itself if it is a :class:`NoiseProfile`)."""
+    if isinstance(name, NoiseProfile):
+        return name
+    try:
+        return PROFILES[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"unknown noise profile {name!r}; expected one of: {', '.join(PROFILES)}") from None
+
+
+class LinkChannel:
+    """The video links of a group of robots, stepped once per frame, from one generator.
+
+    ``remote[k]`` says robot ``k`` sends its picture over the radio; on-board robots are
+    never corrupted. Every step draws the same two uniforms per robot whatever the
+    outcome, so the sequence depends only on the seed.
+    """
+
+    def __init__(self, link: LinkNoise, remote: np.ndarray, rng: np.random.Generator) -> None:
+        self.link = link
+        self.remote = np.asarray(remote, dtype=bool)
+        self.rng = rng
+        n = len(self.remote)
+        # Start in the stationary distribution so a match's first seconds are typical.
+        self.bad = (rng.random(n) < link.bad_fraction) & self.remote
+        self.corrupted_frames = np.zeros(n, dtype=np.int64)
+        c = np.cumsum([link.black_and_white, link.snow, link.repeat])
+        self._cuts = c / c[-1]
+
+    def step(self) -> np.ndarray:
+        """This frame's kind per robot (:data:`FRAME_KINDS` indices) as int64 ``(n,)``."""
+        u = self.rng.random((len(self.remote), 2))
+        flip = np.where(self.bad, u[:, 0] < self.link.p_good, u[:, 0] < self.link.p_bad)
+        self.bad = (self.bad ^ flip) & self.remote
+        kinds = np.where(self.bad, 1 + np.searchsorted(self._cuts, u[:, 1], side="right"), CLEAN_FRAME)
+        kinds = np.minimum(kinds, REPEAT).astype(np.int64)
+        self.corrupted_frames += kinds != CLEAN_FRAME
+        return kinds
+
+
+@njit(cache=True)
+def corrupt_stack(stack, prev, row0, rows, cols, kinds, snow, density):
+    """Apply each robot's frame kind to its band of the RGB ``stack`` in place.
+
+    ``prev`` is the last delivered stack (for repeats); ``snow`` holds uniforms, one per
+    pixel of the stack, read only in snow frames.
+    """
+    for k in range(row0.shape[0]):
+        kind = kinds[k]
+        if kind == CLEAN_FRAME:
+            continue
+        for r in range(row0[k], row0[k] + rows[k]):
+            for c in range(cols[k]):
+                if kind == REPEAT:
+                    for ch in range(3):
+                        stack[r, c, ch] = prev[r, c, ch]
+                elif kind == BLACK_AND_WHITE:
+                    y = 0.299 * stack[r, c, 0] + 0.587 * stack[r, c, 1] + 0.114 * stack[r, c, 2]
+                    v = np.uint8(min(y + 0.5, 255.0))
+                    for ch in range(3):
+                        stack[r, c, ch] = v
+                else:
+                    u = snow[r, c]
+                    if u < density:
+                        v = np.uint8(160.0 + 95.0 * u / density)
+                        for ch in range(3):
+                            stack[r, c, ch] = v
+
+
+@njit(cache=True)
+def corrupt_blobs(blobs, prev, kinds, density):
+    """The geometric path's equivalent of :func:`corrupt_stack`, on blobs ``(n, 6, 13)`` in place."""
+    for k in range(blobs.shape[0]):
+        kind = kinds[k]
+        if kind == REPEAT:
+            blobs[k, :, :] = prev[k, :, :]
+        elif kind == BLACK_AND_WHITE:
+            for s in range(g.SLOT_ROBOTS):
+                blobs[k, s, :] = 0.0
+        elif kind == SNOW:
+            for s in range(g.N_SLOTS):
+                blobs[k, s, g.AREA] *= 1.0 - density
+                if blobs[k, s, g.AREA] < g.MIN_AREA:
+                    blobs[k, s, :] = 0.0

@@ -1,0 +1,237 @@
+"""One step of sight for a group of robots: camera -> link noise -> tracker blobs -> states.
+
+:class:`Sight` owns everything per robot that vision keeps between frames: the video
+link's state, the last delivered frame (for repeats and for ``render()`` insets) and the
+lost-left/right memory of the states. It runs one of two paths, with the same noise:
+
+* ``"geometric"``: the blobs are computed analytically (:func:`geometry.all_blobs`);
+* ``"pixels"``: every camera is rendered (:func:`camera.render_stack`), corrupted, and
+  tracked by the OpenCV colour tracker (:class:`tracker.ColourTracker`).
+
+All robots of the group are handled in one pass per step (one numba call per stage).
+Attackers carry the wide-lens perspective camera, goalies the omnidirectional mirror.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from robocup97.field import Colour, Role, Side, VisionLink, World
+from robocup97.vision import geometry as g
+from robocup97.vision import noise as nz
+from robocup97.vision import states as st
+from robocup97.vision.camera import (
+    ATTACKER_CAMERA,
+    GOALIE_CAMERA,
+    PALETTE,
+    OmniCamera,
+    PerspectiveCamera,
+    Scene,
+    lighting_gain,
+    render_stack,
+    robot_table,
+)
+from robocup97.vision.tracker import BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, ColourTracker
+from robocup97.world.snapshot import HEADING, Snapshot, X, Y
+
+VISION_PATHS: tuple[str, ...] = ("geometric", "pixels")
+
+
+class Sight:
+    """Vision of robots ``robots`` (world indices) of a match; see the module docstring."""
+
+    def __init__(
+        self,
+        specs: Sequence,
+        robots: Sequence[int],
+        world: World,
+        noise: str | nz.NoiseProfile = "clean",
+        path: str = "geometric",
+        perspective: PerspectiveCamera = ATTACKER_CAMERA,
+        mirror: OmniCamera = GOALIE_CAMERA,
+    ) -> None:
+        if path not in VISION_PATHS:
+            raise ValueError(f"vision_path must be one of {', '.join(VISION_PATHS)}, got {path!r}")
+        self.path = path
+        self.specs = tuple(specs)
+        self.robots = np.array(robots, dtype=np.int64)
+        self.world = world
+        self.profile = nz.profile(noise)
+        self.perspective, self.mirror = perspective, mirror
+        self.tracker = ColourTracker(perspective=perspective, mirror=mirror)
+        mine = [self.specs[i] for i in self.robots]
+        self.omni = np.array([s.role is Role.GOALIE for s in mine], dtype=np.bool_)
+        self.remote = np.array([s.vision is VisionLink.REMOTE for s in mine], dtype=np.bool_)
+        self._offset = np.array(
+            [mirror.forward_offset if o else perspective.forward_offset for o in self.omni]
+        )
+        self._height = np.array([s.camera_height for s in mine])
+        self._table = robot_table(np.zeros((len(self.specs), 6)), self.specs)
+        n = len(self.robots)
+        # Stack layout: one band per robot, a separator row after each.
+        self.rows = np.array([mirror.size if o else perspective.height for o in self.omni], dtype=np.int64)
+        self.cols = np.array([mirror.size if o else perspective.width for o in self.omni], dtype=np.int64)
+        self.row0 = np.concatenate([[0], np.cumsum(self.rows + 1)[:-1]]).astype(np.int64)
+        width = int(self.cols.max()) if n else 1
+        height = int((self.rows + 1).sum()) if n else 1
+        self.stack = np.zeros((height, width, 3), np.uint8)
+        self.prev_stack = np.zeros_like(self.stack)
+        self._p_tab = perspective.rays.kernel_args()
+        self._o_tab = mirror.rays.kernel_args()
+        self._scene = Scene.of(world).kernel_args()
+        self._persp = (perspective.focal, perspective.centre_u, perspective.horizon_v,
+                       float(perspective.width), float(perspective.height))  # fmt: skip
+        self._mirror = (mirror.radius, mirror.elevation_min, mirror.elevation_max)
+        self.blobs = np.zeros((n, g.N_SLOTS, g.BLOB_SIZE))
+        self.prev_blobs = np.zeros_like(self.blobs)
+        self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
+        self.memory = np.tile(np.array(st.FRESH_MEMORY, np.int64), (n, 1))
+        self.kinds = np.zeros(n, np.int64)
+        self._cams = np.zeros((n, 6))
+        self._cams[:, 3] = self.robots
+        self._cams[:, 4] = self.omni
+        self._cams[:, 2] = self._height
+        self._target_cls = np.zeros(n, np.int64)
+        self._own_cls = np.zeros(n, np.int64)
+        depth = self.profile.lighting.depth
+        field = world.field
+        # Lighting on the fast path: a goal (fixed in place) and the ball (wherever it is)
+        # are seen only if their lit colour still passes the tracker's thresholds.
+        goal_gain = lighting_gain(field.half_length, 0.0, depth, field.half_length, field.half_width)
+        self._goal_visible = {
+            Side.BLUE: self.tracker.classify_rgb(np.array(Colour.BLUE_GOAL.value) * goal_gain) == BLUE_CLASS,
+            Side.YELLOW: self.tracker.classify_rgb(np.array(Colour.YELLOW_GOAL.value) * goal_gain)
+            == YELLOW_CLASS,
+        }
+        self.link: nz.LinkChannel | None = None
+        self._snow_rng: np.random.Generator | None = None
+        self.snapshot: Snapshot | None = None
+
+    @property
+    def scales(self) -> tuple[float, float]:
+        """Pixels per radian of the perspective and mirror cameras (for :func:`states.blob_size`)."""
+        return self.perspective.focal, self.mirror.pixels_per_radian
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Forget every frame and memory; the link and snow draw from children of ``rng``."""
+        link_seq, snow_seq = np.random.SeedSequence(int(rng.integers(2**63))).spawn(2)
+        self.link = nz.LinkChannel(self.profile.link, self.remote, np.random.default_rng(link_seq))
+        self._snow_rng = np.random.default_rng(snow_seq)
+        self.memory[:] = np.array(st.FRESH_MEMORY, np.int64)
+        self.blobs[:] = 0.0
+        self.prev_blobs[:] = 0.0
+        self.stack[:] = 0
+        self.prev_stack[:] = 0
+        self.snapshot = None
+
+    @property
+    def corrupted_frames(self) -> np.ndarray:
+        """Frames corrupted so far per robot (since the last reset)."""
+        return (
+            self.link.corrupted_frames.copy()
+            if self.link is not None
+            else np.zeros(len(self.robots), np.int64)
+        )
+
+    def step(self, snapshot: Snapshot) -> None:
+        """See one frame: updates :attr:`blobs`, :attr:`states`, :attr:`kinds` (and :attr:`stack`)."""
+        if self.link is None:
+            raise RuntimeError("Sight.step called before reset(rng)")
+        self.snapshot = snapshot
+        self._prepare(snapshot)
+        self.kinds = self.link.step()
+        if self.path == "pixels":
+            self._see_pixels(snapshot)
+        else:
+            self._see_geometric(snapshot)
+        st.all_substates(self.blobs, self.omni, *self.scales, self.memory, self.states)
+        self.prev_blobs[:] = self.blobs
+
+    # --- the stages ------------------------------------------------------------------------
+
+    def _prepare(self, snapshot: Snapshot) -> None:
+        r = snapshot.robots
+        self._table[:, :3] = r[:, [X, Y, HEADING]]
+        i = self.robots
+        heading = r[i, HEADING]
+        self._cams[:, 0] = r[i, X] + self._offset * np.cos(heading)
+        self._cams[:, 1] = r[i, Y] + self._offset * np.sin(heading)
+        hl = self.world.field.half_length
+        for k, robot in enumerate(i):
+            side = snapshot.target_goal(int(robot))
+            self._cams[k, 5] = side.sign * hl
+            self._target_cls[k] = BLUE_CLASS if side is Side.BLUE else YELLOW_CLASS
+            self._own_cls[k] = YELLOW_CLASS if side is Side.BLUE else BLUE_CLASS
+
+    def _see_geometric(self, snapshot: Snapshot) -> None:
+        w = self.world
+        bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
+        g.all_blobs(
+            self._cams, self._table, bx, by, w.ball.radius, w.field.goal_width / 2.0, w.field.goal_height,
+            w.field.half_length, self._persp, self._mirror, self.blobs,
+        )  # fmt: skip
+        depth = self.profile.lighting.depth
+        if depth > 0.0:
+            f = w.field
+            gain = lighting_gain(bx, by, depth, f.half_length, f.half_width)
+            if self.tracker.classify_rgb(np.array(Colour.BALL.value) * gain) != BALL_CLASS:
+                self.blobs[:, g.SLOT_BALL] = 0.0
+            for k, robot in enumerate(self.robots):
+                target = snapshot.target_goal(int(robot))
+                if not self._goal_visible[target]:
+                    self.blobs[k, g.SLOT_TARGET] = 0.0
+                if not self._goal_visible[target.other]:
+                    self.blobs[k, g.SLOT_OWN] = 0.0
+        nz.corrupt_blobs(self.blobs, self.prev_blobs, self.kinds, self.profile.link.snow_density)
+
+    def render(self, snapshot: Snapshot) -> None:
+        """Draw every robot's camera into :attr:`stack` (lit, before link noise)."""
+        w = self.world
+        bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
+        render_stack(
+            self.stack, self.row0, self.omni, self._p_tab, self._o_tab, self._cams, self._table, self._scene,
+            bx, by, w.ball.radius, PALETTE, self.profile.lighting.depth,
+        )  # fmt: skip
+
+    def _corrupt_stack(self) -> None:
+        snow = np.zeros((1, 1))
+        if (self.kinds == nz.SNOW).any():
+            snow = self._snow_rng.random(self.stack.shape[:2])
+        nz.corrupt_stack(
+            self.stack, self.prev_stack, self.row0, self.rows, self.cols, self.kinds, snow,
+            self.profile.link.snow_density,
+        )  # fmt: skip
+
+    def _see_pixels(self, snapshot: Snapshot) -> None:
+        self.render(snapshot)
+        self._corrupt_stack()
+        self.tracker.track_stack(
+            self.stack,
+            self.row0,
+            self.rows,
+            self.cols,
+            self.omni,
+            self._target_cls,
+            self._own_cls,
+            self.blobs,
+        )
+        self.prev_stack[:] = self.stack
+
+    def images(self) -> list[np.ndarray]:
+        """The last delivered (post-noise) image of each robot (copies).
+
+        On the geometric path nothing is drawn while playing, so the current frame is
+        rendered here (for ``render()``) and given the same link effect, with its own
+        snow draw so that looking does not change the match.
+        """
+        if self.path != "pixels" and self.snapshot is not None:
+            self.render(self.snapshot)
+            snow = np.random.default_rng(self.snapshot.step).random(self.stack.shape[:2])
+            kinds = np.where(self.kinds == nz.REPEAT, nz.CLEAN_FRAME, self.kinds)
+            nz.corrupt_stack(
+                self.stack, self.prev_stack, self.row0, self.rows, self.cols, kinds, snow,
+                self.profile.link.snow_density,
+            )  # fmt: skip
+        return [self.stack[r : r + h, :c].copy() for r, h, c in zip(self.row0, self.rows, self.cols)]

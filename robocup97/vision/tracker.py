@@ -1,0 +1,268 @@
+"""The colour tracker: camera images -> colour regions -> blobs (the Fujitsu tracking board's job).
+
+Pixels are classified by thresholds in HSV (OpenCV units), the colour space in which
+uneven lighting mostly moves the *value* and leaves hue alone: red ball, blue goal,
+yellow goal, black robots. The HSV test is evaluated by OpenCV once, at start-up, over
+a 64-level-per-channel RGB cube, giving a lookup table; every frame then costs one
+table look-up per pixel. Regions are found with OpenCV's connected components (8-way)
+over the mask of all tracked colours; a region's pixels of one colour form a blob
+(so a ball in front of a robot and the robot stay two blobs). Per robot image the
+tracker keeps the largest ball region, the largest region of each goal colour and the
+three largest black regions, and reports them in the blob layout of
+:mod:`robocup97.vision.geometry` (the geometric fast path reports the same layout).
+
+Several robots' images are tracked in one pass: they are stacked into one tall image,
+one band per robot with a separator row between bands (so no region joins two robots).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import cv2
+import numpy as np
+from numba import njit
+
+from robocup97.vision import geometry as g
+from robocup97.vision.camera import OmniCamera, PerspectiveCamera
+
+NONE_CLASS, BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, BLACK_CLASS = range(5)
+N_CLASSES = 5
+#: Bits per RGB channel of the lookup table (64 levels: 4-value steps).
+LUT_BITS = 6
+
+
+@dataclass(frozen=True)
+class ColourThresholds:
+    """HSV ranges of the tracked colours, in OpenCV units (H 0-179, S and V 0-255). All L.
+
+    The ball's hue range wraps through 0 (red). ``*_min_v`` is where uneven lighting
+    makes a colour fail: the ball at about 45 % of full light, the goals at about 45 %.
+    """
+
+    ball_hue: tuple[int, int] = (172, 8)
+    ball_min_s: int = 110
+    ball_min_v: int = 100
+    blue_hue: tuple[int, int] = (100, 130)
+    yellow_hue: tuple[int, int] = (18, 35)
+    goal_min_s: int = 110
+    goal_min_v: int = 90
+    black_max_v: int = 36
+
+    def classify_hsv(self, hsv: np.ndarray) -> np.ndarray:
+        """Class id of each HSV pixel (``(..., 3)`` uint8) as uint8."""
+        h, s, v = (hsv[..., i].astype(np.int32) for i in range(3))
+        lo, hi = self.ball_hue
+        ball_hue = (h >= lo) | (h <= hi) if lo > hi else (h >= lo) & (h <= hi)
+        out = np.zeros(h.shape, np.uint8)
+        out[v <= self.black_max_v] = BLACK_CLASS
+        goal_ok = (s >= self.goal_min_s) & (v >= self.goal_min_v)
+        out[goal_ok & (h >= self.blue_hue[0]) & (h <= self.blue_hue[1])] = BLUE_CLASS
+        out[goal_ok & (h >= self.yellow_hue[0]) & (h <= self.yellow_hue[1])] = YELLOW_CLASS
+        out[ball_hue & (s >= self.ball_min_s) & (v >= self.ball_min_v)] = BALL_CLASS
+        return out
+
+
+@njit(cache=True)
+def lut_index(r, g_, b):
+    shift = 8 - LUT_BITS
+    return ((r >> shift) << (2 * LUT_BITS)) | ((g_ >> shift) << LUT_BITS) | (b >> shift)
+
+
+@njit(cache=True)
+def classify_stack(stack, lut, cls, mask):
+    """Class id (``cls``) and tracked-colour mask (``mask``, 0/255) of every pixel of ``stack``."""
+    for r in range(stack.shape[0]):
+        for c in range(stack.shape[1]):
+            k = lut[lut_index(np.int64(stack[r, c, 0]), np.int64(stack[r, c, 1]), np.int64(stack[r, c, 2]))]
+            cls[r, c] = k
+            mask[r, c] = 255 if k != 0 else 0
+
+
+@njit(cache=True)
+def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, persp, mirror, out):
+    """Blobs of every robot band of a labelled stack, into ``out`` (n, 6, 13).
+
+    ``labels`` are OpenCV's connected-component labels of the tracked-colour mask and
+    ``cls`` the class of each pixel; robot ``k`` owns rows ``row0[k]`` to
+    ``row0[k] + rows[k]`` and columns ``0..cols[k]``. ``persp`` = (f, u0, v_horizon),
+    ``mirror`` = (radius, elevation_min, elevation_max).
+    """
+    f, u0, vh = persp
+    radius, emin, emax = mirror
+    nk = n_labels * N_CLASSES
+    count = np.zeros(nk, np.int64)
+    minx = np.full(nk, 1 << 30, np.int64)
+    maxx = np.full(nk, -1, np.int64)
+    miny = np.full(nk, 1 << 30, np.int64)
+    maxy = np.full(nk, -1, np.int64)
+    sumx = np.zeros(nk)
+    sumy = np.zeros(nk)
+    owner = np.full(nk, -1, np.int64)
+    n = row0.shape[0]
+    for k in range(n):
+        for r in range(rows[k]):
+            y = row0[k] + r
+            for x in range(cols[k]):
+                lab = labels[y, x]
+                if lab == 0:
+                    continue
+                key = lab * N_CLASSES + cls[y, x]
+                count[key] += 1
+                minx[key] = min(minx[key], x)
+                maxx[key] = max(maxx[key], x)
+                miny[key] = min(miny[key], r)
+                maxy[key] = max(maxy[key], r)
+                sumx[key] += x
+                sumy[key] += r
+                owner[key] = k
+    # Largest region per robot and slot.
+    best = np.full((n, g.N_SLOTS), -1, np.int64)
+    for key in range(N_CLASSES, nk):
+        k = owner[key]
+        if k < 0 or count[key] < g.MIN_AREA:
+            continue
+        c = key % N_CLASSES
+        if c == BALL_CLASS:
+            slots = (g.SLOT_BALL, g.SLOT_BALL)
+        elif c == target_cls[k]:
+            slots = (g.SLOT_TARGET, g.SLOT_TARGET)
+        elif c == own_cls[k]:
+            slots = (g.SLOT_OWN, g.SLOT_OWN)
+        elif c == BLACK_CLASS:
+            slots = (g.SLOT_ROBOTS, g.N_SLOTS - 1)
+        else:
+            continue
+        # Insert into the slot range, keeping it sorted by count (largest first).
+        cand = key
+        for s in range(slots[0], slots[1] + 1):
+            cur = best[k, s]
+            if cur < 0 or count[cand] > count[cur]:
+                best[k, s] = cand
+                cand = cur
+                if cand < 0:
+                    break
+    for k in range(n):
+        for s in range(g.N_SLOTS):
+            o = out[k, s]
+            for q in range(g.BLOB_SIZE):
+                o[q] = 0.0
+            key = best[k, s]
+            if key < 0:
+                continue
+            lab, c = key // N_CLASSES, key % N_CLASSES
+            x0, x1, y0, y1 = minx[key], maxx[key] + 1, miny[key], maxy[key] + 1
+            o[g.SEEN] = 1.0
+            o[g.X0], o[g.X1], o[g.Y0], o[g.Y1] = x0, x1, y0, y1
+            o[g.AREA] = count[key]
+            if omni[k]:
+                cx, cy = sumx[key] / count[key] + 0.5, sumy[key] / count[key] + 0.5
+                o[g.CX], o[g.CY] = cx, cy
+                bc, ec = g.omni_direction(cx, cy, radius, emin, emax)
+                o[g.BEARING], o[g.ELEVATION] = bc, ec
+                rc = max(math.hypot(cx - radius, cy - radius), 1.0)
+                # Radial extent per bearing bin of about one pixel at the centroid radius.
+                nb = 256
+                lo_r = np.full(nb, 1e18)
+                hi_r = np.full(nb, -1e18)
+                bmin, bmax = nb, -1
+                for r in range(y0, y1):
+                    yy = row0[k] + r
+                    for x in range(x0, x1):
+                        if labels[yy, x] != lab or cls[yy, x] != c:
+                            continue
+                        dx, dy = x + 0.5 - radius, r + 0.5 - radius
+                        rel = math.atan2(-dx, -dy) - bc
+                        rel = math.atan2(math.sin(rel), math.cos(rel))
+                        b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
+                        rho = math.hypot(dx, dy)
+                        lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
+                        bmin, bmax = min(bmin, b), max(bmax, b)
+                span = 0.0
+                for b in range(bmin, bmax + 1):
+                    if hi_r[b] >= lo_r[b]:
+                        span = max(span, hi_r[b] - lo_r[b] + 1.0)
+                o[g.SPAN] = span
+                o[g.LEFT_H] = hi_r[bmax] - lo_r[bmax] + 1.0
+                o[g.RIGHT_H] = hi_r[bmin] - lo_r[bmin] + 1.0
+            else:
+                o[g.CX], o[g.CY] = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+                o[g.BEARING], o[g.ELEVATION] = g.persp_direction(o[g.CX], o[g.CY], f, u0, vh)
+                hl_, hr_ = 0, 0
+                for r in range(y0, y1):
+                    yy = row0[k] + r
+                    if labels[yy, x0] == lab and cls[yy, x0] == c:
+                        hl_ += 1
+                    if labels[yy, x1 - 1] == lab and cls[yy, x1 - 1] == c:
+                        hr_ += 1
+                o[g.LEFT_H], o[g.RIGHT_H] = hl_, hr_
+                o[g.SPAN] = max(y1 - y0, x1 - x0) if s == g.SLOT_BALL else y1 - y0
+
+
+class ColourTracker:
+    """HSV colour tracker over stacked robot images (see the module docstring)."""
+
+    def __init__(
+        self,
+        thresholds: ColourThresholds | None = None,
+        perspective: PerspectiveCamera | None = None,
+        mirror: OmniCamera | None = None,
+    ) -> None:
+        from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA
+
+        self.thresholds = thresholds or ColourThresholds()
+        self.perspective = perspective or ATTACKER_CAMERA
+        self.mirror = mirror or GOALIE_CAMERA
+        p, m = self.perspective, self.mirror
+        self._persp = (p.focal, p.centre_u, p.horizon_v)
+        self._mirror = (m.radius, m.elevation_min, m.elevation_max)
+
+    @cached_property
+    def lut(self) -> np.ndarray:
+        """Class id of every 6-bit-per-channel RGB colour, from OpenCV's HSV conversion."""
+        levels = (np.arange(1 << LUT_BITS) << (8 - LUT_BITS)) + (1 << (7 - LUT_BITS))
+        r, g_, b = np.meshgrid(levels, levels, levels, indexing="ij")
+        rgb = np.stack([r, g_, b], axis=-1).reshape(-1, 1, 3).astype(np.uint8)
+        hsv = cv2.cvtColor(rgb, cv2.COLOR_RGB2HSV)
+        return np.ascontiguousarray(self.thresholds.classify_hsv(hsv).reshape(-1))
+
+    def classify_rgb(self, rgb: tuple[float, float, float]) -> int:
+        """Class id the tracker gives one RGB colour (used to apply lighting to the fast path)."""
+        r, g_, b = (int(min(max(round(v), 0), 255)) for v in rgb)
+        return int(self.lut[lut_index(r, g_, b)])
+
+    def track_stack(
+        self,
+        stack: np.ndarray,
+        row0: np.ndarray,
+        rows: np.ndarray,
+        cols: np.ndarray,
+        omni: np.ndarray,
+        target_cls: np.ndarray,
+        own_cls: np.ndarray,
+        out: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """Blobs ``(n, 6, 13)`` of the ``n`` robot bands of an RGB ``stack`` (uint8 ``(R, C, 3)``)."""
+        cls = np.empty(stack.shape[:2], np.uint8)
+        mask = np.empty(stack.shape[:2], np.uint8)
+        classify_stack(stack, self.lut, cls, mask)
+        n_labels, labels = cv2.connectedComponents(mask, connectivity=8, ltype=cv2.CV_32S)
+        if out is None:
+            out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
+        blob_stats(
+            labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, self._persp, self._mirror, out
+        )
+        return out
+
+    def track(self, image: np.ndarray, omni: bool, target_cls: int, own_cls: int) -> np.ndarray:
+        """Blobs ``(6, 13)`` of one RGB image (uint8 ``(H, W, 3)``)."""
+        if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+            raise ValueError(f"track: image must be uint8 (H, W, 3), got {image.dtype} {image.shape}")
+        h, w = image.shape[:2]
+        out = self.track_stack(
+            np.ascontiguousarray(image), np.array([0]), np.array([h]), np.array([w]), np.array([omni]),
+            np.array([target_cls]), np.array([own_cls]),
+        )  # fmt: skip
+        return out[0]
