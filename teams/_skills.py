@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from robocup97.field import STEP_SECONDS, WORLD, Drive, RobotSpec
+from robocup97.field import STEP_SECONDS, WORLD, Drive, RobotSpec, Role
 from robocup97.teams import Team
 from robocup97.world.drive import PWS_PRIMITIVES
 
@@ -39,12 +39,17 @@ class GoalSighting:
     """A goal seen by a robot: its mouth's centre and both posts, robot frame.
 
     ``north``/``south`` are the posts at ``+y``/``-y`` of the attacking frame (the
-    frame in which the goal the team attacks lies at ``+x``).
+    frame in which the goal the team attacks lies at ``+x``); None when the camera
+    does not see both (the goal cut by the image edge).
     """
 
     centre: Point
-    north: Point
-    south: Point
+    north: Point | None
+    south: Point | None
+
+    @property
+    def complete(self) -> bool:
+        return self.north is not None and self.south is not None
 
 
 @dataclass(slots=True)
@@ -54,16 +59,14 @@ class View:
     ball: Point | None = None
     goal: GoalSighting | None = None
     own_goal: GoalSighting | None = None
-    opponent: Point | None = None
-    teammate: Point | None = None
-    #: True when the frame was corrupted on the link (nothing could be seen).
-    corrupted: bool = False
+    #: The largest black region: a robot of either team (all 1997 robots were black).
+    robot: Point | None = None
 
 
 class Eyes:
-    """Turns one robot's observation into a :class:`View`."""
+    """Turns a team's five observations into five :class:`View` s."""
 
-    def see(self, observation: object) -> View:
+    def see_all(self, observations: Sequence[Any]) -> list[View]:
         raise NotImplementedError
 
 
@@ -207,7 +210,8 @@ class Odometry:
 
     def fix(self, view: View) -> None:
         """Take a fix from the nearer goal in view (its posts are the sharper landmark)."""
-        goal, own = view.goal, view.own_goal
+        goal = view.goal if view.goal is not None and view.goal.complete else None
+        own = view.own_goal if view.own_goal is not None and view.own_goal.complete else None
         if goal is not None and (own is None or distance(goal.centre) <= distance(own.centre)):
             self.pose = pose_from_goal(goal, target=True)
         elif own is not None:
@@ -273,11 +277,17 @@ OMNIDIRECTIONAL = CameraModel(field_of_view=TAU, max_range=5.0)
 
 class TruthEyes(Eyes):
     """Views from the ``truth`` observation (see :data:`robocup97.observations.TRUTH_LAYOUT`),
-    masked to what ``camera`` could see. For development and tests only."""
+    masked to what each robot's ``camera`` could see. For development and tests only."""
 
-    def __init__(self, camera: CameraModel = WIDE_LENS) -> None:
-        self.half_fov = camera.field_of_view / 2.0
-        self.max_range = camera.max_range
+    def __init__(self, cameras: Sequence[CameraModel]) -> None:
+        self.cameras = tuple(cameras)
+
+    def see_all(self, observations: Sequence[Any]) -> list[View]:
+        out = []
+        for camera, observation in zip(self.cameras, observations, strict=True):
+            self.half_fov, self.max_range = camera.field_of_view / 2.0, camera.max_range
+            out.append(self.see(observation))
+        return out
 
     def _visible(self, p: Point) -> bool:
         return distance(p) <= self.max_range and abs(bearing(p)) <= self.half_fov
@@ -296,8 +306,7 @@ class TruthEyes(Eyes):
         view.ball = ball if self._visible(ball) else None
         view.goal = self._goal(pose, HALF_LENGTH, HALF_GOAL)
         view.own_goal = self._goal(pose, -HALF_LENGTH, HALF_GOAL)
-        view.teammate = self._nearest(pose, o, 11, 4)
-        view.opponent = self._nearest(pose, o, 27, 5)
+        view.robot = self._nearest(pose, o, 11, 9)
         return view
 
     def _nearest(self, pose: tuple[float, float, float], o: list[float], start: int, n: int) -> Point | None:
@@ -321,8 +330,7 @@ class Brain:
     #: Set by subclasses that keep a pose estimate.
     odometry: Odometry | None = None
 
-    def __init__(self, eyes: Eyes) -> None:
-        self.eyes = eyes
+    def __init__(self) -> None:
         self.last: object = None
 
     def reset(self, rng: object) -> None:
@@ -339,12 +347,13 @@ class Brain:
     def decide(self, view: View, info: dict) -> object:
         raise NotImplementedError
 
-    def step(self, observation: object, info: dict, think: bool) -> object:
+    def step(self, view: View | None, info: dict) -> object:
+        """This frame's action; ``view`` is None on frames the team does not think on."""
         if info.get("events") and kickoff_in(info):
             self.on_kickoff()
-        if think or self.last is None:
-            view = self.eyes.see(observation)
-            if self.odometry is not None and not view.corrupted:
+        if view is not None or self.last is None:
+            view = view or View()
+            if self.odometry is not None:
                 self.odometry.fix(view)
             self.last = self.decide(view, info)
         if self.odometry is not None:
@@ -357,11 +366,15 @@ class BrainTeam(Team):
     robot decides on every ``think_every``-th frame and holds its action in between,
     like a slower on-board computer."""
 
+    #: The observation mode every robot of the team uses (``"blobs"``; ``"truth"`` to develop).
+    observation = "blobs"
+
     def __init__(self, think_every: int = 1) -> None:
         if not isinstance(think_every, int) or think_every < 1:
             raise ValueError(f"{type(self).__name__}: think_every must be an int >= 1, got {think_every!r}")
         self.think_every = think_every
         self.brains: list[Brain] = self.make_brains()
+        self.eyes = eyes_for(self.observation, self.lineup().robots)
         self._frame = 0
 
     def make_brains(self) -> list[Brain]:
@@ -375,7 +388,8 @@ class BrainTeam(Team):
     def act(self, observations: Sequence[Any], infos: Sequence[Mapping[str, Any]]) -> list[Any]:
         think = self._frame % self.think_every == 0
         self._frame += 1
-        return [b.step(o, i, think) for b, o, i in zip(self.brains, observations, infos, strict=True)]
+        views = self.eyes.see_all(observations) if think else (None,) * len(self.brains)
+        return [b.step(v, i) for b, v, i in zip(self.brains, views, infos, strict=True)]
 
 
 # --- shared robot skills -------------------------------------------------------------------
@@ -385,10 +399,8 @@ class Striker(Brain):
     """A PWS forward: drive behind the ball and push it at the goal when the goal is in
     view, else straight at the ball; with no ball in view, spin the way it was lost."""
 
-    def __init__(
-        self, eyes: Eyes, aim_cone: float = 0.35, offset: float = 0.35, line_up: float = 0.35
-    ) -> None:
-        super().__init__(eyes)
+    def __init__(self, aim_cone: float = 0.35, offset: float = 0.35, line_up: float = 0.35) -> None:
+        super().__init__()
         self.aim_cone, self.offset, self.line_up = aim_cone, offset, line_up
         self.memory = SearchMemory()
 
@@ -421,6 +433,9 @@ class KeeperSettings:
     speed: float = 1.0
 
 
+KEEPER_SETTINGS = KeeperSettings()
+
+
 class HolonomicKeeper(Brain):
     """A keeper on an omnidirectional drive: it faces the field and strafes along a line
     ``line_offset`` in front of its goal, following the ball's lateral position (or the
@@ -428,8 +443,8 @@ class HolonomicKeeper(Brain):
     comes within ``clear_radius``. Its pose comes from :class:`Odometry` with goal fixes;
     without one it turns on the spot to find a goal."""
 
-    def __init__(self, eyes: Eyes, spec: RobotSpec, settings: KeeperSettings = KeeperSettings()) -> None:
-        super().__init__(eyes)
+    def __init__(self, spec: RobotSpec, settings: KeeperSettings = KEEPER_SETTINGS) -> None:
+        super().__init__()
         self.settings = settings
         self.odometry = Odometry(spec)
         self.last_ball: tuple[float, float] | None = None
@@ -469,8 +484,18 @@ def _toward(p: Point, speed: float) -> tuple[float, float]:
     return p[0] / d * speed, p[1] / d * speed
 
 
-def eyes_for(mode: str, camera: CameraModel) -> Eyes:
-    """The eyes that read observation mode ``mode`` for a robot with ``camera``."""
+def has_mirror(spec: RobotSpec) -> bool:
+    """True for a robot that looks through the omnidirectional mirror: every goalie does,
+    attackers carry the wide lens (the rule of :class:`robocup97.vision.sight.Sight`)."""
+    return spec.role is Role.GOALIE
+
+
+def eyes_for(mode: str, robots: Sequence[RobotSpec]) -> Eyes:
+    """The eyes that read observation mode ``mode`` for a team of these robots."""
     if mode == "truth":
-        return TruthEyes(camera)
+        return TruthEyes([OMNIDIRECTIONAL if has_mirror(s) else WIDE_LENS for s in robots])
+    if mode == "blobs":
+        from robocup97_teams._eyes import BlobEyes
+
+        return BlobEyes([has_mirror(s) for s in robots], [s.camera_height for s in robots])
     raise ValueError(f"scripted teams read the 'truth' or 'blobs' modes, not {mode!r}")

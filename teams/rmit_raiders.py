@@ -17,17 +17,14 @@ import dataclasses
 import math
 
 from robocup97_teams._skills import (
-    WIDE_LENS,
     Brain,
     BrainTeam,
-    Eyes,
     HolonomicKeeper,
     KeeperSettings,
     View,
     bearing,
     clip,
     distance,
-    eyes_for,
     holonomic,
 )
 
@@ -46,8 +43,8 @@ class Swarmer(Brain):
     ``confusion`` episodes per minute it wanders off in a random direction for
     ``confusion_seconds``."""
 
-    def __init__(self, eyes: Eyes, speed: float, confusion: float, confusion_seconds: float) -> None:
-        super().__init__(eyes)
+    def __init__(self, speed: float, confusion: float, confusion_seconds: float) -> None:
+        super().__init__()
         self.speed = speed
         self.p_confused = confusion / 60.0 * STEP_SECONDS
         self.confused_steps = max(1, round(confusion_seconds / STEP_SECONDS))
@@ -94,7 +91,6 @@ class RmitRaiders(BrainTeam):
 
     name = "RMIT Raiders"
     colours = ((0, 51, 153), (230, 0, 0))
-    observation = "truth"
 
     def __init__(
         self,
@@ -117,11 +113,6 @@ class RmitRaiders(BrainTeam):
 
     def make_brains(self) -> list[Brain]:
         return [
-            HolonomicKeeper(eyes_for(self.observation, WIDE_LENS), OMNI_KEEPER, self.keeper),
-            *(
-                Swarmer(
-                    eyes_for(self.observation, WIDE_LENS), self.speed, self.confusion, self.confusion_seconds
-                )
-                for _ in range(4)
-            ),
+            HolonomicKeeper(OMNI_KEEPER, self.keeper),
+            *(Swarmer(self.speed, self.confusion, self.confusion_seconds) for _ in range(4)),
         ]

@@ -13,12 +13,9 @@ from __future__ import annotations
 import dataclasses
 
 from robocup97_teams._skills import (
-    WIDE_LENS,
     Brain,
     BrainTeam,
-    Eyes,
     View,
-    eyes_for,
     pws_primitive,
     steer_pws,
 )
@@ -39,17 +36,17 @@ class Reflexes(Brain):
     3. otherwise -> spin on the spot (always the same way).
     """
 
-    def __init__(self, eyes: Eyes, reach: float, aim_cone: float, bump: float = 0.45) -> None:
-        super().__init__(eyes)
+    def __init__(self, reach: float, aim_cone: float, bump: float = 0.45) -> None:
+        super().__init__()
         self.reach2, self.aim_cone, self.bump = reach * reach, aim_cone, bump
 
     def decide(self, view: View, info: dict) -> int:
         ball = view.ball
         if ball is not None and ball[0] * ball[0] + ball[1] * ball[1] < self.reach2:
             return pws_primitive(*steer_pws(ball, self.aim_cone))
-        for other in (view.opponent, view.teammate):
-            if other is not None and 0 < other[0] < self.bump and abs(other[1]) < 0.6 * other[0]:
-                return pws_primitive(-1.0, 0.5)
+        other = view.robot
+        if other is not None and 0 < other[0] < self.bump and abs(other[1]) < 0.6 * other[0]:
+            return pws_primitive(-1.0, 0.5)
         if ball is not None:  # seen but beyond reach (the goalkeeper): face it
             return (
                 pws_primitive(0.0, 1.0 if ball[1] > 0 else -1.0) if abs(ball[1]) > 0.3 * ball[0] else PWS_STOP
@@ -65,7 +62,6 @@ class SpiritOfBolivia(BrainTeam):
 
     name = "The Spirit of Bolivia"
     colours = ((0, 122, 51), (255, 215, 0))
-    observation = "truth"
 
     def __init__(self, keeper_reach: float = 1.0, aim_cone: float = 0.5, think_every: int = 1) -> None:
         self.keeper_reach, self.aim_cone = keeper_reach, aim_cone
@@ -76,4 +72,4 @@ class SpiritOfBolivia(BrainTeam):
 
     def make_brains(self) -> list[Brain]:
         reaches = [self.keeper_reach] + [float("inf")] * 4
-        return [Reflexes(eyes_for(self.observation, WIDE_LENS), r, self.aim_cone) for r in reaches]
+        return [Reflexes(r, self.aim_cone) for r in reaches]

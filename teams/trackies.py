@@ -20,17 +20,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from robocup97_teams._skills import (
     HALF_GOAL,
     HALF_LENGTH,
-    OMNIDIRECTIONAL,
     Brain,
-    TruthEyes,
-    bearing,
+    View,
     clip,
-    distance,
+    eyes_for,
+    kickoff_in,
     pose_from_goal,
     pws_primitive,
     steer_pws,
@@ -70,6 +70,11 @@ class GoalieRules:
     clear_steps: int = 60
     #: Steps it keeps its last action when it cannot see its own goal.
     blind_hold: int = 5
+    #: Further than this from its line (or beyond a post), it drives straight back.
+    return_distance: float = 0.35
+
+
+GOALIE_RULES = GoalieRules()
 
 
 class RuleGoalie(Brain):
@@ -84,34 +89,38 @@ class RuleGoalie(Brain):
        ``clear_radius`` of it and in front of the goal line, it turns to the ball and
        drives through it, until the ball is ``clear_distance`` out or ``clear_steps``
        have passed; then it returns to its line.
-    3. **Realign.** Its heading must run along the goal line with the side plate facing
+    3. **Return.** Further than ``return_distance`` from its line or beyond a post, it
+       turns to the nearest point of its line within the mouth and drives there.
+    4. **Realign.** Its heading must run along the goal line with the side plate facing
        the field; if it is off by more than ``realign``, it turns on the spot.
-    4. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
+    5. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
        goal line) to the point between the ball and the goal centre; when the ball comes
        at the goal faster than ``shot_speed`` it goes to where the ball will cross the
        line instead. Either target is kept within the goal mouth. It steers back onto
        the line as it moves and stops within ``deadband`` of the target.
     """
 
-    def __init__(self, eyes: object, rules: GoalieRules = GoalieRules()) -> None:
-        self.eyes, self.rules = eyes, rules
+    def __init__(self, rules: GoalieRules = GOALIE_RULES) -> None:
+        super().__init__()
+        self.rules = rules
         self.reset(None)
 
     def reset(self, rng: object) -> None:
+        super().reset(rng)
         self.last_ball: tuple[float, float] | None = None
         self.velocity = (0.0, 0.0)
         self.clearing = 0
         self.blind = 0
         self.last_action = PWS_STOP
 
-    def act(self, observation: object, info: dict) -> int:
-        action = self._decide(self.eyes.see(observation))
+    def decide(self, view: View, info: dict) -> int:
+        action = self._decide(view)
         self.last_action = action
         return action
 
-    def _decide(self, view: object) -> int:
+    def _decide(self, view: View) -> int:
         r = self.rules
-        if view.own_goal is None:
+        if view.own_goal is None or not view.own_goal.complete:
             self.blind += 1
             return self.last_action if self.blind <= r.blind_hold else PWS_STOP
         self.blind = 0
@@ -134,6 +143,10 @@ class RuleGoalie(Brain):
                     return pws_primitive(forward, turn)
         else:
             self.clearing = 0
+        # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
+        home_y = clip(y, -HALF_GOAL, HALF_GOAL)
+        if abs(x - line_x) > r.return_distance or abs(y - home_y) > r.return_distance:
+            return pws_primitive(*steer_pws(to_robot(pose, (line_x, home_y)), math.radians(30.0)))
         # Along the line with the plate (left flank) to the field: heading -90 degrees.
         error = wrap(heading + math.pi / 2.0)
         if abs(error) > r.realign:
@@ -174,44 +187,129 @@ class RuleGoalie(Brain):
         return clip(target, -HALF_GOAL, HALF_GOAL)
 
 
+#: Where the learning room writes the trained tables (``python -m robocup97.train``).
+DATA = Path(__file__).resolve().parent / "data"
+SHOOT_TABLE = "trackies_shoot.npz"
+AVOID_TABLE = "trackies_avoid.npz"
+
+
+class StandInShooter:
+    """A hand-written stand-in for the learned shooting policy, used only while
+    ``teams/data/`` holds no trained table (results then carry the mark
+    ``"stand-in attackers"``). It reads the same discrete state and answers with one
+    primitive per state, so it holds each primitive until the state changes too:
+
+    * ball in the centre third: both motors forward (push it); if the goal is seen to
+      one side, arc towards that side on one track;
+    * ball to the left (right): arc left (right) on one track, or spin when it is near;
+    * ball lost into the left (right): spin left (right); ball unseen: spin left;
+    * an opponent large and centred while the ball is not: arc away from it.
+    """
+
+    def reset(self, rng: object) -> None:
+        pass
+
+    def act(self, state_id: int, ball: int, goal: int, opponent: int) -> int:
+        if ball < 9:
+            side, size = divmod(ball, 3)
+            if side == 1:
+                goal_side = goal // 9 if goal < 27 else 1
+                if opponent < 9 and opponent // 3 == 1 and opponent % 3 == 2 and size < 2:
+                    return pws_primitive(1.0, 0.5)  # an opponent blocks the way: arc round it
+                return pws_primitive(1.0, {0: 0.5, 1: 0.0, 2: -0.5}[goal_side] if size == 2 else 0.0)
+            turn = 1.0 if side == 0 else -1.0
+            return pws_primitive(0.0 if size == 2 else 1.0, turn if size == 2 else 0.5 * turn)
+        if ball == 11:
+            return pws_primitive(0.0, -1.0)
+        return pws_primitive(0.0, 1.0)
+
+
+class LearnedAttacker:
+    """An attacker driven by Q-tables through the learning room's held-primitive controllers:
+    the shooting table, and the shoot-and-avoid table when an opponent is in view (if one is
+    shipped). ``state`` observations: ``[state_id, ball_sub, goal_sub, opponent_sub, occluded]``."""
+
+    def __init__(self, shoot: object | None, avoid: object | None) -> None:
+        from robocup97.learning.policy import HeldPrimitiveController
+
+        self.stand_in = StandInShooter() if shoot is None else None
+        self.shoot = HeldPrimitiveController(shoot) if shoot is not None else None
+        self.avoid = None
+        if avoid is not None:
+            from robocup97.learning.policy import ShootAvoidController
+
+            self.avoid = ShootAvoidController(avoid)
+        self.avoiding = False
+
+    def reset(self, rng: object) -> None:
+        for controller in (self.shoot, self.avoid):
+            if controller is not None:
+                controller.reset()
+        self.avoiding = False
+
+    def act(self, observation: np.ndarray, info: dict) -> int:
+        if info.get("events") and kickoff_in(info):
+            self.reset(None)
+        state_id, ball, goal, opponent, _ = observation.tolist()
+        if self.stand_in is not None:
+            return self.stand_in.act(state_id, ball, goal, opponent)
+        avoiding = self.avoid is not None and opponent < 9
+        if avoiding != self.avoiding:
+            # Switching behaviour is a state change: the new controller decides afresh.
+            (self.avoid if avoiding else self.shoot).reset()
+            self.avoiding = avoiding
+        if avoiding:
+            return self.avoid.act(state_id, opponent)
+        return self.shoot.act(state_id)
+
+
+def _table(name: str, state_space: str, data: Path) -> object | None:
+    path = data / name
+    if not path.is_file():
+        return None
+    from robocup97.learning.policy import load_table
+
+    return load_table(path, state_space=state_space)
+
+
 class Trackies(Team):
-    """Osaka "Trackies": robot 0 the rule-based goalie, robots 1-4 learned attackers."""
+    """Osaka "Trackies": robot 0 the rule-based goalie, robots 1-4 learned attackers.
+
+    Settings: ``goalie`` (:class:`GoalieRules`); ``data`` (folder of the Q-tables,
+    default ``teams/data``): ``trackies_shoot.npz`` (state space ``"shooting"``) and,
+    optionally, ``trackies_avoid.npz`` (``"shoot_avoid"``). Without a shooting table
+    the attackers run :class:`StandInShooter` and the results say so.
+    """
 
     name = "Trackies"
     colours = ((255, 255, 255), (200, 0, 0))
 
-    def __init__(self, goalie: GoalieRules = GoalieRules()) -> None:
+    def __init__(self, goalie: GoalieRules = GOALIE_RULES, data: str | Path = DATA) -> None:
         self.goalie_rules = goalie
-        self.brains = [RuleGoalie(TruthEyes(OMNIDIRECTIONAL), goalie)] + [
-            _StandInAttacker() for _ in range(4)
-        ]
+        data = Path(data)
+        shoot = _table(SHOOT_TABLE, "shooting", data)
+        avoid = _table(AVOID_TABLE, "shoot_avoid", data) if shoot is not None else None
+        self.learned = shoot is not None
+        self.goalie = RuleGoalie(goalie)
+        self.goalie_eyes = eyes_for("blobs", (GOALIE,))
+        self.attackers = [LearnedAttacker(shoot, avoid) for _ in range(4)]
 
     def lineup(self) -> Lineup:
-        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
 
     def reset(self, seed: int) -> None:
-        rngs = np.random.default_rng(seed).spawn(len(self.brains))
-        for brain, rng in zip(self.brains, rngs, strict=True):
-            brain.reset(rng)
+        rngs = np.random.default_rng(seed).spawn(5)
+        self.goalie.reset(rngs[0])
+        for attacker, rng in zip(self.attackers, rngs[1:], strict=True):
+            attacker.reset(rng)
 
     def act(self, observations, infos):
-        return [brain.act(o, i) for brain, o, i in zip(self.brains, observations, infos, strict=True)]
+        view = self.goalie_eyes.see_all(observations[:1])[0]
+        actions = [self.goalie.step(view, infos[0])]
+        for attacker, observation, info in zip(self.attackers, observations[1:], infos[1:], strict=True):
+            actions.append(attacker.act(observation, info))
+        return actions
 
     @property
     def marks(self) -> tuple[str, ...]:
-        return ("stand-in attackers",)
-
-
-class _StandInAttacker(Brain):
-    def __init__(self) -> None:
-        self.eyes = TruthEyes()
-
-    def act(self, observation: object, info: dict) -> int:
-        view = self.eyes.see(observation)
-        if view.ball is None:
-            return pws_primitive(0.0, 1.0)
-        f, t = steer_pws(view.ball, 0.4)
-        return pws_primitive(f, t)
-
-
-__all__ = ["GoalieRules", "RuleGoalie", "Trackies", "bearing", "distance"]
+        return () if self.learned else ("stand-in attackers",)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
-from robocup97_teams._skills import WIDE_LENS, Brain, BrainTeam, Eyes, Striker, View, eyes_for, pws_primitive
+from robocup97_teams._skills import Brain, BrainTeam, Striker, View, pws_primitive
 
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
@@ -42,8 +42,8 @@ class Guard(Brain):
     within ``reach`` for ``burst`` frames, then back up the same number of frames (dead
     reckoning by counting: the least sophisticated way home)."""
 
-    def __init__(self, eyes: Eyes, settings: GuardSettings) -> None:
-        super().__init__(eyes)
+    def __init__(self, settings: GuardSettings) -> None:
+        super().__init__()
         self.settings = settings
         self.rushing = self.backing = 0
 
@@ -88,7 +88,6 @@ class UscDreamteam(BrainTeam):
 
     name = "USC Dreamteam"
     colours = ((153, 0, 0), (255, 204, 0))
-    observation = "truth"
 
     def __init__(
         self,
@@ -104,11 +103,8 @@ class UscDreamteam(BrainTeam):
         return Lineup(self.name, (KEEPER_TRUCK,) + (TRUCK,) * 4, (self.observation,) * 5)
 
     def make_brains(self) -> list[Brain]:
-        def eyes() -> Eyes:
-            return eyes_for(self.observation, WIDE_LENS)
-
         return [
-            Guard(eyes(), self.keeper),
-            Guard(eyes(), self.defender),
-            *(Striker(eyes(), aim_cone=self.aim_cone) for _ in range(3)),
+            Guard(self.keeper),
+            Guard(self.defender),
+            *(Striker(aim_cone=self.aim_cone) for _ in range(3)),
         ]

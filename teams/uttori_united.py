@@ -21,10 +21,8 @@ import math
 
 from robocup97_teams._skills import (
     HALF_LENGTH,
-    WIDE_LENS,
     Brain,
     BrainTeam,
-    Eyes,
     HolonomicKeeper,
     KeeperSettings,
     Odometry,
@@ -33,7 +31,6 @@ from robocup97_teams._skills import (
     bearing,
     clip,
     distance,
-    eyes_for,
     holonomic,
     to_robot,
     to_world,
@@ -58,12 +55,11 @@ class Orbiter(Brain):
 
     def __init__(
         self,
-        eyes: Eyes,
         speed: float,
         offset: float = 0.4,
         zone: tuple[float, float, float] | None = None,
     ) -> None:
-        super().__init__(eyes)
+        super().__init__()
         self.odometry = Odometry(UTTORI_ROBOT)
         self.speed, self.offset, self.zone = speed, offset, zone
 
@@ -112,7 +108,6 @@ class UttoriUnited(BrainTeam):
 
     name = "UTTORI United"
     colours = ((255, 140, 0), (0, 0, 128))
-    observation = "truth"
 
     def __init__(
         self,
@@ -128,13 +123,10 @@ class UttoriUnited(BrainTeam):
         return Lineup(self.name, (UTTORI_KEEPER,) + (UTTORI_ROBOT,) * 4, (self.observation,) * 5)
 
     def make_brains(self) -> list[Brain]:
-        def eyes() -> Eyes:
-            return eyes_for(self.observation, WIDE_LENS)
-
         spots = ((-2.4, 0.9), (-2.4, -0.9))
         return [
-            HolonomicKeeper(eyes(), UTTORI_KEEPER, self.keeper),
-            *(Orbiter(eyes(), self.speed, zone=(x, y, self.zone_radius)) for x, y in spots),
-            Orbiter(eyes(), self.speed),
-            Orbiter(eyes(), self.speed),
+            HolonomicKeeper(UTTORI_KEEPER, self.keeper),
+            *(Orbiter(self.speed, zone=(x, y, self.zone_radius)) for x, y in spots),
+            Orbiter(self.speed),
+            Orbiter(self.speed),
         ]
