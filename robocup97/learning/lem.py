@@ -45,7 +45,7 @@ class LemCriterion:
     #: Steps between two looks at the Q-values (also the resolution of the learning curve).
     window: int = 50_000
     #: Smoothed relative change of Sigma max Q per window below which the set counts as learnt.
-    tolerance: float = 0.05
+    tolerance: float = 0.03
     #: Windows of the moving average of the relative change.
     smoothing: int = 4
     #: Fewest steps spent on a set before switching away from it.

@@ -36,16 +36,16 @@ class LearningSettings:
     #: Discount per action (H: "we set the value at slightly less than 1 (gamma = 0.8)").
     gamma: float = 0.8
     #: Learning rate alpha of equation (2).
-    alpha: float = 0.25
+    alpha: float = 0.1
     #: epsilon-greedy exploration: probability of a uniformly random primitive.
-    epsilon: float = 0.2
+    epsilon: float = 0.1
     #: Boltzmann exploration instead when > 0 (temperature in units of Q).
     temperature: float = 0.0
     #: Longest a primitive is held without a state change (steps; 90 = 3 s) before it
     #: counts as a transition into the same state.
     max_hold_steps: int = 90
-    #: Longest training episode (steps; 900 = 30 s) before the robot is placed again.
-    episode_steps: int = 900
+    #: Longest training episode (steps; 450 = 15 s) before the robot is placed again.
+    episode_steps: int = 450
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.gamma < 1.0:

@@ -66,3 +66,23 @@ def goal_set(goal_sub: int) -> int:
 def start_sets(n_states: int = SHOOTING_STATES) -> np.ndarray:
     """:func:`goal_set` of every shooting state id (``state_id % GOAL_STATES`` is its goal substate)."""
     return np.array([goal_set(s % GOAL_STATES) for s in range(n_states)], dtype=np.int64)
+
+
+def state_fingerprint() -> str:
+    """A short hash of the source that defines the states (vision kernels, camera, field numbers).
+
+    Stored in every table's metadata: a table learnt on other state definitions can be
+    recognised (its rows would mean different situations).
+    """
+    import hashlib
+    import inspect
+
+    import robocup97.field
+    import robocup97.vision.camera
+    import robocup97.vision.geometry
+    import robocup97.vision.states
+
+    digest = hashlib.sha256()
+    for module in (robocup97.field, robocup97.vision.camera, robocup97.vision.geometry, robocup97.vision.states):
+        digest.update(inspect.getsource(module).encode())
+    return digest.hexdigest()[:16]

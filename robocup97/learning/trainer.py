@@ -32,6 +32,7 @@ from robocup97.learning.senses import (
     goal_set,
     shooting_state,
     start_sets,
+    state_fingerprint,
 )
 from robocup97.learning.trainworld import (
     GOAL_SCORED,
@@ -349,5 +350,37 @@ def train_shooting(
         settings=settings.as_dict(),
         criterion=criterion.as_dict(),
         robot=robot.role.value,
+        state_definitions=state_fingerprint(),
     )
     return TrainingRun(QTable(q, meta), curve, switch_steps)
+
+
+@njit(cache=True)
+def run_from(
+    q: np.ndarray,
+    p: TrainParams,
+    rng: np.random.Generator,
+    robot: np.ndarray,
+    ball: np.ndarray,
+    max_hold: int,
+    episode_steps: int,
+) -> tuple[bool, int]:
+    """One greedy episode from the given robot pose and ball (both updated in place)."""
+    memory = np.zeros(2, dtype=np.int64)
+    memory[0] = BALL_UNSEEN
+    memory[1] = GOAL_UNSEEN
+    s = observe(robot, ball, memory)
+    a = greedy_action(q, s, rng, -1)
+    hold = 0
+    for t in range(episode_steps):
+        outcome = world_step(robot, ball, a, TARGET_SIGN, p)
+        hold += 1
+        if outcome != PLAYING:
+            return outcome == GOAL_SCORED, t + 1
+        s_next = observe(robot, ball, memory)
+        if s_next != s or hold >= max_hold:
+            stuck = a if s_next == s else -1
+            s = s_next
+            a = greedy_action(q, s, rng, stuck)
+            hold = 0
+    return False, episode_steps

@@ -45,6 +45,8 @@ from robocup97.world.physics import BALL_TYPE, ROBOT_TYPE, WALL_TYPE, Physics, w
 
 #: Outcome codes of :func:`world_step`.
 PLAYING, GOAL_SCORED, OWN_GOAL = 0, 1, 2
+#: How far in front of its goal line the training world's goal-keeping opponent stands (m, L).
+KEEPER_DEPTH: float = 0.35
 
 
 class TrainParams(NamedTuple):
@@ -225,20 +227,41 @@ def _ball_walls(ball, p):
 
 
 @njit(cache=True)
-def world_step(
-    robot: np.ndarray, ball: np.ndarray, primitive: int, target_sign: float, p: TrainParams
-) -> int:
-    """Advance one 33 ms control step holding ``primitive``; returns PLAYING/GOAL_SCORED/OWN_GOAL.
+def _robots_touch(robot, other, p):
+    """Push ``robot``'s capsule out of ``other``'s (which does not give way); True if they touched."""
+    touched = False
+    co, so = math.cos(other[2]), math.sin(other[2])
+    ax, ay = other[0] - p.robot_core * co, other[1] - p.robot_core * so
+    bx, by = other[0] + p.robot_core * co, other[1] + p.robot_core * so
+    reach = 2.0 * p.robot_half_width
+    for end in (-1.0, 1.0):
+        c, s = math.cos(robot[2]), math.sin(robot[2])
+        px, py = robot[0] + end * p.robot_core * c, robot[1] + end * p.robot_core * s
+        qx, qy = _closest_on_segment(px, py, ax, ay, bx, by)
+        dx, dy = px - qx, py - qy
+        dist = math.hypot(dx, dy)
+        if dist < reach and dist > 1e-12:
+            touched = True
+            nx, ny = dx / dist, dy / dist
+            robot[0] += (reach - dist) * nx
+            robot[1] += (reach - dist) * ny
+            vn = robot[3] * nx + robot[4] * ny
+            if vn < 0.0:
+                robot[3] -= vn * nx
+                robot[4] -= vn * ny
+    return touched
 
-    ``target_sign`` is +1 when the robot attacks the goal at +x (yellow), -1 for blue.
-    A goal is the referee's: the whole ball behind the goal line, inside the mouth.
-    """
+
+@njit(cache=True)
+def _advance(robot, ball, opponent, with_opponent, primitive, target_sign, p):
+    """One control step; returns (outcome, robot touched the opponent)."""
     left = p.primitives[primitive, 0] * p.robot_max_speed
     right = p.primitives[primitive, 1] * p.robot_max_speed
     forward = 0.5 * (left + right)
     turn = (right - left) / p.robot_track
     dt = p.dt
     dv_max, dw_max = p.robot_grip * dt, p.robot_turn_grip * dt
+    touched = False
     for _ in range(p.substeps):
         c, s = math.cos(robot[2]), math.sin(robot[2])
         dvx, dvy = forward * c - robot[3], forward * s - robot[4]
@@ -251,10 +274,17 @@ def world_step(
         robot[0] += robot[3] * dt
         robot[1] += robot[4] * dt
         robot[2] += robot[5] * dt
+        if with_opponent:
+            opponent[0] += opponent[3] * dt
+            opponent[1] += opponent[4] * dt
+            if _robots_touch(robot, opponent, p):
+                touched = True
         _robot_walls(robot, p)
         ball[0] += ball[2] * dt
         ball[1] += ball[3] * dt
         _ball_robot(robot, ball, p)
+        if with_opponent:
+            _ball_robot(opponent, ball, p)
         _ball_walls(ball, p)
     robot[2] = (robot[2] + math.pi) % (2.0 * math.pi) - math.pi
     # Rolling resistance and speed cap once per control step, as physics.Physics does.
@@ -267,8 +297,52 @@ def world_step(
         ball[2] *= scale
         ball[3] *= scale
     if abs(ball[0]) > p.half_length + p.ball_radius and abs(ball[1]) < p.goal_half_width:
-        return GOAL_SCORED if ball[0] * target_sign > 0.0 else OWN_GOAL
-    return PLAYING
+        return (GOAL_SCORED if ball[0] * target_sign > 0.0 else OWN_GOAL), touched
+    return PLAYING, touched
+
+
+@njit(cache=True)
+def world_step(
+    robot: np.ndarray, ball: np.ndarray, primitive: int, target_sign: float, p: TrainParams
+) -> int:
+    """Advance one 33 ms control step holding ``primitive``; returns PLAYING/GOAL_SCORED/OWN_GOAL.
+
+    ``target_sign`` is +1 when the robot attacks the goal at +x (yellow), -1 for blue.
+    A goal is the referee's: the whole ball behind the goal line, inside the mouth.
+    """
+    outcome, _ = _advance(robot, ball, robot, False, primitive, target_sign, p)
+    return outcome
+
+
+@njit(cache=True)
+def world_step_keeper(
+    robot: np.ndarray,
+    ball: np.ndarray,
+    keeper: np.ndarray,
+    primitive: int,
+    target_sign: float,
+    skill: float,
+    p: TrainParams,
+) -> tuple[int, bool]:
+    """:func:`world_step` with a goal-keeping opponent; returns (outcome, robot touched the keeper).
+
+    The keeper (a default attacker body) guards the goal the robot attacks: it stands
+    ``keeper_depth`` in front of the goal line, turned along it, and drives along the
+    line towards the point between the ball and the goal centre, at ``skill`` (0..1) of
+    the robot top speed; skill 0 is a keeper that never moves. It is driven, not pushed
+    (it does not give way to the learner, like a goalie holding its line).
+    """
+    limit = p.goal_half_width - p.robot_half_width
+    aim = min(max(ball[1], -limit), limit)
+    speed = skill * p.robot_max_speed
+    # Proportional approach (gain 4/s) capped at the skill's speed: a smooth, beatable keeper.
+    vy = min(max(4.0 * (aim - keeper[1]), -speed), speed)
+    keeper[0] = target_sign * (p.half_length - KEEPER_DEPTH)
+    keeper[2] = 0.5 * math.pi
+    keeper[3] = 0.0
+    keeper[4] = vy
+    keeper[5] = 0.0
+    return _advance(robot, ball, keeper, True, primitive, target_sign, p)
 
 
 @njit(cache=True)

@@ -1,0 +1,175 @@
+"""Train, reproduce and evaluate the Trackies' learned behaviours from the command line.
+
+Subcommands (``python -m robocup97.train <command> --help`` for every option):
+
+* ``shoot``: learn the shooting behaviour (section 4) with a LEM schedule; writes the
+  Q-table (``.npz`` with metadata) and its learning-curve CSV.
+* ``figure7``: LEM, no-LEM and LEM with partial knowledge from one seed; writes
+  ``figure7.png`` and ``figure7.csv`` (the paper's Figure 7).
+* ``evaluate``: success rate and time-to-goal from S1/S2/S3 for a table, the random
+  policy and a same-steps no-LEM table, with 95 % intervals.
+* ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c).
+* ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from dataclasses import replace
+from pathlib import Path
+
+from robocup97.learning.lem import SCHEDULES, LemCriterion
+from robocup97.learning.qlearning import LearningSettings
+
+#: Where the shipped tables live (beside the Trackies team) and the seed they are made with.
+SHIPPED_DIR = Path(__file__).resolve().parent.parent / "teams" / "data"
+SHIPPED_SEED = 1997
+SHIPPED_SHOOT_STEPS = 6_000_000
+
+
+def _settings(args: argparse.Namespace) -> LearningSettings:
+    base = LearningSettings()
+    return replace(
+        base,
+        gamma=args.gamma if args.gamma is not None else base.gamma,
+        alpha=args.alpha if args.alpha is not None else base.alpha,
+        epsilon=args.epsilon if args.epsilon is not None else base.epsilon,
+    )
+
+
+def _learning_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--steps", type=int, default=6_000_000, help="training steps of 33 ms (default 6M)")
+    parser.add_argument("--seed", type=int, default=SHIPPED_SEED, help="random seed (int >= 0)")
+    parser.add_argument("--gamma", type=float, default=None, help="discount per action (default 0.8)")
+    parser.add_argument("--alpha", type=float, default=None, help="learning rate (default 0.1)")
+    parser.add_argument(
+        "--epsilon", type=float, default=None, help="epsilon-greedy exploration (default 0.1)"
+    )
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def cmd_shoot(args: argparse.Namespace) -> int:
+    from robocup97.learning.qtable import save_table
+    from robocup97.learning.trainer import train_shooting
+
+    run = train_shooting(args.steps, args.seed, args.schedule, _settings(args), progress=not args.quiet)
+    out = Path(args.out)
+    table_path = save_table(run.table, out / f"{args.name}.npz")
+    curve_path = out / f"{args.name}_curve.csv"
+    run.curve.to_csv(curve_path, index=False, float_format="%.6g")
+    print(f"wrote {table_path} and {curve_path}; switches at {run.switches}")
+    return 0
+
+
+def cmd_figure7(args: argparse.Namespace) -> int:
+    from robocup97.learning.figure7 import run_figure7, write_figure7
+
+    figure = run_figure7(args.steps, args.seed, _settings(args), LemCriterion(), progress=not args.quiet)
+    png, csv = write_figure7(figure, args.out)
+    print(f"wrote {png} and {csv} in {figure.wall_seconds:.1f} s")
+    for name, run in figure.runs.items():
+        last = run.curve["sum_max_q"].iloc[-1]
+        print(f"  {name:<8} final sum max Q over S1+S2+S3 = {last:.3f}; switches at {run.switches}")
+    return 0
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    from robocup97.learning.evaluate import evaluate_shooting, format_table, no_lem_baseline
+    from robocup97.learning.policy import load_table
+    from robocup97.learning.trainer import SHOOTING_SPACE
+
+    table = load_table(args.table, state_space=SHOOTING_SPACE)
+    baseline = None if args.no_baseline else no_lem_baseline(table, progress=not args.quiet)
+    frame = evaluate_shooting(table, args.episodes, args.seed, baseline)
+    print(f"{args.table}: {table.meta.get('steps')} steps, schedule {table.meta.get('schedule')}, "
+          f"gamma {table.meta.get('gamma')}, seed {table.meta.get('seed')}")  # fmt: skip
+    print(format_table(frame))
+    if args.csv:
+        frame.to_csv(args.csv, index=False, float_format="%.6g")
+    return 0
+
+
+def cmd_gamma(args: argparse.Namespace) -> int:
+    from robocup97.learning.evaluate import format_table, gamma_study
+
+    frame = gamma_study(tuple(args.gammas), args.steps, args.seed, args.episodes, progress=not args.quiet)
+    print(format_table(frame))
+    if args.csv:
+        frame.to_csv(args.csv, index=False, float_format="%.6g")
+    return 0
+
+
+def cmd_ship(args: argparse.Namespace) -> int:
+    from robocup97.learning.qtable import save_table
+    from robocup97.learning.trainer import train_shooting
+
+    out = Path(args.out)
+    run = train_shooting(
+        SHIPPED_SHOOT_STEPS,
+        SHIPPED_SEED,
+        "lem",
+        LearningSettings(),
+        progress=not args.quiet,
+        label="trackies_shoot",
+    )
+    save_table(run.table, out / "trackies_shoot.npz")
+    run.curve.to_csv(out / "trackies_shoot_curve.csv", index=False, float_format="%.6g")
+    summary = {"trackies_shoot": {"steps": run.table.meta["steps"], "switches": run.switches}}
+    print(json.dumps(summary, indent=1))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m robocup97.train", description=__doc__.split("\n\n")[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    p = sub.add_parser("shoot", help="learn the shooting behaviour")
+    _learning_options(p)
+    p.add_argument("--schedule", choices=sorted(SCHEDULES), default="lem", help="LEM schedule (default lem)")
+    p.add_argument("--out", default="results/learning", help="output folder")
+    p.add_argument("--name", default="shoot", help="file stem of the table and curve")
+    p.set_defaults(func=cmd_shoot)
+
+    p = sub.add_parser("figure7", help="reproduce Figure 7 (LEM vs no LEM vs partial)")
+    _learning_options(p)
+    p.add_argument("--out", default="docs", help="output folder for figure7.png / figure7.csv")
+    p.set_defaults(func=cmd_figure7)
+
+    p = sub.add_parser("evaluate", help="success rate and time-to-goal of a shooting table")
+    p.add_argument("--table", default=str(SHIPPED_DIR / "trackies_shoot.npz"))
+    p.add_argument("--episodes", type=int, default=200, help="episodes per policy and start set (>= 200)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-baseline", action="store_true", help="skip training the same-steps no-LEM table")
+    p.add_argument("--csv", default=None, help="also write the table as CSV")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_evaluate)
+
+    p = sub.add_parser("gamma", help="effect of the discount factor (Figure 6 b/c)")
+    _learning_options(p)
+    p.add_argument("--gammas", type=float, nargs="+", default=[0.5, 0.8, 0.95])
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--csv", default=None)
+    p.set_defaults(func=cmd_gamma)
+
+    p = sub.add_parser("ship", help="regenerate the shipped tables in teams/data with their fixed seed")
+    p.add_argument("--out", default=str(SHIPPED_DIR))
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_ship)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except ValueError as exc:  # bad seeds, steps, tables: a clear message, not a traceback
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

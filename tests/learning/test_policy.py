@@ -1,0 +1,70 @@
+"""The held-primitive controller changes its primitive only when the state changes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robocup97.learning.policy import HeldPrimitiveController
+from robocup97.learning.qtable import QTable, make_meta
+
+
+def _table(values: np.ndarray, max_hold: int = 90) -> QTable:
+    meta = make_meta("shooting", values, gamma=0.8, steps=0, seed=0, settings={"max_hold_steps": max_hold})
+    return QTable(values, meta)
+
+
+def test_primitive_changes_only_when_the_state_changes():
+    rng = np.random.default_rng(0)
+    table = _table(rng.random((360, 9)))
+    robot = HeldPrimitiveController(table)
+    states = [5, 5, 5, 7, 7, 5, 200, 200, 200, 3]
+    primitives = [robot.act(s) for s in states]
+    for k in range(1, len(states)):
+        if states[k] == states[k - 1]:
+            assert primitives[k] == primitives[k - 1]
+    # At each change the choice is the greedy one of the new state.
+    for s, a in zip(states, primitives):
+        assert a == int(np.argmax(table.values[s]))
+
+
+def test_a_held_primitive_stays_even_if_the_table_changes_underneath():
+    values = np.zeros((360, 9))
+    values[10, 2] = 1.0
+    robot = HeldPrimitiveController(_table(values))
+    assert robot.act(10) == 2
+    values[10, 6] = 5.0  # a new best action, but the state has not changed
+    assert robot.act(10) == 2
+    assert robot.act(11) != 2 or values[11].max() == 0
+    assert robot.act(10) == 6  # re-entering the state decides afresh
+
+
+def test_reset_forgets_the_held_primitive():
+    values = np.zeros((360, 9))
+    values[0, 8] = 1.0
+    values[1, 0] = 1.0
+    robot = HeldPrimitiveController(_table(values))
+    assert robot.act(0) == 8
+    robot.reset()
+    assert robot.state == -1
+    assert robot.act(1) == 0
+
+
+def test_ties_are_broken_by_the_given_generator_reproducibly():
+    table = _table(np.zeros((360, 9)))
+    first = HeldPrimitiveController(table, rng=np.random.default_rng(4))
+    second = HeldPrimitiveController(table, rng=np.random.default_rng(4))
+    a = [first.act(s) for s in range(40)]
+    b = [second.act(s) for s in range(40)]
+    assert a == b
+    assert len(set(a)) > 1
+
+
+def test_bad_state_ids_are_refused():
+    robot = HeldPrimitiveController(_table(np.zeros((360, 9))))
+    with pytest.raises(ValueError, match="outside"):
+        robot.act(360)
+    with pytest.raises(TypeError, match="must be an int"):
+        robot.act(3.0)
+    with pytest.raises(TypeError, match="QTable"):
+        HeldPrimitiveController(np.zeros((360, 9)))
