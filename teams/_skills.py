@@ -126,6 +126,8 @@ def to_robot(pose: tuple[float, float, float], w: tuple[float, float]) -> Point:
 
 # --- from intents to actions ---------------------------------------------------------------
 
+#: (left, right) motor commands of each primitive id, as Python floats (fast to index).
+_MOTORS: list[list[float]] = PWS_PRIMITIVES.tolist()
 #: Primitive id of each (left, right) motor pair, each in {-1, 0, 1}.
 _PRIMITIVE = {(int(left), int(right)): i for i, (left, right) in enumerate(PWS_PRIMITIVES.tolist())}
 
@@ -189,6 +191,10 @@ def attack_point(view: View, offset: float, tolerance: float) -> Point | None:
     return behind_ball(ball, goal, offset)
 
 
+#: Weight of a new goal fix against the dead-reckoned pose (L: ours).
+FIX_WEIGHT = 0.3
+
+
 class Odometry:
     """A robot's pose estimate in its attacking frame: dead reckoning from its own
     commands, reset to a goal fix whenever the posts of a goal are in view.
@@ -209,13 +215,26 @@ class Odometry:
         self.pose = None
 
     def fix(self, view: View) -> None:
-        """Take a fix from the nearer goal in view (its posts are the sharper landmark)."""
+        """Take a fix from the nearer goal in view (its posts are the sharper landmark).
+
+        A fix from a pixel-quantised goal is rough, so it is blended into the dead-reckoned
+        estimate (weight ``FIX_WEIGHT``) rather than replacing it; the first fix after a
+        kick-off is taken whole.
+        """
         goal = view.goal if view.goal is not None and view.goal.complete else None
         own = view.own_goal if view.own_goal is not None and view.own_goal.complete else None
         if goal is not None and (own is None or distance(goal.centre) <= distance(own.centre)):
-            self.pose = pose_from_goal(goal, target=True)
+            fix = pose_from_goal(goal, target=True)
         elif own is not None:
-            self.pose = pose_from_goal(own, target=False)
+            fix = pose_from_goal(own, target=False)
+        else:
+            return
+        if self.pose is None:
+            self.pose = fix
+            return
+        x, y, h = self.pose
+        w = FIX_WEIGHT
+        self.pose = (x + w * (fix[0] - x), y + w * (fix[1] - y), wrap(h + w * wrap(fix[2] - h)))
 
     def advance(self, action: object) -> None:
         """Dead-reckon one step of the action just sent."""
@@ -223,7 +242,7 @@ class Odometry:
             return
         x, y, h = self.pose
         if self.is_pws:
-            left, right = PWS_PRIMITIVES[int(action)]  # type: ignore[call-overload]
+            left, right = _MOTORS[int(action)]  # type: ignore[call-overload]
             v = 0.5 * (left + right) * self.max_speed
             lateral = 0.0
             w = (right - left) * self.max_speed / self.track

@@ -65,3 +65,26 @@ def test_goalie_blocks_far_more_than_an_empty_goal():
     kept = _rolled_shots(with_goalie=True)
     assert empty >= 0.7 * SHOTS, f"the rolled balls must mostly score into an empty goal ({empty}/{SHOTS})"
     assert kept <= empty / 3, f"goalie conceded {kept}/{SHOTS}, empty goal {empty}/{SHOTS}"
+
+
+def test_goalie_clears_a_ball_stopped_near_it():
+    team = Trackies()
+    env = parallel_env(
+        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+    )
+    goal_x = -WORLD.field.half_length
+    cleared = 0
+    for k, by in enumerate((-0.5, -0.2, 0.2, 0.5)):
+        observations, infos = env.reset(seed=k)
+        team.reset(k)
+        physics = env.physics
+        for i in range(1, 10):
+            physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+        physics.place_ball(goal_x + 0.75, by)
+        for _ in range(120):
+            actions = dict.fromkeys(env.agents, 4)
+            home = [f"home_{j}" for j in range(5)]
+            actions["home_0"] = team.act([observations[a] for a in home], [infos[a] for a in home])[0]
+            observations, _, _, _, infos = env.step(actions)
+        cleared += env.physics.ball[0] > goal_x + 1.2 and env.score["away"] == 0
+    assert cleared >= 3

@@ -81,3 +81,13 @@ def test_plays_every_other_team(home, away):
         assert result.steps == SHORT.match_steps
         assert sum(r["distance"] for r in result.robots[:5]) > 0.5
         assert sum(r["distance"] for r in result.robots[5:]) > 0.5
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_same_seed_same_match(name):
+    opponent = "spirit_of_bolivia" if name != "spirit_of_bolivia" else "rmit_raiders"
+    rules = MatchRules(match_seconds=2.0)
+    a = play_match(name, opponent, seed=5, rules=rules, record=True)
+    b = play_match(name, opponent, seed=5, rules=rules, record=True)
+    assert a.log.hashes == b.log.hashes
+    assert (a.log.pws_actions == b.log.pws_actions).all()
