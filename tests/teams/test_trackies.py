@@ -1,0 +1,63 @@
+"""The Trackies: learned attackers when a table is shipped, a marked stand-in when not."""
+
+from __future__ import annotations
+
+import shutil
+
+import numpy as np
+import pytest
+from robocup97_teams.trackies import DATA, SHOOT_TABLE, StandInShooter, Trackies
+
+from robocup97.match import Status, play_match
+from robocup97.referee import MatchRules
+from robocup97.teams import TeamLoadError, load_team
+from robocup97.vision.states import BALL_UNSEEN, GOAL_UNSEEN
+
+SHORT = MatchRules(match_seconds=2.0)
+
+
+def test_without_a_table_the_stand_in_plays_and_results_say_so(tmp_path):
+    team = Trackies(data=tmp_path)
+    assert not team.learned and team.marks == ("stand-in attackers",)
+    result = play_match(team, "spirit_of_bolivia", seed=1, rules=SHORT)
+    assert result.home_status is Status.OK and result.home_marks == ("stand-in attackers",)
+
+
+@pytest.mark.skipif(not (DATA / SHOOT_TABLE).is_file(), reason="no trained table shipped yet")
+def test_the_shipped_table_drives_the_attackers():
+    team = Trackies()
+    assert team.learned and team.marks == ()
+    result = play_match(team, "usc_dreamteam", seed=2, rules=SHORT)
+    assert result.home_status is Status.OK and result.home_marks == ()
+    # A learned controller holds its primitive while the state does not change.
+    attacker = team.attackers[0]
+    attacker.reset(None)
+    row = np.array([4 * 30 + 13, 4, 13, 9, 0])
+    first = attacker.act(row, {})
+    assert all(attacker.act(row, {}) == first for _ in range(20))
+
+
+def test_a_corrupt_table_fails_at_load_time(tmp_path):
+    (tmp_path / SHOOT_TABLE).write_bytes(b"not a table")
+    with pytest.raises(TeamLoadError, match="not a readable"):
+        load_team("trackies", data=tmp_path)
+
+
+def test_stand_in_answers_every_state_with_a_primitive():
+    shooter = StandInShooter()
+    seen = set()
+    for ball in range(12):
+        for goal in range(30):
+            for opponent in (0, 4, 5, BALL_UNSEEN):
+                action = shooter.act(ball * 30 + goal, ball, goal, opponent)
+                assert 0 <= action < 9
+                seen.add(action)
+    assert {8, 2, 6} <= seen  # pushes, and searches both ways
+    assert shooter.act(BALL_UNSEEN * 30 + GOAL_UNSEEN, BALL_UNSEEN, GOAL_UNSEEN, BALL_UNSEEN) == 2
+
+
+def test_a_copied_table_folder_is_used(tmp_path):
+    if not (DATA / SHOOT_TABLE).is_file():
+        pytest.skip("no trained table shipped yet")
+    shutil.copy(DATA / SHOOT_TABLE, tmp_path / SHOOT_TABLE)
+    assert Trackies(data=tmp_path).learned
