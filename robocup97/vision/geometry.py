@@ -41,6 +41,8 @@ BLOB_SIZE = len(BLOB_FIELDS)
 
 #: Smallest blob, in pixels, that the tracker reports (L: below it a region is noise).
 MIN_AREA: float = 2.0
+#: Blobs whose bounding box holds at most this many pixels are counted pixel by pixel.
+SMALL_BLOB: int = 64
 #: Lens near plane (m): geometry closer than this in front of the lens is clipped.
 NEAR: float = 0.02
 
@@ -58,6 +60,8 @@ BALL_R: float = WORLD.ball.radius
 HALF_LENGTH: float = WORLD.field.half_length
 GOAL_HALF_W: float = WORLD.field.goal_width / 2.0
 GOAL_H: float = WORLD.field.goal_height
+#: The default mirror's (bearing, column, slope) ray table, for :func:`all_blobs`.
+OMNI_RAYS = (GOALIE_CAMERA.rays.bearing, GOALIE_CAMERA.rays.column, GOALIE_CAMERA.rays.slope)
 
 #: What a robot's tracker reports each frame: one blob per slot (see :func:`all_blobs`).
 SLOTS: tuple[str, ...] = ("ball", "target goal", "own goal", "robot 1", "robot 2", "robot 3")
@@ -66,14 +70,28 @@ N_SLOTS = len(SLOTS)
 N_ROBOT_SLOTS = N_SLOTS - SLOT_ROBOTS
 
 #: Columns of a silhouette row (see :func:`persp_silhouettes`).
-S_VIS, S_U0, S_U1, S_VT, S_VB, S_DIST, S_BLO, S_BHI, S_ELO, S_EHI = range(10)
-SIL_SIZE = 10
+S_VIS, S_U0, S_U1, S_VT, S_VB, S_DIST, S_BLO, S_BHI, S_ELO, S_EHI, S_AREA = range(11)
+SIL_SIZE = 11
+#: Image columns cast across a robot to find its silhouette's vertical extent.
+SIL_COLUMNS = 8
 
 
 @njit(cache=True)
 def _clear(out):
     for i in range(out.shape[0]):
         out[i] = 0.0
+
+
+@njit(cache=True)
+def pixel_lo(a):
+    """First pixel whose centre lies at or after continuous coordinate ``a``."""
+    return math.ceil(a - 0.5)
+
+
+@njit(cache=True)
+def pixel_hi(b):
+    """One past the last pixel whose centre lies at or before ``b`` (an exclusive edge)."""
+    return math.floor(b - 0.5) + 1
 
 
 @njit(cache=True)
@@ -158,21 +176,47 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
         if m == 0:
             continue
         hgt = robots[j, 5]
-        ulo, uhi, vt, vb = 1e18, -1e18, 1e18, -1e18
+        ulo, uhi = 1e18, -1e18
         blo, bhi = 1e18, -1e18
         for i in range(m):
             u = u0 - f * clf[i] / cfw[i]
             ulo, uhi = min(ulo, u), max(uhi, u)
-            vt = min(vt, vh - f * (hgt - cam_z) / cfw[i])
-            vb = max(vb, vh + f * cam_z / cfw[i])
             b = math.atan2(clf[i], cfw[i])
             blo, bhi = min(blo, b), max(bhi, b)
-        if uhi <= 0.0 or ulo >= width or vb <= 0.0 or vt >= height:
+        if uhi <= 0.0 or ulo >= width:
+            continue
+        ulo, uhi = max(pixel_lo(ulo), 0), min(pixel_hi(uhi), width)
+        if uhi <= ulo:
+            continue
+        # Vertical extent: cast the columns across the visible part (image columns are
+        # vertical planes): bottom at the nearest footprint point, top at the top edge.
+        vt, vb = 1e18, -1e18
+        col_sum, col_n = 0.0, 0
+        ncol = min(SIL_COLUMNS, uhi - ulo)
+        for q in range(ncol):
+            # Pixel-column centres spread from the first to the last covered column.
+            u = ulo + 0.5 + (uhi - ulo - 1) * (q / (ncol - 1) if ncol > 1 else 0.5)
+            k = (u0 - u) / f
+            norm = math.sqrt(1.0 + k * k)
+            dx, dy = (c - s * k) / norm, (s + c * k) / norm
+            t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
+            t0 = max(t0, 0.0)
+            if t1 <= t0:
+                continue
+            fwd_in, fwd_out = max(t0, NEAR) / norm, t1 / norm
+            cb = vh + f * cam_z / fwd_in
+            ct = vh - f * (hgt - cam_z) / (fwd_in if hgt > cam_z else fwd_out)
+            vb, vt = max(vb, cb), min(vt, ct)
+            col_sum += max(min(pixel_hi(cb), height) - max(pixel_lo(ct), 0), 0)
+            col_n += 1
+        vt, vb = max(pixel_lo(vt), 0), min(pixel_hi(vb), height)
+        if vb <= vt:
             continue
         out[j, S_VIS] = 1.0
-        out[j, S_U0], out[j, S_U1] = max(ulo, 0.0), min(uhi, width)
-        out[j, S_VT], out[j, S_VB] = max(vt, 0.0), min(vb, height)
+        out[j, S_U0], out[j, S_U1] = ulo, uhi
+        out[j, S_VT], out[j, S_VB] = vt, vb
         out[j, S_DIST] = math.hypot(robots[j, 0] - cam_x, robots[j, 1] - cam_y)
+        out[j, S_AREA] = col_sum / max(col_n, 1) * (uhi - ulo)
         out[j, S_BLO], out[j, S_BHI] = blo, bhi
 
 
@@ -274,14 +318,33 @@ def persp_ball(cam_x, cam_y, cam_z, heading, bx, by, r, f, u0, vh, width, height
         area *= (y1 - y0) / (2.0 * half)
         if area > best_area:
             best, best_area, y0b, y1b = i, area, y0, y1
-    if best < 0 or best_area < MIN_AREA:
+    if best < 0:
+        return
+    # The tracker counts pixels whose centres fall inside: snap the box to that grid.
+    x0, x1, y0, y1 = pixel_lo(lo[best]), pixel_hi(hi[best]), pixel_lo(y0b), pixel_hi(y1b)
+    if x1 <= x0 or y1 <= y0:
+        return
+    if (x1 - x0) * (y1 - y0) <= SMALL_BLOB:
+        # A small ball: count the pixel centres inside its outline, as the tracker does,
+        # so that whether it is seen at all (two pixels or more) matches the pixel path.
+        count, nx0, nx1, ny0, ny1 = 0, x1, x0, y1, y0
+        for y in range(y0, y1):
+            for x in range(x0, x1):
+                dx, dy = (x + 0.5 - uc) / ax, (y + 0.5 - vc) / ay
+                if dx * dx + dy * dy <= 1.0:
+                    count += 1
+                    nx0, nx1, ny0, ny1 = min(nx0, x), max(nx1, x + 1), min(ny0, y), max(ny1, y + 1)
+        if count < MIN_AREA:
+            return
+        best_area, x0, x1, y0, y1 = float(count), nx0, nx1, ny0, ny1
+    elif best_area < MIN_AREA:
         return
     out[SEEN] = 1.0
-    out[X0], out[X1], out[Y0], out[Y1] = lo[best], hi[best], y0b, y1b
-    out[CX], out[CY] = 0.5 * (lo[best] + hi[best]), 0.5 * (y0b + y1b)
+    out[X0], out[X1], out[Y0], out[Y1] = x0, x1, y0, y1
+    out[CX], out[CY] = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
     out[AREA] = best_area
-    out[LEFT_H] = out[RIGHT_H] = y1b - y0b
-    out[SPAN] = max(y1b - y0b, hi[best] - lo[best])
+    out[LEFT_H] = out[RIGHT_H] = y1 - y0
+    out[SPAN] = max(y1 - y0, x1 - x0)
     out[BEARING], out[ELEVATION] = persp_direction(out[CX], out[CY], f, u0, vh)
 
 
@@ -304,9 +367,11 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
     """Blob of the goal whose mouth spans y in [-half_w, half_w] at x = goal_x (height goal_h).
 
     The mouth is a flat rectangle in the goal line, visible from the field side only.
-    Its image is a trapezoid between the two posts; ``left_h``/``right_h`` are its
-    heights at the leftmost and rightmost visible columns (a nearer post looks taller).
-    A nearer robot covering an end column hides the goal below the robot's top there.
+    Its image is a trapezoid between the two posts. A nearer robot that reaches above
+    the goal's top edge hides the columns it covers (the largest visible piece is the
+    blob); a lower one hides the goal below its own top edge. ``left_h``/``right_h``
+    are the mean column heights over the left and right halves of the blob (the nearer
+    post's half is taller), counted on the pixel grid like the tracker does.
     """
     _clear(out)
     sign = 1.0 if goal_x > 0 else -1.0
@@ -315,7 +380,8 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
     c, s = math.cos(heading), math.sin(heading)
     pts_f = np.empty(2)
     pts_l = np.empty(2)
-    for i, py in enumerate((half_w, -half_w)):
+    for i in range(2):
+        py = half_w if i == 0 else -half_w
         wx, wy = goal_x - cam_x, py - cam_y
         pts_f[i], pts_l[i] = wx * c + wy * s, -wx * s + wy * c
     if pts_f[0] < NEAR and pts_f[1] < NEAR:
@@ -336,37 +402,70 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
         ua, ub, ta, tb, ba, bb = ub, ua, tb, ta, bb, ba
     if ub <= 0.0 or ua >= width or ub - ua < 1e-9:
         return
-    xl, xr = max(ua, 0.0), min(ub, width)
-    if xr <= xl:
-        return
     span = ub - ua
-    tl = ta + (tb - ta) * (xl - ua) / span
-    tr = ta + (tb - ta) * (xr - ua) / span
-    bl = ba + (bb - ba) * (xl - ua) / span
-    br = ba + (bb - ba) * (xr - ua) / span
-    # Robots in front of an end column cover the goal below their top edge there.
-    for end in range(2):
-        u = xl + 0.5 if end == 0 else xr - 0.5
-        depth = _column_depth(cam_x, cam_y, c, s, u, f, u0, goal_x)
-        for j in range(sil.shape[0]):
-            if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < depth and sil[j, S_U0] <= u <= sil[j, S_U1]:
-                if end == 0:
-                    bl = min(bl, sil[j, S_VT])
-                else:
-                    br = min(br, sil[j, S_VT])
-    tl, tr = min(max(tl, 0.0), height), min(max(tr, 0.0), height)
-    bl, br = min(max(bl, 0.0), height), min(max(br, 0.0), height)
-    hl_, hr_ = max(bl - tl, 0.0), max(br - tr, 0.0)
-    area = (xr - xl) * 0.5 * (hl_ + hr_)
-    if area < MIN_AREA or (hl_ <= 0.0 and hr_ <= 0.0):
+    # Visible column intervals: the image minus robots that hide the goal's full height.
+    n_sil = sil.shape[0]
+    lo = np.empty(n_sil + 2)
+    hi = np.empty(n_sil + 2)
+    lo[0], hi[0] = max(ua, 0.0), min(ub, width)
+    n = 1 if hi[0] > lo[0] else 0
+    for j in range(n_sil):
+        if n == 0:
+            break
+        if sil[j, S_VIS] == 0.0:
+            continue
+        uc = 0.5 * (sil[j, S_U0] + sil[j, S_U1])
+        if sil[j, S_DIST] >= _column_depth(cam_x, cam_y, c, s, uc, f, u0, goal_x):
+            continue
+        top = min(
+            ta + (tb - ta) * (min(max(sil[j, S_U0], ua), ub) - ua) / span,
+            ta + (tb - ta) * (min(max(sil[j, S_U1], ua), ub) - ua) / span,
+        )
+        if sil[j, S_VT] <= max(top, 0.0) + 0.5:
+            n = _subtract(lo, hi, n, sil[j, S_U0], sil[j, S_U1])
+    best_area, best = 0.0, -1
+    x0b, x1b, y0b, y1b = 0, 0, 0, 0
+    hs = np.zeros(int(width) + 1)
+    best_h = np.zeros(int(width) + 1)
+    for i in range(n):
+        x0, x1 = max(pixel_lo(lo[i]), 0), min(pixel_hi(hi[i]), int(width))
+        area, y0, y1 = 0.0, 1 << 30, -1
+        # Height of the goal in every pixel column, as the tracker counts it.
+        for x in range(x0, x1):
+            u = x + 0.5
+            depth = _column_depth(cam_x, cam_y, c, s, u, f, u0, goal_x)
+            top = ta + (tb - ta) * (u - ua) / span
+            bot = ba + (bb - ba) * (u - ua) / span
+            for j in range(n_sil):
+                if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < depth and sil[j, S_U0] <= x < sil[j, S_U1]:
+                    bot = min(bot, sil[j, S_VT])
+            r0, r1 = max(pixel_lo(top), 0), min(pixel_hi(bot), int(height))
+            h = max(r1 - r0, 0)
+            hs[x - x0] = h
+            if h > 0:
+                y0, y1 = min(y0, r0), max(y1, r1)
+            area += h
+        if area > best_area:
+            best_area, best, x0b, x1b, y0b, y1b = area, i, x0, x1, y0, y1
+            best_h[:] = hs
+    if best < 0 or best_area < MIN_AREA:
         return
+    ncol = x1b - x0b
+    mid = 0.5 * (ncol - 1)
+    sl, nl, sr, nr = 0.0, 0, 0.0, 0
+    for q in range(ncol):
+        if q < mid:
+            sl, nl = sl + best_h[q], nl + 1
+        elif q > mid:
+            sr, nr = sr + best_h[q], nr + 1
     out[SEEN] = 1.0
-    out[X0], out[X1] = xl, xr
-    out[Y0], out[Y1] = min(tl, tr), max(bl, br)
-    out[CX], out[CY] = 0.5 * (xl + xr), 0.5 * (out[Y0] + out[Y1])
-    out[AREA] = area
-    out[LEFT_H], out[RIGHT_H] = hl_, hr_
-    out[SPAN] = out[Y1] - out[Y0]
+    out[X0], out[X1] = x0b, x1b
+    out[Y0], out[Y1] = y0b, y1b
+    out[CX], out[CY] = 0.5 * (x0b + x1b), 0.5 * (y0b + y1b)
+    out[AREA] = best_area
+    out[LEFT_H] = sl / nl if nl else y1b - y0b
+    out[RIGHT_H] = sr / nr if nr else y1b - y0b
+    out[SPAN] = y1b - y0b
     out[BEARING], out[ELEVATION] = persp_direction(out[CX], out[CY], f, u0, vh)
 
 
@@ -391,7 +490,7 @@ def robot_blobs(sil, out, f, u0, vh):
                 sil[j, S_U1],
                 sil[j, S_VB],
             )
-            box[j, 4] = (box[j, 2] - box[j, 0]) * (box[j, 3] - box[j, 1])
+            box[j, 4] = sil[j, S_AREA]
             alive[j] = box[j, 4] >= MIN_AREA
     merged = True
     while merged:
@@ -402,6 +501,8 @@ def robot_blobs(sil, out, f, u0, vh):
             for b in range(a + 1, n):
                 if not alive[b]:
                     continue
+                # Boxes on the pixel grid (exclusive ends) that overlap or share an edge
+                # touch for the tracker's 8-way connectivity.
                 if (
                     box[a, 0] <= box[b, 2]
                     and box[b, 0] <= box[a, 2]
@@ -461,6 +562,73 @@ def omni_direction(x, y, radius, emin, emax):
 
 
 @njit(cache=True)
+def omni_mask_features(mask, x0, y0, radius, emin, emax, out):
+    """Blob features of a region of the mirror image given as a mask over its box at (x0, y0).
+
+    Shared by the tracker and the fast path, so both measure alike: centroid, bearing
+    and elevation of the centroid, bounding box, pixel count, and the radial extents
+    per bearing bin of about one pixel at the centroid radius: ``span`` the largest,
+    ``left_h``/``right_h`` the mean over the counter-clockwise and clockwise halves.
+    Leaves ``out`` cleared if the region has fewer than :data:`MIN_AREA` pixels.
+    """
+    _clear(out)
+    h, w = mask.shape
+    count, sx, sy = 0, 0.0, 0.0
+    bx0, bx1, by0, by1 = 1 << 30, -1, 1 << 30, -1
+    for r in range(h):
+        for c in range(w):
+            if mask[r, c]:
+                count += 1
+                sx += c + x0
+                sy += r + y0
+                bx0, bx1, by0, by1 = (
+                    min(bx0, c + x0),
+                    max(bx1, c + x0 + 1),
+                    min(by0, r + y0),
+                    max(by1, r + y0 + 1),
+                )
+    if count < MIN_AREA:
+        return
+    cx, cy = sx / count + 0.5, sy / count + 0.5
+    bc, ec = omni_direction(cx, cy, radius, emin, emax)
+    rc = max(math.hypot(cx - radius, cy - radius), 1.0)
+    nb = 256
+    lo_r = np.full(nb, 1e18)
+    hi_r = np.full(nb, -1e18)
+    bmin, bmax = nb, -1
+    for r in range(h):
+        for c in range(w):
+            if not mask[r, c]:
+                continue
+            dx, dy = c + x0 + 0.5 - radius, r + y0 + 0.5 - radius
+            rel = _wrap(math.atan2(-dx, -dy) - bc)
+            b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
+            rho = math.hypot(dx, dy)
+            lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
+            bmin, bmax = min(bmin, b), max(bmax, b)
+    span = 0.0
+    mid = 0.5 * (bmin + bmax)
+    sl, nl, sr, nr = 0.0, 0, 0.0, 0
+    for b in range(bmin, bmax + 1):
+        if hi_r[b] < lo_r[b]:
+            continue
+        ext = hi_r[b] - lo_r[b] + 1.0
+        span = max(span, ext)
+        if b > mid:
+            sl, nl = sl + ext, nl + 1
+        elif b < mid:
+            sr, nr = sr + ext, nr + 1
+    out[SEEN] = 1.0
+    out[CX], out[CY] = cx, cy
+    out[X0], out[X1], out[Y0], out[Y1] = bx0, bx1, by0, by1
+    out[AREA] = count
+    out[BEARING], out[ELEVATION] = bc, ec
+    out[SPAN] = span
+    out[LEFT_H] = sl / nl if nl else span
+    out[RIGHT_H] = sr / nr if nr else span
+
+
+@njit(cache=True)
 def _wrap(a):
     return math.atan2(math.sin(a), math.cos(a))
 
@@ -517,6 +685,21 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
         out[j, S_DIST] = math.hypot(wx, wy)
         out[j, S_BLO], out[j, S_BHI] = blo, bhi
         out[j, S_ELO], out[j, S_EHI] = elo, ehi
+        # Image area: cast rays across the bearings it covers; each sees the box from its
+        # entry foot up to its top edge.
+        area = 0.0
+        for q in range(SIL_COLUMNS):
+            th = heading + blo + (bhi - blo) * (q + 0.5) / SIL_COLUMNS
+            t0, t1 = _ray_box_2d(cam_x, cam_y, math.cos(th), math.sin(th), robots, j)
+            if t1 <= t0 or t1 <= 0.0:
+                continue
+            t0 = max(t0, NEAR)
+            e_b = max(math.atan2(-cam_z, t0), emin)
+            e_t = min(math.atan2(hgt - cam_z, t1 if hgt < cam_z else t0), emax)
+            if e_t > e_b:
+                r0, r1 = omni_radius(e_b, radius, emin, emax), omni_radius(e_t, radius, emin, emax)
+                area += 0.5 * (r1 * r1 - r0 * r0) * (bhi - blo) / SIL_COLUMNS
+        out[j, S_AREA] = area
         _polar_bbox(blo, bhi, elo, ehi, radius, emin, emax, out[j, S_U0 : S_VB + 1])
 
 
@@ -610,8 +793,9 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
 def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, sil, out):
     """Blob of a goal mouth in the mirror camera, integrated over 32 strips across the mouth.
 
-    ``left_h``/``right_h`` are the radial extents at the counter-clockwise and clockwise
-    ends (the nearer post spans more); nearer robots hide the mouth below their top edge.
+    ``left_h``/``right_h`` are the mean radial extents over the counter-clockwise and
+    clockwise halves of the goal (the nearer post's half spans more); nearer robots hide
+    the mouth below their top edge.
     """
     _clear(out)
     sign = 1.0 if goal_x > 0 else -1.0
@@ -672,11 +856,21 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
     out[CX], out[CY] = sx / area, sy / area
     out[X0], out[X1], out[Y0], out[Y1] = u0, u1, v0, v1
     out[AREA] = area
-    # The counter-clockwise end (larger bearing) is the left one.
-    if bs[first] >= bs[last]:
-        out[LEFT_H], out[RIGHT_H] = rt[first] - rb[first], rt[last] - rb[last]
-    else:
-        out[LEFT_H], out[RIGHT_H] = rt[last] - rb[last], rt[first] - rb[first]
+    # Mean radial extent over the counter-clockwise (left) and clockwise halves of the
+    # bearing range, weighted by the bearing each strip covers (robust to the pixel grid).
+    mid = 0.5 * (bs[first] + bs[last])
+    sl, wl, sr, wr = 0.0, 0.0, 0.0, 0.0
+    for i in range(first, last):
+        if rt[i] <= rb[i] or rt[i + 1] <= rb[i + 1]:
+            continue
+        wgt = abs(bs[i + 1] - bs[i])
+        ext = 0.5 * (rt[i] - rb[i] + rt[i + 1] - rb[i + 1])
+        if 0.5 * (bs[i] + bs[i + 1]) > mid:
+            sl, wl = sl + wgt * ext, wl + wgt
+        else:
+            sr, wr = sr + wgt * ext, wr + wgt
+    out[LEFT_H] = sl / wl if wl > 0 else span
+    out[RIGHT_H] = sr / wr if wr > 0 else span
     out[SPAN] = span
     out[BEARING], out[ELEVATION] = omni_direction(out[CX], out[CY], radius, emin, emax)
 
@@ -699,9 +893,7 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
                 sil[j, S_ELO],
                 sil[j, S_EHI],
             )
-            r0 = omni_radius(box[j, 2], radius, emin, emax)
-            r1 = omni_radius(box[j, 3], radius, emin, emax)
-            box[j, 4] = 0.5 * (r1 * r1 - r0 * r0) * (box[j, 1] - box[j, 0])
+            box[j, 4] = sil[j, S_AREA]
             alive[j] = box[j, 4] >= MIN_AREA
     merged = True
     while merged:
@@ -739,17 +931,150 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
     return k
 
 
+# --- small regions of the mirror image, counted on its pixel grid -------------------------------
+
+#: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel.
+OMNI_RASTER: int = 400
+
+
+@njit(cache=True)
+def _ray_box_2d(cam_x, cam_y, dx, dy, robots, j):
+    """Entry and exit distances of the horizontal ray (unit (dx, dy)) through robot j's footprint.
+
+    A miss returns entry > exit.
+    """
+    c, sn = math.cos(robots[j, 2]), math.sin(robots[j, 2])
+    ox, oy = cam_x - robots[j, 0], cam_y - robots[j, 1]
+    px, py = ox * c + oy * sn, -ox * sn + oy * c
+    qx, qy = dx * c + dy * sn, -dx * sn + dy * c
+    t0, t1 = -1e18, 1e18
+    for axis in range(2):
+        p_, q_, h_ = (px, qx, 0.5 * robots[j, 3]) if axis == 0 else (py, qy, 0.5 * robots[j, 4])
+        if abs(q_) < 1e-12:
+            if abs(p_) > h_:
+                return 1.0, 0.0
+        else:
+            a_, b_ = (-h_ - p_) / q_, (h_ - p_) / q_
+            if a_ > b_:
+                a_, b_ = b_, a_
+            t0, t1 = max(t0, a_), min(t1, b_)
+    return t0, t1
+
+
+@njit(cache=True)
+def _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j):
+    """Distance along a pixel ray (horizontal direction (dx, dy), slope s) to robot j's box."""
+    t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
+    if t1 < 0.0 or t0 > t1:
+        return 1e18
+    t0 = max(t0, 0.0)
+    hgt = robots[j, 5]
+    za = cam_z + s * t0
+    if 0.0 <= za <= hgt:
+        return t0
+    if za > hgt and s < 0.0:
+        t_top = (hgt - cam_z) / s
+        if t_top <= t1:
+            return t_top
+    return 1e18
+
+
+@njit(cache=True)
+def omni_raster(
+    kind, cam_x, cam_y, cam_z, heading, robots, self_index, bx, by, r, half_length, goal_x, half_w,
+    goal_h, rays, box, radius, emin, emax, out,
+):  # fmt: skip
+    """Blob of the ball (``kind`` 0), a goal mouth (1) or robots (2) counted on the mirror's pixel rays.
+
+    ``rays`` is the mirror's (bearing, column, slope) ray table and ``box`` (x0, x1, y0,
+    y1) the region to scan. Each pixel's ray is cast at the object and at the nearer
+    robots (and, for a goal, the ball), exactly as the renderer casts it, so a small
+    blob gets the same pixels on both paths; its features come from
+    :func:`omni_mask_features`. For robots every black pixel in the box counts.
+    """
+    bearing, column, slope = rays
+    size = int(2 * radius)
+    x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
+    y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
+    if x1 <= x0 or y1 <= y0:
+        _clear(out)
+        return
+    mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
+    zr = cam_z - r
+    sign = 1.0 if goal_x > 0 else -1.0
+    for y in range(y0, y1):
+        for x in range(x0, x1):
+            p = y * size + x
+            k = column[p]
+            if k < 0:
+                continue
+            th = heading + bearing[k]
+            dx, dy = math.cos(th), math.sin(th)
+            s = slope[p]
+            # The ball along this ray (ray-sphere, as the renderer does it).
+            wx, wy = bx - cam_x, by - cam_y
+            tc = wx * dx + wy * dy
+            dp = abs(-wx * dy + wy * dx)
+            t_ball = 1e18
+            if dp < r and abs(bx) <= half_length:
+                qa, qb = 1.0 + s * s, -2.0 * tc + 2.0 * s * zr
+                qc = tc * tc + dp * dp + zr * zr - r * r
+                disc = qb * qb - 4.0 * qa * qc
+                if disc >= 0.0:
+                    t = (-qb - math.sqrt(disc)) / (2.0 * qa)
+                    if t > 0.0:
+                        t_ball = t
+            if kind == 2:
+                for j in range(robots.shape[0]):
+                    if j != self_index and _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j) < 1e17:
+                        mask[y - y0, x - x0] = True
+                        break
+                continue
+            if kind == 0:
+                t_obj = t_ball
+            else:
+                t_obj = 1e18
+                if abs(dx) > 1e-12 and cam_x * sign < abs(goal_x):
+                    t = (goal_x - cam_x) / dx
+                    if t > 0.0 and abs(cam_y + t * dy) <= half_w and 0.0 <= cam_z + s * t <= goal_h:
+                        t_obj = t
+                if t_ball < t_obj:
+                    continue
+            if t_obj >= 1e17:
+                continue
+            hidden = False
+            for j in range(robots.shape[0]):
+                if j != self_index and _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j) < t_obj:
+                    hidden = True
+                    break
+            mask[y - y0, x - x0] = not hidden
+    omni_mask_features(mask, x0, y0, radius, emin, emax, out)
+
+
+@njit(cache=True)
+def _sort_robot_slots(blobs):
+    """Keep the robot slots ordered by area, largest first, seen before unseen."""
+    for a in range(SLOT_ROBOTS, N_SLOTS):
+        for b in range(a + 1, N_SLOTS):
+            seen_first = blobs[b, SEEN] > blobs[a, SEEN]
+            if seen_first or (blobs[b, SEEN] == blobs[a, SEEN] and blobs[b, AREA] > blobs[a, AREA]):
+                tmp = blobs[a].copy()
+                blobs[a] = blobs[b]
+                blobs[b] = tmp
+
+
 # --- every robot, one step -------------------------------------------------------------------
 
 
 @njit(cache=True)
-def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, out):
+def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, rays, out):
     """The geometric tracker output of every observing robot for one step, into ``out`` (n, 6, 13).
 
     ``cams`` is ``(n, 6)``: lens x, y, height, robot index, mirror flag (0/1) and the x
     of the goal the robot attacks (its own goal is at minus that). ``robots`` is the
     ``(N, 6)`` body table; ``persp`` = (f, u0, v_horizon, width, height), ``omni`` =
-    (radius, elevation_min, elevation_max). Slots: :data:`SLOTS`.
+    (radius, elevation_min, elevation_max), ``rays`` the mirror's (bearing, column,
+    slope) ray table (small mirror blobs are counted on it). Slots: :data:`SLOTS`.
     """
     f, u0, vh, pw, ph = persp
     radius, emin, emax = omni
@@ -780,6 +1105,40 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
             omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
             omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
             omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
+            # Small regions: count their pixels on the mirror's grid (see omni_raster).
+            box = np.empty(4)
+            wx, wy = ball_x - cx, ball_y - cy
+            dh = math.hypot(wx, wy)
+            if dh > ball_r * 1.05:
+                beta = _wrap(math.atan2(wy, wx) - heading)
+                gam = math.asin(ball_r / dh)
+                eps = math.atan2(ball_r - cz, dh)
+                dlt = math.asin(min(ball_r / math.hypot(dh, ball_r - cz), 1.0))
+                e0, e1 = max(eps - dlt, emin), min(eps + dlt, emax)
+                if e1 > e0:
+                    _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
+                    if (box[1] - box[0] + 2) * (box[3] - box[2] + 2) <= OMNI_RASTER:
+                        omni_raster(
+                            0, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gx,
+                            goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
+                        )  # fmt: skip
+            for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
+                b = o[slot]
+                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
+                    box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
+                    omni_raster(
+                        1, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gxs,
+                        goal_half_w, goal_h, rays, box, radius, emin, emax, b,
+                    )  # fmt: skip
+            for slot in range(SLOT_ROBOTS, N_SLOTS):
+                b = o[slot]
+                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
+                    box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
+                    omni_raster(
+                        2, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gx,
+                        goal_half_w, goal_h, rays, box, radius, emin, emax, b,
+                    )  # fmt: skip
+            _sort_robot_slots(o)
         else:
             persp_silhouettes(cx, cy, cz, heading, robots, j, f, u0, vh, pw, ph, sil)
             persp_ball(

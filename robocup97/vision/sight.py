@@ -80,6 +80,7 @@ class Sight:
         self.prev_stack = np.zeros_like(self.stack)
         self._p_tab = perspective.rays.kernel_args()
         self._o_tab = mirror.rays.kernel_args()
+        self._o_rays = (mirror.rays.bearing, mirror.rays.column, mirror.rays.slope)
         self._scene = Scene.of(world).kernel_args()
         self._persp = (perspective.focal, perspective.centre_u, perspective.horizon_v,
                        float(perspective.width), float(perspective.height))  # fmt: skip
@@ -170,7 +171,7 @@ class Sight:
         bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
         g.all_blobs(
             self._cams, self._table, bx, by, w.ball.radius, w.field.goal_width / 2.0, w.field.goal_height,
-            w.field.half_length, self._persp, self._mirror, self.blobs,
+            w.field.half_length, self._persp, self._mirror, self._o_rays, self.blobs,
         )  # fmt: skip
         depth = self.profile.lighting.depth
         if depth > 0.0:

@@ -70,8 +70,11 @@ class StateThresholds:
     goal_large: float = 0.35
     robot_medium: float = 0.12
     robot_large: float = 0.30
-    #: |log(left post height / right post height)| above which the goal is seen at an angle.
-    orientation_log_ratio: float = 0.2
+    #: |log(left half's mean height / right half's)| above which the goal is seen at an angle.
+    orientation_log_ratio: float = 0.1
+    #: Smallest angular height (radians) of a goal whose orientation can be judged;
+    #: a smaller goal (a few pixels) counts as frontal.
+    orientation_min_size: float = 0.15
     #: Half-width of the centre sector of the mirror camera (radians).
     omni_centre_half_angle: float = math.radians(30.0)
 
@@ -85,6 +88,7 @@ _BM, _BL = THRESHOLDS.ball_medium, THRESHOLDS.ball_large
 _GM, _GL = THRESHOLDS.goal_medium, THRESHOLDS.goal_large
 _RM, _RL = THRESHOLDS.robot_medium, THRESHOLDS.robot_large
 _ORIENT = THRESHOLDS.orientation_log_ratio
+_ORIENT_MIN = THRESHOLDS.orientation_min_size
 # Body numbers of the default attacker (from robocup97.field), as numba constants.
 ATTACKER_CAMERA_HEIGHT: float = ATTACKER.camera_height
 ATTACKER_LENGTH: float = ATTACKER.length
@@ -160,10 +164,11 @@ def goal_substate(
 ):
     """Goal substate 0..29 from the goal blob (bearing, angular height, post heights)."""
     if seen:
+        orient = orientation_class(left_h, right_h, log_ratio) if size >= _ORIENT_MIN else FRONTAL
         return (
             position_class(bearing, centre_half_angle) * 9
             + size_class(size, medium_from, large_from) * 3
-            + orientation_class(left_h, right_h, log_ratio)
+            + orient
         )
     return lost_substate(prev_sub, 27, GOAL_UNSEEN)
 
@@ -253,7 +258,7 @@ def _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory):
     blobs = np.empty((1, g.N_SLOTS, g.BLOB_SIZE))
     g.all_blobs(
         cams, robots, bx, by, g.BALL_R, g.GOAL_HALF_W, g.GOAL_H, g.HALF_LENGTH,
-        (g.PF, g.PU0, g.PVH, g.PW, g.PH), (g.OR_, g.OEMIN, g.OEMAX), blobs,
+        (g.PF, g.PU0, g.PVH, g.PW, g.PH), (g.OR_, g.OEMIN, g.OEMAX), g.OMNI_RAYS, blobs,
     )  # fmt: skip
     out = np.empty(5, np.int64)
     substates(blobs[0], False, g.PF, memory, out)

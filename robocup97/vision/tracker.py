@@ -5,9 +5,10 @@ uneven lighting mostly moves the *value* and leaves hue alone: red ball, blue go
 yellow goal, black robots. The HSV test is evaluated by OpenCV once, at start-up, over
 a 64-level-per-channel RGB cube, giving a lookup table; every frame then costs one
 table look-up per pixel. Regions are found with OpenCV's connected components (8-way)
-over the mask of all tracked colours; a region's pixels of one colour form a blob
-(so a ball in front of a robot and the robot stay two blobs). Per robot image the
-tracker keeps the largest ball region, the largest region of each goal colour and the
+over the mask of all tracked colours (one call for every robot's image); the few
+regions that join two colours (a robot in front of the goal) are flood-filled again
+within one colour, so every blob is one connected region of one colour. Per robot
+image the tracker keeps the largest ball region, the largest region of each goal colour and the
 three largest black regions, and reports them in the blob layout of
 :mod:`robocup97.vision.geometry` (the geometric fast path reports the same layout).
 
@@ -17,7 +18,6 @@ one band per robot with a separator row between bands (so no region joins two ro
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -79,6 +79,79 @@ def classify_stack(stack, lut, cls, mask):
             k = lut[lut_index(np.int64(stack[r, c, 0]), np.int64(stack[r, c, 1]), np.int64(stack[r, c, 2]))]
             cls[r, c] = k
             mask[r, c] = 255 if k != 0 else 0
+
+
+@njit(cache=True)
+def split_mixed_labels(labels, cls, n_labels):
+    """Make every label one colour: regions OpenCV joined across colours are re-split.
+
+    The components are found on the mask of all tracked colours, so a black robot next
+    to the yellow goal shares a label with it (and with another robot beyond it). Such
+    mixed labels are flood-filled again, 8-way, within one colour; the new regions get
+    fresh label ids. Returns the new label count.
+    """
+    first = np.full(n_labels, -1, np.int64)
+    mixed = np.zeros(n_labels, np.bool_)
+    r0 = np.full(n_labels, 1 << 30, np.int64)
+    r1 = np.full(n_labels, -1, np.int64)
+    c0 = np.full(n_labels, 1 << 30, np.int64)
+    c1 = np.full(n_labels, -1, np.int64)
+    rows, cols = labels.shape
+    for r in range(rows):
+        for c in range(cols):
+            lab = labels[r, c]
+            if lab == 0:
+                continue
+            k = cls[r, c]
+            if first[lab] < 0:
+                first[lab] = k
+            elif first[lab] != k:
+                mixed[lab] = True
+            r0[lab], r1[lab] = min(r0[lab], r), max(r1[lab], r)
+            c0[lab], c1[lab] = min(c0[lab], c), max(c1[lab], c)
+    total = n_labels
+    stack_r = np.empty(0, np.int64)
+    stack_c = np.empty(0, np.int64)
+    for lab in range(1, n_labels):
+        if not mixed[lab]:
+            continue
+        size = (r1[lab] - r0[lab] + 1) * (c1[lab] - c0[lab] + 1)
+        if stack_r.shape[0] < size:
+            stack_r = np.empty(size, np.int64)
+            stack_c = np.empty(size, np.int64)
+        keep_first = True
+        for r in range(r0[lab], r1[lab] + 1):
+            for c in range(c0[lab], c1[lab] + 1):
+                if labels[r, c] != lab:
+                    continue
+                k = cls[r, c]
+                # The first region keeps the old id; every further region gets a new one.
+                new = lab if keep_first else total
+                if not keep_first:
+                    total += 1
+                keep_first = False
+                marker = -new - 1  # visited, in this region
+                labels[r, c] = marker
+                top = 0
+                stack_r[0], stack_c[0] = r, c
+                top = 1
+                while top > 0:
+                    top -= 1
+                    y, x = stack_r[top], stack_c[top]
+                    for dy in range(-1, 2):
+                        for dx in range(-1, 2):
+                            yy, xx = y + dy, x + dx
+                            if yy < r0[lab] or yy > r1[lab] or xx < c0[lab] or xx > c1[lab]:
+                                continue
+                            if labels[yy, xx] == lab and cls[yy, xx] == k:
+                                labels[yy, xx] = marker
+                                stack_r[top], stack_c[top] = yy, xx
+                                top += 1
+        for r in range(r0[lab], r1[lab] + 1):
+            for c in range(c0[lab], c1[lab] + 1):
+                if labels[r, c] < 0:
+                    labels[r, c] = -labels[r, c] - 1
+    return total
 
 
 @njit(cache=True)
@@ -158,46 +231,32 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
             o[g.X0], o[g.X1], o[g.Y0], o[g.Y1] = x0, x1, y0, y1
             o[g.AREA] = count[key]
             if omni[k]:
-                cx, cy = sumx[key] / count[key] + 0.5, sumy[key] / count[key] + 0.5
-                o[g.CX], o[g.CY] = cx, cy
-                bc, ec = g.omni_direction(cx, cy, radius, emin, emax)
-                o[g.BEARING], o[g.ELEVATION] = bc, ec
-                rc = max(math.hypot(cx - radius, cy - radius), 1.0)
-                # Radial extent per bearing bin of about one pixel at the centroid radius.
-                nb = 256
-                lo_r = np.full(nb, 1e18)
-                hi_r = np.full(nb, -1e18)
-                bmin, bmax = nb, -1
+                mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
                 for r in range(y0, y1):
                     yy = row0[k] + r
                     for x in range(x0, x1):
-                        if labels[yy, x] != lab or cls[yy, x] != c:
-                            continue
-                        dx, dy = x + 0.5 - radius, r + 0.5 - radius
-                        rel = math.atan2(-dx, -dy) - bc
-                        rel = math.atan2(math.sin(rel), math.cos(rel))
-                        b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
-                        rho = math.hypot(dx, dy)
-                        lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
-                        bmin, bmax = min(bmin, b), max(bmax, b)
-                span = 0.0
-                for b in range(bmin, bmax + 1):
-                    if hi_r[b] >= lo_r[b]:
-                        span = max(span, hi_r[b] - lo_r[b] + 1.0)
-                o[g.SPAN] = span
-                o[g.LEFT_H] = hi_r[bmax] - lo_r[bmax] + 1.0
-                o[g.RIGHT_H] = hi_r[bmin] - lo_r[bmin] + 1.0
+                        mask[r - y0, x - x0] = labels[yy, x] == lab and cls[yy, x] == c
+                g.omni_mask_features(mask, x0, y0, radius, emin, emax, o)
             else:
                 o[g.CX], o[g.CY] = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
                 o[g.BEARING], o[g.ELEVATION] = g.persp_direction(o[g.CX], o[g.CY], f, u0, vh)
-                hl_, hr_ = 0, 0
-                for r in range(y0, y1):
-                    yy = row0[k] + r
-                    if labels[yy, x0] == lab and cls[yy, x0] == c:
-                        hl_ += 1
-                    if labels[yy, x1 - 1] == lab and cls[yy, x1 - 1] == c:
-                        hr_ += 1
-                o[g.LEFT_H], o[g.RIGHT_H] = hl_, hr_
+                # Mean column height over the left and right halves of the blob.
+                mid = 0.5 * (x0 + x1 - 1)
+                sl, nl, sr, nr = 0.0, 0, 0.0, 0
+                for x in range(x0, x1):
+                    if x == mid:
+                        continue
+                    h = 0
+                    for r in range(y0, y1):
+                        yy = row0[k] + r
+                        if labels[yy, x] == lab and cls[yy, x] == c:
+                            h += 1
+                    if x < mid:
+                        sl, nl = sl + h, nl + 1
+                    else:
+                        sr, nr = sr + h, nr + 1
+                o[g.LEFT_H] = sl / nl if nl else y1 - y0
+                o[g.RIGHT_H] = sr / nr if nr else y1 - y0
                 o[g.SPAN] = max(y1 - y0, x1 - x0) if s == g.SLOT_BALL else y1 - y0
 
 
@@ -249,6 +308,7 @@ class ColourTracker:
         mask = np.empty(stack.shape[:2], np.uint8)
         classify_stack(stack, self.lut, cls, mask)
         n_labels, labels = cv2.connectedComponents(mask, connectivity=8, ltype=cv2.CV_32S)
+        n_labels = split_mixed_labels(labels, cls, n_labels)
         if out is None:
             out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
         blob_stats(
