@@ -567,7 +567,12 @@ def play_match(
         raise ValueError(f"play_match: overage_s must be >= 0, got {overage_s!r}")
     started = time.perf_counter()
     owned = [isinstance(t, str) for t in (home, away)]
-    teams = [load_team(t) for t in (home, away)]
+    teams = [load_team(home)]
+    try:
+        teams.append(load_team(away))
+    except Exception:
+        _close(teams, owned)
+        raise
     if teams[0] is teams[1]:
         raise ValueError(
             "play_match: home and away must be two team objects (each keeps its own match state)"
@@ -587,11 +592,16 @@ def play_match(
             started,
         )
     finally:
-        for team, own in zip(teams, owned, strict=True):
-            if own:
-                # A team that fails to clean up has still played its match.
-                with contextlib.suppress(Exception):
-                    team.close()
+        _close(teams, owned)
+
+
+def _close(teams: list[Team], owned: list[bool]) -> None:
+    """Close the teams this module loaded (a caller's own team objects stay open)."""
+    for team, own in zip(teams, owned, strict=False):
+        if own:
+            # A team that fails to clean up has still played its match.
+            with contextlib.suppress(Exception):
+                team.close()
 
 
 def _play(
