@@ -66,7 +66,9 @@ def test_ball_behind_is_unseen_then_lost_into_the_side_it_left_by():
 def test_opponent_between_robot_and_ball_hides_it_and_is_the_occluded_situation():
     free = st.avoid_state(0.0, 0.0, 0.0, 1.5, 0.0, 1, 0.8, 1.0, 0.0, 9, 27, 9, False)
     assert free[1] < 9  # ball seen, opponent off to the side
-    _, b, _, o, occluded = st.avoid_state(0.0, 0.0, 0.0, 1.5, 0.0, 1, 0.8, 0.0, 0.0, free[1], free[2], free[3], False)
+    _, b, _, o, occluded = st.avoid_state(
+        0.0, 0.0, 0.0, 1.5, 0.0, 1, 0.8, 0.0, 0.0, free[1], free[2], free[3], False
+    )
     assert b == st.BALL_UNSEEN and o // 3 == st.CENTRE and occluded
     # Without a previous sighting there is nothing to infer: not "occluded".
     assert not st.avoid_state(0.0, 0.0, 0.0, 1.5, 0.0, 1, 0.8, 0.0, 0.0, 9, 27, 9, False)[4]
