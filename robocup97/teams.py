@@ -92,7 +92,7 @@ class TeamLoadError(ValueError):
     """
 
     def __init__(self, reference: str, reason: str) -> None:
-        self.reference = reference
+        self.reference, self.reason = reference, reason
         super().__init__(f"cannot load team {reference!r}: {reason}")
 
 
@@ -348,7 +348,10 @@ def load_team(reference: str | Team, **params: Any) -> Team:
         raise TeamLoadError(reference, "a file reference needs the attribute: path/to/file.py:attr")
     shipped = shipped_teams()
     if ref in shipped:
-        return load_team(shipped[ref], **params)
+        try:
+            return load_team(shipped[ref], **params)
+        except TeamLoadError as exc:  # name what the caller asked for, and where it led
+            raise TeamLoadError(reference, f"{exc.reason} (shipped team {shipped[ref]!r})") from exc
     entry_points = entry_point_teams()
     if ref in entry_points:
         try:

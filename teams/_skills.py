@@ -84,6 +84,13 @@ def wrap(angle: float) -> float:
     return (angle + math.pi) % TAU - math.pi
 
 
+def check_setting(owner: str, name: str, value: float, lo: float, hi: float) -> float:
+    """A strength setting within [lo, hi], or a ValueError naming the team and the setting."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not lo <= value <= hi:
+        raise ValueError(f"{owner}: {name} must be a number in [{lo}, {hi}], got {value!r}")
+    return float(value)
+
+
 def clip(v: float, lo: float = -1.0, hi: float = 1.0) -> float:
     return lo if v < lo else hi if v > hi else v
 

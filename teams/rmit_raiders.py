@@ -23,6 +23,7 @@ from robocup97_teams._skills import (
     KeeperSettings,
     View,
     bearing,
+    check_setting,
     clip,
     distance,
     holonomic,
@@ -100,6 +101,9 @@ class RmitRaiders(BrainTeam):
         keeper: KeeperSettings = RMIT_KEEPER,
         think_every: int = 1,
     ) -> None:
+        check_setting(self.name, "speed", speed, 0.05, 1.0)
+        check_setting(self.name, "confusion", confusion, 0.0, 60.0)
+        check_setting(self.name, "confusion_seconds", confusion_seconds, STEP_SECONDS, 60.0)
         self.speed, self.confusion, self.confusion_seconds, self.keeper = (
             speed,
             confusion,

@@ -11,11 +11,13 @@ reflexes below, with no memory at all from one frame to the next.
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from robocup97_teams._skills import (
     Brain,
     BrainTeam,
     View,
+    check_setting,
     pws_primitive,
     steer_pws,
 )
@@ -64,6 +66,8 @@ class SpiritOfBolivia(BrainTeam):
     colours = ((0, 122, 51), (255, 215, 0))
 
     def __init__(self, keeper_reach: float = 1.0, aim_cone: float = 0.5, think_every: int = 1) -> None:
+        check_setting(self.name, "keeper_reach", keeper_reach, 0.0, 10.0)
+        check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)
         self.keeper_reach, self.aim_cone = keeper_reach, aim_cone
         super().__init__(think_every)
 

@@ -15,9 +15,10 @@ differing only in how far from home they go.
 from __future__ import annotations
 
 import dataclasses
+import math
 from dataclasses import dataclass
 
-from robocup97_teams._skills import Brain, BrainTeam, Striker, View, pws_primitive
+from robocup97_teams._skills import Brain, BrainTeam, Striker, View, check_setting, pws_primitive
 
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
@@ -96,6 +97,7 @@ class UscDreamteam(BrainTeam):
         aim_cone: float = 0.35,
         think_every: int = 1,
     ) -> None:
+        check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)
         self.keeper, self.defender, self.aim_cone = keeper, defender, aim_cone
         super().__init__(think_every)
 

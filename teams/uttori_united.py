@@ -29,6 +29,7 @@ from robocup97_teams._skills import (
     View,
     attack_point,
     bearing,
+    check_setting,
     clip,
     distance,
     holonomic,
@@ -116,6 +117,8 @@ class UttoriUnited(BrainTeam):
         keeper: KeeperSettings = UTTORI_KEEPER_SETTINGS,
         think_every: int = 1,
     ) -> None:
+        check_setting(self.name, "speed", speed, 0.05, 1.0)
+        check_setting(self.name, "zone_radius", zone_radius, 0.0, 5.0)
         self.speed, self.zone_radius, self.keeper = speed, zone_radius, keeper
         super().__init__(think_every)
 
