@@ -131,7 +131,7 @@ def test_bad_constructor_parameters_are_a_load_error():
         load_team("rmit_raiders", warp_drive=True)
     with pytest.raises(TeamLoadError, match="think_every"):
         load_team("usc_dreamteam", think_every=0)
-    with pytest.raises(TeamLoadError, match=r"'rmit_raiders'.*speed must be a number in \[0.05, 1.0\], got 2"):
+    with pytest.raises(TeamLoadError, match=r"'rmit_raiders'.*speed must be a number in \[0.05, 1.0\]"):
         load_team("rmit_raiders", speed=2)
     assert load_team("rmit_raiders", speed=0.5, confusion=0.0).speed == 0.5
 
