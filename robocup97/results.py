@@ -220,6 +220,9 @@ def reproducible(matches: pd.DataFrame) -> pd.DataFrame:
 # --- atomic files ------------------------------------------------------------------------------------
 
 _TMP_PREFIX = ".tmp-"
+#: The process's file-creation mask (read once: os.umask can only be read by setting it).
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
 
 
 def atomic_write(path: str | Path, write: Callable[[Path], None]) -> None:
@@ -238,6 +241,7 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> None:
         write(tmp)
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are ordinary files
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

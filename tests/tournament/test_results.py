@@ -113,3 +113,11 @@ def test_results_folder_refuses_another_runs_folder(tmp_path):
     assert not list(folder.records_dir.glob(".tmp-*"))
     with pytest.raises(ResultsFolderError, match="root_seed differs"):
         folder.open({"root_seed": 2, "schedule_text": "x"}, ("root_seed", "schedule_text"))
+
+
+def test_atomic_files_get_ordinary_permissions(tmp_path):
+    target = tmp_path / "m.json"
+    results.atomic_write_json(target, {"a": 1})
+    mask = os.umask(0)
+    os.umask(mask)
+    assert target.stat().st_mode & 0o777 == 0o666 & ~mask
