@@ -45,7 +45,7 @@ def user_schedule():
 @pytest.mark.skipif(not SHIPPED_TEAMS, reason="the shipped teams have not landed yet")
 def test_default_command_prints_table_1_with_the_1997_column(tmp_path):
     out = subprocess.run(
-        [sys.executable, "-m", "robocup97.tournament", "--match-seconds", "2", "--noise", "clean"],
+        [sys.executable, "-m", "robocup97.tournament", "--match-seconds", "1", "--noise", "clean"],
         cwd=tmp_path,
         capture_output=True,
         text=True,
@@ -82,24 +82,28 @@ def test_a_faulting_team_forfeits_with_its_status_and_the_tournament_goes_on(use
     assert len(res.robots) == 20 and set(res.robots["role"]) == {"goalie", "attacker"}
 
 
-def test_real_matches_identical_with_two_workers_and_on_dask_processes():
-    distributed = pytest.importorskip("distributed")
+def _same_tables(a, b):
+    pd.testing.assert_frame_equal(results.reproducible(a.matches), results.reproducible(b.matches))
+    pd.testing.assert_frame_equal(a.events, b.events)
+    pd.testing.assert_frame_equal(a.robots, b.robots)
+
+
+def test_real_matches_identical_with_one_and_two_worker_processes():
     text = USER_SCHEDULE
     if SHIPPED_TEAMS:  # the shipped teams must be as reproducible across processes as a user's
         text += '[[fixture]]\nhome = "trackies"\naway = "usc_dreamteam"\n'
-    user_schedule = schedule.parse(text, source="user.toml")
+    sched = schedule.parse(text, source="user.toml")
+    _same_tables(run(sched, replays=2, seed=5), run(sched, replays=2, seed=5, workers=2))
+
+
+def test_real_matches_identical_on_a_dask_cluster_of_worker_processes(user_schedule):
+    distributed = pytest.importorskip("distributed")
     local = run(user_schedule, replays=2, seed=5)
-    two = run(user_schedule, replays=2, seed=5, workers=2)
     with distributed.LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
     ) as cluster:
-        on_dask = run(user_schedule, replays=2, seed=5, scheduler=cluster.scheduler_address)
-    for other in (two, on_dask):
-        pd.testing.assert_frame_equal(
-            results.reproducible(local.matches), results.reproducible(other.matches)
-        )
-        pd.testing.assert_frame_equal(local.events, other.events)
-        pd.testing.assert_frame_equal(local.robots, other.robots)
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        _same_tables(local, run(user_schedule, replays=2, seed=5, scheduler=cluster.scheduler_address))
 
 
 @pytest.fixture(scope="module")
