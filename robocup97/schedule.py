@@ -178,15 +178,26 @@ def load(ref: str | Path, *, team_check: Callable[[str], str | None] | None = No
             raise ScheduleError(
                 str(ref), "file", f"no such schedule file; shipped schedules: {list(shipped())}"
             )
-        return parse(path.read_text(encoding="utf-8"), source=str(path), team_check=team_check)
+        return parse(
+            path.read_text(encoding="utf-8"), source=str(path), team_check=team_check, base_dir=path.parent
+        )
     text = resources.files(SHIPPED_PACKAGE).joinpath(f"{name}.toml").read_text(encoding="utf-8")
     return parse(text, source=f"shipped:{name}", team_check=team_check)
 
 
 def parse(
-    text: str, *, source: str = "<memory>", team_check: Callable[[str], str | None] | None = None
+    text: str,
+    *,
+    source: str = "<memory>",
+    team_check: Callable[[str], str | None] | None = None,
+    base_dir: str | Path | None = None,
 ) -> Schedule:
-    """Validate TOML text into a :class:`Schedule` (see the module docstring for the format)."""
+    """Validate TOML text into a :class:`Schedule` (see the module docstring for the format).
+
+    ``base_dir``: where a relative team file (``teams/mine.py:MyTeam``) is looked for first
+    (the schedule file's folder when loading a file); found there, the reference is made
+    absolute, so the schedule runs from any directory and on any worker.
+    """
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -197,7 +208,7 @@ def parse(
     name = _string(head, "name", source, "tournament", required=True)
     description = _string(head, "description", source, "tournament")
     settings = _settings(_table(doc, "settings", source), source)
-    check = team_check if team_check is not None else default_team_check()
+    check = _TeamRefs(team_check if team_check is not None else default_team_check(), base_dir)
 
     fixtures: list[Fixture] = []
     raw_fixtures = doc.get("fixture", [])
@@ -350,14 +361,25 @@ def _check_settings(s: MatchSettings, source: str, where: str) -> None:
         )
 
 
-def _team(
-    raw: Mapping[str, Any], key: str, source: str, where: str, check: Callable[[str], str | None]
-) -> str:
-    ref = _string(raw, key, source, where, required=True)
-    problem = check(ref)
-    if problem is not None:
-        raise ScheduleError(source, f"{where}.{key}", f"unknown team {ref!r}: {problem}")
-    return ref
+class _TeamRefs:
+    """Validates team references: anchors relative team files at ``base_dir``, then asks ``check``."""
+
+    def __init__(self, check: Callable[[str], str | None], base_dir: str | Path | None) -> None:
+        self.check, self.base_dir = check, None if base_dir is None else Path(base_dir)
+
+    def anchor(self, ref: str) -> str:
+        where, sep, attr = ref.rpartition(":")
+        if not sep or not where.endswith(".py") or self.base_dir is None or Path(where).is_absolute():
+            return ref
+        candidate = self.base_dir / where
+        return f"{candidate.resolve()}:{attr}" if candidate.is_file() else ref
+
+    def __call__(self, raw: Mapping[str, Any], key: str, source: str, where: str) -> str:
+        ref = self.anchor(_string(raw, key, source, where, required=True))
+        problem = self.check(ref)
+        if problem is not None:
+            raise ScheduleError(source, f"{where}.{key}", f"unknown team {ref!r}: {problem}")
+        return ref
 
 
 def _date(value: Any, source: str, key: str) -> dt.date:
@@ -394,21 +416,17 @@ def _played(raw: Any, source: str, where: str) -> Played1997:
     return p
 
 
-def _fixture(
-    raw: Mapping[str, Any], index: int, source: str, where: str, check: Callable[[str], str | None]
-) -> Fixture:
+def _fixture(raw: Mapping[str, Any], index: int, source: str, where: str, team: _TeamRefs) -> Fixture:
     _only_keys(raw, {"date", "stage", "home", "away", "played_1997"}, source, where)
-    home = _team(raw, "home", source, where, check)
-    away = _team(raw, "away", source, where, check)
+    home = team(raw, "home", source, where)
+    away = team(raw, "away", source, where)
     # A team may meet itself (a mirror match): play_match builds two separate team objects.
     date = _date(raw["date"], source, f"{where}.date") if "date" in raw else None
     played = _played(raw["played_1997"], source, f"{where}.played_1997") if "played_1997" in raw else None
     return Fixture(index, home, away, date, _string(raw, "stage", source, where), played)
 
 
-def _round_robin(
-    raw: Mapping[str, Any], start: int, source: str, check: Callable[[str], str | None]
-) -> list[Fixture]:
+def _round_robin(raw: Mapping[str, Any], start: int, source: str, team: _TeamRefs) -> list[Fixture]:
     where = "round_robin"
     _only_keys(raw, {"teams", "legs", "stage", "date"}, source, where)
     names = raw.get("teams")
@@ -418,8 +436,7 @@ def _round_robin(
         )
     if len(set(names)) != len(names):
         raise ScheduleError(source, f"{where}.teams", f"a team is listed twice: {names!r}")
-    for k, _ in enumerate(names):
-        _team({"team": names[k]}, "team", source, f"{where}.teams[{k}]", check)
+    names = [team({"team": ref}, "team", source, f"{where}.teams[{k}]") for k, ref in enumerate(names)]
     legs = _count(raw, "legs", source, where, 1)
     if legs not in (1, 2):
         raise ScheduleError(

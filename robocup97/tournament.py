@@ -745,6 +745,8 @@ def format_frame(df: pd.DataFrame, fmt: str) -> str:
 
 
 FORMATS = ("text", "markdown", "csv", "json")
+#: Forfeits the command lists one by one (the rest are counted).
+MAX_FORFEIT_LINES = 10
 
 
 # --- the command -------------------------------------------------------------------------------------
@@ -843,11 +845,15 @@ def main(argv: Sequence[str] | None = None) -> int:
         plot(res, args.plot)
     forfeits = res.matches[res.matches["forfeit"] != "none"]
     if args.format == "text":
-        for row in forfeits.itertuples():
-            first = (row.error or "").strip().splitlines()
+        for row in forfeits.head(MAX_FORFEIT_LINES).itertuples():
+            last = (row.error or "").strip().splitlines()  # a traceback's last line says what failed
             print(
                 f"forfeit: fixture {row.fixture} replay {row.replay} ({row.forfeit}): "
-                f"{first[-1] if first else 'no message'}"
+                f"{last[-1] if last else 'no message'}"
+            )
+        if len(forfeits) > MAX_FORFEIT_LINES:
+            print(
+                f"... and {len(forfeits) - MAX_FORFEIT_LINES} more forfeits (matches.error has every message)"
             )
         print(
             f"\n{res.played} match(es) played in {res.elapsed:.1f} s"

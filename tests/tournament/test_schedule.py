@@ -130,3 +130,15 @@ def test_settings_override_is_validated():
     assert s.with_settings(match_seconds=5.0, noise=None).settings.match_seconds == 5.0
     with pytest.raises(ScheduleError, match="match_seconds"):
         s.with_settings(match_seconds=0.0)
+
+
+def test_relative_team_files_are_found_beside_the_schedule(tmp_path, monkeypatch):
+    (tmp_path / "league").mkdir()
+    (tmp_path / "league" / "mine.py").write_text("# a user's team file\n")
+    path = tmp_path / "league" / "league.toml"
+    path.write_text(GOOD.replace('"a"', '"mine.py:MyTeam"'))
+    monkeypatch.chdir(tmp_path)  # not the schedule's folder
+    seen = []
+    s = schedule.load(path, team_check=lambda r: seen.append(r))
+    assert s.fixtures[0].home == f"{(tmp_path / 'league' / 'mine.py').resolve()}:MyTeam"
+    assert s.fixtures[0].away == "b" and seen == [s.fixtures[0].home, "b"]
