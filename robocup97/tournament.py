@@ -829,6 +829,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, res_mod.ResultsFolderError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        again = " (run the same command again to finish the rest)" if args.out else ""
+        print(
+            f"interrupted; finished matches are kept in {args.out}{again}" if args.out else "interrupted",
+            file=sys.stderr,
+        )
+        return 130
     s = res.schedule.settings
     if args.format == "text":
         print(
