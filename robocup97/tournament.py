@@ -385,7 +385,7 @@ def run(
         total=len(tasks),
         initial=len(records),
         unit="match",
-        desc=sched.name[:30],
+        desc=Path(sched.source.removeprefix("shipped:")).stem,  # "robocup97", "my_league"
         disable=(None if progress is None else not progress),
         dynamic_ncols=True,
     )
