@@ -41,6 +41,8 @@ BLOB_SIZE = len(BLOB_FIELDS)
 
 #: Smallest blob, in pixels, that the tracker reports (L: below it a region is noise).
 MIN_AREA: float = 2.0
+#: Strips across a goal mouth when integrating its mirror image.
+OMNI_GOAL_STRIPS: int = 16
 #: Blobs whose bounding box holds at most this many pixels are counted pixel by pixel.
 SMALL_BLOB: int = 64
 #: Lens near plane (m): geometry closer than this in front of the lens is clipped.
@@ -60,8 +62,8 @@ BALL_R: float = WORLD.ball.radius
 HALF_LENGTH: float = WORLD.field.half_length
 GOAL_HALF_W: float = WORLD.field.goal_width / 2.0
 GOAL_H: float = WORLD.field.goal_height
-#: The default mirror's (bearing, column, slope) ray table, for :func:`all_blobs`.
-OMNI_RAYS = (GOALIE_CAMERA.rays.bearing, GOALIE_CAMERA.rays.column, GOALIE_CAMERA.rays.slope)
+#: The default mirror's ray table as :func:`all_blobs` takes it (see :func:`mirror_rays`).
+OMNI_RAYS = None  # set below, once the helpers exist
 
 #: What a robot's tracker reports each frame: one blob per slot (see :func:`all_blobs`).
 SLOTS: tuple[str, ...] = ("ball", "target goal", "own goal", "robot 1", "robot 2", "robot 3")
@@ -144,7 +146,7 @@ def _clip_near(fw, lf, n, near, cfw, clf):
 def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, vh, width, height, out):
     """Image footprint of every robot body for a perspective camera, into ``out`` (N, 10).
 
-    ``robots`` is ``(N, 6)``: x, y, heading, length, width, height. Row j of ``out``:
+    ``robots`` is the ``(N, 8)`` body table (:func:`body_table`). Row j of ``out``:
     visible, u0, u1, v_top, v_bottom (the silhouette's bounding box, clipped to the
     image), horizontal distance from the lens to the body's centre, and the bearing
     interval it covers. Row ``self_index`` is the camera's own body (never visible).
@@ -562,7 +564,7 @@ def omni_direction(x, y, radius, emin, emax):
 
 
 @njit(cache=True)
-def omni_mask_features(mask, x0, y0, radius, emin, emax, out):
+def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     """Blob features of a region of the mirror image given as a mask over its box at (x0, y0).
 
     Shared by the tracker and the fast path, so both measure alike: centroid, bearing
@@ -570,8 +572,11 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, out):
     per bearing bin of about one pixel at the centroid radius: ``span`` the largest,
     ``left_h``/``right_h`` the mean over the counter-clockwise and clockwise halves.
     Leaves ``out`` cleared if the region has fewer than :data:`MIN_AREA` pixels.
+    ``polar`` = (bearing, radius) of every pixel of the image (:func:`mirror_polar`).
     """
     _clear(out)
+    pix_bearing, pix_rho = polar
+    size = int(2 * radius)
     h, w = mask.shape
     count, sx, sy = 0, 0.0, 0.0
     bx0, bx1, by0, by1 = 1 << 30, -1, 1 << 30, -1
@@ -600,10 +605,14 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, out):
         for c in range(w):
             if not mask[r, c]:
                 continue
-            dx, dy = c + x0 + 0.5 - radius, r + y0 + 0.5 - radius
-            rel = _wrap(math.atan2(-dx, -dy) - bc)
+            p = (r + y0) * size + c + x0
+            rel = pix_bearing[p] - bc
+            if rel > math.pi:
+                rel -= 2.0 * math.pi
+            elif rel < -math.pi:
+                rel += 2.0 * math.pi
             b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
-            rho = math.hypot(dx, dy)
+            rho = pix_rho[p]
             lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
             bmin, bmax = min(bmin, b), max(bmax, b)
     span = 0.0
@@ -791,7 +800,7 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
 
 @njit(cache=True)
 def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, sil, out):
-    """Blob of a goal mouth in the mirror camera, integrated over 32 strips across the mouth.
+    """Blob of a goal mouth in the mirror camera, integrated over strips across the mouth.
 
     ``left_h``/``right_h`` are the mean radial extents over the counter-clockwise and
     clockwise halves of the goal (the nearer post's half spans more); nearer robots hide
@@ -802,27 +811,37 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
     if cam_x * sign >= abs(goal_x):
         return
     c, s = math.cos(heading), math.sin(heading)
-    n = 33
+    n = OMNI_GOAL_STRIPS + 1
     bs = np.empty(n)
     rb = np.empty(n)
     rt = np.empty(n)
     ref = 0.0
+    # The robots in front of the goal, their bearing intervals unwrapped about its middle.
+    wx, wy = goal_x - cam_x, -cam_y
+    mid_goal = math.atan2(-wx * s + wy * c, wx * c + wy * s)
+    far = math.hypot(abs(wx), abs(cam_y) + half_w)
+    occ = np.empty(sil.shape[0], np.int64)
+    occ_lo = np.empty(sil.shape[0])
+    occ_hi = np.empty(sil.shape[0])
+    n_occ = 0
+    for j in range(sil.shape[0]):
+        if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < far:
+            mid = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
+            shift = _near(mid, mid_goal) - mid
+            occ[n_occ], occ_lo[n_occ], occ_hi[n_occ] = j, sil[j, S_BLO] + shift, sil[j, S_BHI] + shift
+            n_occ += 1
     for i in range(n):
         py = half_w - 2.0 * half_w * i / (n - 1)
         wx, wy = goal_x - cam_x, py - cam_y
         fwd, left = wx * c + wy * s, -wx * s + wy * c
         b = math.atan2(left, fwd)
-        ref = b if i == 0 else _near(b, ref)
+        ref = _near(b, mid_goal) if i == 0 else _near(b, ref)
         bs[i] = ref
         d = math.hypot(wx, wy)
         eb, et = math.atan2(-cam_z, d), math.atan2(goal_h - cam_z, d)
-        for j in range(sil.shape[0]):
-            if sil[j, S_VIS] == 0.0 or sil[j, S_DIST] >= d:
-                continue
-            mid = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
-            shift = _near(mid, ref) - mid
-            if sil[j, S_BLO] + shift <= ref <= sil[j, S_BHI] + shift:
-                eb = max(eb, sil[j, S_EHI])
+        for q in range(n_occ):
+            if sil[occ[q], S_DIST] < d and occ_lo[q] <= ref <= occ_hi[q]:
+                eb = max(eb, sil[occ[q], S_EHI])
         eb, et = max(eb, emin), min(et, emax)
         if et > eb:
             rb[i], rt[i] = omni_radius(eb, radius, emin, emax), omni_radius(et, radius, emin, emax)
@@ -933,8 +952,10 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
 
 # --- small regions of the mirror image, counted on its pixel grid -------------------------------
 
-#: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel.
+#: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel
+#: (robots: a smaller limit, as there are more of them; both trade speed for agreement).
 OMNI_RASTER: int = 400
+OMNI_RASTER_ROBOTS: int = 400
 
 
 @njit(cache=True)
@@ -943,7 +964,7 @@ def _ray_box_2d(cam_x, cam_y, dx, dy, robots, j):
 
     A miss returns entry > exit.
     """
-    c, sn = math.cos(robots[j, 2]), math.sin(robots[j, 2])
+    c, sn = robots[j, 6], robots[j, 7]  # the body table's cos and sin of the heading
     ox, oy = cam_x - robots[j, 0], cam_y - robots[j, 1]
     px, py = ox * c + oy * sn, -ox * sn + oy * c
     qx, qy = dx * c + dy * sn, -dx * sn + dy * c
@@ -981,24 +1002,40 @@ def _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j):
 
 @njit(cache=True)
 def omni_raster(
-    kind, cam_x, cam_y, cam_z, heading, robots, self_index, bx, by, r, half_length, goal_x, half_w,
+    kind, cam_x, cam_y, cam_z, heading, robots, self_index, sil, bx, by, r, half_length, goal_x, half_w,
     goal_h, rays, box, radius, emin, emax, out,
 ):  # fmt: skip
     """Blob of the ball (``kind`` 0), a goal mouth (1) or robots (2) counted on the mirror's pixel rays.
 
-    ``rays`` is the mirror's (bearing, column, slope) ray table and ``box`` (x0, x1, y0,
-    y1) the region to scan. Each pixel's ray is cast at the object and at the nearer
-    robots (and, for a goal, the ball), exactly as the renderer casts it, so a small
-    blob gets the same pixels on both paths; its features come from
-    :func:`omni_mask_features`. For robots every black pixel in the box counts.
+    ``rays`` is the mirror's ray table (:func:`mirror_rays`), ``robots`` the body table,
+    ``sil`` the robots' mirror silhouettes and ``box`` (x0, x1, y0, y1) the region to
+    scan. Each pixel's ray is cast at the object and at the nearer robots (and, for a
+    goal, the ball), exactly as the renderer casts it, so a small blob gets the same
+    pixels on both paths; its features come from :func:`omni_mask_features`. For
+    robots every black pixel in the box counts.
     """
-    bearing, column, slope = rays
+    column, slope, cos_b, sin_b = rays[1], rays[2], rays[3], rays[4]
     size = int(2 * radius)
     x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
     y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
     if x1 <= x0 or y1 <= y0:
         _clear(out)
         return
+    # Only robots whose image box meets the scanned box can cover its pixels.
+    cand = np.empty(robots.shape[0], np.int64)
+    nc = 0
+    for j in range(robots.shape[0]):
+        if j == self_index or sil[j, S_VIS] == 0.0:
+            continue
+        if (
+            sil[j, S_U0] <= x1 + 1
+            and sil[j, S_U1] >= x0 - 1
+            and sil[j, S_VT] <= y1 + 1
+            and sil[j, S_VB] >= y0 - 1
+        ):
+            cand[nc] = j
+            nc += 1
+    ch, sh = math.cos(heading), math.sin(heading)
     mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
     zr = cam_z - r
     sign = 1.0 if goal_x > 0 else -1.0
@@ -1008,8 +1045,7 @@ def omni_raster(
             k = column[p]
             if k < 0:
                 continue
-            th = heading + bearing[k]
-            dx, dy = math.cos(th), math.sin(th)
+            dx, dy = ch * cos_b[k] - sh * sin_b[k], sh * cos_b[k] + ch * sin_b[k]
             s = slope[p]
             # The ball along this ray (ray-sphere, as the renderer does it).
             wx, wy = bx - cam_x, by - cam_y
@@ -1025,8 +1061,8 @@ def omni_raster(
                     if t > 0.0:
                         t_ball = t
             if kind == 2:
-                for j in range(robots.shape[0]):
-                    if j != self_index and _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j) < 1e17:
+                for q in range(nc):
+                    if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < 1e17:
                         mask[y - y0, x - x0] = True
                         break
                 continue
@@ -1043,12 +1079,12 @@ def omni_raster(
             if t_obj >= 1e17:
                 continue
             hidden = False
-            for j in range(robots.shape[0]):
-                if j != self_index and _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j) < t_obj:
+            for q in range(nc):
+                if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < t_obj:
                     hidden = True
                     break
             mask[y - y0, x - x0] = not hidden
-    omni_mask_features(mask, x0, y0, radius, emin, emax, out)
+    omni_mask_features(mask, x0, y0, radius, emin, emax, (rays[5], rays[6]), out)
 
 
 @njit(cache=True)
@@ -1067,17 +1103,28 @@ def _sort_robot_slots(blobs):
 
 
 @njit(cache=True)
+def body_table(robots):
+    """The ``(N, 6)`` robot table with the cos and sin of each heading appended (N, 8)."""
+    body = np.empty((robots.shape[0], 8))
+    for j in range(robots.shape[0]):
+        body[j, :6] = robots[j, :6]
+        body[j, 6], body[j, 7] = math.cos(robots[j, 2]), math.sin(robots[j, 2])
+    return body
+
+
+@njit(cache=True)
 def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, rays, out):
     """The geometric tracker output of every observing robot for one step, into ``out`` (n, 6, 13).
 
     ``cams`` is ``(n, 6)``: lens x, y, height, robot index, mirror flag (0/1) and the x
     of the goal the robot attacks (its own goal is at minus that). ``robots`` is the
     ``(N, 6)`` body table; ``persp`` = (f, u0, v_horizon, width, height), ``omni`` =
-    (radius, elevation_min, elevation_max), ``rays`` the mirror's (bearing, column,
-    slope) ray table (small mirror blobs are counted on it). Slots: :data:`SLOTS`.
+    (radius, elevation_min, elevation_max), ``rays`` the mirror's ray table
+    (:func:`mirror_rays`; small mirror blobs are counted on it). Slots: :data:`SLOTS`.
     """
     f, u0, vh, pw, ph = persp
     radius, emin, emax = omni
+    body = body_table(robots)
     sil = np.empty((robots.shape[0], SIL_SIZE))
     for k in range(cams.shape[0]):
         cx, cy, cz = cams[k, 0], cams[k, 1], cams[k, 2]
@@ -1086,7 +1133,7 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
         gx = cams[k, 5]
         o = out[k]
         if cams[k, 4] > 0.0:
-            omni_silhouettes(cx, cy, cz, heading, robots, j, radius, emin, emax, sil)
+            omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
             omni_ball(
                 cx,
                 cy,
@@ -1119,7 +1166,7 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
                     _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
                     if (box[1] - box[0] + 2) * (box[3] - box[2] + 2) <= OMNI_RASTER:
                         omni_raster(
-                            0, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gx,
+                            0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                             goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
                         )  # fmt: skip
             for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
@@ -1127,23 +1174,42 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
                 if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
                     box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
                     omni_raster(
-                        1, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gxs,
+                        1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,
                     )  # fmt: skip
             for slot in range(SLOT_ROBOTS, N_SLOTS):
                 b = o[slot]
-                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
+                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER_ROBOTS:
                     box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
                     omni_raster(
-                        2, cx, cy, cz, heading, robots, j, ball_x, ball_y, ball_r, half_length, gx,
+                        2, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,
                     )  # fmt: skip
             _sort_robot_slots(o)
         else:
-            persp_silhouettes(cx, cy, cz, heading, robots, j, f, u0, vh, pw, ph, sil)
+            persp_silhouettes(cx, cy, cz, heading, body, j, f, u0, vh, pw, ph, sil)
             persp_ball(
                 cx, cy, cz, heading, ball_x, ball_y, ball_r, f, u0, vh, pw, ph, sil, half_length, o[SLOT_BALL]
             )
             persp_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_TARGET])
             persp_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_OWN])
             robot_blobs(sil, o[SLOT_ROBOTS:], f, u0, vh)
+
+
+def mirror_polar(camera) -> tuple[np.ndarray, np.ndarray]:
+    """Bearing and image radius of every pixel centre of a mirror camera (flattened)."""
+    xs = np.arange(camera.size) + 0.5 - camera.radius
+    dx, dy = np.meshgrid(xs, xs)
+    return np.arctan2(-dx, -dy).ravel(), np.hypot(dx, dy).ravel()
+
+
+def mirror_rays(camera) -> tuple:
+    """A mirror camera's ray table as :func:`all_blobs` takes it.
+
+    (ray bearing, column, slope, cos and sin of the ray bearings, pixel bearing, pixel radius).
+    """
+    r = camera.rays
+    return (r.bearing, r.column, r.slope, np.cos(r.bearing), np.sin(r.bearing), *mirror_polar(camera))
+
+
+OMNI_RAYS = mirror_rays(GOALIE_CAMERA)

@@ -136,10 +136,22 @@ class LinkChannel:
         self.corrupted_frames = np.zeros(n, dtype=np.int64)
         c = np.cumsum([link.black_and_white, link.snow, link.repeat])
         self._cuts = c / c[-1]
+        self._block = np.empty((0, n, 2))
+        self._next = 0
+
+    #: Frames of uniforms drawn at once (the stream is the same as drawing frame by frame).
+    BLOCK = 512
+
+    def _uniforms(self) -> np.ndarray:
+        if self._next >= len(self._block):
+            self._block = self.rng.random((self.BLOCK, len(self.remote), 2))
+            self._next = 0
+        self._next += 1
+        return self._block[self._next - 1]
 
     def step(self) -> np.ndarray:
         """This frame's kind per robot (:data:`FRAME_KINDS` indices) as int64 ``(n,)``."""
-        u = self.rng.random((len(self.remote), 2))
+        u = self._uniforms()
         flip = np.where(self.bad, u[:, 0] < self.link.p_good, u[:, 0] < self.link.p_bad)
         self.bad = (self.bad ^ flip) & self.remote
         kinds = np.where(self.bad, 1 + np.searchsorted(self._cuts, u[:, 1], side="right"), CLEAN_FRAME)

@@ -80,7 +80,7 @@ class Sight:
         self.prev_stack = np.zeros_like(self.stack)
         self._p_tab = perspective.rays.kernel_args()
         self._o_tab = mirror.rays.kernel_args()
-        self._o_rays = (mirror.rays.bearing, mirror.rays.column, mirror.rays.slope)
+        self._o_rays = g.mirror_rays(mirror)
         self._scene = Scene.of(world).kernel_args()
         self._persp = (perspective.focal, perspective.centre_u, perspective.horizon_v,
                        float(perspective.width), float(perspective.height))  # fmt: skip
@@ -106,6 +106,8 @@ class Sight:
             Side.YELLOW: self.tracker.classify_rgb(np.array(Colour.YELLOW_GOAL.value) * goal_gain)
             == YELLOW_CLASS,
         }
+        self._attacks: tuple[Side, Side] | None = None
+        self._target_sides: list[Side] = []
         self.link: nz.LinkChannel | None = None
         self._snow_rng: np.random.Generator | None = None
         self.snapshot: Snapshot | None = None
@@ -126,6 +128,7 @@ class Sight:
         self.stack[:] = 0
         self.prev_stack[:] = 0
         self.snapshot = None
+        self._attacks = None
 
     @property
     def corrupted_frames(self) -> np.ndarray:
@@ -159,12 +162,13 @@ class Sight:
         heading = r[i, HEADING]
         self._cams[:, 0] = r[i, X] + self._offset * np.cos(heading)
         self._cams[:, 1] = r[i, Y] + self._offset * np.sin(heading)
-        hl = self.world.field.half_length
-        for k, robot in enumerate(i):
-            side = snapshot.target_goal(int(robot))
-            self._cams[k, 5] = side.sign * hl
-            self._target_cls[k] = BLUE_CLASS if side is Side.BLUE else YELLOW_CLASS
-            self._own_cls[k] = YELLOW_CLASS if side is Side.BLUE else BLUE_CLASS
+        if snapshot.attacks != self._attacks:  # only at kick-off and half-time
+            self._attacks = snapshot.attacks
+            sides = [snapshot.target_goal(int(robot)) for robot in i]
+            self._target_sides = sides
+            self._cams[:, 5] = [side.sign * self.world.field.half_length for side in sides]
+            self._target_cls[:] = [BLUE_CLASS if side is Side.BLUE else YELLOW_CLASS for side in sides]
+            self._own_cls[:] = [YELLOW_CLASS if side is Side.BLUE else BLUE_CLASS for side in sides]
 
     def _see_geometric(self, snapshot: Snapshot) -> None:
         w = self.world
@@ -179,8 +183,7 @@ class Sight:
             gain = lighting_gain(bx, by, depth, f.half_length, f.half_width)
             if self.tracker.classify_rgb(np.array(Colour.BALL.value) * gain) != BALL_CLASS:
                 self.blobs[:, g.SLOT_BALL] = 0.0
-            for k, robot in enumerate(self.robots):
-                target = snapshot.target_goal(int(robot))
+            for k, target in enumerate(self._target_sides):
                 if not self._goal_visible[target]:
                     self.blobs[k, g.SLOT_TARGET] = 0.0
                 if not self._goal_visible[target.other]:

@@ -155,13 +155,14 @@ def split_mixed_labels(labels, cls, n_labels):
 
 
 @njit(cache=True)
-def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, persp, mirror, out):
+def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, persp, mirror, polar, out):
     """Blobs of every robot band of a labelled stack, into ``out`` (n, 6, 13).
 
     ``labels`` are OpenCV's connected-component labels of the tracked-colour mask and
     ``cls`` the class of each pixel; robot ``k`` owns rows ``row0[k]`` to
     ``row0[k] + rows[k]`` and columns ``0..cols[k]``. ``persp`` = (f, u0, v_horizon),
-    ``mirror`` = (radius, elevation_min, elevation_max).
+    ``mirror`` = (radius, elevation_min, elevation_max), ``polar`` the mirror's pixel
+    bearings and radii (:func:`geometry.mirror_polar`).
     """
     f, u0, vh = persp
     radius, emin, emax = mirror
@@ -236,7 +237,7 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
                     yy = row0[k] + r
                     for x in range(x0, x1):
                         mask[r - y0, x - x0] = labels[yy, x] == lab and cls[yy, x] == c
-                g.omni_mask_features(mask, x0, y0, radius, emin, emax, o)
+                g.omni_mask_features(mask, x0, y0, radius, emin, emax, polar, o)
             else:
                 o[g.CX], o[g.CY] = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
                 o[g.BEARING], o[g.ELEVATION] = g.persp_direction(o[g.CX], o[g.CY], f, u0, vh)
@@ -277,6 +278,7 @@ class ColourTracker:
         p, m = self.perspective, self.mirror
         self._persp = (p.focal, p.centre_u, p.horizon_v)
         self._mirror = (m.radius, m.elevation_min, m.elevation_max)
+        self._polar = g.mirror_polar(m)
 
     @cached_property
     def lut(self) -> np.ndarray:
@@ -312,8 +314,9 @@ class ColourTracker:
         if out is None:
             out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
         blob_stats(
-            labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, self._persp, self._mirror, out
-        )
+            labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, self._persp, self._mirror,
+            self._polar, out,
+        )  # fmt: skip
         return out
 
     def track(self, image: np.ndarray, omni: bool, target_cls: int, own_cls: int) -> np.ndarray:
