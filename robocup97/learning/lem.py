@@ -11,17 +11,18 @@ of the ball. A schedule is a sequence of such sets:
 
 **The Delta-Q criterion** (FACTS 20: switch once the current set's Q-values have nearly
 converged). Every ``window`` steps the trainer sums ``max_a Q(s, a)`` over the states
-of the current set, ``Sigma_k``, and takes its relative change
-``r_k = |Sigma_k - Sigma_{k-1}| / Sigma_k``. Because single windows are noisy (goals are
-rare events), it smooths ``r_k`` with an exponential moving average over about
-``smoothing`` windows (``m_k = m_{k-1} + (r_k - m_{k-1}) / smoothing``, ``m = 1`` on a
-fresh set). The schedule moves on to the next set once ``m_k < tolerance``, after at
-least ``min_steps`` steps on the current set and only once ``Sigma_k > 0`` (some goal
-has been scored from it: an untouched all-zero table is "converged" too, trivially).
+of the current set, ``Sigma_k``. Goals are rare events, so ``Sigma`` is noisy from one
+window to the next (10-30 %); the criterion therefore looks at its *trend*: a
+least-squares line through the last ``span`` values, whose rise over the span,
+``|slope| * span``, is Delta Q. The schedule moves on to the next set once
+``Delta Q < tolerance * mean(Sigma)`` over the span, after at least ``min_steps`` steps
+on the current set and only once ``Sigma > 0`` (some goal has been scored from it: an
+untouched all-zero table is "converged" too, trivially).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -44,16 +45,16 @@ class LemCriterion:
 
     #: Steps between two looks at the Q-values (also the resolution of the learning curve).
     window: int = 50_000
-    #: Smoothed relative change of Sigma max Q per window below which the set counts as learnt.
-    tolerance: float = 0.03
-    #: Windows of the moving average of the relative change.
-    smoothing: int = 4
+    #: How many windows the trend line is fitted through.
+    span: int = 10
+    #: Largest rise of Sigma max Q over the span, relative to its mean, that counts as converged.
+    tolerance: float = 0.15
     #: Fewest steps spent on a set before switching away from it.
     min_steps: int = 500_000
 
     def __post_init__(self) -> None:
-        if self.window < 1 or self.smoothing < 1 or self.min_steps < 0:
-            raise ValueError("window and smoothing must be >= 1, min_steps >= 0")
+        if self.window < 1 or self.span < 2 or self.min_steps < 0:
+            raise ValueError("window must be >= 1, span >= 2, min_steps >= 0")
         if not self.tolerance > 0.0:
             raise ValueError(f"tolerance must be > 0, got {self.tolerance!r}")
 
@@ -87,15 +88,25 @@ def set_value(q: np.ndarray, state_set: np.ndarray, code: int) -> float:
 
 @njit(cache=True)
 def delta_q_step(
-    previous: float,
-    current: float,
-    smoothed: float,
-    steps_on_set: int,
-    tolerance: float,
-    smoothing: int,
-    min_steps: int,
-) -> tuple[bool, float]:
-    """One look at the criterion: returns (switch now?, updated moving average of the change)."""
-    change = abs(current - previous) / current if current > 0.0 else 1.0
-    smoothed += (change - smoothed) / smoothing
-    return current > 0.0 and smoothed < tolerance and steps_on_set >= min_steps, smoothed
+    history: np.ndarray, count: int, current: float, steps_on_set: int, tolerance: float, min_steps: int
+) -> tuple[bool, int, float]:
+    """One look at the criterion with this window's ``current`` Sigma.
+
+    ``history`` holds the last ``len(history)`` (the span) values, oldest first, of which
+    ``count`` are filled; it is shifted in place. Returns (switch now?, new count, Delta Q).
+    """
+    span = history.shape[0]
+    for k in range(span - 1):
+        history[k] = history[k + 1]
+    history[span - 1] = current
+    count = min(count + 1, span)
+    if count < span:
+        return False, count, math.nan
+    mean_x = 0.5 * (span - 1)
+    mean_y = history.mean()
+    sxy, sxx = 0.0, 0.0
+    for k in range(span):
+        sxy += (k - mean_x) * (history[k] - mean_y)
+        sxx += (k - mean_x) * (k - mean_x)
+    delta = abs(sxy / sxx) * span
+    return mean_y > 0.0 and delta < tolerance * mean_y and steps_on_set >= min_steps, count, delta

@@ -31,7 +31,7 @@ import numpy as np
 from robocup97.learning.qtable import QTable, TableError, load_table
 from robocup97.world.drive import PWS_PRIMITIVES, PWS_STOP
 
-__all__ = ["HeldPrimitiveController", "QTable", "TableError", "load_table"]
+__all__ = ["HeldPrimitiveController", "QTable", "ShootAvoidController", "TableError", "load_table"]
 
 #: Re-decide after this many steps in one state when the table does not say (3 s).
 DEFAULT_MAX_HOLD_STEPS = 90
@@ -99,3 +99,63 @@ class HeldPrimitiveController:
         if self.rng is None or len(best) == 1:
             return int(best[0])
         return int(best[self.rng.integers(len(best))])
+
+
+class ShootAvoidController(HeldPrimitiveController):
+    """The shoot-and-avoid policy of section 5 over the combined state space.
+
+    Feed it the env's ``state`` observation of the robot each step (the vector
+    ``[shooting_id, ball_sub, goal_sub, opponent_sub, occluded]``, see
+    :mod:`robocup97.vision.observe`); it keeps the last ball substate in which the ball
+    was seen, so that while the ball is occluded by the opponent it uses the "occluded,
+    last seen as k" substate the table was learnt with
+    (:func:`robocup97.learning.coordination.combined_state`).
+    """
+
+    def __init__(
+        self,
+        table: QTable,
+        rng: np.random.Generator | None = None,
+        max_hold_steps: int | None = None,
+    ) -> None:
+        from robocup97.learning.coordination import SHOOT_AVOID_SPACE, SHOOT_AVOID_STATES
+
+        if table.n_states != SHOOT_AVOID_STATES:
+            raise TableError(
+                f"a shoot-and-avoid table needs {SHOOT_AVOID_STATES} states ({SHOOT_AVOID_SPACE!r}), "
+                f"got {table.n_states} ({table.state_space!r})"
+            )
+        super().__init__(table, rng, max_hold_steps)
+
+    def reset(self) -> None:
+        super().reset()
+        self.last_seen_ball = -1
+
+    def combined_state(self, observation) -> int:
+        """The combined state id of this frame (updates the last-seen-ball memory)."""
+        from robocup97.learning.coordination import combined_state, extended_ball
+        from robocup97.learning.senses import BALL_STATES, BALL_VISIBLE, GOAL_STATES, OPPONENT_STATES
+
+        try:
+            _, ball, goal, opponent, occluded = (int(v) for v in observation)
+        except (TypeError, ValueError):
+            raise ValueError(
+                "observation must be the state-mode vector [shooting_id, ball_sub, goal_sub, opponent_sub, "
+                f"occluded], got {observation!r}"
+            ) from None
+        limits = (
+            ("ball_sub", ball, BALL_STATES),
+            ("goal_sub", goal, GOAL_STATES),
+            ("opponent_sub", opponent, OPPONENT_STATES),
+            ("occluded", occluded, 2),
+        )
+        for name, value, n in limits:
+            if not 0 <= value < n:
+                raise ValueError(f"{name} {value} is outside [0, {n})")
+        if ball < BALL_VISIBLE:
+            self.last_seen_ball = ball
+        return int(combined_state(extended_ball(ball, bool(occluded), self.last_seen_ball), goal, opponent))
+
+    def act(self, observation) -> int:  # type: ignore[override]
+        """The primitive to drive now, given this step's ``state`` observation vector."""
+        return super().act(self.combined_state(observation))

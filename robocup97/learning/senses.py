@@ -83,6 +83,7 @@ def state_fingerprint() -> str:
     import robocup97.vision.states
 
     digest = hashlib.sha256()
-    for module in (robocup97.field, robocup97.vision.camera, robocup97.vision.geometry, robocup97.vision.states):
+    modules = (robocup97.field, robocup97.vision.camera, robocup97.vision.geometry, robocup97.vision.states)
+    for module in modules:
         digest.update(inspect.getsource(module).encode())
     return digest.hexdigest()[:16]

@@ -21,6 +21,7 @@ from numba import njit
 from tqdm import tqdm
 
 from robocup97.field import ATTACKER, WORLD, RobotSpec, World
+from robocup97.learning import jitcache
 from robocup97.learning.lem import ANYWHERE, SET_NAMES, LemCriterion, delta_q_step, schedule, set_value
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
 from robocup97.learning.qtable import QTable, make_meta
@@ -42,6 +43,10 @@ from robocup97.learning.trainworld import (
     train_params,
     world_step,
 )
+
+# These kernels inline kernels of other modules (physics, vision, Q-learning), which
+# numba's cache does not track: drop our cache when any of them changed.
+jitcache.guard(__file__)
 
 #: The robot attacks the goal at +x in the training world.
 TARGET_SIGN = 1.0
@@ -84,15 +89,15 @@ def start_episode(
 
 
 #: Slots of the integer carry of :func:`train_loop` (loop state kept between chunks).
-C_PHASE, C_PHASE_START, C_UNUSED, C_STATE, C_ACTION, C_HOLD, C_CLOCK, C_STEPS, C_STARTED = range(9)
+C_PHASE, C_PHASE_START, C_COUNT, C_STATE, C_ACTION, C_HOLD, C_CLOCK, C_STEPS, C_STARTED = range(9)
 N_CARRY = 9
 
 
-def new_carry() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Fresh loop state for :func:`train_loop`: ints, floats, robot, ball, vision memory."""
+def new_carry(span: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Fresh loop state for :func:`train_loop`: ints, the criterion's history, robot, ball, vision memory."""
     return (
         np.zeros(N_CARRY, dtype=np.int64),
-        np.array([0.0, 1.0]),
+        np.zeros(span),
         np.zeros(6),
         np.zeros(4),
         np.zeros(2, dtype=np.int64),
@@ -105,7 +110,7 @@ def train_loop(
     p: TrainParams,
     rng: np.random.Generator,
     carry: np.ndarray,
-    carry_f: np.ndarray,
+    history: np.ndarray,
     robot: np.ndarray,
     ball: np.ndarray,
     memory: np.ndarray,
@@ -121,15 +126,15 @@ def train_loop(
     max_hold: int,
     episode_steps: int,
     tolerance: float,
-    smoothing: int,
     min_steps: int,
 ):
     """Q-learning for ``n_windows * window`` more steps; updates ``q`` and the carry in place.
 
     Call it repeatedly with the same carry (see :func:`new_carry`) to train in chunks.
     Returns per-window arrays: sum of max Q over S1+S2+S3, Delta Q (sum of |updates|
-    to those states in the window), the start set in use, goals, episodes. ``switches``
-    receives the step of each schedule switch.
+    to those states in the window, the paper's plotted Delta Q), the start set in use,
+    goals, episodes, and the LEM criterion's trend rise of the current set (nan where
+    not evaluated). ``switches`` receives the step of each schedule switch.
     """
     sum_q = np.zeros(n_windows)
     delta_q = np.zeros(n_windows)
@@ -139,7 +144,6 @@ def train_loop(
     phase = carry[C_PHASE]
     if carry[C_STARTED] == 0:
         carry[C_STARTED] = 1
-        carry_f[0] = set_value(q, state_set, phases[phase])
         s = start_episode(robot, ball, memory, phases[phase], p, rng)
         carry[C_STATE] = s
         carry[C_ACTION] = select_action(q, s, epsilon, temperature, rng)
@@ -147,7 +151,8 @@ def train_loop(
         carry[C_CLOCK] = 0
     s, a, hold, clock = carry[C_STATE], carry[C_ACTION], carry[C_HOLD], carry[C_CLOCK]
     phase_start, done = carry[C_PHASE_START], carry[C_STEPS]
-    previous, smoothed = carry_f[0], carry_f[1]
+    count = carry[C_COUNT]
+    trend = np.full(n_windows, np.nan)
     change = 0.0
     for w in range(n_windows):
         for _ in range(window):
@@ -187,16 +192,14 @@ def train_loop(
         phase_of[w] = phases[phase]
         if phase + 1 < phases.shape[0]:
             current = set_value(q, state_set, phases[phase])
-            switch, smoothed = delta_q_step(
-                previous, current, smoothed, done - phase_start, tolerance, smoothing, min_steps
+            switch, count, trend[w] = delta_q_step(
+                history, count, current, done - phase_start, tolerance, min_steps
             )
-            previous = current
             if switch:
                 switches[phase] = done
                 phase += 1
                 phase_start = done
-                smoothed = 1.0
-                previous = set_value(q, state_set, phases[phase])
+                count = 0
                 # The next episode starts from the new set.
                 s = start_episode(robot, ball, memory, phases[phase], p, rng)
                 a = select_action(q, s, epsilon, temperature, rng)
@@ -204,8 +207,8 @@ def train_loop(
                 clock = 0
     carry[C_PHASE], carry[C_PHASE_START], carry[C_STEPS] = phase, phase_start, done
     carry[C_STATE], carry[C_ACTION], carry[C_HOLD], carry[C_CLOCK] = s, a, hold, clock
-    carry_f[0], carry_f[1] = previous, smoothed
-    return sum_q, delta_q, phase_of, goals, episodes
+    carry[C_COUNT] = count
+    return sum_q, delta_q, phase_of, goals, episodes, trend
 
 
 @njit(cache=True)
@@ -301,7 +304,7 @@ def train_shooting(
     window = criterion.window
     n_windows = -(-int(steps) // window)
     switches = np.full(max(len(phases) - 1, 0), -1, dtype=np.int64)
-    carry = new_carry()
+    carry = new_carry(criterion.span)
     parts = []
     chunk = max(1, n_windows // 40)
     bar = tqdm(
@@ -319,13 +322,13 @@ def train_shooting(
                 q, params, rng, *carry, todo, window, phases, switches, state_set,
                 settings.alpha, settings.gamma, settings.epsilon, settings.temperature,
                 settings.max_hold_steps, settings.episode_steps,
-                criterion.tolerance, criterion.smoothing, criterion.min_steps,
+                criterion.tolerance, criterion.min_steps,
             )
         )  # fmt: skip
         done += todo
         bar.update(todo * window)
     bar.close()
-    sum_q, delta_q, phase_of, goals, episodes = (np.concatenate(cols) for cols in zip(*parts))
+    sum_q, delta_q, phase_of, goals, episodes, trend = (np.concatenate(cols) for cols in zip(*parts))
     curve = pd.DataFrame(
         {
             "step": (np.arange(n_windows) + 1) * window,
@@ -334,6 +337,7 @@ def train_shooting(
             "start_set": [SET_NAMES[int(c)] for c in phase_of],
             "goals": goals,
             "episodes": episodes,
+            "set_trend_rise": trend,
         }
     )
     switch_steps = [int(x) for x in switches if x >= 0]

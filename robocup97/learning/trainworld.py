@@ -21,8 +21,10 @@ What is approximate, and why it is good enough for learning to shoot:
   pivot and gear joints (linear acceleration <= grip, angular <= grip*track*m/I) but
   without a constraint solver;
 * the ball bounces off walls and robot with pymunk's combined elasticities (products of
-  the two shapes'), without friction or spin; the robot is treated as much heavier than
-  the ball (it gets the ball's momentum change scaled by the mass ratio).
+  the two shapes'); against the robot it also feels pymunk's combined Coulomb friction
+  (so a turning plate drags it along), but its spin is not tracked; the robot is treated
+  as much heavier than the ball (it gets the ball's momentum change scaled by the mass
+  ratio).
 
 A test (``tests/learning/test_transfer.py``) checks that a table learned here scores in
 the full pymunk env.
@@ -66,6 +68,7 @@ class TrainParams(NamedTuple):
     ball_robot_mass_ratio: float
     e_ball_wall: float
     e_ball_robot: float
+    mu_ball_robot: float
     robot_core: float
     robot_half_width: float
     robot_max_speed: float
@@ -86,6 +89,7 @@ def train_params(robot: RobotSpec = ATTACKER, world: World = WORLD) -> TrainPara
     field, ball = world.field, world.ball
     probe = Physics((robot,), world)
     elasticity = {shape.collision_type: shape.elasticity for shape in probe.space.shapes}
+    friction = {shape.collision_type: shape.friction for shape in probe.space.shapes}
     moment = robot.mass * (robot.length**2 + robot.width**2) / 12.0  # pymunk.moment_for_box
     return TrainParams(
         dt=STEP_SECONDS / world.substeps,
@@ -102,6 +106,7 @@ def train_params(robot: RobotSpec = ATTACKER, world: World = WORLD) -> TrainPara
         ball_robot_mass_ratio=ball.mass / robot.mass,
         e_ball_wall=elasticity[BALL_TYPE] * elasticity[WALL_TYPE],
         e_ball_robot=elasticity[BALL_TYPE] * elasticity[ROBOT_TYPE],
+        mu_ball_robot=friction[BALL_TYPE] * friction[ROBOT_TYPE],
         robot_core=max(robot.length - robot.width, 0.0) / 2.0,
         robot_half_width=robot.width / 2.0,
         robot_max_speed=robot.max_speed,
@@ -207,10 +212,16 @@ def _ball_robot(robot, ball, p):
     vn = (ball[2] - vpx) * nx + (ball[3] - vpy) * ny
     if vn < 0.0:
         impulse = -(1.0 + p.e_ball_robot) * vn
-        ball[2] += impulse * nx
-        ball[3] += impulse * ny
-        robot[3] -= p.ball_robot_mass_ratio * impulse * nx
-        robot[4] -= p.ball_robot_mass_ratio * impulse * ny
+        # Coulomb friction along the surface: it drags the ball with a turning plate.
+        # A rolling ball (disc moment m r^2 / 2, as pymunk's) takes a third of the slip
+        # as linear velocity, capped by mu times the normal impulse.
+        tx, ty = -ny, nx
+        vt = (ball[2] - vpx) * tx + (ball[3] - vpy) * ty
+        dvt = -math.copysign(min(abs(vt) / 3.0, p.mu_ball_robot * impulse), vt)
+        ball[2] += impulse * nx + dvt * tx
+        ball[3] += impulse * ny + dvt * ty
+        robot[3] -= p.ball_robot_mass_ratio * (impulse * nx + dvt * tx)
+        robot[4] -= p.ball_robot_mass_ratio * (impulse * ny + dvt * ty)
     return True
 
 
@@ -296,7 +307,12 @@ def _advance(robot, ball, opponent, with_opponent, primitive, target_sign, p):
         scale = p.ball_decay * min(1.0, p.ball_max_speed / speed)
         ball[2] *= scale
         ball[3] *= scale
-    if abs(ball[0]) > p.half_length + p.ball_radius and abs(ball[1]) < p.goal_half_width:
+    # The episode ends when the ball's centre enters the goal mouth. The referee's goal
+    # (whole ball over the line) follows a few frames later, but the camera loses a
+    # ball behind the goal line at once; ending here credits the reward to the push
+    # that scored, not to a "ball unseen, goal large" state that also means "ball lost
+    # behind me" (perceptual aliasing the robot would otherwise learn to seek).
+    if abs(ball[0]) > p.half_length and abs(ball[1]) < p.goal_half_width:
         return (GOAL_SCORED if ball[0] * target_sign > 0.0 else OWN_GOAL), touched
     return PLAYING, touched
 
@@ -308,7 +324,7 @@ def world_step(
     """Advance one 33 ms control step holding ``primitive``; returns PLAYING/GOAL_SCORED/OWN_GOAL.
 
     ``target_sign`` is +1 when the robot attacks the goal at +x (yellow), -1 for blue.
-    A goal is the referee's: the whole ball behind the goal line, inside the mouth.
+    A goal is the ball's centre entering the mouth (see the comment in :func:`_advance`).
     """
     outcome, _ = _advance(robot, ball, robot, False, primitive, target_sign, p)
     return outcome
@@ -327,13 +343,15 @@ def world_step_keeper(
     """:func:`world_step` with a goal-keeping opponent; returns (outcome, robot touched the keeper).
 
     The keeper (a default attacker body) guards the goal the robot attacks: it stands
-    ``keeper_depth`` in front of the goal line, turned along it, and drives along the
-    line towards the point between the ball and the goal centre, at ``skill`` (0..1) of
+    :data:`KEEPER_DEPTH` in front of the goal line, turned along it, and drives along
+    its line towards where the line from the ball to the goal centre crosses it, at ``skill`` (0..1) of
     the robot top speed; skill 0 is a keeper that never moves. It is driven, not pushed
     (it does not give way to the learner, like a goalie holding its line).
     """
     limit = p.goal_half_width - p.robot_half_width
-    aim = min(max(ball[1], -limit), limit)
+    # The point of the keeper's line on the way from the ball to the goal centre.
+    to_line = max(p.half_length - target_sign * ball[0], KEEPER_DEPTH)
+    aim = min(max(ball[1] * KEEPER_DEPTH / to_line, -limit), limit)
     speed = skill * p.robot_max_speed
     # Proportional approach (gain 4/s) capped at the skill's speed: a smooth, beatable keeper.
     vy = min(max(4.0 * (aim - keeper[1]), -speed), speed)

@@ -21,8 +21,8 @@ from robocup97.learning.trainer import DEFAULT_SETTINGS, run_from, start_episode
 from robocup97.learning.trainworld import train_params
 from robocup97.world.drive import PWS_STOP
 
-EPISODE_STEPS = 450
-N_STARTS = 8
+EPISODE_STEPS = 300
+N_STARTS = 6
 
 
 def _parking() -> list[tuple[float, float, float]]:

@@ -1,0 +1,46 @@
+"""Keep numba's on-disk cache honest for kernels that call kernels of other modules.
+
+numba invalidates a cached function when *its own* source file changes, but not when a
+function it calls (and inlines) from another file does: a cached training loop would go
+on using yesterday's vision kernels or physics. :func:`guard` is called at the import
+of such a module (before any of its kernels runs): it hashes the sources the kernels
+depend on and, if they differ from the hash recorded beside the cache, deletes that
+module's cache files so numba compiles afresh.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent.parent  # robocup97/
+
+
+def _dependency_hash() -> str:
+    digest = hashlib.sha256()
+    files = [_PACKAGE / "field.py", *sorted((_PACKAGE / "learning").glob("*.py"))]
+    files += sorted((_PACKAGE / "vision").glob("*.py"))
+    files += sorted((_PACKAGE / "world").glob("*.py"))
+    for path in files:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def guard(module_file: str) -> None:
+    """Drop the numba cache of ``module_file`` if any source it may inline has changed."""
+    path = Path(module_file).resolve()
+    cache = path.parent / "__pycache__"
+    stamp = cache / f"{path.stem}.numba-deps"
+    try:
+        current = _dependency_hash()
+        if stamp.is_file() and stamp.read_text() == current:
+            return
+        for suffix in ("nbi", "nbc"):
+            for stale in cache.glob(f"{path.stem}.*.{suffix}"):
+                stale.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(current)
+    except OSError:
+        # A read-only install: numba then caches elsewhere or not at all; nothing to guard.
+        return
