@@ -62,6 +62,11 @@ _BALL_R = WORLD.ball.radius
 _GOAL_H = WORLD.field.goal_height
 _GOAL_W = WORLD.field.goal_width
 _HALF_LENGTH = WORLD.field.half_length
+#: Post heights must differ by this many pixels before a wide-lens goal tells its side (L).
+SIDE_MIN_PX = 0.75
+#: Beyond this distance (m) a wide-lens goal is a few pixels wide and gives no pose fix (L,
+#: measured: within 3 m the median fix is about 0.3 m off across the field, beyond it 1.5 m).
+FIX_RANGE = 3.0
 
 
 @njit(cache=True)
@@ -98,7 +103,8 @@ def _goal_persp(blob, f, u0, width, offset, north_is_left, out, col):
     every point that sees the 1.5 m mouth under that angle lies on one circle arc
     through the posts. The blob's height (its tallest column is the nearest part of the
     0.5 m mouth) gives the distance to the mouth, which picks the point on the arc; the
-    taller end says on which side of the centre line it is.
+    taller end says on which side of the centre line it is (when the ends look equally
+    tall, the goal is reported without its posts: no pose fix).
     """
     if blob[SEEN] < 0.5:
         return
@@ -111,6 +117,8 @@ def _goal_persp(blob, f, u0, width, offset, north_is_left, out, col):
     theta = bl - br
     if blob[X0] <= 0.5 or blob[X1] >= width - 0.5 or theta < 1e-3:
         return  # cut by the image edge: the ends are not both in view
+    if dn > FIX_RANGE:
+        return  # too few pixels across the mouth for a usable fix
     half = 0.5 * _GOAL_W
     cu, radius = half / math.tan(theta), half / math.sin(theta)
     # Arc u = cu + R cos a, v = R sin a; a = 0 is the farthest point, the posts at a_max.
@@ -118,14 +126,22 @@ def _goal_persp(blob, f, u0, width, offset, north_is_left, out, col):
     a = 0.0
     if _nearest_distance(cu + radius, 0.0, half) > dn:
         lo, hi = 0.0, a_max
-        for _ in range(40):
+        for _ in range(24):  # 2**-24 of the arc: far below a pixel
             mid = 0.5 * (lo + hi)
             if _nearest_distance(cu + radius * math.cos(mid), radius * math.sin(mid), half) > dn:
                 lo = mid
             else:
                 hi = mid
         a = 0.5 * (lo + hi)
-    side = 1.0 if blob[LEFT_H] >= blob[RIGHT_H] else -1.0  # nearer the taller (left) end
+    # Nearer the end that looks taller once the lens's stretch towards the image sides is
+    # taken out (apparent height ~ 1 / (distance * cos(bearing))). Ends that look alike
+    # (pixel-quantised) leave the side unknown, and a fix could be mirrored: report the
+    # goal without its posts rather than guess.
+    near_left = blob[LEFT_H] * math.cos(bl)
+    near_right = blob[RIGHT_H] * math.cos(br)
+    if abs(near_left - near_right) < SIDE_MIN_PX:
+        return
+    side = 1.0 if near_left > near_right else -1.0
     u, v = cu + radius * math.cos(a), side * radius * math.sin(a)
     dl, dr = math.hypot(u, v - half), math.hypot(u, v + half)
     lx, ly = offset + dl * math.cos(bl), dl * math.sin(bl)
@@ -237,6 +253,19 @@ def blob_points(blobs, omni, cam_z, persp, omni_cam, out):
                 _put(o, ROBOT_X, offset + d * math.cos(b), d * math.sin(b))
 
 
+@njit(cache=True)
+def observed_points(flat, scale, blobs, omni, cam_z, persp, omni_cam, out):
+    """:func:`blob_points` of a team's concatenated ``blobs`` observations (normalised as the
+    blobs mode sends them): ``blobs[k] = flat[k] * scale[k]`` back to pixels, then points."""
+    n, fields = blobs.shape[0], blobs.shape[2]
+    per = blobs.shape[1] * fields
+    for k in range(n):
+        for q in range(blobs.shape[1]):
+            for i in range(fields):
+                blobs[k, q, i] = flat[k * per + q * fields + i] * scale[k, i]
+    blob_points(blobs, omni, cam_z, persp, omni_cam, out)
+
+
 def _goal(row: list[float], col: int) -> GoalSighting | None:
     x = row[col]
     if x != x:  # NaN: not seen
@@ -273,31 +302,33 @@ class BlobEyes(Eyes):
         self._out = np.zeros((len(self.omni), POINTS))
         # The blobs mode divides image coordinates by the image size (robocup97.vision.observe):
         # multiply them back to pixels, per robot's camera.
-        scale = np.ones((len(self.omni), 1, BLOB_SIZE))
+        scale = np.ones((len(self.omni), BLOB_SIZE))
         for k, is_omni in enumerate(self.omni):
             w, h = (mirror.size, mirror.size) if is_omni else (p.width, p.height)
-            scale[k, 0, [CX, X0, X1]] = w
-            scale[k, 0, [CY, Y0, Y1, LEFT_H, RIGHT_H]] = h
-            scale[k, 0, AREA] = w * h
-            scale[k, 0, SPAN] = max(w, h)
+            scale[k, [CX, X0, X1]] = w
+            scale[k, [CY, Y0, Y1, LEFT_H, RIGHT_H]] = h
+            scale[k, AREA] = w * h
+            scale[k, SPAN] = max(w, h)
         self._scale = scale
         # Compile (or load from numba's cache) now, not inside the first timed act().
-        blob_points(self._blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out)
+        flat = np.zeros(len(self.omni) * N_SLOTS * BLOB_SIZE, dtype=np.float32)
+        observed_points(flat, scale, self._blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out)
 
     def see_all(self, observations: Sequence[np.ndarray]) -> list[View]:
-        blobs = self._blobs
-        for k, obs in enumerate(observations):
-            blobs[k] = np.reshape(obs, (N_SLOTS, BLOB_SIZE))
-        blobs *= self._scale
-        blob_points(blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out)
-        views = []
-        for row in self._out.tolist():
-            view = View()
-            if row[0] == row[0]:
-                view.ball = (row[0], row[1])
-            view.goal = _goal(row, TARGET)
-            view.own_goal = _goal(row, OWN)
-            if row[ROBOT_X] == row[ROBOT_X]:
-                view.robot = (row[ROBOT_X], row[ROBOT_X + 1])
-            views.append(view)
-        return views
+        flat = np.concatenate(observations)
+        if flat.shape != (len(self.omni) * N_SLOTS * BLOB_SIZE,):
+            raise ValueError(
+                f"BlobEyes: expected {len(self.omni)} blobs observations of {N_SLOTS * BLOB_SIZE} floats"
+            )
+        observed_points(
+            flat, self._scale, self._blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out
+        )
+        return [
+            View(
+                (row[0], row[1]) if row[0] == row[0] else None,
+                _goal(row, TARGET),
+                _goal(row, OWN),
+                (row[ROBOT_X], row[ROBOT_X + 1]) if row[ROBOT_X] == row[ROBOT_X] else None,
+            )
+            for row in self._out.tolist()
+        ]
