@@ -128,51 +128,35 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
     return _record(task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None)
 
 
-def _get(obj: Any, name: str, default: Any = None) -> Any:
-    return obj.get(name, default) if isinstance(obj, Mapping) else getattr(obj, name, default)
+def _value(x: Any) -> Any:
+    """An enum's value (EventKind, Status are str enums: ``str()`` would give ``EventKind.GOAL``)."""
+    return getattr(x, "value", x)
 
 
 def _event_dict(e: Any) -> dict[str, Any]:
-    team = _get(e, "team")
-    team = getattr(team, "value", team)
-    kind = _get(e, "kind")
     return {
-        "step": int(_get(e, "step")),
-        "time": float(_get(e, "time")),
-        "kind": str(getattr(kind, "value", kind)),  # EventKind is a str enum: take its value, not str()
-        "team": None if team is None else str(team),
-        "robot": _get(e, "robot"),
-        "own_goal": bool(_get(e, "own_goal", False)),
+        "step": int(e.step),
+        "time": float(e.time),
+        "kind": str(_value(e.kind)),
+        "team": None if e.team is None else str(_value(e.team)),
+        "robot": e.robot,
+        "own_goal": bool(e.own_goal),
     }
 
 
-def _robot_dicts(robots: Any) -> list[dict[str, Any]]:
-    """Per-robot stats in agent order, from a list (world order) or a dict keyed by agent name."""
-    if isinstance(robots, Mapping):
-        items = [(agent, robots[agent]) for agent in res_mod.AGENTS if agent in robots]
-    else:
-        items = list(zip(res_mod.AGENTS, robots or [], strict=False))
-    out = []
-    for agent, stats in items:
-        role = _get(stats, "role")
-        out.append(
-            {
-                "robot": agent,
-                "role": None if role is None else str(getattr(role, "value", role)),
-                "distance": float(_get(stats, "distance", 0.0)),
-                "touches": int(_get(stats, "touches", 0)),
-                "shots": int(_get(stats, "shots", 0)),
-                "frames_corrupted": int(_get(stats, "frames_corrupted", 0)),
-            }
-        )
-    return out
-
-
-def _status(value: Any) -> str:
-    return str(getattr(value, "value", value) or "OK").upper()
+def _robot_dict(stats: Mapping[str, Any]) -> dict[str, Any]:
+    return {
+        "robot": str(stats["agent"]),
+        "role": str(_value(stats["role"])),
+        "distance": float(stats["distance"]),
+        "touches": int(stats["touches"]),
+        "shots": int(stats["shots"]),
+        "frames_corrupted": int(stats.get("frames_corrupted", 0)),
+    }
 
 
 def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -> dict[str, Any]:
+    """The JSON-able record of one match from a :class:`robocup97.match.MatchResult` (None: a crash)."""
     base = {
         "fixture": task.fixture,
         "replay": task.replay,
@@ -199,44 +183,34 @@ def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -
             "events": [],
             "robots": [],
         }
-    events = [_event_dict(e) for e in _get(result, "events", [])]
-    robots = _robot_dicts(_get(result, "robots", []))
-    steps = int(_get(result, "steps", 0))
+    events = [_event_dict(e) for e in result.events]
+    robots = [_robot_dict(r) for r in result.robots]
+    steps = int(result.steps)
     own = {
         s: sum(1 for e in events if e["kind"] == "goal" and e["team"] == s and e["own_goal"]) for s in SIDES
     }
     dropout = {
-        s: float(
-            np.mean([b["frames_corrupted"] for b in robots if b["robot"].startswith(s)] or [0])
-            / max(steps, 1)
-        )
+        s: float(np.mean([b["frames_corrupted"] for b in robots if b["robot"].startswith(f"{s}_")] or [0]))
+        / max(steps, 1)
         for s in SIDES
     }
-    statuses = {s: _status(_get(result, f"{s}_status")) for s in SIDES}
-    forfeit = _get(result, "forfeit")
-    forfeit = str(getattr(forfeit, "value", forfeit)) if forfeit else None
-    if forfeit not in res_mod.FORFEITS:
-        bad = [s for s in SIDES if statuses[s] != "OK"]
-        forfeit = "both" if len(bad) == 2 else bad[0] if bad else "none"
-    error = _get(result, "error")
-    names = {s: str(_get(result, s) or getattr(task, s)) for s in SIDES}
-    marks = {s: [str(m) for m in _get(result, f"{s}_marks", ()) or ()] for s in SIDES}
+    marks = {s: [str(m) for m in getattr(result, f"{s}_marks", ())] for s in SIDES}
     for s in SIDES:
-        if _get(result, f"{s}_uses_truth", False) and "truth" not in marks[s]:
+        if getattr(result, f"{s}_uses_truth", False) and "truth" not in marks[s]:
             marks[s].append("truth")
     return base | {
-        "home_name": names["home"],
-        "away_name": names["away"],
+        "home_name": str(result.home),
+        "away_name": str(result.away),
         "home_marks": marks["home"],
         "away_marks": marks["away"],
-        "home_goals": int(_get(result, "home_goals")),
-        "away_goals": int(_get(result, "away_goals")),
+        "home_goals": int(result.home_goals),
+        "away_goals": int(result.away_goals),
         "home_own_goals": own["home"],
         "away_own_goals": own["away"],
-        "home_status": statuses["home"],
-        "away_status": statuses["away"],
-        "forfeit": forfeit,
-        "error": None if error is None else str(error),
+        "home_status": str(_value(result.home_status)),
+        "away_status": str(_value(result.away_status)),
+        "forfeit": result.forfeit or "none",
+        "error": None if result.error is None else str(result.error),
         "home_dropout": dropout["home"],
         "away_dropout": dropout["away"],
         "steps": steps,

@@ -44,6 +44,7 @@ def fake_play(task):
     )
     robots = [
         {
+            "agent": f"{'home' if k < 5 else 'away'}_{k % 5}",
             "distance": float(rng.uniform(0, 50)),
             "touches": int(rng.integers(20)),
             "shots": int(rng.integers(5)),
