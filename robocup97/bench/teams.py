@@ -8,7 +8,10 @@ For each of the paper's five fixtures (Trackies against each 1997 opponent) it t
 
 in the same run, and reports the median of ``repeats`` runs of each, the ratio of the
 two (the target: teams must not double the env-alone time, ratio < 2) and each team's
-mean ``act`` time per step (all five robots). ``python -m robocup97.bench teams [--quick]``.
+mean ``act`` time per step inside the match (all five robots). It also times each
+shipped team's ``act`` alone, replaying observations recorded from a match, which is
+what the team itself costs without the env's cache traffic around it.
+``python -m robocup97.bench teams [--quick]``.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ import numpy as np
 from robocup97 import parallel_env
 from robocup97.match import play_match
 from robocup97.referee import MatchRules
-from robocup97.teams import load_team
+from robocup97.teams import Team, load_team, shipped_teams
 from robocup97.world.drive import action_space
 
 OPPONENTS = ("rmit_raiders", "usc_dreamteam", "uttori_united", "spirit_of_bolivia")
@@ -57,6 +60,40 @@ def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise:
     return time.perf_counter() - start
 
 
+def recorded_frames(name: str, opponent: str, steps: int, seed: int = 0) -> tuple[Team, list[tuple]]:
+    """A fresh team and the (observations, infos) it saw in ``steps`` steps of a match."""
+    team, other = load_team(name), load_team(opponent)
+    env = parallel_env(home=team.lineup(), away=other.lineup(), rules=MatchRules(), noise="robocup97")
+    observations, infos = env.reset(seed=seed)
+    team.reset(seed)
+    other.reset(seed + 1)
+    home = [f"home_{k}" for k in range(5)]
+    away = [f"away_{k}" for k in range(5)]
+    frames = []
+    for _ in range(steps):
+        mine = (tuple(observations[a] for a in home), tuple(infos[a] for a in home))
+        frames.append(mine)
+        actions = dict(zip(home, team.act(*mine), strict=True))
+        theirs = other.act([observations[a] for a in away], [infos[a] for a in away])
+        actions.update(zip(away, theirs, strict=True))
+        observations, _, _, _, infos = env.step(actions)
+    return team, frames
+
+
+def act_alone_us(name: str, steps: int, repeats: int) -> float:
+    """Median over ``repeats`` replays of the team's mean ``act`` time per step (us)."""
+    opponent = "spirit_of_bolivia" if name != "spirit_of_bolivia" else "trackies"
+    team, frames = recorded_frames(name, opponent, steps)
+    runs = []
+    for r in range(repeats):
+        team.reset(r)
+        start = time.perf_counter()
+        for observations, infos in frames:
+            team.act(observations, infos)
+        runs.append((time.perf_counter() - start) / len(frames) * 1e6)
+    return statistics.median(runs)
+
+
 def run(quick: bool = False) -> None:
     seconds = 60.0 if quick else 600.0
     repeats = 1 if quick else 3
@@ -86,7 +123,11 @@ def run(quick: bool = False) -> None:
             f"{'Trackies v ' + result.away:38s} {e:11.2f} {m:11.2f} {m / e:11.2f} "
             f"{statistics.median(home_us):11.0f} {statistics.median(away_us):11.0f}"
         )
-    print("mean act cost per step (five robots), median over runs:")
-    for team, costs in act_cost.items():
-        print(f"  {team:24s} {statistics.median(costs):7.0f} us")
     print(f"worst match/env-alone ratio {max(ratios):.2f} (target < 2)")
+    print("mean act cost per step (five robots): in the matches above | alone, replaying recorded frames")
+    alone_steps = 300 if quick else 1800
+    for name in shipped_teams():
+        team_name = load_team(name).name
+        in_match = statistics.median(act_cost[team_name]) if team_name in act_cost else float("nan")
+        alone = act_alone_us(name, alone_steps, repeats=3 if quick else 5)
+        print(f"  {team_name:24s} {in_match:7.0f} us | {alone:7.1f} us")
