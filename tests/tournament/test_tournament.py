@@ -167,3 +167,14 @@ def test_bad_arguments_are_refused(short_schedule):
             run(short_schedule, play=fakeplay.fake_play, **kw)
     with pytest.raises(ValueError, match="out folder"):
         run(short_schedule, logs=True, play=fakeplay.fake_play)
+
+
+def test_plot_writes_a_png(tmp_path, short_schedule):
+    from robocup97.tournament import plot
+
+    res = run(short_schedule, replays=3, seed=1, play=fakeplay.fake_play)
+    path = tmp_path / "results.png"
+    fig = plot(res, path)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    labels = {t.get_text() for t in fig.axes[0].get_yticklabels()}
+    assert len(fig.axes) == 2 and "25 August, preliminary\nrmit_raiders" in labels and len(labels) == 5
