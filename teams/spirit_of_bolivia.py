@@ -4,7 +4,8 @@ Known (``shared/design/FACTS.md``, opponents, **L**): believed to be a USC-relat
 built on minimal reactive control: a few simple behaviours, little state. It beat the
 Trackies 1-0 in an exhibition match.
 
-Ours (assumptions): PWS trucks with an on-board wide-lens camera, like USC's; the three
+Ours (assumptions): PWS trucks with an on-board wide-lens camera, like USC's (the
+goalkeeper, like every goalie here, looks through a mirror); the three
 reflexes below, with no memory at all from one frame to the next.
 """
 

@@ -7,7 +7,8 @@ forwards), and "least sophistication" for robustness. They drew 2-2 and 0-0 with
 Trackies and shared the 1997 title; two of the Trackies' goals were USC own goals.
 
 Ours (assumptions): the trucks are PWS-driven (tank-steered) like the Trackies' cars,
-with the same wide-lens forward camera; the behaviours and their settings below. The
+with the same wide-lens forward camera, except the goalkeeper, which (like every goalie
+here) looks through an omnidirectional mirror; the behaviours and their settings below. The
 roles share one skill set (:class:`~robocup97_teams._skills.Striker` and :class:`Guard`),
 differing only in how far from home they go.
 """

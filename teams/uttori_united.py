@@ -7,7 +7,8 @@ omnidirectional driving mechanisms (``HOLONOMIC``). Their strategy is not docume
 Ours (assumptions, all of it): the robots keep a pose estimate (odometry from their own
 commands, fixed whenever a goal's two posts are in view) and play positions, which an
 omnidirectional drive makes cheap, since a robot can face the ball while it moves
-anywhere. A keeper strafes along its line predicting shots; two defenders hold zones in
+anywhere. A keeper (with a mirror, like every goalie here) strafes along its line
+predicting shots; two defenders hold zones in
 their own half and engage only a ball that enters them; two attackers *orbit*: they
 strafe round the ball to the point behind it on the line to the goal, facing the ball
 all the while, then push through it. Vision: a remote brain with a radio video link like
