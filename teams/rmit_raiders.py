@@ -8,7 +8,8 @@ kicked own goals"; their first match win came in 1999. They lost 0-1 to the Trac
 Ours (assumptions): the tactics below. Four *swarmers* make for the ball by the
 straightest path (a holonomic robot needs no turning to move), pushing it whichever way
 they arrive, and now and then lose the plot and wander off in a random direction for a
-while (``confusion``); a holonomic line keeper guards the goal.
+while (``confusion``); a holonomic line keeper (looking through a mirror, like every
+goalie here) guards the goal.
 """
 
 from __future__ import annotations
