@@ -346,6 +346,8 @@ def lighting_gain(x, y, depth, half_length, half_width):
 @njit(cache=True)
 def render_rays(
     out,
+    row_offset,
+    width,
     bearing,
     order,
     sorted_bearing,
@@ -368,7 +370,7 @@ def render_rays(
     palette,
     light_depth,
 ):
-    """Draw one camera frame into ``out`` (``(H, W, 3)`` uint8 RGB, ``W`` = ray table width).
+    """Draw one camera frame into rows ``row_offset`` on of ``out`` (uint8 RGB ``(R, C, 3)``).
 
     ``bearing``/``column``/``slope`` are the camera's :class:`RayTable`; ``walls`` the
     scene's wall table; ``robots`` is ``(N, 6)``: x, y, heading, length, width, height
@@ -379,7 +381,7 @@ def render_rays(
     """
     nb = bearing.shape[0]
     nr = robots.shape[0]
-    width = out.shape[1]
+
     # Per bearing: the wall hit, the robots the ray passes through (nearest first) and
     # the ball's horizontal geometry.
     wall_t = np.empty(nb)
@@ -450,28 +452,42 @@ def render_rays(
                 hit_in[k, m], hit_out[k, m], hit_j[k, m] = a, b, j
                 hit_n[k] += 1
     zr = cam_z - ball_r  # camera height above the ball centre
-    g_ball = lighting_gain(ball_x, ball_y, light_depth, half_length, half_width)
-    g_goal = lighting_gain(half_length, 0.0, light_depth, half_length, half_width)
-    rob_gain = np.empty(nr)
+    # Colours whose light is the same all over them this frame, ready as bytes.
+    const = np.empty((8, 3), np.uint8)
+    gains = np.ones(8)
+    gains[BALL_ID] = lighting_gain(ball_x, ball_y, light_depth, half_length, half_width)
+    gains[BLUE_GOAL_ID] = gains[YELLOW_GOAL_ID] = lighting_gain(
+        half_length, 0.0, light_depth, half_length, half_width
+    )
+    for i in range(8):
+        for c in range(3):
+            const[i, c] = np.uint8(min(palette[i, c] * gains[i], 255.0))
+    rob_rgb = np.empty((nr, 3), np.uint8)
     for j in range(nr):
-        rob_gain[j] = lighting_gain(robots[j, 0], robots[j, 1], light_depth, half_length, half_width)
+        gj = lighting_gain(robots[j, 0], robots[j, 1], light_depth, half_length, half_width)
+        for c in range(3):
+            rob_rgb[j, c] = np.uint8(min(palette[ROBOT_ID, c] * gj, 255.0))
     inv_l2 = 0.5 / (half_length * half_length)
     inv_w2 = 0.5 / (half_width * half_width)
     height = column.shape[0] // width
     lit = light_depth != 0.0
     for row in range(height):
+        orow = row_offset + row
         for col in range(width):
             p = row * width + col
             k = column[p]
             if k < 0:
-                for c in range(3):
-                    out[row, col, c] = np.uint8(palette[HOUSING_ID, c])
+                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
+                    const[HOUSING_ID, 0],
+                    const[HOUSING_ID, 1],
+                    const[HOUSING_ID, 2],
+                )
                 continue
             s = slope[p]
             # Nearest opaque hit: start with the floor (if looking down), then the wall.
             t_best = _BIG
             colour = HALL_ID
-            gain = 1.0
+            robot = -1
             if s < 0.0:
                 t_best = -cam_z / s
                 colour = CARPET_ID
@@ -491,14 +507,12 @@ def render_rays(
                 hgt = robots[hit_j[k, q], 5]
                 za = cam_z + s * a
                 if 0.0 <= za <= hgt:
-                    t_best, colour = a, ROBOT_ID
-                    gain = rob_gain[hit_j[k, q]]
+                    t_best, colour, robot = a, ROBOT_ID, hit_j[k, q]
                     break
                 if za > hgt and s < 0.0:
                     t_top = (hgt - cam_z) / s  # where the ray comes down through the top face
                     if t_top <= hit_out[k, q] and t_top < t_best:
-                        t_best, colour = t_top, ROBOT_ID
-                        gain = rob_gain[hit_j[k, q]]
+                        t_best, colour, robot = t_top, ROBOT_ID, hit_j[k, q]
                         break
             dp = ball_dp[k]
             if dp < ball_r:
@@ -511,19 +525,24 @@ def render_rays(
                 if disc >= 0.0:
                     t = (-qb - math.sqrt(disc)) / (2.0 * qa)
                     if 0.0 < t < t_best:
-                        t_best, colour, gain = t, BALL_ID, g_ball
-            if lit:
-                if colour <= WALL_ID:  # carpet or wall: lit where the ray lands
-                    hx, hy = cam_x + t_best * dir_x[k], cam_y + t_best * dir_y[k]
-                    r2 = hx * hx * inv_l2 + hy * hy * inv_w2
-                    gain = 1.0 - light_depth * min(r2, 1.0)
-                elif BLUE_GOAL_ID <= colour <= YELLOW_GOAL_ID:
-                    gain = g_goal
+                        t_best, colour, robot = t, BALL_ID, -1
+            if robot >= 0:
+                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
+                    rob_rgb[robot, 0],
+                    rob_rgb[robot, 1],
+                    rob_rgb[robot, 2],
+                )
+            elif lit and colour <= WALL_ID:  # carpet or wall: lit where the ray lands
+                hx, hy = cam_x + t_best * dir_x[k], cam_y + t_best * dir_y[k]
+                gain = 1.0 - light_depth * min(hx * hx * inv_l2 + hy * hy * inv_w2, 1.0)
                 for c in range(3):
-                    out[row, col, c] = np.uint8(min(palette[colour, c] * gain, 255.0))
+                    out[orow, col, c] = np.uint8(palette[colour, c] * gain)
             else:
-                for c in range(3):
-                    out[row, col, c] = np.uint8(palette[colour, c])
+                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
+                    const[colour, 0],
+                    const[colour, 1],
+                    const[colour, 2],
+                )
 
 
 @njit(cache=True)
@@ -540,10 +559,12 @@ def render_stack(
     for k in range(cams.shape[0]):
         r0 = row0[k]
         tab = o_tab if omni[k] else p_tab
-        bearing, order, sorted_bearing, column, slope, rows, cols = tab
+        bearing, order, sorted_bearing, column, slope, _, cols = tab
         j = int(cams[k, 3])
         render_rays(
-            stack[r0 : r0 + rows, :cols],
+            stack,
+            r0,
+            cols,
             bearing,
             order,
             sorted_bearing,
