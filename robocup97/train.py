@@ -9,6 +9,8 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``evaluate``: success rate and time-to-goal from S1/S2/S3 for a table, the random
   policy and a same-steps no-LEM table, with 95 % intervals.
 * ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c).
+* ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
+  the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seed.
 """
 
@@ -28,6 +30,7 @@ from robocup97.learning.qlearning import LearningSettings
 SHIPPED_DIR = Path(__file__).resolve().parent.parent / "teams" / "data"
 SHIPPED_SEED = 1997
 SHIPPED_SHOOT_STEPS = 6_000_000
+SHIPPED_SHOOT_AVOID_STEPS = 3_000_000
 
 
 def _settings(args: argparse.Namespace) -> LearningSettings:
@@ -102,7 +105,51 @@ def cmd_gamma(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_shoot_avoid(args: argparse.Namespace) -> int:
+    from robocup97.learning.coordination import SHOOT_AVOID_SPACE, evaluate_against_keeper, train_shoot_avoid
+    from robocup97.learning.policy import load_table
+    from robocup97.learning.qtable import save_table
+    from robocup97.learning.trainer import SHOOTING_SPACE
+
+    shoot = load_table(args.shoot_table, state_space=SHOOTING_SPACE)
+    run = train_shoot_avoid(shoot, args.steps, args.seed, settings=_settings(args))
+    out = Path(args.out)
+    save_table(run.avoid, out / f"{args.name}_avoid.npz")
+    path = save_table(run.table, out / f"{args.name}.npz")
+    print(f"wrote {path}: {run.table.meta['inconsistent_states']} inconsistent states found, "
+          f"{run.table.meta['occluded_substates_found']} occluded substates met")  # fmt: skip
+    print(run.stages.to_string(index=False))
+    coordinated = load_table(path, state_space=SHOOT_AVOID_SPACE)
+    print(_keeper_table(evaluate_against_keeper(shoot, coordinated, args.eval_seeds, args.episodes)))
+    return 0
+
+
+def cmd_keeper(args: argparse.Namespace) -> int:
+    from robocup97.learning.coordination import SHOOT_AVOID_SPACE, evaluate_against_keeper
+    from robocup97.learning.policy import load_table
+    from robocup97.learning.trainer import SHOOTING_SPACE
+
+    shoot = load_table(args.shoot_table, state_space=SHOOTING_SPACE)
+    coordinated = load_table(args.table, state_space=SHOOT_AVOID_SPACE)
+    for skill in args.skills:
+        frame = evaluate_against_keeper(shoot, coordinated, args.eval_seeds, args.episodes, skill=skill)
+        print(_keeper_table(frame))
+    return 0
+
+
+def _keeper_table(frame) -> str:
+    lines = []
+    for row in frame.itertuples():
+        lines.append(
+            f"{row.policy:<16} keeper skill {row.keeper_skill:.1f}: {row.success:6.1%} "
+            f"[{row.success_lo:6.1%}, {row.success_hi:6.1%}] "
+            f"over {row.seeds} seeds x {row.episodes_per_seed} episodes"
+        )
+    return "\n".join(lines)
+
+
 def cmd_ship(args: argparse.Namespace) -> int:
+    from robocup97.learning.coordination import train_shoot_avoid
     from robocup97.learning.qtable import save_table
     from robocup97.learning.trainer import train_shooting
 
@@ -118,6 +165,15 @@ def cmd_ship(args: argparse.Namespace) -> int:
     save_table(run.table, out / "trackies_shoot.npz")
     run.curve.to_csv(out / "trackies_shoot_curve.csv", index=False, float_format="%.6g")
     summary = {"trackies_shoot": {"steps": run.table.meta["steps"], "switches": run.switches}}
+    if not args.shoot_only:
+        coordination = train_shoot_avoid(run.table, SHIPPED_SHOOT_AVOID_STEPS, SHIPPED_SEED)
+        save_table(coordination.avoid, out / "trackies_avoid.npz")
+        save_table(coordination.table, out / "trackies_shoot_avoid.npz")
+        summary["trackies_shoot_avoid"] = {
+            "steps": SHIPPED_SHOOT_AVOID_STEPS,
+            "inconsistent_states": coordination.table.meta["inconsistent_states"],
+            "occluded_substates_found": coordination.table.meta["occluded_substates_found"],
+        }
     print(json.dumps(summary, indent=1))
     return 0
 
@@ -154,8 +210,29 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", default=None)
     p.set_defaults(func=cmd_gamma)
 
+    p = sub.add_parser(
+        "shoot-avoid", help="learn shooting while avoiding a goal-keeping opponent (section 5)"
+    )
+    _learning_options(p)
+    p.set_defaults(steps=SHIPPED_SHOOT_AVOID_STEPS)
+    p.add_argument("--shoot-table", default=str(SHIPPED_DIR / "trackies_shoot.npz"))
+    p.add_argument("--out", default="results/learning")
+    p.add_argument("--name", default="shoot_avoid")
+    p.add_argument("--eval-seeds", type=int, default=10)
+    p.add_argument("--episodes", type=int, default=200)
+    p.set_defaults(func=cmd_shoot_avoid)
+
+    p = sub.add_parser("keeper", help="shooting-only vs shoot-and-avoid against the goal-keeping opponent")
+    p.add_argument("--shoot-table", default=str(SHIPPED_DIR / "trackies_shoot.npz"))
+    p.add_argument("--table", default=str(SHIPPED_DIR / "trackies_shoot_avoid.npz"))
+    p.add_argument("--skills", type=float, nargs="+", default=[0.3, 1.0])
+    p.add_argument("--eval-seeds", type=int, default=10)
+    p.add_argument("--episodes", type=int, default=200)
+    p.set_defaults(func=cmd_keeper)
+
     p = sub.add_parser("ship", help="regenerate the shipped tables in teams/data with their fixed seed")
     p.add_argument("--out", default=str(SHIPPED_DIR))
+    p.add_argument("--shoot-only", action="store_true", help="only the shooting table")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_ship)
     return parser
