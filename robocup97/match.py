@@ -562,6 +562,13 @@ def play_match(
 
     seed = _check_seed(seed)
     rules = MatchRules() if rules is None else rules
+    if not isinstance(rules, MatchRules):
+        raise ValueError(f"play_match: rules must be a robocup97.MatchRules, got {rules!r}")
+    for name, value in (("noise", noise), ("vision_path", vision_path)):
+        if not isinstance(value, str):
+            raise ValueError(f"play_match: {name} must be a name (str), got {value!r}")
+    if progress is not None and not callable(progress):
+        raise ValueError(f"play_match: progress must be callable(step, total) or None, got {progress!r}")
     if not (step_budget_s > 0 and math.isfinite(step_budget_s)):
         raise ValueError(f"play_match: step_budget_s must be a finite number > 0, got {step_budget_s!r}")
     if not overage_s >= 0:

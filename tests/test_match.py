@@ -244,6 +244,17 @@ def test_a_good_team_is_not_slowed_or_timed_out_by_the_budget():
     assert result.home_act_seconds / result.steps < 0.005
 
 
+def test_bad_arguments_name_themselves():
+    with pytest.raises(ValueError, match="rules must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules={"match_seconds": 3})
+    with pytest.raises(ValueError, match="noise must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, noise=None)
+    with pytest.raises(ValueError, match="progress must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, progress=5)
+    with pytest.raises(ValueError, match="vision_path"):
+        play_match("spirit_of_bolivia", "usc_dreamteam", seed=0, rules=SHORT, vision_path="x-ray")
+
+
 def test_budget_arguments_are_checked():
     with pytest.raises(ValueError, match="step_budget_s"):
         play_match(Pusher(), Pusher(), seed=0, rules=SHORT, step_budget_s=0)
