@@ -1,0 +1,152 @@
+"""Vision speed: per robot-frame cost of both paths, and full matches with all ten robots seeing.
+
+* Per robot-frame: a recorded match (snapshots of a ``truth`` run with random actions)
+  is replayed through :class:`~robocup97.vision.sight.Sight` for all ten robots, on the
+  geometric path and on the pixel path (render + noise + track; render and track also
+  alone). Medians of repeats, CPU time of this process and wall time.
+* Full match: the same seeded match (same actions) in ``truth`` mode and with all ten
+  robots in ``state`` mode on each vision path, in one run; the difference is what vision
+  adds. The issue's targets: geometric adds under 1 s, pixels under 20 s for the match.
+* Agreement of the two paths on random poses (the test's figure, on more poses).
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import time
+
+import numpy as np
+
+import robocup97
+from robocup97 import Lineup
+from robocup97.vision.agreement import LINEUP, compare_paths
+from robocup97.vision.sight import Sight
+
+
+def _plan(steps: int, seed: int) -> np.ndarray:
+    return np.random.default_rng(seed).integers(0, 9, size=(steps, 10))
+
+
+def _env(mode: str, steps: int, path: str, noise: str):
+    return robocup97.parallel_env(
+        home=Lineup("home", LINEUP[:5], (mode,) * 5),
+        away=Lineup("away", LINEUP[5:], (mode,) * 5),
+        noise=noise, observation_options={"vision_path": path}, max_cycles=steps,
+    )  # fmt: skip
+
+
+def record(steps: int, seed: int) -> list:
+    """Snapshots of a ``truth`` match with random actions."""
+    env = _env("truth", steps, "geometric", "clean")
+    env.reset(seed=seed)
+    out = []
+    for row in _plan(steps, seed):
+        env.step(dict(zip(env.possible_agents, row.tolist())))
+        out.append(env.snapshot())
+    return out
+
+
+def _timed(fn, repeats: int) -> tuple[float, float]:
+    """Median CPU and wall seconds of ``fn()`` over ``repeats``."""
+    cpu, wall = [], []
+    for _ in range(repeats):
+        c, w = time.process_time(), time.perf_counter()
+        fn()
+        cpu.append(time.process_time() - c)
+        wall.append(time.perf_counter() - w)
+    return statistics.median(cpu), statistics.median(wall)
+
+
+def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[str, tuple[float, float]]:
+    """Microseconds per step for ten robots: (cpu, wall) of each stage."""
+    out = {}
+    for path in ("geometric", "pixels"):
+        sight = Sight(LINEUP, range(10), snapshots[0].world, noise, path)
+        sight.reset(np.random.default_rng(0))
+        sight.step(snapshots[0])  # compile / warm up
+
+        def replay(sight=sight):
+            for snap in snapshots:
+                sight.step(snap)
+
+        out[path] = _timed(replay, repeats)
+        if path == "pixels":
+
+            def render(sight=sight):
+                for snap in snapshots:
+                    sight._prepare(snap)
+                    sight.render(snap)
+
+            def track(sight=sight):
+                for _ in snapshots:
+                    sight.tracker.track_stack(
+                        sight.stack, sight.row0, sight.rows, sight.cols, sight.omni, sight._target_cls,
+                        sight._own_cls, sight.blobs,
+                    )  # fmt: skip
+
+            out["pixels: render"] = _timed(render, repeats)
+            out["pixels: track"] = _timed(track, repeats)
+    n = len(snapshots)
+    return {k: (c / n * 1e6, w / n * 1e6) for k, (c, w) in out.items()}
+
+
+def match_seconds(
+    mode: str, path: str, steps: int, seed: int, noise: str = "robocup97"
+) -> tuple[float, float]:
+    """CPU and wall seconds to play ``steps`` of one seeded match with every robot in ``mode``."""
+    env = _env(mode, steps, path, noise)
+    env.reset(seed=seed)
+    plan = _plan(steps, seed)
+    agents = env.possible_agents
+    env.step(dict(zip(agents, plan[0].tolist())))  # compile / warm up outside the clock
+    env.reset(seed=seed)
+
+    def play():
+        for row in plan:
+            env.step(dict(zip(agents, row.tolist())))
+
+    return _timed(play, 1)
+
+
+def run(quick: bool = False) -> None:
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average at start: {load:.2f} (CPU times are this process's own; wall times include waiting)")
+    steps = 1800 if quick else 18000
+    frames = 300 if quick else 1500
+    repeats = 3 if quick else 5
+    snaps = record(frames, seed=1)
+    print(f"per step, all ten robots (8 wide-lens + 2 mirror), noise robocup97, {frames} recorded steps,")
+    print(f"median of {repeats}; CPU time of this process / wall time:")
+    for stage, (cpu, wall) in per_frame(snaps, repeats).items():
+        print(
+            f"  {stage:16s} {cpu:8.1f} us/step  {cpu / 10:7.1f} us/robot-frame   (wall {wall:8.1f} us/step)"
+        )
+    print(f"\nfull match of {steps} steps ({steps / 30:.0f} s of play), all ten robots seeing every step:")
+    rows = {}
+    runs = 1 if quick else 3
+    for mode, path in (("truth", "geometric"), ("state", "geometric"), ("state", "pixels")):
+        cpu, wall = [], []
+        for k in range(runs if path == "geometric" else 1):
+            c, w = match_seconds(mode, path, steps, seed=100 + k)
+            cpu.append(c)
+            wall.append(w)
+        rows[(mode, path)] = (statistics.median(cpu), statistics.median(wall))
+        label = "truth (no vision)" if mode == "truth" else f"state, {path} path"
+        print(f"  {label:22s} {rows[(mode, path)][0]:7.2f} s CPU   {rows[(mode, path)][1]:7.2f} s wall")
+    base_c, base_w = rows[("truth", "geometric")]
+    scale = 18000 / steps  # the targets are for a full 10-minute match
+    for path, target in (("geometric", 1.0), ("pixels", 20.0)):
+        c, w = rows[("state", path)]
+        added = (c - base_c) * scale
+        total = c * scale if path == "pixels" else added
+        what = "full match" if path == "pixels" else "added by vision"
+        verdict = "meets" if total < target else "MISSES"
+        print(
+            f"  {path:9s} vision, per full match: adds {added:6.2f} s CPU "
+            f"({(w - base_w) * scale:6.2f} s wall); {what} {total:.2f} s CPU -> {verdict} the < {target:.0f} s target"
+        )
+    poses = 200 if quick else 1000
+    agreement = compare_paths(poses, seed=5)
+    print(f"\npath agreement on {poses} random poses x 10 robots:")
+    print("  " + agreement.summary().replace("\n", "\n  "))
