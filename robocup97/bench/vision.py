@@ -144,7 +144,8 @@ def run(quick: bool = False) -> None:
         verdict = "meets" if total < target else "MISSES"
         print(
             f"  {path:9s} vision, per full match: adds {added:6.2f} s CPU "
-            f"({(w - base_w) * scale:6.2f} s wall); {what} {total:.2f} s CPU -> {verdict} the < {target:.0f} s target"
+            f"({(w - base_w) * scale:6.2f} s wall); {what} {total:.2f} s CPU "
+            f"-> {verdict} the < {target:.0f} s target"
         )
     poses = 200 if quick else 1000
     agreement = compare_paths(poses, seed=5)
