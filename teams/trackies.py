@@ -255,11 +255,19 @@ class LearnedAttacker:
             return self.stand_in.act(state_id, ball, goal, opponent)
         avoiding = self.avoid is not None and opponent < 9
         if avoiding != self.avoiding:
-            # Switching behaviour is a state change: the new controller decides afresh.
-            (self.avoid if avoiding else self.shoot).reset()
+            # Switching behaviour is a state change: the new controller decides afresh
+            # (its memory of where the ball was last seen is kept).
+            if avoiding:
+                last_seen = self.avoid.last_seen_ball
+                self.avoid.reset()
+                self.avoid.last_seen_ball = last_seen
+            else:
+                self.shoot.reset()
             self.avoiding = avoiding
         if avoiding:
-            return self.avoid.act(state_id, opponent)
+            return self.avoid.act(observation)
+        if self.avoid is not None:
+            self.avoid.combined_state(observation)  # keep its last-seen-ball memory current
         return self.shoot.act(state_id)
 
 

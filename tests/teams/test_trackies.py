@@ -61,3 +61,31 @@ def test_a_copied_table_folder_is_used(tmp_path):
         pytest.skip("no trained table shipped yet")
     shutil.copy(DATA / SHOOT_TABLE, tmp_path / SHOOT_TABLE)
     assert Trackies(data=tmp_path).learned
+
+
+def test_a_shoot_and_avoid_table_takes_over_when_an_opponent_is_in_view(tmp_path):
+    from robocup97.learning.coordination import SHOOT_AVOID_SPACE, SHOOT_AVOID_STATES
+    from robocup97.learning.qtable import QTable, make_meta, save_table
+
+    rng = np.random.default_rng(0)
+    shoot = rng.uniform(0, 1, (360, 9))
+    avoid = rng.uniform(0, 1, (SHOOT_AVOID_STATES, 9))
+    save_table(
+        QTable(shoot, make_meta("shooting", shoot, gamma=0.8, steps=1, seed=0)), tmp_path / SHOOT_TABLE
+    )
+    save_table(
+        QTable(avoid, make_meta(SHOOT_AVOID_SPACE, avoid, gamma=0.8, steps=1, seed=0)),
+        tmp_path / "trackies_avoid.npz",
+    )
+    team = Trackies(data=tmp_path)
+    attacker = team.attackers[0]
+    assert attacker.avoid is not None
+    attacker.reset(None)
+    alone = np.array([4 * 30 + 13, 4, 13, 9, 0])  # ball centre medium, no opponent in view
+    crowded = np.array([4 * 30 + 13, 4, 13, 4, 0])  # the same with an opponent centred
+    assert attacker.act(alone, {}) == int(np.argmax(shoot[4 * 30 + 13]))
+    assert not attacker.avoiding
+    attacker.act(crowded, {})
+    assert attacker.avoiding
+    result = play_match(team, "usc_dreamteam", seed=4, rules=SHORT)
+    assert result.home_status is Status.OK, result.error
