@@ -1,1 +1,4 @@
-"""The teams shipped with robocup97, written against the public Team protocol (installed as ``robocup97_teams``)."""
+"""The teams shipped with robocup97, written against the public Team protocol.
+
+Installed as the package ``robocup97_teams``; short names are in :mod:`robocup97_teams.registry`.
+"""
