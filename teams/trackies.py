@@ -42,6 +42,17 @@ from robocup97_teams._skills import (
 from robocup97.field import ATTACKER, GOALIE
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
+from robocup97.vision.states import (
+    BALL_LOST_RIGHT,
+    BALL_UNSEEN,
+    CENTRE,
+    GOAL_STATES,
+    GOAL_UNSEEN,
+    LARGE,
+    LEFT,
+    OPP_UNSEEN,
+    RIGHT,
+)
 from robocup97.world.drive import PWS_STOP
 
 
@@ -187,6 +198,8 @@ class RuleGoalie(Brain):
         return clip(target, -HALF_GOAL, HALF_GOAL)
 
 
+#: A ``state`` observation with nothing in view (robocup97.vision.states numbering).
+NOTHING_IN_VIEW = np.array([BALL_UNSEEN * GOAL_STATES + GOAL_UNSEEN, BALL_UNSEEN, GOAL_UNSEEN, OPP_UNSEEN, 0])
 #: Where the learning room writes the trained tables (``python -m robocup97.train``).
 DATA = Path(__file__).resolve().parent / "data"
 SHOOT_TABLE = "trackies_shoot.npz"
@@ -203,23 +216,25 @@ class StandInShooter:
       one side, arc towards that side on one track;
     * ball to the left (right): arc left (right) on one track, or spin when it is near;
     * ball lost into the left (right): spin left (right); ball unseen: spin left;
-    * an opponent large and centred while the ball is not: arc away from it.
+    * an opponent large and centred ahead of a ball not yet near: arc round it.
     """
 
     def reset(self, rng: object) -> None:
         pass
 
     def act(self, state_id: int, ball: int, goal: int, opponent: int) -> int:
-        if ball < 9:
+        if ball < BALL_UNSEEN:
             side, size = divmod(ball, 3)
-            if side == 1:
-                goal_side = goal // 9 if goal < 27 else 1
-                if opponent < 9 and opponent // 3 == 1 and opponent % 3 == 2 and size < 2:
-                    return pws_primitive(1.0, 0.5)  # an opponent blocks the way: arc round it
-                return pws_primitive(1.0, {0: 0.5, 1: 0.0, 2: -0.5}[goal_side] if size == 2 else 0.0)
-            turn = 1.0 if side == 0 else -1.0
-            return pws_primitive(0.0 if size == 2 else 1.0, turn if size == 2 else 0.5 * turn)
-        if ball == 11:
+            if side == CENTRE:
+                goal_side = goal // 9 if goal < GOAL_UNSEEN else CENTRE
+                blocked = opponent < OPP_UNSEEN and opponent // 3 == CENTRE and opponent % 3 == LARGE
+                if blocked and size != LARGE:
+                    return pws_primitive(1.0, 0.5)  # an opponent in the way: arc round it
+                turn = {LEFT: 0.5, CENTRE: 0.0, RIGHT: -0.5}[goal_side] if size == LARGE else 0.0
+                return pws_primitive(1.0, turn)
+            turn = 1.0 if side == LEFT else -1.0
+            return pws_primitive(0.0 if size == LARGE else 1.0, turn if size == LARGE else 0.5 * turn)
+        if ball == BALL_LOST_RIGHT:
             return pws_primitive(0.0, -1.0)
         return pws_primitive(0.0, 1.0)
 
@@ -239,6 +254,9 @@ class LearnedAttacker:
             from robocup97.learning.policy import ShootAvoidController
 
             self.avoid = ShootAvoidController(avoid)
+            # Compile (or load from numba's cache) its kernels now, not in the first timed act().
+            self.avoid.combined_state(NOTHING_IN_VIEW)
+            self.avoid.reset()
         self.avoiding = False
 
     def reset(self, rng: object) -> None:
@@ -253,7 +271,7 @@ class LearnedAttacker:
         state_id, ball, goal, opponent, _ = observation.tolist()
         if self.stand_in is not None:
             return self.stand_in.act(state_id, ball, goal, opponent)
-        avoiding = self.avoid is not None and opponent < 9
+        avoiding = self.avoid is not None and opponent < OPP_UNSEEN
         if avoiding != self.avoiding:
             # Switching behaviour is a state change: the new controller decides afresh
             # (its memory of where the ball was last seen is kept).
