@@ -15,9 +15,10 @@ This is the interface the Trackies team builds on; it stays stable.
   file and raises :class:`~robocup97.learning.qtable.TableError` with the reason.
 * :class:`HeldPrimitiveController` picks ``argmax_a Q(state, a)`` when the state
   *changes* and otherwise keeps the primitive it is holding, exactly as in training
-  (paper, section 4.1). Like the trainer it re-decides after ``max_hold_steps`` steps
-  in one state (greedy, so the choice only differs where actions tie). Ties go to the
-  optional ``rng`` (a ``numpy.random.Generator``), else to the lowest primitive id.
+  (paper, section 4.1). Like the trainer, a primitive held for ``max_hold_steps``
+  steps without changing the state is dropped for the best *other* one (so a greedy
+  robot does not stay stuck against a wall). Ties go to the optional ``rng`` (a
+  ``numpy.random.Generator``), else to the lowest primitive id.
 * :class:`ShootAvoidController` does the same over the combined shoot-and-avoid state
   of section 5 (see :mod:`robocup97.learning.coordination`): give it the shooting
   state id and the opponent substate each step; it tracks the "ball occluded" memory
@@ -77,9 +78,14 @@ class HeldPrimitiveController:
         """The primitive to drive now, given this step's discrete state id."""
         state = self._check_state(state_id)
         self.held += 1
-        if state != self.state or self.held >= self.max_hold_steps:
+        if state != self.state:
             self.state = state
             self.primitive = self._greedy(state)
+            self.held = 0
+        elif self.held >= self.max_hold_steps:
+            # Held this long without changing the state: as in training, try the best
+            # *other* primitive so a greedy robot cannot stay stuck (e.g. against a wall).
+            self.primitive = self._greedy(state, exclude=self.primitive)
             self.held = 0
         return self.primitive
 
@@ -93,8 +99,10 @@ class HeldPrimitiveController:
             )
         return state
 
-    def _greedy(self, state: int) -> int:
-        row = self.table.values[state]
+    def _greedy(self, state: int, exclude: int = -1) -> int:
+        row = self.table.values[state].copy()
+        if exclude >= 0:
+            row[exclude] = -np.inf
         best = np.flatnonzero(row == row.max())
         if self.rng is None or len(best) == 1:
             return int(best[0])

@@ -68,3 +68,13 @@ def test_bad_state_ids_are_refused():
         robot.act(3.0)
     with pytest.raises(TypeError, match="QTable"):
         HeldPrimitiveController(np.zeros((360, 9)))
+
+
+def test_a_primitive_that_never_changes_the_state_is_dropped_after_max_hold():
+    values = np.zeros((360, 9))
+    values[7] = [0, 0, 0, 0, 0.9, 0, 0, 0.5, 0]  # best: stop; second best: 7
+    robot = HeldPrimitiveController(_table(values, max_hold=10))
+    picks = [robot.act(7) for _ in range(25)]
+    assert picks[:10] == [4] * 10
+    assert picks[10] == 7  # the best other primitive, as the trainer does
+    assert len(set(picks[10:20])) == 1
