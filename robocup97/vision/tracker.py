@@ -3,7 +3,7 @@
 Pixels are classified by thresholds in HSV (OpenCV units), the colour space in which
 uneven lighting mostly moves the *value* and leaves hue alone: red ball, blue goal,
 yellow goal, black robots. The HSV test is evaluated by OpenCV once, at start-up, over
-a 64-level-per-channel RGB cube, giving a lookup table; every frame then costs one
+a 32-level-per-channel RGB cube, giving a lookup table; every frame then costs one
 table look-up per pixel. Regions are found with OpenCV's connected components (8-way)
 over the mask of all tracked colours (one call for every robot's image); the few
 regions that join two colours (a robot in front of the goal) are flood-filled again
@@ -29,9 +29,11 @@ from robocup97.vision import geometry as g
 from robocup97.vision.camera import OmniCamera, PerspectiveCamera
 
 NONE_CLASS, BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, BLACK_CLASS = range(5)
+#: Regions that re-splitting two-colour labels may create per frame (beyond: ignored).
+SPLIT_ROOM = 256
 N_CLASSES = 5
-#: Bits per RGB channel of the lookup table (64 levels: 4-value steps).
-LUT_BITS = 6
+#: Bits per RGB channel of the lookup table (32 levels: 8-value steps; 32 KB, stays in cache).
+LUT_BITS = 5
 
 
 @dataclass(frozen=True)
@@ -74,84 +76,15 @@ def lut_index(r, g_, b):
 @njit(cache=True)
 def classify_stack(stack, lut, cls, mask):
     """Class id (``cls``) and tracked-colour mask (``mask``, 0/255) of every pixel of ``stack``."""
-    for r in range(stack.shape[0]):
-        for c in range(stack.shape[1]):
-            k = lut[lut_index(np.int64(stack[r, c, 0]), np.int64(stack[r, c, 1]), np.int64(stack[r, c, 2]))]
-            cls[r, c] = k
-            mask[r, c] = 255 if k != 0 else 0
-
-
-@njit(cache=True)
-def split_mixed_labels(labels, cls, n_labels):
-    """Make every label one colour: regions OpenCV joined across colours are re-split.
-
-    The components are found on the mask of all tracked colours, so a black robot next
-    to the yellow goal shares a label with it (and with another robot beyond it). Such
-    mixed labels are flood-filled again, 8-way, within one colour; the new regions get
-    fresh label ids. Returns the new label count.
-    """
-    first = np.full(n_labels, -1, np.int64)
-    mixed = np.zeros(n_labels, np.bool_)
-    r0 = np.full(n_labels, 1 << 30, np.int64)
-    r1 = np.full(n_labels, -1, np.int64)
-    c0 = np.full(n_labels, 1 << 30, np.int64)
-    c1 = np.full(n_labels, -1, np.int64)
-    rows, cols = labels.shape
-    for r in range(rows):
-        for c in range(cols):
-            lab = labels[r, c]
-            if lab == 0:
-                continue
-            k = cls[r, c]
-            if first[lab] < 0:
-                first[lab] = k
-            elif first[lab] != k:
-                mixed[lab] = True
-            r0[lab], r1[lab] = min(r0[lab], r), max(r1[lab], r)
-            c0[lab], c1[lab] = min(c0[lab], c), max(c1[lab], c)
-    total = n_labels
-    stack_r = np.empty(0, np.int64)
-    stack_c = np.empty(0, np.int64)
-    for lab in range(1, n_labels):
-        if not mixed[lab]:
-            continue
-        size = (r1[lab] - r0[lab] + 1) * (c1[lab] - c0[lab] + 1)
-        if stack_r.shape[0] < size:
-            stack_r = np.empty(size, np.int64)
-            stack_c = np.empty(size, np.int64)
-        keep_first = True
-        for r in range(r0[lab], r1[lab] + 1):
-            for c in range(c0[lab], c1[lab] + 1):
-                if labels[r, c] != lab:
-                    continue
-                k = cls[r, c]
-                # The first region keeps the old id; every further region gets a new one.
-                new = lab if keep_first else total
-                if not keep_first:
-                    total += 1
-                keep_first = False
-                marker = -new - 1  # visited, in this region
-                labels[r, c] = marker
-                top = 0
-                stack_r[0], stack_c[0] = r, c
-                top = 1
-                while top > 0:
-                    top -= 1
-                    y, x = stack_r[top], stack_c[top]
-                    for dy in range(-1, 2):
-                        for dx in range(-1, 2):
-                            yy, xx = y + dy, x + dx
-                            if yy < r0[lab] or yy > r1[lab] or xx < c0[lab] or xx > c1[lab]:
-                                continue
-                            if labels[yy, xx] == lab and cls[yy, xx] == k:
-                                labels[yy, xx] = marker
-                                stack_r[top], stack_c[top] = yy, xx
-                                top += 1
-        for r in range(r0[lab], r1[lab] + 1):
-            for c in range(c0[lab], c1[lab] + 1):
-                if labels[r, c] < 0:
-                    labels[r, c] = -labels[r, c] - 1
-    return total
+    flat = stack.reshape(-1)
+    c_flat = cls.reshape(-1)
+    m_flat = mask.reshape(-1)
+    shift = 8 - LUT_BITS
+    for p in range(c_flat.shape[0]):
+        r, g_, b = flat[3 * p] >> shift, flat[3 * p + 1] >> shift, flat[3 * p + 2] >> shift
+        k = lut[(np.int64(r) << (2 * LUT_BITS)) | (np.int64(g_) << LUT_BITS) | np.int64(b)]
+        c_flat[p] = k
+        m_flat[p] = 255 if k != 0 else 0
 
 
 @njit(cache=True)
@@ -166,7 +99,9 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
     """
     f, u0, vh = persp
     radius, emin, emax = mirror
-    nk = n_labels * N_CLASSES
+    # Keys are label * N_CLASSES + class; room is left for the regions of re-split labels.
+    cap = n_labels + SPLIT_ROOM
+    nk = cap * N_CLASSES
     count = np.zeros(nk, np.int64)
     minx = np.full(nk, 1 << 30, np.int64)
     maxx = np.full(nk, -1, np.int64)
@@ -192,6 +127,61 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
                 sumx[key] += x
                 sumy[key] += r
                 owner[key] = k
+    # A label holding two colours (OpenCV joined regions that touch across colours, e.g.
+    # a robot on either side of the goal) is flood-filled again within one colour; each
+    # region gets a fresh label and its own statistics.
+    next_lab = n_labels
+    stack_y = np.empty(0, np.int64)
+    stack_x = np.empty(0, np.int64)
+    for lab in range(1, n_labels):
+        present, k = 0, -1
+        bx0, bx1, by0, by1 = 1 << 30, -1, 1 << 30, -1
+        for c in range(1, N_CLASSES):
+            key = lab * N_CLASSES + c
+            if count[key] > 0:
+                present += 1
+                k = owner[key]
+                bx0, bx1 = min(bx0, minx[key]), max(bx1, maxx[key])
+                by0, by1 = min(by0, miny[key]), max(by1, maxy[key])
+        if present < 2:
+            continue
+        for c in range(1, N_CLASSES):
+            count[lab * N_CLASSES + c] = 0
+        size = (bx1 - bx0 + 1) * (by1 - by0 + 1)
+        if stack_y.shape[0] < size:
+            stack_y = np.empty(size, np.int64)
+            stack_x = np.empty(size, np.int64)
+        base = row0[k]
+        for r in range(by0, by1 + 1):
+            for x in range(bx0, bx1 + 1):
+                if labels[base + r, x] != lab or next_lab >= cap:
+                    continue
+                c = cls[base + r, x]
+                new = next_lab
+                next_lab += 1
+                key = new * N_CLASSES + c
+                owner[key] = k
+                labels[base + r, x] = new
+                stack_y[0], stack_x[0] = r, x
+                top = 1
+                while top > 0:
+                    top -= 1
+                    yy, xx = stack_y[top], stack_x[top]
+                    count[key] += 1
+                    minx[key], maxx[key] = min(minx[key], xx), max(maxx[key], xx)
+                    miny[key], maxy[key] = min(miny[key], yy), max(maxy[key], yy)
+                    sumx[key] += xx
+                    sumy[key] += yy
+                    for dy in range(-1, 2):
+                        for dx in range(-1, 2):
+                            ny, nx = yy + dy, xx + dx
+                            if ny < by0 or ny > by1 or nx < bx0 or nx > bx1:
+                                continue
+                            if labels[base + ny, nx] == lab and cls[base + ny, nx] == c:
+                                labels[base + ny, nx] = new
+                                stack_y[top], stack_x[top] = ny, nx
+                                top += 1
+    nk = next_lab * N_CLASSES
     # Largest region per robot and slot.
     best = np.full((n, g.N_SLOTS), -1, np.int64)
     for key in range(N_CLASSES, nk):
@@ -282,7 +272,7 @@ class ColourTracker:
 
     @cached_property
     def lut(self) -> np.ndarray:
-        """Class id of every 6-bit-per-channel RGB colour, from OpenCV's HSV conversion."""
+        """Class id of every quantised RGB colour (:data:`LUT_BITS`), from OpenCV's HSV conversion."""
         levels = (np.arange(1 << LUT_BITS) << (8 - LUT_BITS)) + (1 << (7 - LUT_BITS))
         r, g_, b = np.meshgrid(levels, levels, levels, indexing="ij")
         rgb = np.stack([r, g_, b], axis=-1).reshape(-1, 1, 3).astype(np.uint8)
@@ -310,7 +300,6 @@ class ColourTracker:
         mask = np.empty(stack.shape[:2], np.uint8)
         classify_stack(stack, self.lut, cls, mask)
         n_labels, labels = cv2.connectedComponents(mask, connectivity=8, ltype=cv2.CV_32S)
-        n_labels = split_mixed_labels(labels, cls, n_labels)
         if out is None:
             out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
         blob_stats(
