@@ -236,6 +236,28 @@ def test_a_hanging_team_is_interrupted():
     assert time.perf_counter() - start < 5.0
 
 
+def test_in_a_worker_thread_a_slow_team_still_times_out():
+    import threading
+
+    results = []
+    worker = threading.Thread(
+        target=lambda: results.append(
+            play_match(
+                Pusher(),
+                Faulty("sleep", at=5),
+                seed=5,
+                rules=SHORT,
+                noise="clean",
+                step_budget_s=0.01,
+                overage_s=0.05,
+            )
+        )
+    )
+    worker.start()
+    worker.join(timeout=60)
+    assert results and results[0].away_status is Status.TIMEOUT
+
+
 def test_a_good_team_is_not_slowed_or_timed_out_by_the_budget():
     result = play_match(
         Pusher(), Pusher(), seed=6, rules=SHORT, noise="clean", step_budget_s=0.005, overage_s=0.5
