@@ -132,7 +132,6 @@ class PerspectiveCamera:
             slope.ravel(),
             self.height,
             self.width,
-            columnar=True,
         )
 
 
@@ -211,9 +210,6 @@ class RayTable:
     slope: np.ndarray
     height: int
     width: int
-    #: True when ray plane k is image column k (the perspective camera), so the
-    #: renderer can shade column by column.
-    columnar: bool = False
 
     @cached_property
     def order(self) -> np.ndarray:
@@ -230,7 +226,6 @@ class RayTable:
             self.slope,
             self.height,
             self.width,
-            self.columnar,
         )
 
 
@@ -355,146 +350,10 @@ def lighting_gain(x, y, depth, half_length, half_width):
 
 
 @njit(cache=True)
-def _shade_columns(
-    out, row_offset, width, height, slope, cam_x, cam_y, cam_z, wall_t, wall_c, wall_height, goal_height,
-    hit_n, hit_j, hit_in, hit_out, robots, ball_tc, ball_dp, ball_r, dir_x, dir_y, palette, const, rob_rgb,
-    lit, light_depth, inv_l2, inv_w2,
-):  # fmt: skip
-    """Shade a camera whose ray planes are its image columns, one column at a time.
-
-    Makes the very decisions of :func:`render_rays`' per-pixel loop (floor, wall or
-    hall, then robots, then the ball, nearest wins), but paints the background in one
-    sweep per column and each robot only over the rows its slope range can cover.
-    """
-    zr = cam_z - ball_r
-    wall_rgb = np.empty(3, np.uint8)
-    for col in range(width):
-        k = col
-        tw = wall_t[k]
-        wc = wall_c[k]
-        limit = wall_height if wc == WALL_ID else goal_height
-        dx, dy = dir_x[k], dir_y[k]
-        # The wall seen down this column is one place: one brightness for all its rows.
-        if lit and tw < _BIG:
-            hx, hy = cam_x + tw * dx, cam_y + tw * dy
-            gain = 1.0 - light_depth * min(hx * hx * inv_l2 + hy * hy * inv_w2, 1.0)
-            for c in range(3):
-                wall_rgb[c] = np.uint8(palette[WALL_ID, c] * gain)
-        s0 = slope[col]
-        ds = slope[width + col] - s0  # slope falls linearly down a column
-        for row in range(height):
-            s = slope[row * width + col]
-            orow = row_offset + row
-            if s < 0.0 and -cam_z / s < tw:
-                if lit:
-                    t = -cam_z / s
-                    hx, hy = cam_x + t * dx, cam_y + t * dy
-                    gain = 1.0 - light_depth * min(hx * hx * inv_l2 + hy * hy * inv_w2, 1.0)
-                    for c in range(3):
-                        out[orow, col, c] = np.uint8(palette[CARPET_ID, c] * gain)
-                else:
-                    out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                        const[CARPET_ID, 0],
-                        const[CARPET_ID, 1],
-                        const[CARPET_ID, 2],
-                    )
-                continue
-            colour = HALL_ID
-            if tw < _BIG:
-                z = cam_z + s * tw
-                if 0.0 <= z <= limit:
-                    colour = wc
-            if lit and colour == WALL_ID:
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                    wall_rgb[0],
-                    wall_rgb[1],
-                    wall_rgb[2],
-                )
-            else:
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                    const[colour, 0],
-                    const[colour, 1],
-                    const[colour, 2],
-                )
-        # Robots, farthest first, over the rows of their slope range (a row of margin).
-        for q in range(hit_n[k] - 1, -1, -1):
-            a, b, j = hit_in[k, q], hit_out[k, q], hit_j[k, q]
-            hgt = robots[j, 5]
-            s_lo = -cam_z / a if a > 0.0 else -_BIG
-            s_hi = (hgt - cam_z) / a if a > 0.0 else _BIG
-            if hgt < cam_z:
-                s_hi = max(s_hi, (hgt - cam_z) / b)
-            r_a, r_b = (s_hi - s0) / ds, (s_lo - s0) / ds
-            r0 = max(math.floor(min(r_a, r_b)) - 1, 0)
-            r1 = min(math.ceil(max(r_a, r_b)) + 2, height)
-            for row in range(r0, r1):
-                s = slope[row * width + col]
-                za = cam_z + s * a
-                hit = 0.0 <= za <= hgt
-                if not hit and za > hgt and s < 0.0:
-                    hit = (hgt - cam_z) / s <= b
-                if not hit:
-                    continue
-                # Nearer than the floor or wall behind this pixel (as the per-pixel loop asks).
-                t_bg = -cam_z / s if s < 0.0 and -cam_z / s < tw else tw
-                if a >= t_bg:
-                    continue
-                orow = row_offset + row
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                    rob_rgb[j, 0],
-                    rob_rgb[j, 1],
-                    rob_rgb[j, 2],
-                )
-        dp = ball_dp[k]
-        if dp >= ball_r:
-            continue
-        tc = ball_tc[k]
-        for row in range(height):
-            s = slope[row * width + col]
-            qa = 1.0 + s * s
-            qb = -2.0 * tc + 2.0 * s * zr
-            qc = tc * tc + dp * dp + zr * zr - ball_r * ball_r
-            disc = qb * qb - 4.0 * qa * qc
-            if disc < 0.0:
-                continue
-            t = (-qb - math.sqrt(disc)) / (2.0 * qa)
-            if t <= 0.0:
-                continue
-            # The nearest of floor, wall and robots along this pixel, as in render_rays.
-            t_best = _BIG
-            if s < 0.0:
-                t_best = -cam_z / s
-            if tw < t_best and cam_z + s * tw >= 0.0:
-                t_best = tw  # the wall, or the hall over it
-            for q in range(hit_n[k]):
-                a = hit_in[k, q]
-                if a >= t_best:
-                    break
-                hgt = robots[hit_j[k, q], 5]
-                za = cam_z + s * a
-                if 0.0 <= za <= hgt:
-                    t_best = a
-                    break
-                if za > hgt and s < 0.0:
-                    t_top = (hgt - cam_z) / s
-                    if t_top <= hit_out[k, q] and t_top < t_best:
-                        t_best = t_top
-                        break
-            if t < t_best:
-                orow = row_offset + row
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                    const[BALL_ID, 0],
-                    const[BALL_ID, 1],
-                    const[BALL_ID, 2],
-                )
-
-
-@njit(cache=True)
 def render_rays(
     out,
     row_offset,
     width,
-    columnar,
     bearing,
     order,
     sorted_bearing,
@@ -618,13 +477,6 @@ def render_rays(
     inv_w2 = 0.5 / (half_width * half_width)
     height = column.shape[0] // width
     lit = light_depth != 0.0
-    if columnar:
-        _shade_columns(
-            out, row_offset, width, height, slope, cam_x, cam_y, cam_z, wall_t, wall_c, wall_height,
-            goal_height, hit_n, hit_j, hit_in, hit_out, robots, ball_tc, ball_dp, ball_r, dir_x, dir_y,
-            palette, const, rob_rgb, lit, light_depth, inv_l2, inv_w2,
-        )  # fmt: skip
-        return
     for row in range(height):
         orow = row_offset + row
         for col in range(width):
@@ -713,13 +565,12 @@ def render_stack(
     for k in range(cams.shape[0]):
         r0 = row0[k]
         tab = o_tab if omni[k] else p_tab
-        bearing, order, sorted_bearing, column, slope, _, cols, columnar = tab
+        bearing, order, sorted_bearing, column, slope, _, cols = tab
         j = int(cams[k, 3])
         render_rays(
             stack,
             r0,
             cols,
-            columnar,
             bearing,
             order,
             sorted_bearing,
