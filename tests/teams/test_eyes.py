@@ -21,13 +21,14 @@ HALF_LENGTH = WORLD.field.half_length
 ROBOTS = (GOALIE,) + (ATTACKER,) * 4
 
 
-def _scenes(n: int, mirror: bool, seed: int = 0):
+def _scenes(n: int, mirror: bool, seed: int = 0, vision_path: str = "geometric"):
     """(true pose, true ball, view) of robot 0 (mirror) or 1 (wide lens), n random scenes."""
     env = parallel_env(
         home=Lineup("eyes", ROBOTS, ("blobs",) * 5),
         away=Lineup("others", ROBOTS, ("truth",) * 5),
         rules=MatchRules(stuck_seconds=60),
         noise="clean",
+        observation_options={"vision_path": vision_path},
     )
     eyes = eyes_for("blobs", ROBOTS)
     rng = np.random.default_rng(seed)
@@ -57,10 +58,11 @@ def _scenes(n: int, mirror: bool, seed: int = 0):
         yield truth_pose, truth_ball, view
 
 
+@pytest.mark.parametrize("vision_path", ["geometric", "pixels"])
 @pytest.mark.parametrize("mirror", [False, True], ids=["wide lens", "mirror"])
-def test_the_ball_is_placed_within_a_few_percent(mirror):
+def test_the_ball_is_placed_within_a_few_percent(mirror, vision_path):
     errors = []
-    for pose, ball, view in _scenes(60, mirror):
+    for pose, ball, view in _scenes(60, mirror, vision_path=vision_path):
         true = to_robot(pose, ball)
         if view.ball is not None:
             errors.append(math.hypot(view.ball[0] - true[0], view.ball[1] - true[1]) / math.hypot(*true))
