@@ -232,7 +232,7 @@ class MatchLog:
                 header=np.array(json.dumps(header)),
                 pws_actions=self.pws_actions,
                 holonomic_actions=self.holonomic_actions,
-                hashes=np.array(self.hashes, dtype=np.str_),
+                hashes=_pack_hashes(self.hashes),
             )
         return path
 
@@ -256,8 +256,26 @@ class MatchLog:
             holonomic_agents=tuple(header["holonomic_agents"]),
             pws_actions=pws,
             holonomic_actions=holo,
-            hashes=tuple(str(h) for h in hashes.tolist()),
+            hashes=_unpack_hashes(hashes),
         )
+
+
+def _pack_hashes(hashes: Sequence[str]) -> np.ndarray:
+    """Hex digests as a (n, bytes) uint8 array (half the size of the text, and it cannot
+    compress); anything that is not equal-length hex is kept as text."""
+    try:
+        raw = [bytes.fromhex(h) for h in hashes]
+    except ValueError:
+        return np.array(hashes, dtype=np.str_)
+    if not raw or len({len(r) for r in raw}) != 1:
+        return np.array(hashes, dtype=np.str_)
+    return np.frombuffer(b"".join(raw), dtype=np.uint8).reshape(len(raw), -1)
+
+
+def _unpack_hashes(stored: np.ndarray) -> tuple[str, ...]:
+    if stored.dtype == np.uint8 and stored.ndim == 2:
+        return tuple(row.tobytes().hex() for row in stored)
+    return tuple(str(h) for h in stored.tolist())
 
 
 class _Recorder:
