@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 from robocup97_teams.trackies import Trackies
 
 from robocup97 import parallel_env
@@ -60,9 +61,10 @@ def _rolled_shots(with_goalie: bool, seed: int = 0) -> int:
     return conceded
 
 
-def test_goalie_blocks_far_more_than_an_empty_goal():
-    empty = _rolled_shots(with_goalie=False)
-    kept = _rolled_shots(with_goalie=True)
+@pytest.mark.parametrize("noise", ["clean", "robocup97"])
+def test_goalie_blocks_far_more_than_an_empty_goal(noise):
+    empty = _rolled_shots(with_goalie=False, noise=noise)
+    kept = _rolled_shots(with_goalie=True, noise=noise)
     assert empty >= 0.7 * SHOTS, f"the rolled balls must mostly score into an empty goal ({empty}/{SHOTS})"
     assert kept <= empty / 3, f"goalie conceded {kept}/{SHOTS}, empty goal {empty}/{SHOTS}"
 
