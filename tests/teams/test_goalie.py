@@ -17,11 +17,11 @@ SETTLE_STEPS = 20  # the goalie takes its line before the shot
 SHOT_STEPS = 150  # five seconds for the ball to arrive or be stopped
 
 
-def _rolled_shots(with_goalie: bool, seed: int = 0) -> int:
+def _rolled_shots(with_goalie: bool, seed: int = 0, noise: str = "clean") -> int:
     """Goals conceded by the home (blue, -x) goal from SHOTS rolled balls."""
     team = Trackies()
     env = parallel_env(
-        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise=noise
     )
     rng = np.random.default_rng(seed)
     goal_x = -WORLD.field.half_length
