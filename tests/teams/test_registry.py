@@ -91,3 +91,21 @@ def test_same_seed_same_match(name):
     b = play_match(name, opponent, seed=5, rules=rules, record=True)
     assert a.log.hashes == b.log.hashes
     assert (a.log.pws_actions == b.log.pws_actions).all()
+
+
+@pytest.mark.parametrize("name", [n for n in NAMES if n != "trackies"])
+def test_think_every_holds_each_decision(name):
+    rules = MatchRules(match_seconds=2.0)
+    result = play_match(load_team(name, think_every=3), "spirit_of_bolivia", seed=2, rules=rules, record=True)
+    assert result.home_status is Status.OK
+    log = result.log
+    home = [j for j, agent in enumerate(log.pws_agents) if agent.startswith("home")]
+    if home:
+        held = log.pws_actions[:, home]
+    else:
+        held = log.holonomic_actions[
+            :, [j for j, a in enumerate(log.holonomic_agents) if a.startswith("home")]
+        ]
+    # Between decisions (frames 1 and 2 of every 3) the actions repeat the decision's.
+    assert (held[1::3] == held[0::3][: len(held[1::3])]).all()
+    assert (held[2::3] == held[0::3][: len(held[2::3])]).all()
