@@ -78,6 +78,7 @@ class Sight:
         height = int((self.rows + 1).sum()) if n else 1
         self.stack = np.zeros((height, width, 3), np.uint8)
         self.prev_stack = np.zeros_like(self.stack)
+        self._snow = np.zeros((height, width))
         self._p_tab = perspective.rays.kernel_args()
         self._o_tab = mirror.rays.kernel_args()
         self._o_rays = g.mirror_rays(mirror)
@@ -200,9 +201,11 @@ class Sight:
         )  # fmt: skip
 
     def _corrupt_stack(self) -> None:
-        snow = np.zeros((1, 1))
-        if (self.kinds == nz.SNOW).any():
-            snow = self._snow_rng.random(self.stack.shape[:2])
+        snow = self._snow
+        for k in np.flatnonzero(self.kinds == nz.SNOW):
+            # Uniforms for the snowed-on bands only (a band is whole rows of the stack).
+            r0, rows = self.row0[k], self.rows[k]
+            self._snow_rng.random(out=snow[r0 : r0 + rows])
         nz.corrupt_stack(
             self.stack, self.prev_stack, self.row0, self.rows, self.cols, self.kinds, snow,
             self.profile.link.snow_density,
@@ -221,7 +224,8 @@ class Sight:
             self._own_cls,
             self.blobs,
         )
-        self.prev_stack[:] = self.stack
+        if self.profile.link.repeat > 0.0:
+            self.prev_stack[:] = self.stack  # kept only if a frame can be repeated
 
     def images(self) -> list[np.ndarray]:
         """The last delivered (post-noise) image of each robot (copies).
