@@ -212,6 +212,12 @@ class RayTable:
     width: int
 
     @cached_property
+    def floor_t(self) -> np.ndarray:
+        """Horizontal distance to the floor per metre of lens height (-1 / slope; huge if looking up)."""
+        with np.errstate(divide="ignore"):
+            return np.where(self.slope < 0.0, -1.0 / np.minimum(self.slope, -1e-300), _BIG)
+
+    @cached_property
     def order(self) -> np.ndarray:
         return np.argsort(self.bearing, kind="stable")
 
@@ -226,6 +232,7 @@ class RayTable:
             self.slope,
             self.height,
             self.width,
+            self.floor_t,
         )
 
 
@@ -354,6 +361,7 @@ def render_rays(
     out,
     row_offset,
     width,
+    floor_t,
     bearing,
     order,
     sorted_bearing,
@@ -495,7 +503,7 @@ def render_rays(
             colour = HALL_ID
             robot = -1
             if s < 0.0:
-                t_best = -cam_z / s
+                t_best = cam_z * floor_t[p]
                 colour = CARPET_ID
             tw = wall_t[k]
             if tw < t_best:
@@ -565,12 +573,13 @@ def render_stack(
     for k in range(cams.shape[0]):
         r0 = row0[k]
         tab = o_tab if omni[k] else p_tab
-        bearing, order, sorted_bearing, column, slope, _, cols = tab
+        bearing, order, sorted_bearing, column, slope, _, cols, floor_t = tab
         j = int(cams[k, 3])
         render_rays(
             stack,
             r0,
             cols,
+            floor_t,
             bearing,
             order,
             sorted_bearing,
