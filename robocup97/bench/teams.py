@@ -2,9 +2,10 @@
 
 For each of the paper's five fixtures (Trackies against each 1997 opponent) it times
 
-* the env alone: the same line-ups and observation modes stepped with pre-drawn random
-  actions (so no policy runs at all), and
-* the match: :func:`robocup97.match.play_match` with both teams,
+* the env alone: the same line-ups and observation modes, the env built, reset and
+  stepped with pre-drawn random actions (so no policy runs at all), and
+* the match: :func:`robocup97.match.play_match` with both teams (its wall time, which
+  also holds loading both teams),
 
 in the same run, and reports the median of ``repeats`` runs of each, the ratio of the
 two (the target: teams must not double the env-alone time, ratio < 2) and each team's
@@ -31,20 +32,14 @@ OPPONENTS = ("rmit_raiders", "usc_dreamteam", "uttori_united", "spirit_of_bolivi
 
 
 def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise: str) -> float:
-    """Wall time of one match of the env alone, stepped with pre-drawn random actions."""
+    """Wall time of one match of the env alone (built, reset, stepped with pre-drawn random
+    actions): what :func:`robocup97.match.play_match` would cost if teams were free."""
     lineups = [load_team(home).lineup(), load_team(away).lineup()]
-    env = parallel_env(
-        home=lineups[0],
-        away=lineups[1],
-        rules=rules,
-        noise=noise,
-        observation_options={"vision_path": "geometric"},
-    )
+    specs = lineups[0].robots + lineups[1].robots
+    agents = [f"{side}_{k}" for side in ("home", "away") for k in range(5)]
     rng = np.random.default_rng(seed)
     steps = rules.match_steps
-    agents = list(env.possible_agents)
-    specs = lineups[0].robots + lineups[1].robots
-    # Pre-draw every action so the timed loop holds nothing but the env.
+    # Pre-draw every action so the timed part holds nothing but the env.
     columns = []
     for spec in specs:
         space = action_space(spec)
@@ -54,6 +49,13 @@ def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise:
             columns.append(list(rng.uniform(-1.0, 1.0, size=(steps, 3))))
     plan = [dict(zip(agents, row, strict=True)) for row in zip(*columns, strict=True)]
     start = time.perf_counter()
+    env = parallel_env(
+        home=lineups[0],
+        away=lineups[1],
+        rules=rules,
+        noise=noise,
+        observation_options={"vision_path": "geometric"},
+    )
     env.reset(seed=seed)
     for actions in plan:
         env.step(actions)
@@ -96,7 +98,7 @@ def act_alone_us(name: str, steps: int, repeats: int) -> float:
 
 def run(quick: bool = False) -> None:
     seconds = 60.0 if quick else 600.0
-    repeats = 1 if quick else 3
+    repeats = 3
     rules = MatchRules(match_seconds=seconds)
     noise = "robocup97"
     print(
