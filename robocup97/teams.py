@@ -72,7 +72,7 @@ import importlib.util
 import inspect
 import sys
 from abc import ABC, abstractmethod
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -135,6 +135,42 @@ class Team(ABC):
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r}>"
+
+
+class PolicyTeam(Team):
+    """A team made from a plain policy function, e.g. one trained on the PettingZoo env.
+
+    ``policy(observations, infos) -> actions`` gets and returns the same forms as
+    :meth:`Team.act`; ``reset(seed)`` (optional) is called at every match start and
+    must rebuild whatever per-match state the policy keeps. ``lineup`` names the team::
+
+        team = PolicyTeam(Lineup("My RL", robots, ("state",) * 5), my_policy)
+    """
+
+    def __init__(
+        self,
+        lineup: Lineup,
+        policy: Callable[[Sequence[Any], Sequence[Mapping[str, Any]]], Any],
+        reset: Callable[[int], None] | None = None,
+    ) -> None:
+        if not isinstance(lineup, Lineup):
+            raise ValueError(f"PolicyTeam: lineup must be a robocup97.lineup.Lineup, got {lineup!r}")
+        if not callable(policy):
+            raise ValueError(f"PolicyTeam: policy must be callable(observations, infos), got {policy!r}")
+        if reset is not None and not callable(reset):
+            raise ValueError(f"PolicyTeam: reset must be callable(seed) or None, got {reset!r}")
+        self._lineup, self._policy, self._reset = lineup, policy, reset
+        self.name = lineup.name
+
+    def lineup(self) -> Lineup:
+        return self._lineup
+
+    def reset(self, seed: int) -> None:
+        if self._reset is not None:
+            self._reset(seed)
+
+    def act(self, observations: Sequence[Any], infos: Sequence[Mapping[str, Any]]) -> Any:
+        return self._policy(observations, infos)
 
 
 def uses_truth(lineup: Lineup) -> bool:

@@ -162,3 +162,22 @@ def test_available_teams_lists_the_shipped_ones_first():
         "uttori_united",
         "spirit_of_bolivia",
     )
+
+
+def test_a_policy_function_makes_a_team():
+    from robocup97.field import ATTACKER, GOALIE
+    from robocup97.match import Status, play_match
+    from robocup97.referee import MatchRules
+    from robocup97.teams import PolicyTeam
+
+    seeds = []
+    team = PolicyTeam(
+        Lineup("Functions", (GOALIE,) + (ATTACKER,) * 4, ("state",) * 5),
+        lambda observations, infos: [8] * len(observations),
+        reset=seeds.append,
+    )
+    assert check_team(team).name == "Functions"
+    result = play_match(team, "spirit_of_bolivia", seed=1, rules=MatchRules(match_seconds=1.0))
+    assert result.home_status is Status.OK and result.home == "Functions" and len(seeds) == 1
+    with pytest.raises(ValueError, match="policy must be callable"):
+        PolicyTeam(team.lineup(), policy=None)
