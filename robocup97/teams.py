@@ -43,6 +43,8 @@ The life of a team in a match (see :func:`robocup97.match.play_match`):
    three floats in ``[-1, 1]`` (forward, leftward, turn fractions, robot frame).
 4. ``close()`` releases resources when the team object is no longer needed.
 
+A policy that is only a function needs no class: :class:`PolicyTeam` wraps it.
+
 A team that raises, returns an invalid action, or is too slow loses its match by
 forfeit (see :mod:`robocup97.match`); it never crashes the caller.
 
