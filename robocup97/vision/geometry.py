@@ -45,6 +45,7 @@ MIN_AREA: float = 2.0
 OMNI_GOAL_STRIPS: int = 16
 #: Blobs whose bounding box holds at most this many pixels are counted pixel by pixel.
 SMALL_BLOB: int = 64
+TWO_PI: float = 2.0 * math.pi
 #: Lens near plane (m): geometry closer than this in front of the lens is clipped.
 NEAR: float = 0.02
 
@@ -639,7 +640,8 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
 
 @njit(cache=True)
 def _wrap(a):
-    return math.atan2(math.sin(a), math.cos(a))
+    """``a`` wrapped into [-pi, pi) by whole turns."""
+    return a - TWO_PI * math.floor((a + math.pi) / TWO_PI)
 
 
 @njit(cache=True)
@@ -697,9 +699,13 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
         # Image area: cast rays across the bearings it covers; each sees the box from its
         # entry foot up to its top edge.
         area = 0.0
+        th = heading + blo + 0.5 * (bhi - blo) / SIL_COLUMNS
+        dc, ds_ = math.cos(th), math.sin(th)
+        step_c, step_s = math.cos((bhi - blo) / SIL_COLUMNS), math.sin((bhi - blo) / SIL_COLUMNS)
         for q in range(SIL_COLUMNS):
-            th = heading + blo + (bhi - blo) * (q + 0.5) / SIL_COLUMNS
-            t0, t1 = _ray_box_2d(cam_x, cam_y, math.cos(th), math.sin(th), robots, j)
+            if q > 0:
+                dc, ds_ = dc * step_c - ds_ * step_s, ds_ * step_c + dc * step_s
+            t0, t1 = _ray_box_2d(cam_x, cam_y, dc, ds_, robots, j)
             if t1 <= t0 or t1 <= 0.0:
                 continue
             t0 = max(t0, NEAR)
@@ -718,11 +724,14 @@ def _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box):
     r0, r1 = omni_radius(e0, radius, emin, emax), omni_radius(e1, radius, emin, emax)
     u0, u1, v0, v1 = 1e18, -1e18, 1e18, -1e18
     n = 6
-    for i in range(n + 1):
-        b = b0 + (b1 - b0) * i / n
+    # Bearings b0 .. b1 in n steps, turned by a fixed rotation (no trigonometry per step).
+    c, s = math.cos(b0), math.sin(b0)
+    cd, sd = math.cos((b1 - b0) / n), math.sin((b1 - b0) / n)
+    for _ in range(n + 1):
         for r in (r0, r1):
-            x, y = omni_point(b, r, radius)
+            x, y = radius - r * s, radius - r * c
             u0, u1, v0, v1 = min(u0, x), max(u1, x), min(v0, y), max(v1, y)
+        c, s = c * cd - s * sd, s * cd + c * sd
     box[0], box[1], box[2], box[3] = u0, u1, v0, v1
 
 
