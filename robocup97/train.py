@@ -114,7 +114,7 @@ def cmd_shoot_avoid(args: argparse.Namespace) -> int:
     shoot = load_table(args.shoot_table, state_space=SHOOTING_SPACE)
     run = train_shoot_avoid(shoot, args.steps, args.seed, settings=_settings(args))
     out = Path(args.out)
-    save_table(run.avoid, out / f"{args.name}_avoid.npz")
+    save_table(run.avoid, out / f"{args.name}_avoid_subtask.npz")
     path = save_table(run.table, out / f"{args.name}.npz")
     print(f"wrote {path}: {run.table.meta['inconsistent_states']} inconsistent states found, "
           f"{run.table.meta['occluded_substates_found']} occluded substates met")  # fmt: skip
@@ -167,7 +167,9 @@ def cmd_ship(args: argparse.Namespace) -> int:
     summary = {"trackies_shoot": {"steps": run.table.meta["steps"], "switches": run.switches}}
     if not args.shoot_only:
         coordination = train_shoot_avoid(run.table, SHIPPED_SHOOT_AVOID_STEPS, SHIPPED_SEED)
-        save_table(coordination.avoid, out / "trackies_avoid.npz")
+        # Not named trackies_avoid.npz, which the Trackies team would play: measured against
+        # the keeper, this table does not beat the shooting table (docs/learning.md).
+        save_table(coordination.avoid, out / "trackies_avoid_subtask.npz")
         save_table(coordination.table, out / "trackies_shoot_avoid.npz")
         summary["trackies_shoot_avoid"] = {
             "steps": SHIPPED_SHOOT_AVOID_STEPS,

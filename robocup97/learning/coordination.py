@@ -83,13 +83,18 @@ class CoordinationSettings:
     #: Exploration in the new occluded substates: mostly random, nothing is known there.
     epsilon_new: float = 0.5
     #: Reward of the avoiding subtask for touching the opponent. Small against the goal's
-    #: 1 so that the summed Q (equation 3) steers around the keeper without fleeing the goal.
-    avoid_penalty: float = -0.1
+    #: 1: the keeper stands in front of the goal, and with -0.1 or -0.01 the summed Q
+    #: (equation 3) made the robot shy away from the goal itself (measured: the initial
+    #: combined policy then scored 0.1-0.5 % against the keeper, the shooter 3.3-3.8 %).
+    avoid_penalty: float = -0.001
+    #: Learning rate while learning on in the combined space: small, because the summed
+    #: values are the prior and faster rates measurably wrecked it within our budgets.
+    alpha: float = 0.01
     #: Keeper skills (fraction of top speed) of the weak-to-strong schedule, equal stages.
     keeper_skills: tuple[float, ...] = (0.0, 0.3, 0.6, 1.0)
 
     def __post_init__(self) -> None:
-        for name in ("epsilon_normal", "epsilon_new"):
+        for name in ("epsilon_normal", "epsilon_new", "alpha"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"{name} must be in [0, 1], got {getattr(self, name)!r}")
         if not self.keeper_skills or any(not 0.0 <= k <= 1.0 for k in self.keeper_skills):
@@ -451,7 +456,7 @@ def train_shoot_avoid(
         np.random.default_rng(int(seeds[2])),
         int(steps),
         skills,
-        settings.alpha,
+        coordination.alpha,
         settings.gamma,
         coordination.epsilon_normal,
         coordination.epsilon_new,
