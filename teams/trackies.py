@@ -302,20 +302,36 @@ class Trackies(Team):
     """Osaka "Trackies": robot 0 the rule-based goalie, robots 1-4 learned attackers.
 
     Settings: ``goalie`` (:class:`GoalieRules`); ``data`` (folder of the Q-tables,
-    default ``teams/data``): ``trackies_shoot.npz`` (state space ``"shooting"``) and,
-    optionally, ``trackies_avoid.npz`` (``"shoot_avoid"``). Without a shooting table
-    the attackers run :class:`StandInShooter` and the results say so.
+    default ``teams/data``) holding ``trackies_shoot.npz`` (state space ``"shooting"``);
+    ``avoid_table``: the file name there of a shoot-and-avoid table (``"shoot_avoid"``)
+    used while an opponent is in view, or None for shooting only. The default,
+    ``trackies_avoid.npz``, is the name under which the learning room ships the table it
+    recommends for play; it currently ships ``trackies_shoot_avoid.npz`` only under that
+    name, because it did not beat the shooter against a keeper, so the Trackies shoot
+    only unless asked (``load_team("trackies", avoid_table="trackies_shoot_avoid.npz")``).
+    Without a shooting table the attackers run :class:`StandInShooter` and the results
+    say so.
     """
 
     name = "Trackies"
     colours = ((255, 255, 255), (200, 0, 0))
 
-    def __init__(self, goalie: GoalieRules = GOALIE_RULES, data: str | Path = DATA) -> None:
+    def __init__(
+        self,
+        goalie: GoalieRules = GOALIE_RULES,
+        data: str | Path = DATA,
+        avoid_table: str | None = AVOID_TABLE,
+    ) -> None:
         self.goalie_rules = goalie
         data = Path(data)
         shoot = _table(SHOOT_TABLE, "shooting", data)
-        avoid = _table(AVOID_TABLE, "shoot_avoid", data) if shoot is not None else None
+        avoid = None
+        if shoot is not None and avoid_table is not None:
+            avoid = _table(avoid_table, "shoot_avoid", data)
+            if avoid is None and avoid_table != AVOID_TABLE:
+                raise ValueError(f"Trackies: no shoot-and-avoid table {avoid_table!r} in {str(data)!r}")
         self.learned = shoot is not None
+        self.avoids = avoid is not None
         self.goalie = RuleGoalie(goalie)
         self.goalie_eyes = eyes_for("blobs", (GOALIE,))
         self.attackers = [LearnedAttacker(shoot, avoid) for _ in range(4)]
@@ -338,4 +354,6 @@ class Trackies(Team):
 
     @property
     def marks(self) -> tuple[str, ...]:
-        return () if self.learned else ("stand-in attackers",)
+        if not self.learned:
+            return ("stand-in attackers",)
+        return ("shoot-and-avoid",) if self.avoids else ()

@@ -89,3 +89,15 @@ def test_a_shoot_and_avoid_table_takes_over_when_an_opponent_is_in_view(tmp_path
     assert attacker.avoiding
     result = play_match(team, "usc_dreamteam", seed=4, rules=SHORT)
     assert result.home_status is Status.OK, result.error
+
+
+@pytest.mark.skipif(
+    not (DATA / "trackies_shoot_avoid.npz").is_file(), reason="no shoot-and-avoid table shipped"
+)
+def test_the_shipped_shoot_and_avoid_table_can_be_chosen():
+    team = load_team("trackies", avoid_table="trackies_shoot_avoid.npz")
+    assert team.avoids and team.marks == ("shoot-and-avoid",)
+    result = play_match(team, "usc_dreamteam", seed=5, rules=SHORT)
+    assert result.home_status is Status.OK, result.error
+    with pytest.raises(TeamLoadError, match=r"no shoot-and-avoid table 'missing\.npz'"):
+        load_team("trackies", avoid_table="missing.npz")
