@@ -14,9 +14,7 @@ STOP = {f"{side}_{k}": 4 for side in ("home", "away") for k in range(5)}
 
 def roll_ball(env, x, y, vx, vy, touched_by=-1, steps=60):
     """Put the ball somewhere moving; optionally mark who touched it last."""
-    env.physics.place_ball(x, y)
-    env.physics.ball_body.velocity = (vx, vy)
-    env.physics.read()
+    env.physics.place_ball(x, y, vx, vy)
     env.physics.last_touch = touched_by
     events = []
     for _ in range(steps):

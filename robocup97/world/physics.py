@@ -162,9 +162,10 @@ class Physics:
         self.space.reindex_shapes_for_body(body)
         self.read()
 
-    def place_ball(self, x: float, y: float) -> None:
+    def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        """Put the ball at a point, at rest or rolling with velocity (vx, vy) (m/s)."""
         self.ball_body.position = (x, y)
-        self.ball_body.velocity = (0.0, 0.0)
+        self.ball_body.velocity = (vx, vy)
         self.ball_body.angular_velocity = 0.0
         self.space.reindex_shapes_for_body(self.ball_body)
         self.read()

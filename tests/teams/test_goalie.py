@@ -46,8 +46,7 @@ def _rolled_shots(with_goalie: bool, seed: int = 0, noise: str = "clean") -> int
             elif step == SETTLE_STEPS:
                 dx, dy = aim[0] - bx, aim[1] - by
                 norm = math.hypot(dx, dy)
-                physics.ball_body.velocity = (dx / norm * speed, dy / norm * speed)
-                physics.read()
+                physics.place_ball(bx, by, dx / norm * speed, dy / norm * speed)
             team_actions = team.act(
                 [observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)]
             )

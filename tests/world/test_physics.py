@@ -125,8 +125,7 @@ def test_ball_at_top_speed_never_leaves_the_field(angle, x, y):
         p.place_robot(i, -3.5 + 0.75 * i, 2.1 if i % 2 else -2.1, 0.0)
     if not inside_field(WORLD.field, np.array([x]), np.array([y]), np.array([WORLD.ball.radius]))[0]:
         return
-    p.place_ball(x, y)
-    p.ball_body.velocity = (20 * math.cos(angle), 20 * math.sin(angle))  # capped to max_speed
+    p.place_ball(x, y, 20 * math.cos(angle), 20 * math.sin(angle))  # capped to max_speed
     commands = np.zeros((10, 3))
     for _ in range(150):
         p.step(commands)
