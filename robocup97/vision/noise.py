@@ -151,13 +151,28 @@ class LinkChannel:
 
     def step(self) -> np.ndarray:
         """This frame's kind per robot (:data:`FRAME_KINDS` indices) as int64 ``(n,)``."""
-        u = self._uniforms()
-        flip = np.where(self.bad, u[:, 0] < self.link.p_good, u[:, 0] < self.link.p_bad)
-        self.bad = (self.bad ^ flip) & self.remote
-        kinds = np.where(self.bad, 1 + np.searchsorted(self._cuts, u[:, 1], side="right"), CLEAN_FRAME)
-        kinds = np.minimum(kinds, REPEAT).astype(np.int64)
-        self.corrupted_frames += kinds != CLEAN_FRAME
+        kinds = np.empty(len(self.remote), np.int64)
+        _step_links(
+            self._uniforms(), self.bad, self.remote, self.link.p_bad, self.link.p_good, self._cuts, kinds,
+            self.corrupted_frames,
+        )  # fmt: skip
         return kinds
+
+
+@njit(cache=True)
+def _step_links(u, bad, remote, p_bad, p_good, cuts, kinds, corrupted):
+    """One frame of every Gilbert-Elliott link (in place): state flips, then the frame's kind."""
+    for k in range(bad.shape[0]):
+        flip = u[k, 0] < p_good if bad[k] else u[k, 0] < p_bad
+        bad[k] = (bad[k] != flip) and remote[k]
+        if not bad[k]:
+            kinds[k] = CLEAN_FRAME
+            continue
+        kind = BLACK_AND_WHITE
+        while kind < REPEAT and u[k, 1] >= cuts[kind - 1]:
+            kind += 1
+        kinds[k] = kind
+        corrupted[k] += 1
 
 
 @njit(cache=True)

@@ -61,13 +61,12 @@ class _VisionMode(ObservationMode):
         self.sight.reset(rng)
 
     def _infos(self) -> list[dict[str, Any]]:
-        kinds = self.sight.kinds
-        counts = self.sight.corrupted_frames
+        kinds = self.sight.kinds.tolist()
+        counts = self.sight.corrupted_frames.tolist()
         return [
-            {"frame_corrupted": bool(kinds[k] != 0), "frame_noise": FRAME_KINDS[int(kinds[k])],
-             "corrupted_frames": int(counts[k])}
-            for k in range(len(self.robots))
-        ]  # fmt: skip
+            {"frame_corrupted": kind != 0, "frame_noise": FRAME_KINDS[kind], "corrupted_frames": count}
+            for kind, count in zip(kinds, counts)
+        ]
 
     def views(self) -> list[tuple[int, np.ndarray]]:
         if self.sight.snapshot is None:
@@ -95,7 +94,7 @@ class StateObservation(_VisionMode):
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
         self.sight.step(snapshot)
-        return [row.copy() for row in self.sight.states], self._infos()
+        return list(self.sight.states.copy()), self._infos()
 
 
 #: Per-field (low, high) of a ``blobs`` observation after normalisation.

@@ -37,6 +37,8 @@ from robocup97.vision.tracker import BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, Colou
 from robocup97.world.snapshot import HEADING, Snapshot, X, Y
 
 VISION_PATHS: tuple[str, ...] = ("geometric", "pixels")
+#: Brightness steps at which the fast path decides whether the lit ball is still red.
+_GAIN_STEPS = 1024
 
 
 class Sight:
@@ -107,6 +109,13 @@ class Sight:
             Side.YELLOW: self.tracker.classify_rgb(np.array(Colour.YELLOW_GOAL.value) * goal_gain)
             == YELLOW_CLASS,
         }
+        # Whether the lit ball passes the thresholds, per step of brightness (the renderer
+        # lights the whole ball by the gain at its centre, so the tracker sees one colour).
+        ball_rgb = np.array(Colour.BALL.value)
+        self._ball_visible = [
+            self.tracker.classify_rgb(ball_rgb * (i / _GAIN_STEPS)) == BALL_CLASS
+            for i in range(_GAIN_STEPS + 1)
+        ]
         self._attacks: tuple[Side, Side] | None = None
         self._target_sides: list[Side] = []
         self.link: nz.LinkChannel | None = None
@@ -158,7 +167,7 @@ class Sight:
 
     def _prepare(self, snapshot: Snapshot) -> None:
         r = snapshot.robots
-        self._table[:, :3] = r[:, [X, Y, HEADING]]
+        self._table[:, :3] = r[:, X : HEADING + 1]  # x, y, heading are the first columns
         i = self.robots
         heading = r[i, HEADING]
         self._cams[:, 0] = r[i, X] + self._offset * np.cos(heading)
@@ -182,13 +191,14 @@ class Sight:
         if depth > 0.0:
             f = w.field
             gain = lighting_gain(bx, by, depth, f.half_length, f.half_width)
-            if self.tracker.classify_rgb(np.array(Colour.BALL.value) * gain) != BALL_CLASS:
+            if not self._ball_visible[min(int(gain * _GAIN_STEPS), _GAIN_STEPS)]:
                 self.blobs[:, g.SLOT_BALL] = 0.0
-            for k, target in enumerate(self._target_sides):
-                if not self._goal_visible[target]:
-                    self.blobs[k, g.SLOT_TARGET] = 0.0
-                if not self._goal_visible[target.other]:
-                    self.blobs[k, g.SLOT_OWN] = 0.0
+            if not all(self._goal_visible.values()):
+                for k, target in enumerate(self._target_sides):
+                    if not self._goal_visible[target]:
+                        self.blobs[k, g.SLOT_TARGET] = 0.0
+                    if not self._goal_visible[target.other]:
+                        self.blobs[k, g.SLOT_OWN] = 0.0
         nz.corrupt_blobs(self.blobs, self.prev_blobs, self.kinds, self.profile.link.snow_density)
 
     def render(self, snapshot: Snapshot) -> None:
