@@ -1186,8 +1186,13 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
                         1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,
                     )  # fmt: skip
+            # Only robots that could be the largest (the opponent of the states) are worth
+            # counting exactly; the others keep their analytic blobs.
+            contender = 0.6 * o[SLOT_ROBOTS, AREA]
             for slot in range(SLOT_ROBOTS, N_SLOTS):
                 b = o[slot]
+                if b[AREA] < contender:
+                    continue
                 if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER_ROBOTS:
                     box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
                     omni_raster(
