@@ -5,7 +5,8 @@ The method of section 5.1, step by step:
 1. **Subtasks.** The shooting behaviour ``Q1`` over the 360 shooting states (section 4)
    and an avoiding behaviour ``Q2`` over the opponent substates (the ball's layout:
    3 positions x 3 sizes + unseen/lost-left/lost-right = 12), learnt here against the
-   goal-keeping opponent with reward -1 when the robot runs into it (terminal), else 0.
+   goal-keeping opponent with a small negative reward when the robot runs into it
+   (terminal, :attr:`CoordinationSettings.avoid_penalty`), else 0.
 2. **Combined state space** (a): ``(ball, goal, opponent)`` substates, 12 x 30 x 12.
 3. **Inconsistent states** (b): combined states whose ball substate says "unseen" or
    "lost" while the ball is really hidden behind the opponent (the vision kernel's
@@ -22,7 +23,9 @@ The method of section 5.1, step by step:
    keeper whose skill rises from weak to strong (LEM-style, in equal stages).
 
 :func:`evaluate_against_keeper` compares the coordinated policy with the shooting-only
-policy against the full-skill keeper, with 95 % intervals over evaluation seeds.
+policy against the keeper, with 95 % intervals over evaluation seeds. Measured (see
+``docs/learning.md``): in this world the coordinated policy does *not* beat the shooter;
+learning on in 7,560 states from the summed prior degrades it within our budgets.
 """
 
 from __future__ import annotations

@@ -90,6 +90,7 @@ def summarise(policy: str, start_set: int, scored: np.ndarray, steps: np.ndarray
     lo, hi = wilson_interval(k, n)
     seconds = steps[scored] * STEP_SECONDS
     mean, mlo, mhi = mean_interval(seconds)
+    mlo = max(mlo, 0.0) if not math.isnan(mlo) else mlo  # a duration is never negative
     return {
         "policy": policy,
         "start": SET_NAMES[start_set],

@@ -133,9 +133,12 @@ def _closest_on_segment(px, py, ax, ay, bx, by):
 
 
 @njit(cache=True)
-def _wall_contact(px, py, radius, walls):
+def _wall_contact(px, py, radius, p):
     """Deepest wall penetration of a disc: (depth, nx, ny) with n pointing into the field."""
     depth, nx, ny = 0.0, 0.0, 0.0
+    if inside_walls(px, py, radius, p):
+        return depth, nx, ny  # clear of every wall: the common case, skip the faces
+    walls = p.walls
     for k in range(walls.shape[0]):
         cx, cy = _closest_on_segment(px, py, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3])
         dx, dy = px - cx, py - cy
@@ -164,7 +167,7 @@ def _robot_walls(robot, p):
         for _ in range(2):
             c, s = math.cos(robot[2]), math.sin(robot[2])
             px, py = robot[0] + end * p.robot_core * c, robot[1] + end * p.robot_core * s
-            depth, nx, ny = _wall_contact(px, py, p.robot_half_width, p.walls)
+            depth, nx, ny = _wall_contact(px, py, p.robot_half_width, p)
             if depth <= 0.0:
                 break
             robot[0] += depth * nx
@@ -227,7 +230,7 @@ def _ball_robot(robot, ball, p):
 
 @njit(cache=True)
 def _ball_walls(ball, p):
-    depth, nx, ny = _wall_contact(ball[0], ball[1], p.ball_radius, p.walls)
+    depth, nx, ny = _wall_contact(ball[0], ball[1], p.ball_radius, p)
     if depth > 0.0:
         ball[0] += depth * nx
         ball[1] += depth * ny
