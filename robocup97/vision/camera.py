@@ -233,6 +233,8 @@ class RayTable:
             self.height,
             self.width,
             self.floor_t,
+            np.cos(self.bearing),
+            np.sin(self.bearing),
         )
 
 
@@ -362,6 +364,8 @@ def render_rays(
     row_offset,
     width,
     floor_t,
+    cos_b,
+    sin_b,
     bearing,
     order,
     sorted_bearing,
@@ -383,6 +387,7 @@ def render_rays(
     ball_r,
     palette,
     light_depth,
+    light_background,
 ):
     """Draw one camera frame into rows ``row_offset`` on of ``out`` (uint8 RGB ``(R, C, 3)``).
 
@@ -409,9 +414,10 @@ def render_rays(
     dir_x = np.empty(nb)
     dir_y = np.empty(nb)
     field_side = abs(cam_x) < half_length
+    ch, sh = math.cos(heading), math.sin(heading)
     for k in range(nb):
-        th = heading + bearing[k]
-        dx, dy = math.cos(th), math.sin(th)
+        # The plane's direction: its relative bearing turned by the heading.
+        dx, dy = ch * cos_b[k] - sh * sin_b[k], sh * cos_b[k] + ch * sin_b[k]
         dir_x[k], dir_y[k] = dx, dy
         wall_t[k], wall_c[k] = _BIG, HALL_ID
         wx, wy = ball_x - cam_x, ball_y - cam_y
@@ -484,7 +490,9 @@ def render_rays(
     inv_l2 = 0.5 / (half_length * half_length)
     inv_w2 = 0.5 / (half_width * half_width)
     height = column.shape[0] // width
-    lit = light_depth != 0.0
+    # Carpet and walls are lit per pixel only when asked: they are never a tracked colour
+    # at any brightness the lighting gives, so a frame drawn only for the tracker skips it.
+    lit = light_depth != 0.0 and light_background
     for row in range(height):
         orow = row_offset + row
         for col in range(width):
@@ -561,8 +569,9 @@ def render_rays(
 
 @njit(cache=True)
 def render_stack(
-    stack, row0, omni, p_tab, o_tab, cams, robots, scene, ball_x, ball_y, ball_r, palette, light_depth
-):
+    stack, row0, omni, p_tab, o_tab, cams, robots, scene, ball_x, ball_y, ball_r, palette, light_depth,
+    light_background=True,
+):  # fmt: skip
     """Render every robot's camera into its band of ``stack`` (rows ``row0[k]`` on).
 
     ``p_tab``/``o_tab`` are the perspective and mirror :meth:`RayTable.kernel_args`,
@@ -573,13 +582,15 @@ def render_stack(
     for k in range(cams.shape[0]):
         r0 = row0[k]
         tab = o_tab if omni[k] else p_tab
-        bearing, order, sorted_bearing, column, slope, _, cols, floor_t = tab
+        bearing, order, sorted_bearing, column, slope, _, cols, floor_t, cos_b, sin_b = tab
         j = int(cams[k, 3])
         render_rays(
             stack,
             r0,
             cols,
             floor_t,
+            cos_b,
+            sin_b,
             bearing,
             order,
             sorted_bearing,
@@ -601,6 +612,7 @@ def render_stack(
             ball_r,
             palette,
             light_depth,
+            light_background,
         )
 
 

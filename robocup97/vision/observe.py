@@ -53,8 +53,9 @@ class _VisionMode(ObservationMode):
     def __init__(self, context: ObservationContext, robots: Sequence[int], path: str | None = None) -> None:
         super().__init__(context, robots)
         self.sight = Sight(
-            context.specs, self.robots, context.world, context.noise, path or _vision_path(context.options)
-        )
+            context.specs, self.robots, context.world, context.noise, path or _vision_path(context.options),
+            tracking_only=path is None,  # state and blobs only track their frames; pixels shows them
+        )  # fmt: skip
         self._index = {r: k for k, r in enumerate(self.robots)}
 
     def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:

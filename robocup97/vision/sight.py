@@ -53,10 +53,14 @@ class Sight:
         path: str = "geometric",
         perspective: PerspectiveCamera = ATTACKER_CAMERA,
         mirror: OmniCamera = GOALIE_CAMERA,
+        tracking_only: bool = False,
     ) -> None:
         if path not in VISION_PATHS:
             raise ValueError(f"vision_path must be one of {', '.join(VISION_PATHS)}, got {path!r}")
         self.path = path
+        #: The frames are only tracked (``state``/``blobs`` modes): the pixel path may skip
+        #: lighting the carpet and walls, which never changes a blob (see :meth:`render`).
+        self.tracking_only = tracking_only
         self.specs = tuple(specs)
         self.robots = np.array(robots, dtype=np.int64)
         self.world = world
@@ -201,13 +205,18 @@ class Sight:
                         self.blobs[k, g.SLOT_OWN] = 0.0
         nz.corrupt_blobs(self.blobs, self.prev_blobs, self.kinds, self.profile.link.snow_density)
 
-    def render(self, snapshot: Snapshot) -> None:
-        """Draw every robot's camera into :attr:`stack` (lit, before link noise)."""
+    def render(self, snapshot: Snapshot, light_background: bool = True) -> None:
+        """Draw every robot's camera into :attr:`stack` (lit, before link noise).
+
+        ``light_background=False`` leaves carpet and walls at full brightness: they are
+        never a tracked colour, so the tracker's blobs are the same (tested) and the
+        frame costs less; objects are always lit.
+        """
         w = self.world
         bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
         render_stack(
             self.stack, self.row0, self.omni, self._p_tab, self._o_tab, self._cams, self._table, self._scene,
-            bx, by, w.ball.radius, PALETTE, self.profile.lighting.depth,
+            bx, by, w.ball.radius, PALETTE, self.profile.lighting.depth, light_background,
         )  # fmt: skip
 
     def _corrupt_stack(self) -> None:
@@ -222,7 +231,7 @@ class Sight:
         )  # fmt: skip
 
     def _see_pixels(self, snapshot: Snapshot) -> None:
-        self.render(snapshot)
+        self.render(snapshot, light_background=not self.tracking_only)
         self._corrupt_stack()
         self.tracker.track_stack(
             self.stack,
@@ -240,11 +249,12 @@ class Sight:
     def images(self) -> list[np.ndarray]:
         """The last delivered (post-noise) image of each robot (copies).
 
-        On the geometric path nothing is drawn while playing, so the current frame is
-        rendered here (for ``render()``) and given the same link effect, with its own
-        snow draw so that looking does not change the match.
+        On the geometric path nothing is drawn while playing (and a tracking-only pixel
+        path draws the background unlit), so the current frame is rendered here (for
+        ``render()``) and given the same link effect, with its own snow draw so that
+        looking does not change the match.
         """
-        if self.path != "pixels" and self.snapshot is not None:
+        if (self.path != "pixels" or self.tracking_only) and self.snapshot is not None:
             self.render(self.snapshot)
             snow = np.random.default_rng(self.snapshot.step).random(self.stack.shape[:2])
             kinds = np.where(self.kinds == nz.REPEAT, nz.CLEAN_FRAME, self.kinds)

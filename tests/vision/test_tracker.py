@@ -65,3 +65,22 @@ def test_mirror_blob_bearing_points_at_the_ball():
     img = images(snapshot({0: (0.0, 0.0, 0.0)}, (0.7, 0.7)), robots=(0,))[0]
     ball = TRACKER.track(img, omni=True, target_cls=YELLOW_CLASS, own_cls=BLUE_CLASS)[g.SLOT_BALL]
     assert ball[g.SEEN] and abs(ball[g.BEARING] - math.pi / 4) < 0.1
+
+
+def test_tracking_only_frames_give_the_same_blobs():
+    # The state/blobs modes draw carpet and walls unlit (never a tracked colour); the
+    # tracker must report exactly what it reports on fully lit frames.
+    from robocup97.field import WORLD
+    from robocup97.vision.agreement import LINEUP, random_snapshot
+    from robocup97.vision.sight import Sight
+
+    rng = np.random.default_rng(8)
+    full = Sight(LINEUP, range(10), WORLD, "robocup97", "pixels")
+    lean = Sight(LINEUP, range(10), WORLD, "robocup97", "pixels", tracking_only=True)
+    full.reset(np.random.default_rng(1))
+    lean.reset(np.random.default_rng(1))
+    for _ in range(80):
+        snap = random_snapshot(rng)
+        full.step(snap)
+        lean.step(snap)
+        assert np.array_equal(full.blobs, lean.blobs) and np.array_equal(full.states, lean.states)
