@@ -72,7 +72,8 @@ MATCH_COLUMNS: dict[str, tuple[str, str]] = {
     "home_dropout": ("float64", "mean fraction of the home robots' camera frames corrupted by the link"),
     "away_dropout": ("float64", "same for the away robots"),
     "steps": ("int32", "control steps played (18,000 for a full ten-minute match)"),
-    "wall_time": ("float64", "seconds of wall-clock time the match took (the only non-reproducible column)"),
+    "wall_time": ("float64", "seconds of wall-clock time the match took (not reproducible)"),
+    "cpu_time": ("float64", "CPU seconds the worker process spent on the match (not reproducible)"),
 }
 EVENT_COLUMNS: dict[str, tuple[str, str]] = {
     "fixture": ("int32", "fixture index"),
@@ -155,6 +156,7 @@ def tables(
         "away_dropout": np.array([r["away_dropout"] for r in recs], dtype="float64"),
         "steps": np.array([r["steps"] for r in recs], dtype="int32"),
         "wall_time": np.array([r["wall_time"] for r in recs], dtype="float64"),
+        "cpu_time": np.array([r.get("cpu_time", np.nan) for r in recs], dtype="float64"),
     }
     matches = pd.DataFrame(m)[list(MATCH_COLUMNS)]
 
@@ -213,8 +215,8 @@ def result_of(record: Mapping[str, Any]) -> str:
 
 
 def reproducible(matches: pd.DataFrame) -> pd.DataFrame:
-    """The ``matches`` table without its wall-clock column: what two runs of one command share exactly."""
-    return matches.drop(columns=["wall_time"])
+    """The ``matches`` table without its timing columns: what two runs of one command share exactly."""
+    return matches.drop(columns=["wall_time", "cpu_time"])
 
 
 # --- atomic files ------------------------------------------------------------------------------------

@@ -14,7 +14,7 @@ From Python::
 Determinism: the match of fixture ``f`` in replay ``r`` is seeded from
 ``numpy.random.SeedSequence(root_seed, spawn_key=(f, r))`` and nothing else, so the
 tables are the same whichever worker played which match, in whatever order (only the
-``wall_time`` column differs between runs).
+``wall_time`` and ``cpu_time`` columns differ between runs).
 """
 
 from __future__ import annotations
@@ -117,15 +117,22 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
     cannot even be built) still gives a record: both teams ERROR, the match forfeited
     by both, 0-0, with the traceback kept. The tournament goes on.
     """
-    start = time.perf_counter()
+    start, cpu_start = time.perf_counter(), time.process_time()
     try:
         result = (play or play_match_default)(task)
     except Exception:
-        return _record(task, None, time.perf_counter() - start, traceback.format_exc())
-    if task.log_path is not None and getattr(result, "log", None) is not None:
-        # Atomic, like every results file: a killed run never leaves half a log.
-        res_mod.atomic_write(task.log_path, result.log.save)
-    return _record(task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None)
+        record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
+    else:
+        if task.log_path is not None and getattr(result, "log", None) is not None:
+            # Atomic, like every results file: a killed run never leaves half a log.
+            res_mod.atomic_write(task.log_path, result.log.save)
+        record = _record(
+            task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None
+        )
+    # CPU time of this process (all its threads): on a busy machine, what the match cost
+    # regardless of how long it waited for a core.
+    record["cpu_time"] = time.process_time() - cpu_start
+    return record
 
 
 def _value(x: Any) -> Any:

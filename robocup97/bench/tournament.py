@@ -58,6 +58,7 @@ def _throughput(match_seconds: float, replays: int) -> None:
         wall = time.perf_counter() - start
         rates[workers] = len(res.matches) / wall
         per_match = float(res.matches["wall_time"].median())
+        cpu_per_match = float(res.matches["cpu_time"].median())
         # Share of the workers' time spent inside matches: what the runner (spawning, pickling,
         # writing records) leaves for play. A slower median match than with 1 worker means the
         # cores were not free (other processes on the machine), not runner overhead.
@@ -65,7 +66,8 @@ def _throughput(match_seconds: float, replays: int) -> None:
         load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
         print(
             f"--replays {replays} ({len(res.matches)} matches of {match_seconds:g} s), {workers} worker(s): "
-            f"{wall:.1f} s, {rates[workers]:.3f} matches/s; median match {per_match:.2f} s; "
+            f"{wall:.1f} s, {rates[workers]:.3f} matches/s; median match {per_match:.2f} s "
+            f"({cpu_per_match:.2f} CPU s); "
             f"workers busy in matches {100 * busy:.0f}%; load average after {load:.2f}"
         )
     ratio = rates[2] / rates[1]
