@@ -62,7 +62,8 @@ def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[s
     """Microseconds per step for ten robots: (cpu, wall) of each stage."""
     out = {}
     for path in ("geometric", "pixels"):
-        sight = Sight(LINEUP, range(10), snapshots[0].world, noise, path)
+        # As the state and blobs modes run it (the pixels mode also lights carpet and walls).
+        sight = Sight(LINEUP, range(10), snapshots[0].world, noise, path, tracking_only=True)
         sight.reset(np.random.default_rng(0))
         sight.step(snapshots[0])  # compile / warm up
 
@@ -76,6 +77,11 @@ def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[s
             def render(sight=sight):
                 for snap in snapshots:
                     sight._prepare(snap)
+                    sight.render(snap, light_background=False)
+
+            def render_lit(sight=sight):
+                for snap in snapshots:
+                    sight._prepare(snap)
                     sight.render(snap)
 
             def track(sight=sight):
@@ -86,6 +92,7 @@ def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[s
                     )  # fmt: skip
 
             out["pixels: render"] = _timed(render, repeats)
+            out["  (lit, pixels mode)"] = _timed(render_lit, repeats)
             out["pixels: track"] = _timed(track, repeats)
     n = len(snapshots)
     return {k: (c / n * 1e6, w / n * 1e6) for k, (c, w) in out.items()}

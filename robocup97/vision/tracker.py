@@ -269,6 +269,8 @@ class ColourTracker:
         self._persp = (p.focal, p.centre_u, p.horizon_v)
         self._mirror = (m.radius, m.elevation_min, m.elevation_max)
         self._polar = g.mirror_polar(m)
+        #: Per-frame work arrays (class ids, mask, labels), reused while the stack keeps its shape.
+        self._buffers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     @cached_property
     def lut(self) -> np.ndarray:
@@ -296,10 +298,12 @@ class ColourTracker:
         out: np.ndarray | None = None,
     ) -> np.ndarray:
         """Blobs ``(n, 6, 13)`` of the ``n`` robot bands of an RGB ``stack`` (uint8 ``(R, C, 3)``)."""
-        cls = np.empty(stack.shape[:2], np.uint8)
-        mask = np.empty(stack.shape[:2], np.uint8)
+        if self._buffers is None or self._buffers[0].shape != stack.shape[:2]:
+            shape = stack.shape[:2]
+            self._buffers = (np.empty(shape, np.uint8), np.empty(shape, np.uint8), np.empty(shape, np.int32))
+        cls, mask, labels = self._buffers
         classify_stack(stack, self.lut, cls, mask)
-        n_labels, labels = cv2.connectedComponents(mask, connectivity=8, ltype=cv2.CV_32S)
+        n_labels, labels = cv2.connectedComponents(mask, labels, connectivity=8, ltype=cv2.CV_32S)
         if out is None:
             out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
         blob_stats(
