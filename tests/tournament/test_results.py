@@ -121,3 +121,12 @@ def test_atomic_files_get_ordinary_permissions(tmp_path):
     mask = os.umask(0)
     os.umask(mask)
     assert target.stat().st_mode & 0o777 == 0o666 & ~mask
+
+
+def test_every_column_has_its_documented_dtype():
+    t = results.tables([_record(0, 0), _record(1, 0)], teams=("a", "b"), stages=("final",))
+    empty = results.tables([], teams=("a", "b"), stages=("final",))
+    for frames in (t, empty):
+        for name, columns in results.TABLES.items():
+            got = {c: str(frames[name][c].dtype) for c in frames[name].columns}
+            assert got == {c: d for c, (d, _) in columns.items()}, name
