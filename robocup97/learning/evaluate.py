@@ -22,8 +22,9 @@ import pandas as pd
 
 from robocup97.field import STEP_SECONDS
 from robocup97.learning.lem import S1, S2, S3, SET_NAMES
-from robocup97.learning.qlearning import LearningSettings
+from robocup97.learning.qlearning import N_ACTIONS, LearningSettings
 from robocup97.learning.qtable import QTable
+from robocup97.learning.senses import SHOOTING_STATES
 from robocup97.learning.trainer import (
     DEFAULT_SETTINGS,
     GREEDY,
@@ -72,13 +73,9 @@ def play(
     seed = check_seed(seed)
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes!r}")
-    q = table.values if table is not None else np.zeros((1, 9))
+    # The random policy never reads the table, but the kernel is typed on one.
+    q = table.values if table is not None else np.zeros((SHOOTING_STATES, N_ACTIONS))
     policy = GREEDY if table is not None else RANDOM
-    if table is None:
-        # The random policy never reads its row, but the kernel indexes q[state].
-        from robocup97.learning.senses import SHOOTING_STATES
-
-        q = np.zeros((SHOOTING_STATES, 9))
     rng = np.random.default_rng(seed)
     return run_episodes(
         q, train_params(), rng, start_set, episodes, policy, settings.max_hold_steps, settings.episode_steps

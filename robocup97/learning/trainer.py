@@ -9,6 +9,10 @@ the sets of a LEM schedule (:mod:`robocup97.learning.lem`).
 Rewards follow the paper: 1 when the ball enters the goal (terminal), else 0. An own
 goal ends the episode with 0. An episode that runs out of time is cut without an
 update (a truncation, not a failure the robot caused).
+
+The loops are ``@njit(cache=True)`` but inline kernels of other modules, which numba's
+cache does not track; :mod:`robocup97.learning.jitcache` drops this module's cache
+when any of those sources changes.
 """
 
 from __future__ import annotations
