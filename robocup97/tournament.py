@@ -253,6 +253,10 @@ class TournamentResult:
         """Per fixture over all replays: W/D/L %, goals for/against with 95% intervals, own goals, 1997."""
         return summary(self)
 
+    def standings(self) -> pd.DataFrame:
+        """The league table over every match played: points, goals, forfeits per team."""
+        return standings(self)
+
 
 def _manifest(
     schedule: Schedule,
@@ -592,6 +596,69 @@ def summary(res: TournamentResult) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: League points for a win and a draw (the three-point rule; FIFA's since 1994).
+POINTS_WIN, POINTS_DRAW = 3, 1
+
+
+def standings(res: TournamentResult) -> pd.DataFrame:
+    """One row per team over every match of every replay, best first.
+
+    ``played``, ``won``/``drawn``/``lost`` (after the forfeit rule), ``goals_for``,
+    ``goals_against``, ``goal_diff``, ``points`` (3 a win, 1 a draw), ``points_per_match``,
+    ``forfeits`` (matches the team forfeited). Sorted by points, goal difference, goals for,
+    then name.
+    """
+    m = res.matches
+    sides = []
+    for side, other, win in (("home", "away", "W"), ("away", "home", "L")):
+        lose = "L" if win == "W" else "W"
+        sides.append(
+            pd.DataFrame(
+                {
+                    "team": m[f"{side}_name"].astype(str).to_numpy(),
+                    # A match both sides forfeit is lost by both (match room's forfeit rule).
+                    "won": ((m["result"] == win) & (m["forfeit"] != "both")).to_numpy(),
+                    "drawn": (m["result"] == "D").to_numpy(),
+                    "lost": ((m["result"] == lose) | (m["forfeit"] == "both")).to_numpy(),
+                    "goals_for": m[f"{side}_goals"].astype(int).to_numpy(),
+                    "goals_against": m[f"{other}_goals"].astype(int).to_numpy(),
+                    "forfeits": m["forfeit"].isin([side, "both"]).to_numpy(),
+                }
+            )
+        )
+    rows = pd.concat(sides, ignore_index=True)
+    table = rows.groupby("team", sort=False).agg(
+        played=("won", "size"),
+        won=("won", "sum"),
+        drawn=("drawn", "sum"),
+        lost=("lost", "sum"),
+        goals_for=("goals_for", "sum"),
+        goals_against=("goals_against", "sum"),
+        forfeits=("forfeits", "sum"),
+    )
+    table = table.astype("int64")
+    table["goal_diff"] = table["goals_for"] - table["goals_against"]
+    table["points"] = POINTS_WIN * table["won"] + POINTS_DRAW * table["drawn"]
+    table["points_per_match"] = table["points"] / table["played"]
+    table = table.reset_index().sort_values(
+        ["points", "goal_diff", "goals_for", "team"], ascending=[False, False, False, True], kind="stable"
+    )
+    columns = [
+        "team",
+        "played",
+        "won",
+        "drawn",
+        "lost",
+        "goals_for",
+        "goals_against",
+        "goal_diff",
+        "points",
+        "points_per_match",
+        "forfeits",
+    ]
+    return table[columns].reset_index(drop=True)
+
+
 def summary_view(summary_frame: pd.DataFrame) -> pd.DataFrame:
     """The summary for reading: intervals as ``0.40 [0.20, 0.65]``, percentages rounded."""
     s = summary_frame
@@ -829,6 +896,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         view = res.table1()
     print(format_frame(view, args.format))
+    if args.format in ("text", "markdown") and not any(f.played_1997 for f in res.schedule.fixtures):
+        # A league (no 1997 results to compare with): its table is what one reads first.
+        print(f"\nstandings ({len(res.matches)} matches, {POINTS_WIN} points a win, {POINTS_DRAW} a draw)\n")
+        print(format_frame(res.standings(), args.format))
     if args.plot:
         plot(res, args.plot)
     forfeits = res.matches[res.matches["forfeit"] != "none"]

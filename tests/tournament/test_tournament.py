@@ -178,3 +178,21 @@ def test_plot_writes_a_png(tmp_path, short_schedule):
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     labels = {t.get_text() for t in fig.axes[0].get_yticklabels()}
     assert len(fig.axes) == 2 and "25 August, preliminary\nrmit_raiders" in labels and len(labels) == 5
+
+
+def test_standings_apply_the_forfeit_rule_and_the_three_point_win():
+    s = schedule.parse(
+        '[tournament]\nname="t"\n[settings]\nmatch_seconds=2.0\n[round_robin]\nteams=["a","crasher","b"]\nlegs=2\n',
+        team_check=no_team_check,
+    )
+    res = run(s, replays=3, seed=8, play=fakeplay.fake_play)
+    table = res.standings().set_index("team")
+    assert table.loc["crasher", "forfeits"] == 12 and table.loc["crasher", "lost"] == 12  # 4 fixtures x 3
+    assert table.loc["crasher", "points"] == 0
+    assert (table["played"] == 12).all()
+    assert (table["won"] + table["drawn"] + table["lost"] == table["played"]).all()
+    assert (table["points"] == 3 * table["won"] + table["drawn"]).all()
+    m = res.matches
+    a_goals = m.loc[m["home"] == "a", "home_goals"].sum() + m.loc[m["away"] == "a", "away_goals"].sum()
+    assert table.loc["a", "goals_for"] == a_goals
+    assert list(table["points"]) == sorted(table["points"], reverse=True)
