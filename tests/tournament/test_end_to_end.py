@@ -178,9 +178,12 @@ def test_cli_formats_summary_and_no_progress_bar_off_a_terminal(tmp_path):
     path.write_text(USER_SCHEDULE)
     proc = _cli(str(path), "--replays", "2", "--format", "markdown", "--seed", "3")
     assert proc.returncode == 0, proc.stderr
-    lines = proc.stdout.strip().splitlines()
+    summary_text, standings_title, standings_text = proc.stdout.strip().split("\n\n")
+    lines = summary_text.splitlines()
     assert lines[0].startswith("| stage | opponent | n | W/D/L % |") and lines[1].startswith("|---|")
     assert len(lines) == 4 and "| Crasher | 2 | 100/0/0 |" in lines[2]
+    assert standings_title.startswith("standings (4 matches")  # a league without 1997 results
+    assert standings_text.splitlines()[0].startswith("| team | played | won |")
     assert proc.stderr == ""  # no progress bar when stderr is not a terminal
     as_csv = _cli(str(path), "--replays", "2", "--format", "csv", "--seed", "3", "--out", str(tmp_path / "o"))
     summary = pd.read_csv(pd.io.common.StringIO(as_csv.stdout))
