@@ -243,8 +243,9 @@ class Sight:
             self._own_cls,
             self.blobs,
         )
-        if self.profile.link.repeat > 0.0:
-            self.prev_stack[:] = self.stack  # kept only if a frame can be repeated
+        # The delivered frame becomes the one a repeat shows; the other buffer is drawn
+        # over completely next step, so swapping them saves a copy.
+        self.stack, self.prev_stack = self.prev_stack, self.stack
 
     def images(self) -> list[np.ndarray]:
         """The last delivered (post-noise) image of each robot (copies).
@@ -254,7 +255,10 @@ class Sight:
         ``render()``) and given the same link effect, with its own snow draw so that
         looking does not change the match.
         """
-        if (self.path != "pixels" or self.tracking_only) and self.snapshot is not None:
+        if self.path == "pixels" and not self.tracking_only:
+            frames = self.prev_stack  # the last delivered frame (see _see_pixels)
+            return [frames[r : r + h, :c].copy() for r, h, c in zip(self.row0, self.rows, self.cols)]
+        if self.snapshot is not None:
             self.render(self.snapshot)
             snow = np.random.default_rng(self.snapshot.step).random(self.stack.shape[:2])
             kinds = np.where(self.kinds == nz.REPEAT, nz.CLEAN_FRAME, self.kinds)

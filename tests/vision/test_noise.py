@@ -98,3 +98,21 @@ def test_profiles_and_bad_settings_are_named():
         nz.LinkNoise(black_and_white=0.5)
     with pytest.raises(ValueError, match="depth"):
         nz.Lighting(depth=1.0)
+
+
+def test_a_repeated_frame_shows_the_last_delivered_image():
+    snap = snapshot({1: (2.0, 0.0, 0.0)}, (2.6, -0.2))
+    moved = snapshot({1: (2.0, 0.0, 0.3)}, (2.6, -0.2))
+    repeats = nz.NoiseProfile("rep", nz.LinkNoise(p_bad=0.5, p_good=0.5, black_and_white=0.0, repeat=1.0))
+    sight = Sight(SPECS, [1], snap.world, repeats, "pixels")
+    sight.reset(np.random.default_rng(2))
+    seen = 0
+    last = None
+    for k in range(60):
+        sight.step(snap if k % 2 else moved)
+        image = sight.images()[0]
+        if sight.kinds[0] == nz.REPEAT:
+            assert np.array_equal(image, last)
+            seen += 1
+        last = image
+    assert seen > 5
