@@ -476,6 +476,20 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
 
 
 @njit(cache=True)
+def _sil_boxes(sil, i0, i1, i2, i3):
+    """Four chosen columns of every visible silhouette plus its area, and which are big enough."""
+    n = sil.shape[0]
+    box = np.zeros((n, 5))
+    alive = np.zeros(n, np.bool_)
+    for j in range(n):
+        if sil[j, S_VIS] > 0.0:
+            box[j, 0], box[j, 1], box[j, 2], box[j, 3] = sil[j, i0], sil[j, i1], sil[j, i2], sil[j, i3]
+            box[j, 4] = sil[j, S_AREA]
+            alive[j] = box[j, 4] >= MIN_AREA
+    return box, alive
+
+
+@njit(cache=True)
 def robot_blobs(sil, out, f, u0, vh):
     """Merge overlapping robot silhouettes into black blobs, largest first, into ``out`` (K, 13).
 
@@ -483,18 +497,7 @@ def robot_blobs(sil, out, f, u0, vh):
     merged (their bounding boxes joined). Returns the number of blobs written (<= K).
     """
     n = sil.shape[0]
-    box = np.zeros((n, 5))  # u0, v0, u1, v1, area
-    alive = np.zeros(n, np.bool_)
-    for j in range(n):
-        if sil[j, S_VIS] > 0.0:
-            box[j, 0], box[j, 1], box[j, 2], box[j, 3] = (
-                sil[j, S_U0],
-                sil[j, S_VT],
-                sil[j, S_U1],
-                sil[j, S_VB],
-            )
-            box[j, 4] = sil[j, S_AREA]
-            alive[j] = box[j, 4] >= MIN_AREA
+    box, alive = _sil_boxes(sil, S_U0, S_VT, S_U1, S_VB)  # u0, v0, u1, v1, area
     merged = True
     while merged:
         merged = False
@@ -911,18 +914,7 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
     bearing and elevation intervals are joined.
     """
     n = sil.shape[0]
-    box = np.zeros((n, 5))  # bearing lo, hi, elevation lo, hi, area
-    alive = np.zeros(n, np.bool_)
-    for j in range(n):
-        if sil[j, S_VIS] > 0.0:
-            box[j, 0], box[j, 1], box[j, 2], box[j, 3] = (
-                sil[j, S_BLO],
-                sil[j, S_BHI],
-                sil[j, S_ELO],
-                sil[j, S_EHI],
-            )
-            box[j, 4] = sil[j, S_AREA]
-            alive[j] = box[j, 4] >= MIN_AREA
+    box, alive = _sil_boxes(sil, S_BLO, S_BHI, S_ELO, S_EHI)  # bearing lo, hi, elevation lo, hi, area
     merged = True
     while merged:
         merged = False
