@@ -30,7 +30,7 @@ from robocup97.learning.qlearning import LearningSettings
 SHIPPED_DIR = Path(__file__).resolve().parent.parent / "teams" / "data"
 SHIPPED_SEED = 1997
 SHIPPED_SHOOT_STEPS = 6_000_000
-SHIPPED_SHOOT_AVOID_STEPS = 3_000_000
+SHIPPED_SHOOT_AVOID_STEPS = 15_000_000
 
 
 def _settings(args: argparse.Namespace) -> LearningSettings:
@@ -167,11 +167,11 @@ def cmd_ship(args: argparse.Namespace) -> int:
     summary = {"trackies_shoot": {"steps": run.table.meta["steps"], "switches": run.switches}}
     if not args.shoot_only:
         coordination = train_shoot_avoid(run.table, SHIPPED_SHOOT_AVOID_STEPS, SHIPPED_SEED)
-        # Not named trackies_avoid.npz, which the Trackies team would play: measured against
-        # the keeper, this table does not beat the shooting table (docs/learning.md).
+        # trackies_avoid.npz is the combined shoot-and-avoid table the Trackies team plays
+        # when an opponent is in view; the avoiding subtask's own table is kept beside it.
         save_table(coordination.avoid, out / "trackies_avoid_subtask.npz")
-        save_table(coordination.table, out / "trackies_shoot_avoid.npz")
-        summary["trackies_shoot_avoid"] = {
+        save_table(coordination.table, out / "trackies_avoid.npz")
+        summary["trackies_avoid"] = {
             "steps": SHIPPED_SHOOT_AVOID_STEPS,
             "inconsistent_states": coordination.table.meta["inconsistent_states"],
             "occluded_substates_found": coordination.table.meta["occluded_substates_found"],
@@ -226,7 +226,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("keeper", help="shooting-only vs shoot-and-avoid against the goal-keeping opponent")
     p.add_argument("--shoot-table", default=str(SHIPPED_DIR / "trackies_shoot.npz"))
-    p.add_argument("--table", default=str(SHIPPED_DIR / "trackies_shoot_avoid.npz"))
+    p.add_argument("--table", default=str(SHIPPED_DIR / "trackies_avoid.npz"))
     p.add_argument("--skills", type=float, nargs="+", default=[0.3, 1.0])
     p.add_argument("--eval-seeds", type=int, default=10)
     p.add_argument("--episodes", type=int, default=200)

@@ -23,9 +23,8 @@ The method of section 5.1, step by step:
    keeper whose skill rises from weak to strong (LEM-style, in equal stages).
 
 :func:`evaluate_against_keeper` compares the coordinated policy with the shooting-only
-policy against the keeper, with 95 % intervals over evaluation seeds. Measured (see
-``docs/learning.md``): in this world the coordinated policy does *not* beat the shooter;
-learning on in 7,560 states from the summed prior degrades it within our budgets.
+policy against the keeper, with 95 % intervals over evaluation seeds (measured figures
+in ``docs/learning.md``).
 """
 
 from __future__ import annotations
@@ -90,9 +89,11 @@ class CoordinationSettings:
     #: (equation 3) made the robot shy away from the goal itself (measured: the initial
     #: combined policy then scored 0.1-0.5 % against the keeper, the shooter 3.3-3.8 %).
     avoid_penalty: float = -0.001
-    #: Learning rate while learning on in the combined space: small, because the summed
-    #: values are the prior and faster rates measurably wrecked it within our budgets.
-    alpha: float = 0.01
+    #: Learning rate while learning on in the combined space. Learning on first degrades
+    #: the summed prior (greedy values it inherited are corrected one action at a time)
+    #: and recovers only with enough steps: measured against the keeper, 3 M steps gave
+    #: 1.6-1.8 % success, 15 M steps at this rate 9.4-10.1 % (the shooter: 3.3-3.9 %).
+    alpha: float = 0.05
     #: Keeper skills (fraction of top speed) of the weak-to-strong schedule, equal stages.
     keeper_skills: tuple[float, ...] = (0.0, 0.3, 0.6, 1.0)
 
