@@ -957,6 +957,10 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
 #: (robots: a smaller limit, as there are more of them; both trade speed for agreement).
 OMNI_RASTER: int = 400
 OMNI_RASTER_ROBOTS: int = 400
+#: A mirror robot blob is counted on the pixel grid only when its analytic span or
+#: bearing lies within this many pixels of a state boundary (measured: agreement with
+#: the pixel path stays within 0.1 point of always counting, at a fraction of the cost).
+MIRROR_REFINE_MARGIN_PX: float = 2.0
 
 
 @njit(cache=True)
@@ -1088,6 +1092,30 @@ def omni_raster(
     omni_mask_features(mask, x0, y0, radius, emin, emax, (rays[5], rays[6]), out)
 
 
+#: Columns of the ``refine`` argument of :func:`all_blobs`.
+REFINE_FIELDS = ("centre_half_angle", "robot_medium_px", "robot_large_px", "margin_px")
+
+
+@njit(cache=True)
+def _robots_near_a_boundary(blobs, contender, radius, refine):
+    """Whether counting the mirror's robot blobs on the pixel grid could change the state.
+
+    The analytic blobs differ from the counted ones by a pixel or two, so only a largest
+    robot blob within ``margin_px`` of a class boundary (the centre sector's edges, the
+    medium and large spans), or a second blob that could be the largest, needs them.
+    """
+    top = blobs[SLOT_ROBOTS]
+    if top[SEEN] == 0.0:
+        return False
+    centre, medium, large, margin = refine[0], refine[1], refine[2], refine[3]
+    if blobs[SLOT_ROBOTS + 1, SEEN] > 0.0 and blobs[SLOT_ROBOTS + 1, AREA] >= contender:
+        return True
+    rc = max(math.hypot(top[CX] - radius, top[CY] - radius), 1.0)
+    if abs(abs(top[BEARING]) - centre) * rc < margin:
+        return True
+    return abs(top[SPAN] - medium) < margin or abs(top[SPAN] - large) < margin
+
+
 @njit(cache=True)
 def _sort_robot_slots(blobs):
     """Keep the robot slots ordered by area, largest first, seen before unseen."""
@@ -1114,14 +1142,18 @@ def body_table(robots):
 
 
 @njit(cache=True)
-def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, rays, out):
+def all_blobs(
+    cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_length, persp, omni, rays, refine, out
+):  # fmt: skip
     """The geometric tracker output of every observing robot for one step, into ``out`` (n, 6, 13).
 
     ``cams`` is ``(n, 6)``: lens x, y, height, robot index, mirror flag (0/1) and the x
     of the goal the robot attacks (its own goal is at minus that). ``robots`` is the
     ``(N, 6)`` body table; ``persp`` = (f, u0, v_horizon, width, height), ``omni`` =
     (radius, elevation_min, elevation_max), ``rays`` the mirror's ray table
-    (:func:`mirror_rays`; small mirror blobs are counted on it). Slots: :data:`SLOTS`.
+    (:func:`mirror_rays`; small mirror blobs are counted on it), ``refine`` the state
+    boundaries near which the mirror's robot blobs are worth counting on its pixel grid
+    (see :func:`_robots_near_a_boundary`). Slots: :data:`SLOTS`.
     """
     f, u0, vh, pw, ph = persp
     radius, emin, emax = omni
@@ -1179,8 +1211,11 @@ def all_blobs(cams, robots, ball_x, ball_y, ball_r, goal_half_w, goal_h, half_le
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,
                     )  # fmt: skip
             # Only robots that could be the largest (the opponent of the states) are worth
-            # counting exactly; the others keep their analytic blobs.
+            # counting exactly, and only when the analytic blob is near a state boundary;
+            # the others keep their analytic blobs.
             contender = 0.6 * o[SLOT_ROBOTS, AREA]
+            if not _robots_near_a_boundary(o, contender, radius, refine):
+                continue
             for slot in range(SLOT_ROBOTS, N_SLOTS):
                 b = o[slot]
                 if b[AREA] < contender:

@@ -92,6 +92,7 @@ class Sight:
         self._persp = (perspective.focal, perspective.centre_u, perspective.horizon_v,
                        float(perspective.width), float(perspective.height))  # fmt: skip
         self._mirror = (mirror.radius, mirror.elevation_min, mirror.elevation_max)
+        self._refine = st.mirror_refine(mirror.pixels_per_radian)
         self.blobs = np.zeros((n, g.N_SLOTS, g.BLOB_SIZE))
         self.prev_blobs = np.zeros_like(self.blobs)
         self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
@@ -189,7 +190,7 @@ class Sight:
         bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
         g.all_blobs(
             self._cams, self._table, bx, by, w.ball.radius, w.field.goal_width / 2.0, w.field.goal_height,
-            w.field.half_length, self._persp, self._mirror, self._o_rays, self.blobs,
+            w.field.half_length, self._persp, self._mirror, self._o_rays, self._refine, self.blobs,
         )  # fmt: skip
         depth = self.profile.lighting.depth
         if depth > 0.0:

@@ -244,6 +244,20 @@ def all_substates(blobs, omni, persp_scale, omni_scale, memory, out):
 # --- the shared kernels for the default attacker camera ------------------------------------------
 
 
+#: ``refine`` for a view with no mirror camera (the argument is read for mirrors only).
+_NO_REFINE = (0.0, 0.0, 0.0, 0.0)
+
+
+def mirror_refine(pixels_per_radian: float, thresholds: StateThresholds = THRESHOLDS) -> tuple:
+    """The ``refine`` argument of :func:`geometry.all_blobs` for a mirror camera."""
+    return (
+        thresholds.omni_centre_half_angle,
+        thresholds.robot_medium * pixels_per_radian,
+        thresholds.robot_large * pixels_per_radian,
+        g.MIRROR_REFINE_MARGIN_PX,
+    )
+
+
 @njit(cache=True)
 def _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory):
     """Geometric blobs and states of a default attacker (robot 0 of ``robots``) shooting at goal_sign."""
@@ -258,7 +272,7 @@ def _attacker_view(rx, ry, rh, bx, by, goal_sign, robots, memory):
     blobs = np.empty((1, g.N_SLOTS, g.BLOB_SIZE))
     g.all_blobs(
         cams, robots, bx, by, g.BALL_R, g.GOAL_HALF_W, g.GOAL_H, g.HALF_LENGTH,
-        (g.PF, g.PU0, g.PVH, g.PW, g.PH), (g.OR_, g.OEMIN, g.OEMAX), g.OMNI_RAYS, blobs,
+        (g.PF, g.PU0, g.PVH, g.PW, g.PH), (g.OR_, g.OEMIN, g.OEMAX), g.OMNI_RAYS, _NO_REFINE, blobs,
     )  # fmt: skip
     out = np.empty(5, np.int64)
     substates(blobs[0], False, g.PF, memory, out)
