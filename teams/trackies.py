@@ -303,12 +303,12 @@ class Trackies(Team):
 
     Settings: ``goalie`` (:class:`GoalieRules`); ``data`` (folder of the Q-tables,
     default ``teams/data``) holding ``trackies_shoot.npz`` (state space ``"shooting"``);
-    ``avoid_table``: the file name there of a shoot-and-avoid table (``"shoot_avoid"``)
-    used while an opponent is in view, or None for shooting only. The default,
-    ``trackies_avoid.npz``, is the name under which the learning room ships the table it
-    recommends for play; it currently ships ``trackies_shoot_avoid.npz`` only under that
-    name, because it did not beat the shooter against a keeper, so the Trackies shoot
-    only unless asked (``load_team("trackies", avoid_table="trackies_shoot_avoid.npz")``).
+    ``avoid_table``: the file name there of the shoot-and-avoid table (``"shoot_avoid"``)
+    used while an opponent is in view (default ``trackies_avoid.npz``, the combined table
+    of section 5 that the learning room ships: against a goal keeper it scores 10.2 % of
+    episodes to the shooter's 3.9 %), or None to shoot only, as in section 4.
+    The default is the paper's 1997 configuration (both behaviours) and carries no mark;
+    shooting only is marked ``"shooting only"``.
     Without a shooting table the attackers run :class:`StandInShooter` and the results
     say so.
     """
@@ -356,4 +356,4 @@ class Trackies(Team):
     def marks(self) -> tuple[str, ...]:
         if not self.learned:
             return ("stand-in attackers",)
-        return ("shoot-and-avoid",) if self.avoids else ()
+        return () if self.avoids else ("shooting only",)

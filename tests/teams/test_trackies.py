@@ -26,7 +26,7 @@ def test_without_a_table_the_stand_in_plays_and_results_say_so(tmp_path):
 @pytest.mark.skipif(not (DATA / SHOOT_TABLE).is_file(), reason="no trained table shipped yet")
 def test_the_shipped_table_drives_the_attackers():
     team = Trackies()
-    assert team.learned and team.marks == ()
+    assert team.learned and team.avoids and team.marks == ()  # the paper's configuration
     result = play_match(team, "usc_dreamteam", seed=2, rules=SHORT)
     assert result.home_status is Status.OK and result.home_marks == ()
     # A learned controller holds its primitive while the state does not change.
@@ -91,13 +91,10 @@ def test_a_shoot_and_avoid_table_takes_over_when_an_opponent_is_in_view(tmp_path
     assert result.home_status is Status.OK, result.error
 
 
-@pytest.mark.skipif(
-    not (DATA / "trackies_shoot_avoid.npz").is_file(), reason="no shoot-and-avoid table shipped"
-)
-def test_the_shipped_shoot_and_avoid_table_can_be_chosen():
-    team = load_team("trackies", avoid_table="trackies_shoot_avoid.npz")
-    assert team.avoids and team.marks == ("shoot-and-avoid",)
+def test_shooting_only_can_be_chosen_and_is_marked():
+    team = load_team("trackies", avoid_table=None)
+    assert team.learned and not team.avoids and team.marks == ("shooting only",)
     result = play_match(team, "usc_dreamteam", seed=5, rules=SHORT)
-    assert result.home_status is Status.OK, result.error
+    assert result.home_status is Status.OK and result.home_marks == ("shooting only",), result.error
     with pytest.raises(TeamLoadError, match=r"no shoot-and-avoid table 'missing\.npz'"):
         load_team("trackies", avoid_table="missing.npz")
