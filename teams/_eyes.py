@@ -177,8 +177,9 @@ def _mirror_pose(target, own, ppr, cz):
         h = math.atan2(-y, 2.0 * _HALF_LENGTH - u) - target[BEARING]
         phi = h + own[BEARING]
         c = math.cos(phi)
-        # Direction to the own goal: (-u, -y) ~ (cos phi, sin phi); it must point backwards.
-        y = -u * math.sin(phi) / c if c < -1e-3 else y
+        # Direction to the own goal: (-u, -y) ~ (cos phi, sin phi), so y = u tan(phi);
+        # it must point backwards (cos phi < 0).
+        y = u * math.sin(phi) / c if c < -1e-3 else y
         off = abs(y) - half
         u = math.sqrt(max(d_near * d_near - off * off, 0.0)) if off > 0.0 else d_near
     return -_HALF_LENGTH + u, y, math.atan2(math.sin(h), math.cos(h))

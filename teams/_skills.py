@@ -202,6 +202,12 @@ def attack_point(view: View, offset: float, tolerance: float) -> Point | None:
 FIX_WEIGHT = 0.3
 
 
+def _on_the_field(pose: tuple[float, float, float]) -> bool:
+    """Whether a pose lies where a robot can be: on the field or in a goal box."""
+    x, y, _ = pose
+    return abs(x) <= HALF_LENGTH + _FIELD.goal_depth and abs(y) <= _FIELD.half_width
+
+
 class Odometry:
     """A robot's pose estimate in its attacking frame: dead reckoning from its own
     commands, reset to a goal fix whenever the posts of a goal are in view.
@@ -235,6 +241,8 @@ class Odometry:
         elif own is not None:
             fix = pose_from_goal(own, target=False)
         else:
+            return
+        if not _on_the_field(fix):  # posts paired wrongly or a clipped goal: no fix
             return
         if self.pose is None:
             self.pose = fix

@@ -27,11 +27,11 @@ from robocup97_teams._skills import (
     HALF_GOAL,
     HALF_LENGTH,
     Brain,
+    Odometry,
     View,
     clip,
     eyes_for,
     kickoff_in,
-    pose_from_goal,
     pws_primitive,
     steer_pws,
     to_robot,
@@ -91,8 +91,9 @@ GOALIE_RULES = GoalieRules()
 class RuleGoalie(Brain):
     """The goalie's rules, applied every frame to what the omnidirectional camera shows.
 
-    It finds its pose from the two posts of its own goal (always in view: the mirror sees
-    all round) and places the ball in the same frame. Then, in order:
+    It keeps a pose by dead reckoning its own commands, blended with fixes from the two
+    posts of its own goal (always in view: the mirror sees all round; a fix off the field
+    is refused), and places the ball in the same frame. Then, in order:
 
     1. **Blind.** If its own goal is not in view (a corrupted frame), it keeps its last
        action for up to ``blind_hold`` frames, then stops.
@@ -114,6 +115,9 @@ class RuleGoalie(Brain):
     def __init__(self, rules: GoalieRules = GOALIE_RULES) -> None:
         super().__init__()
         self.rules = rules
+        # A single fix from a goal seen at a steep angle can be off by metres (measured:
+        # it drove a goalie into the side wall), so the pose is odometry with blended fixes.
+        self.odometry = Odometry(GOALIE)
         self.reset(None)
 
     def reset(self, rng: object) -> None:
@@ -135,7 +139,9 @@ class RuleGoalie(Brain):
             self.blind += 1
             return self.last_action if self.blind <= r.blind_hold else PWS_STOP
         self.blind = 0
-        pose = pose_from_goal(view.own_goal, target=False)
+        pose = self.odometry.pose
+        if pose is None:
+            return PWS_STOP
         x, y, heading = pose
         ball = None if view.ball is None else to_world(pose, view.ball)
         self._track(ball)
