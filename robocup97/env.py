@@ -283,7 +283,7 @@ class RoboCup97Env(ParallelEnv):
             return None
         from robocup97.render import compose_frame, show
 
-        views = [view for mode in self.modes for view in mode.views()]
+        views = sorted((view for mode in self.modes for view in mode.views()), key=lambda view: view[0])
         frame = compose_frame(self.snapshot(), self.score, views, self.possible_agents)
         if self.render_mode == "rgb_array":
             return frame
