@@ -19,6 +19,8 @@ def test_the_readme_team_plays_a_match():
     (source,) = [block for block in python_blocks() if "class Chasers(Team)" in block]
     namespace: dict = {}
     exec(compile(source, str(README), "exec"), namespace)
-    result = play_match(namespace["Chasers"](), "spirit_of_bolivia", seed=3, rules=MatchRules(match_seconds=4.0))
+    result = play_match(
+        namespace["Chasers"](), "spirit_of_bolivia", seed=3, rules=MatchRules(match_seconds=4.0)
+    )
     assert result.home_status is Status.OK and result.away_status is Status.OK, result.error
     assert result.steps == 120
