@@ -64,7 +64,7 @@ class RoboCup97Env(ParallelEnv):
 
     **Infos.** ``step``, ``time`` (s), ``half``, ``score`` ({"home", "away"}), ``events``
     (this step's :class:`~robocup97.referee.Event` s), plus the observation mode's keys
-    (vision modes add ``frame_corrupted``).
+    (vision modes add ``frame_corrupted``, ``frame_noise`` and ``corrupted_frames``).
 
     **Arguments.** ``home``, ``away``: :class:`~robocup97.lineup.Lineup` (default: a
     goalie and four attackers, ``truth``); ``rules``: :class:`~robocup97.referee.MatchRules`;
