@@ -14,9 +14,11 @@ Attackers carry the wide-lens perspective camera, goalies the omnidirectional mi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
+from numba import njit
 
 from robocup97.field import Colour, Role, Side, VisionLink, World
 from robocup97.vision import geometry as g
@@ -171,12 +173,8 @@ class Sight:
     # --- the stages ------------------------------------------------------------------------
 
     def _prepare(self, snapshot: Snapshot) -> None:
-        r = snapshot.robots
-        self._table[:, :3] = r[:, X : HEADING + 1]  # x, y, heading are the first columns
         i = self.robots
-        heading = r[i, HEADING]
-        self._cams[:, 0] = r[i, X] + self._offset * np.cos(heading)
-        self._cams[:, 1] = r[i, Y] + self._offset * np.sin(heading)
+        _place_cameras(snapshot.robots, i, self._offset, self._table, self._cams)
         if snapshot.attacks != self._attacks:  # only at kick-off and half-time
             self._attacks = snapshot.attacks
             sides = [snapshot.target_goal(int(robot)) for robot in i]
@@ -268,3 +266,16 @@ class Sight:
                 self.profile.link.snow_density,
             )  # fmt: skip
         return [self.stack[r : r + h, :c].copy() for r, h, c in zip(self.row0, self.rows, self.cols)]
+
+
+@njit(cache=True)
+def _place_cameras(robots, observers, offset, table, cams):
+    """Copy every body's pose into the kernels' robot table and put each observer's lens
+    ``offset`` ahead of its centre (one compiled pass instead of six numpy calls a step)."""
+    for j in range(robots.shape[0]):
+        table[j, 0], table[j, 1], table[j, 2] = robots[j, X], robots[j, Y], robots[j, HEADING]
+    for k in range(observers.shape[0]):
+        i = observers[k]
+        h = robots[i, HEADING]
+        cams[k, 0] = robots[i, X] + offset[k] * math.cos(h)
+        cams[k, 1] = robots[i, Y] + offset[k] * math.sin(h)
