@@ -323,12 +323,17 @@ _SIZE = ("small", "medium", "large")
 _ORIENT_NAMES = ("seen from the left", "frontal", "seen from the right")
 
 
+def _describe_position_size(noun: str, sub: int, count: int) -> str:
+    """A ball-like substate (3 positions x 3 sizes, then unseen / lost left / lost right)."""
+    _check(sub, count, f"{noun} substate")
+    if sub < 9:
+        return f"{noun} {_POS[sub // 3]} {_SIZE[sub % 3]}"
+    return (f"{noun} unseen", f"{noun} lost into left", f"{noun} lost into right")[sub - 9]
+
+
 def describe_ball(sub: int) -> str:
     """The ball substate in words, e.g. ``"ball centre large"``."""
-    _check(sub, BALL_STATES, "ball substate")
-    if sub < 9:
-        return f"ball {_POS[sub // 3]} {_SIZE[sub % 3]}"
-    return ("ball unseen", "ball lost into left", "ball lost into right")[sub - 9]
+    return _describe_position_size("ball", sub, BALL_STATES)
 
 
 def describe_goal(sub: int) -> str:
@@ -340,10 +345,8 @@ def describe_goal(sub: int) -> str:
 
 
 def describe_opponent(sub: int) -> str:
-    _check(sub, OPPONENT_STATES, "opponent substate")
-    if sub < 9:
-        return f"opponent {_POS[sub // 3]} {_SIZE[sub % 3]}"
-    return ("opponent unseen", "opponent lost into left", "opponent lost into right")[sub - 9]
+    """The opponent substate in words, e.g. ``"opponent left small"``."""
+    return _describe_position_size("opponent", sub, OPPONENT_STATES)
 
 
 def describe_state(state_id: int) -> str:
