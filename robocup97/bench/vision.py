@@ -3,10 +3,14 @@
 * Per robot-frame: a recorded match (snapshots of a ``truth`` run with random actions)
   is replayed through :class:`~robocup97.vision.sight.Sight` for all ten robots, on the
   geometric path and on the pixel path (render + noise + track; render and track also
-  alone). Medians of repeats, CPU time of this process and wall time.
+  alone, tracking the recorded match's own frames). Medians of repeats, CPU time of this
+  process and wall time.
 * Full match: the same seeded match (same actions) in ``truth`` mode and with all ten
   robots in ``state`` mode on each vision path, in one run; the difference is what vision
-  adds. The issue's targets: geometric adds under 1 s, pixels under 20 s for the match.
+  adds. The issue's targets: geometric adds under 1 s, pixels under 20 s for the match
+  on one core, so OpenCV is held to one thread (``cv2.setNumThreads(1)``; by default it
+  would also use a second core, which process CPU time counts too); the pixel match is
+  also shown with OpenCV's default threads, for reference.
 * Agreement of the two paths on random poses (the test's figure, on more poses).
 """
 
@@ -16,6 +20,7 @@ import os
 import statistics
 import time
 
+import cv2
 import numpy as np
 
 import robocup97
@@ -84,11 +89,18 @@ def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[s
                     sight._prepare(snap)
                     sight.render(snap)
 
-            def track(sight=sight):
-                for _ in snapshots:
+            # The frames as tracked in the replay (rendered and corrupted), up to 300 of
+            # them kept (a few hundred kilobytes each), cycled through.
+            frames = []
+            for snap in snapshots[:300]:
+                sight.step(snap)
+                frames.append(sight.prev_stack.copy())  # the frame just delivered
+
+            def track(sight=sight, frames=frames):
+                for i in range(len(snapshots)):
                     sight.tracker.track_stack(
-                        sight.stack, sight.row0, sight.rows, sight.cols, sight.omni, sight._target_cls,
-                        sight._own_cls, sight.blobs,
+                        frames[i % len(frames)], sight.row0, sight.rows, sight.cols, sight.omni,
+                        sight._target_cls, sight._own_cls, sight.blobs,
                     )  # fmt: skip
 
             out["pixels: render"] = _timed(render, repeats)
@@ -119,6 +131,16 @@ def match_seconds(
 def run(quick: bool = False) -> None:
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"load average at start: {load:.2f} (CPU times are this process's own; wall times include waiting)")
+    default_threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)  # the targets are for one core
+    try:
+        _run(quick, default_threads)
+    finally:
+        cv2.setNumThreads(default_threads)
+
+
+def _run(quick: bool, default_threads: int) -> None:
+    print("OpenCV on one thread (cv2.setNumThreads(1)) unless said otherwise")
     steps = 1800 if quick else 18000
     frames = 300 if quick else 1500
     repeats = 3 if quick else 5
@@ -141,6 +163,11 @@ def run(quick: bool = False) -> None:
         rows[(mode, path)] = (statistics.median(cpu), statistics.median(wall))
         label = "truth (no vision)" if mode == "truth" else f"state, {path} path"
         print(f"  {label:22s} {rows[(mode, path)][0]:7.2f} s CPU   {rows[(mode, path)][1]:7.2f} s wall")
+    cv2.setNumThreads(default_threads)
+    c, w = match_seconds("state", "pixels", steps, seed=100)
+    cv2.setNumThreads(1)
+    label = f"  (OpenCV {default_threads} threads)"
+    print(f"  {label:22s} {c:7.2f} s CPU   {w:7.2f} s wall   (for reference; not the target figure)")
     base_c, base_w = rows[("truth", "geometric")]
     scale = 18000 / steps  # the targets are for a full 10-minute match
     for path, target in (("geometric", 1.0), ("pixels", 20.0)):

@@ -19,7 +19,10 @@ Both are described to the renderer the same way, as *ray tables*: every pixel be
 to one vertical plane through the lens (a horizontal *bearing* relative to the heading)
 and has one *slope* (height gained per metre of horizontal travel). The renderer casts
 one 2-D ray per bearing against walls, goal mouths, robots and the ball, then shades
-each pixel along its slope (:func:`render_rays`).
+each pixel along its slope (:func:`render_rays`), a plane at a time: the hall, wall and
+carpet runs of the plane are found by bisection, and only the pixels whose slope can
+meet a robot or the ball are shaded one by one (with the same arithmetic, so the images
+are those of shading every pixel).
 
 Scene conventions (see ``docs/vision.md``): the goal is drawn as its 1.5 x 0.5 m mouth,
 an opaque coloured plane in the goal line, seen only from the field side (the inside of
@@ -221,6 +224,41 @@ class RayTable:
     def order(self) -> np.ndarray:
         return np.argsort(self.bearing, kind="stable")
 
+    @cached_property
+    def planes(self) -> tuple[np.ndarray, ...]:
+        """The pixels of every ray plane, for drawing a plane at a time.
+
+        ``(start, slope, floor_t, row, col, housing_row, housing_col)``: entries
+        ``start[k]:start[k + 1]`` of ``slope``, ``floor_t`` (as the attributes), ``row`` and
+        ``col`` (image position) are the pixels of plane ``k``, by falling slope (from
+        looking highest to looking lowest; ties in pixel order), laid out so the renderer
+        reads them in order; ``housing_*`` are the pixels with no ray. Along a plane every
+        surface test of the renderer is monotone in the slope, so a plane with only walls
+        and floor in it is three runs (hall, wall, carpet), found by bisection.
+        """
+        col = self.column
+        inside = np.flatnonzero(col >= 0)
+        # Primary key the plane, then falling slope, then the pixel index.
+        pixels = inside[np.lexsort((inside, -self.slope[inside], col[inside]))]
+        start = np.searchsorted(col[pixels], np.arange(len(self.bearing) + 1))
+        housing = np.flatnonzero(col < 0)
+        return (
+            start.astype(np.int64),
+            np.ascontiguousarray(self.slope[pixels]),
+            np.ascontiguousarray(self.floor_t[pixels]),
+            (pixels // self.width).astype(np.uint32),
+            (pixels % self.width).astype(np.uint32),
+            (housing // self.width).astype(np.uint32),
+            (housing % self.width).astype(np.uint32),
+        )
+
+    @property
+    def view(self) -> tuple[bool, float, float]:
+        """(narrow, lowest, highest bearing): a view narrower than half a turn lets the
+        renderer skip, without any trigonometry, objects wholly beside it."""
+        lo, hi = float(self.bearing.min()), float(self.bearing.max())
+        return bool(hi - lo < math.pi - 4 * _VIEW_MARGIN), lo, hi
+
     def kernel_args(self) -> tuple:
         """The table as the tuple :func:`render_stack` takes."""
         order = self.order
@@ -228,13 +266,10 @@ class RayTable:
             self.bearing,
             order,
             np.ascontiguousarray(self.bearing[order]),
-            self.column,
-            self.slope,
-            self.height,
-            self.width,
-            self.floor_t,
             np.cos(self.bearing),
             np.sin(self.bearing),
+            *self.planes,
+            *self.view,
         )
 
 
@@ -280,6 +315,8 @@ class Scene:
 # --- the renderer ---------------------------------------------------------------------------
 
 _BIG = 1e9
+#: Angle (radians) by which the edges of a narrow view are widened before skipping objects beside it.
+_VIEW_MARGIN = 1e-3
 
 
 @njit(cache=True)
@@ -299,13 +336,23 @@ def _ray_segment(ox, oy, dx, dy, ax, ay, bx, by):
 
 @njit(cache=True)
 def _angle_span(cam_x, cam_y, heading, xs, ys, n):
-    """Bearing interval [lo, hi] (relative to the heading, may pass +-pi) covered by points."""
-    ref = math.atan2(ys[0] - cam_y, xs[0] - cam_x) - heading
-    ref = math.atan2(math.sin(ref), math.cos(ref))
+    """Bearing interval [lo, hi] (relative to the heading, may pass +-pi) covered by points.
+
+    The interval is padded by 1e-6 rad; the renderer tests every plane inside it, and a
+    plane outside misses the object by far more than any rounding of these angles (so
+    the angle of each point from the first is taken with one atan2 of its cross and dot
+    products, not as a difference of angles wrapped with sin and cos).
+    """
+    ux, uy = xs[0] - cam_x, ys[0] - cam_y
+    ref = math.atan2(uy, ux) - heading
+    while ref > math.pi:
+        ref -= 2.0 * math.pi
+    while ref < -math.pi:
+        ref += 2.0 * math.pi
     lo, hi = 0.0, 0.0
     for i in range(1, n):
-        a = math.atan2(ys[i] - cam_y, xs[i] - cam_x) - heading - ref
-        a = math.atan2(math.sin(a), math.cos(a))
+        vx, vy = xs[i] - cam_x, ys[i] - cam_y
+        a = math.atan2(ux * vy - uy * vx, ux * vx + uy * vy)
         lo, hi = min(lo, a), max(hi, a)
     return ref + lo - 1e-6, ref + hi + 1e-6
 
@@ -359,70 +406,73 @@ def lighting_gain(x, y, depth, half_length, half_width):
 
 
 @njit(cache=True)
-def render_rays(
-    out,
-    row_offset,
-    width,
-    floor_t,
-    cos_b,
-    sin_b,
-    bearing,
-    order,
-    sorted_bearing,
-    column,
-    slope,
-    cam_x,
-    cam_y,
-    cam_z,
-    heading,
-    walls,
-    wall_height,
-    goal_height,
-    half_length,
-    half_width,
-    robots,
-    self_index,
-    ball_x,
-    ball_y,
-    ball_r,
-    palette,
-    light_depth,
-    light_background,
-):
+def _beside_view(cam_x, cam_y, lx, ly, rx, ry, xs, ys, n):
+    """True if all ``n`` points lie beyond the view's left edge (unit direction l) or all beyond its
+    right edge (r), by more than a micrometre: then no ray of the view can meet their hull."""
+    left, right = True, True
+    for i in range(n):
+        dx, dy = xs[i] - cam_x, ys[i] - cam_y
+        left = left and lx * dy - ly * dx > 1e-6
+        right = right and rx * dy - ry * dx < -1e-6
+    return left or right
+
+
+@njit(cache=True)
+def _ends_run(s, floor_t, cam_z, tw, limit, strict):
+    """Whether a pixel of slope ``s`` (and ``floor_t``) along a plane whose wall is ``tw``
+    away no longer sees over the wall: the floor is nearer than the wall, or the wall is
+    at height <= ``limit`` (< if ``strict``). The arithmetic of :func:`render_rays`' shading."""
+    t_floor = cam_z * floor_t if s < 0.0 else _BIG
+    z = cam_z + s * tw
+    return not tw < t_floor or (z < limit if strict else z <= limit)
+
+
+@njit(cache=True)
+def _land_gain(cam_x, cam_y, t, dx, dy, light_depth, inv_l2, inv_w2):
+    """:func:`lighting_gain` where the ray (direction (dx, dy)) lands ``t`` from the lens."""
+    hx, hy = cam_x + t * dx, cam_y + t * dy
+    return 1.0 - light_depth * min(hx * hx * inv_l2 + hy * hy * inv_w2, 1.0)
+
+
+@njit(cache=True)
+def render_rays(out, row_offset, tab, cam_x, cam_y, cam_z, heading, scene, robots, self_index, ball_x,
+                ball_y, ball_r, palette, const, rob_rgb, light_depth, lit, work):  # fmt: skip
     """Draw one camera frame into rows ``row_offset`` on of ``out`` (uint8 RGB ``(R, C, 3)``).
 
-    ``bearing``/``column``/``slope`` are the camera's :class:`RayTable`; ``walls`` the
-    scene's wall table; ``robots`` is ``(N, 6)``: x, y, heading, length, width, height
-    (robot ``self_index`` is the camera's own body and is not drawn); ``palette`` the
-    RGB of each colour id (:data:`PALETTE`). Occlusion is exact: each pixel takes the
-    nearest surface along its ray. Lighting (:func:`lighting_gain`) is evaluated where
-    the ray meets the floor or a wall, and at the centre of the ball, a robot or a goal.
+    ``tab`` is the camera's :meth:`RayTable.kernel_args`, ``scene`` the
+    :meth:`Scene.kernel_args`; ``robots`` is ``(N, 6)``: x, y, heading, length, width,
+    height (robot ``self_index`` is the camera's own body and is not drawn); ``const``
+    the frame's RGB of each colour id and ``rob_rgb`` of each robot (lit at their
+    centres, see :func:`render_stack`); ``lit``: light carpet and walls per pixel.
+    ``work`` holds scratch arrays (:func:`render_stack`). Occlusion is exact: each pixel
+    takes the nearest surface along its ray. Lighting (:func:`lighting_gain`) is
+    evaluated where the ray meets the floor or a wall, and at the centre of the ball, a
+    robot or a goal.
     """
+    (bearing, order, sorted_bearing, cos_b, sin_b, start, slope, floor_t, pix_row, pix_col, house_row,
+     house_col, narrow, view_lo, view_hi) = tab  # fmt: skip
+    walls, wall_height, goal_height, half_length, half_width = scene
+    wall_t, wall_c, hit_n, hit_j, hit_in, hit_out, ball_tc, ball_dp, dir_x, dir_y = work
     nb = bearing.shape[0]
     nr = robots.shape[0]
 
     # Per bearing: the wall hit, the robots the ray passes through (nearest first) and
     # the ball's horizontal geometry.
-    wall_t = np.empty(nb)
-    wall_c = np.empty(nb, np.int64)
-    hit_n = np.zeros(nb, np.int64)
-    hit_j = np.empty((nb, nr), np.int64)
-    hit_in = np.empty((nb, nr))
-    hit_out = np.empty((nb, nr))
-    ball_tc = np.empty(nb)
-    ball_dp = np.empty(nb)
-    dir_x = np.empty(nb)
-    dir_y = np.empty(nb)
     field_side = abs(cam_x) < half_length
     ch, sh = math.cos(heading), math.sin(heading)
+    wx, wy = ball_x - cam_x, ball_y - cam_y
     for k in range(nb):
         # The plane's direction: its relative bearing turned by the heading.
         dx, dy = ch * cos_b[k] - sh * sin_b[k], sh * cos_b[k] + ch * sin_b[k]
         dir_x[k], dir_y[k] = dx, dy
         wall_t[k], wall_c[k] = _BIG, HALL_ID
-        wx, wy = ball_x - cam_x, ball_y - cam_y
+        hit_n[k] = 0
         ball_tc[k] = wx * dx + wy * dy
         ball_dp[k] = abs(-wx * dy + wy * dx)
+    # The edges of a narrow view, widened a little: an object wholly beyond one has
+    # an empty bearing span, so its (costly) span is not worked out at all.
+    a, b = heading + view_hi + _VIEW_MARGIN, heading + view_lo - _VIEW_MARGIN
+    lx, ly, rx, ry = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
     # Each wall face and robot is only tested along the bearings it subtends.
     px = np.empty(4)
     py = np.empty(4)
@@ -431,6 +481,8 @@ def render_rays(
         if cid != WALL_ID and not field_side:
             continue
         px[0], py[0], px[1], py[1] = walls[w, 0], walls[w, 1], walls[w, 2], walls[w, 3]
+        if narrow and _beside_view(cam_x, cam_y, lx, ly, rx, ry, px, py, 2):
+            continue
         lo, hi = _angle_span(cam_x, cam_y, heading, px, py, 2)
         for part in range(2):
             i0, i1 = _bearing_slice(sorted_bearing, lo, hi, part)
@@ -449,6 +501,8 @@ def render_rays(
             b = 1.0 if q < 2 else -1.0
             px[q] = robots[j, 0] + a * hl_ * co - b * hw_ * so
             py[q] = robots[j, 1] + a * hl_ * so + b * hw_ * co
+        if narrow and _beside_view(cam_x, cam_y, lx, ly, rx, ry, px, py, 4):
+            continue
         lo, hi = _angle_span(cam_x, cam_y, heading, px, py, 4)
         for part in range(2):
             i0, i1 = _bearing_slice(sorted_bearing, lo, hi, part)
@@ -472,48 +526,123 @@ def render_rays(
                 hit_in[k, m], hit_out[k, m], hit_j[k, m] = a, b, j
                 hit_n[k] += 1
     zr = cam_z - ball_r  # camera height above the ball centre
-    # Colours whose light is the same all over them this frame, ready as bytes.
-    const = np.empty((8, 3), np.uint8)
-    gains = np.ones(8)
-    gains[BALL_ID] = lighting_gain(ball_x, ball_y, light_depth, half_length, half_width)
-    gains[BLUE_GOAL_ID] = gains[YELLOW_GOAL_ID] = lighting_gain(
-        half_length, 0.0, light_depth, half_length, half_width
-    )
-    for i in range(8):
-        for c in range(3):
-            const[i, c] = np.uint8(min(palette[i, c] * gains[i], 255.0))
-    rob_rgb = np.empty((nr, 3), np.uint8)
-    for j in range(nr):
-        gj = lighting_gain(robots[j, 0], robots[j, 1], light_depth, half_length, half_width)
-        for c in range(3):
-            rob_rgb[j, c] = np.uint8(min(palette[ROBOT_ID, c] * gj, 255.0))
     inv_l2 = 0.5 / (half_length * half_length)
     inv_w2 = 0.5 / (half_width * half_width)
-    height = column.shape[0] // width
-    # Carpet and walls are lit per pixel only when asked: they are never a tracked colour
-    # at any brightness the lighting gives, so a frame drawn only for the tracker skips it.
-    lit = light_depth != 0.0 and light_background
-    for row in range(height):
-        orow = row_offset + row
-        for col in range(width):
-            p = row * width + col
-            k = column[p]
-            if k < 0:
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
-                    const[HOUSING_ID, 0],
-                    const[HOUSING_ID, 1],
-                    const[HOUSING_ID, 2],
-                )
-                continue
-            s = slope[p]
+    # Loops over pixels index with unsigned integers: numba then skips the
+    # negative-index wraparound test on every access, which halves the cost of a fill.
+    ro = np.uint64(row_offset)
+    for i in range(np.uint64(house_row.shape[0])):
+        r, c = ro + house_row[i], house_col[i]
+        out[r, c, 0], out[r, c, 1], out[r, c, 2] = (
+            const[HOUSING_ID, 0],
+            const[HOUSING_ID, 1],
+            const[HOUSING_ID, 2],
+        )
+    # One ray plane at a time, its pixels from looking highest to looking lowest. (The
+    # pixel work is written out here, not in helpers taking arrays: such a call costs
+    # more than the pixel itself.)
+    ended = np.zeros(2, np.int64)  # where the last plane's hall and wall runs ended
+    run_end = np.zeros(2, np.int64)
+    for k in range(nb):
+        i0, i1 = start[k], start[k + 1]
+        tw = wall_t[k]
+        g0, g1 = i0, i1  # the pixels shaded in full below
+        if tw < _BIG and cam_z > 0.0:
+            # The background first: with only the wall and the floor in the plane, every
+            # test of the full shading below is monotone down the plane, so the pixels
+            # are three runs, the hall over the wall, the wall, the carpet. The hall ends
+            # at the first pixel whose floor is nearer than the wall or whose wall is no
+            # higher than its top (run 0), the wall where the floor is nearer or the wall
+            # below the floor (run 1); the tests (_ends_run) are exactly the arithmetic of
+            # the full shading. Neighbouring planes end their runs at about the same
+            # place, so the search steps from there.
+            wc = wall_c[k]
+            limit = wall_height if wc == WALL_ID else goal_height
+            ends = i0
+            for run in range(2):
+                e = min(max(i0 + ended[run], ends), i1)
+                lim = limit if run == 0 else 0.0
+                # (Past the plane's last pixel counts as ended.)
+                if e == i1 or _ends_run(slope[e], floor_t[e], cam_z, tw, lim, run == 1):
+                    while e > ends and _ends_run(slope[e - 1], floor_t[e - 1], cam_z, tw, lim, run == 1):
+                        e -= 1
+                else:
+                    while e < i1 and not _ends_run(slope[e], floor_t[e], cam_z, tw, lim, run == 1):
+                        e += 1
+                ended[run] = e - i0
+                run_end[run] = e
+                ends = e
+            r1, r2 = run_end[0], run_end[1]
+            c0, c1, c2 = const[HALL_ID, 0], const[HALL_ID, 1], const[HALL_ID, 2]
+            for i in range(np.uint64(i0), np.uint64(r1)):
+                r, c = ro + pix_row[i], pix_col[i]
+                out[r, c, 0], out[r, c, 1], out[r, c, 2] = c0, c1, c2
+            c0, c1, c2 = const[wc, 0], const[wc, 1], const[wc, 2]
+            if lit and wc == WALL_ID:
+                gain = _land_gain(cam_x, cam_y, tw, dir_x[k], dir_y[k], light_depth, inv_l2, inv_w2)
+                c0, c1, c2 = (np.uint8(palette[wc, 0] * gain), np.uint8(palette[wc, 1] * gain),
+                              np.uint8(palette[wc, 2] * gain))  # fmt: skip
+            for i in range(np.uint64(r1), np.uint64(r2)):
+                r, c = ro + pix_row[i], pix_col[i]
+                out[r, c, 0], out[r, c, 1], out[r, c, 2] = c0, c1, c2
+            if lit:
+                for i in range(np.uint64(r2), np.uint64(i1)):
+                    r, c = ro + pix_row[i], pix_col[i]
+                    gain = _land_gain(
+                        cam_x, cam_y, cam_z * floor_t[i], dir_x[k], dir_y[k], light_depth, inv_l2, inv_w2
+                    )
+                    for ch in range(3):
+                        out[r, c, ch] = np.uint8(palette[CARPET_ID, ch] * gain)
+            else:
+                c0, c1, c2 = const[CARPET_ID, 0], const[CARPET_ID, 1], const[CARPET_ID, 2]
+                for i in range(np.uint64(r2), np.uint64(i1)):
+                    r, c = ro + pix_row[i], pix_col[i]
+                    out[r, c, 0], out[r, c, 1], out[r, c, 2] = c0, c1, c2
+            # Robots and the ball can only show at the slopes where the ray passes
+            # through them (widened by far more than any rounding): shade those in full.
+            s_lo, s_hi = math.inf, -math.inf
+            for q in range(hit_n[k]):
+                a, b, hgt = hit_in[k, q], hit_out[k, q], robots[hit_j[k, q], 5]
+                if a < 1e-6:
+                    s_lo, s_hi = -math.inf, math.inf
+                    break
+                # Front face: 0 <= cam_z + s a <= hgt; top face (below the lens): the ray
+                # comes down through it before it leaves, s <= (hgt - cam_z) / b.
+                s_lo = min(s_lo, -cam_z / a)
+                s_hi = max(s_hi, (hgt - cam_z) / (b if hgt < cam_z else a))
+            dp = ball_dp[k]
+            if dp < ball_r:
+                # The ball's section by the plane, seen from the lens: a disc of radius
+                # rho at distance dist, direction centre (horizontal tc, height -zr).
+                rho = math.sqrt(ball_r * ball_r - dp * dp)
+                dist = math.hypot(ball_tc[k], zr)
+                if dist <= rho + 1e-6:
+                    s_lo, s_hi = -math.inf, math.inf
+                else:
+                    mid, half = math.atan2(-zr, ball_tc[k]), math.asin(rho / dist) + 1e-6
+                    if mid - half > -0.5 * math.pi and mid + half < 0.5 * math.pi:
+                        s_lo, s_hi = min(s_lo, math.tan(mid - half)), max(s_hi, math.tan(mid + half))
+                    elif mid + half > -0.5 * math.pi and mid - half < 0.5 * math.pi:
+                        s_lo, s_hi = -math.inf, math.inf
+            g0, g1 = i1, i1
+            if s_lo <= s_hi:
+                s_lo, s_hi = s_lo - 1e-9 * (1.0 + abs(s_lo)), s_hi + 1e-9 * (1.0 + abs(s_hi))
+                g0 = i0
+                while g0 < i1 and slope[g0] > s_hi:
+                    g0 += 1
+                g1 = g0
+                while g1 < i1 and slope[g1] >= s_lo:
+                    g1 += 1
+        # The full shading, pixel by pixel.
+        for i in range(np.uint64(g0), np.uint64(g1)):
+            s = slope[i]
             # Nearest opaque hit: start with the floor (if looking down), then the wall.
             t_best = _BIG
             colour = HALL_ID
             robot = -1
             if s < 0.0:
-                t_best = cam_z * floor_t[p]
+                t_best = cam_z * floor_t[i]
                 colour = CARPET_ID
-            tw = wall_t[k]
             if tw < t_best:
                 z = cam_z + s * tw
                 limit = wall_height if wall_c[k] == WALL_ID else goal_height
@@ -548,19 +677,19 @@ def render_rays(
                     t = (-qb - math.sqrt(disc)) / (2.0 * qa)
                     if 0.0 < t < t_best:
                         t_best, colour, robot = t, BALL_ID, -1
+            r, c = ro + pix_row[i], pix_col[i]
             if robot >= 0:
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
+                out[r, c, 0], out[r, c, 1], out[r, c, 2] = (
                     rob_rgb[robot, 0],
                     rob_rgb[robot, 1],
                     rob_rgb[robot, 2],
                 )
             elif lit and colour <= WALL_ID:  # carpet or wall: lit where the ray lands
-                hx, hy = cam_x + t_best * dir_x[k], cam_y + t_best * dir_y[k]
-                gain = 1.0 - light_depth * min(hx * hx * inv_l2 + hy * hy * inv_w2, 1.0)
-                for c in range(3):
-                    out[orow, col, c] = np.uint8(palette[colour, c] * gain)
+                gain = _land_gain(cam_x, cam_y, t_best, dir_x[k], dir_y[k], light_depth, inv_l2, inv_w2)
+                for ch in range(3):
+                    out[r, c, ch] = np.uint8(palette[colour, ch] * gain)
             else:
-                out[orow, col, 0], out[orow, col, 1], out[orow, col, 2] = (
+                out[r, c, 0], out[r, c, 1], out[r, c, 2] = (
                     const[colour, 0],
                     const[colour, 1],
                     const[colour, 2],
@@ -578,42 +707,46 @@ def render_stack(
     ``scene`` is :meth:`Scene.kernel_args`; ``cams`` is ``(n, 4)``: lens x, y, height and
     the robot index (whose body is not drawn); ``omni[k]`` picks the mirror table.
     """
-    walls, wall_height, goal_height, half_length, half_width = scene
+    half_length, half_width = scene[3], scene[4]
+    nr = robots.shape[0]
+    # Colours whose light is the same all over them this frame, ready as bytes.
+    const = np.empty((8, 3), np.uint8)
+    gains = np.ones(8)
+    gains[BALL_ID] = lighting_gain(ball_x, ball_y, light_depth, half_length, half_width)
+    gains[BLUE_GOAL_ID] = gains[YELLOW_GOAL_ID] = lighting_gain(
+        half_length, 0.0, light_depth, half_length, half_width
+    )
+    for i in range(8):
+        for c in range(3):
+            const[i, c] = np.uint8(min(palette[i, c] * gains[i], 255.0))
+    rob_rgb = np.empty((nr, 3), np.uint8)
+    for j in range(nr):
+        gj = lighting_gain(robots[j, 0], robots[j, 1], light_depth, half_length, half_width)
+        for c in range(3):
+            rob_rgb[j, c] = np.uint8(min(palette[ROBOT_ID, c] * gj, 255.0))
+    # Carpet and walls are lit per pixel only when asked: they are never a tracked colour
+    # at any brightness the lighting gives, so a frame drawn only for the tracker skips it.
+    lit = light_depth != 0.0 and light_background
+    # Scratch per bearing, shared by every camera of the stack.
+    nb = max(p_tab[0].shape[0], o_tab[0].shape[0])
+    work = (
+        np.empty(nb), np.empty(nb, np.int64), np.zeros(nb, np.int64), np.empty((nb, nr), np.int64),
+        np.empty((nb, nr)), np.empty((nb, nr)), np.empty(nb), np.empty(nb), np.empty(nb), np.empty(nb),
+    )  # fmt: skip
     for k in range(cams.shape[0]):
-        r0 = row0[k]
-        tab = o_tab if omni[k] else p_tab
-        bearing, order, sorted_bearing, column, slope, _, cols, floor_t, cos_b, sin_b = tab
         j = int(cams[k, 3])
-        render_rays(
-            stack,
-            r0,
-            cols,
-            floor_t,
-            cos_b,
-            sin_b,
-            bearing,
-            order,
-            sorted_bearing,
-            column,
-            slope,
-            cams[k, 0],
-            cams[k, 1],
-            cams[k, 2],
-            robots[j, 2],
-            walls,
-            wall_height,
-            goal_height,
-            half_length,
-            half_width,
-            robots,
-            j,
-            ball_x,
-            ball_y,
-            ball_r,
-            palette,
-            light_depth,
-            light_background,
-        )
+        # (Two calls rather than one on a table picked first: picking between the two
+        # tuples made numba copy them for every camera, a quarter of the cost.)
+        if omni[k]:
+            render_rays(
+                stack, row0[k], o_tab, cams[k, 0], cams[k, 1], cams[k, 2], robots[j, 2], scene, robots, j,
+                ball_x, ball_y, ball_r, palette, const, rob_rgb, light_depth, lit, work,
+            )  # fmt: skip
+        else:
+            render_rays(
+                stack, row0[k], p_tab, cams[k, 0], cams[k, 1], cams[k, 2], robots[j, 2], scene, robots, j,
+                ball_x, ball_y, ball_r, palette, const, rob_rgb, light_depth, lit, work,
+            )  # fmt: skip
 
 
 def robot_table(snapshot_robots: np.ndarray, specs) -> np.ndarray:

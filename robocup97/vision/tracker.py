@@ -5,15 +5,18 @@ uneven lighting mostly moves the *value* and leaves hue alone: red ball, blue go
 yellow goal, black robots. The HSV test is evaluated by OpenCV once, at start-up, over
 a 32-level-per-channel RGB cube, giving a lookup table; every frame then costs one
 table look-up per pixel. Regions are found with OpenCV's connected components (8-way)
-over the mask of all tracked colours (one call for every robot's image); the few
-regions that join two colours (a robot in front of the goal) are flood-filled again
-within one colour, so every blob is one connected region of one colour. Per robot
-image the tracker keeps the largest ball region, the largest region of each goal colour and the
+over the mask of all tracked colours (one call for every robot's image, on the rows
+that hold a tracked colour); their sizes and boxes are summed from the horizontal runs
+of each class that the classifying pass records, not pixel by pixel. The few regions
+that join two colours (a robot in front of the goal) are flood-filled again within one
+colour, so every blob is one connected region of one colour. Per robot image the
+tracker keeps the largest ball region, the largest region of each goal colour and the
 three largest black regions, and reports them in the blob layout of
 :mod:`robocup97.vision.geometry` (the geometric fast path reports the same layout).
 
 Several robots' images are tracked in one pass: they are stacked into one tall image,
-one band per robot with a separator row between bands (so no region joins two robots).
+one band per robot with a separator row between bands; the tracker treats everything
+outside the bands as no colour, so no region joins two robots.
 """
 
 from __future__ import annotations
@@ -74,28 +77,95 @@ def lut_index(r, g_, b):
 
 
 @njit(cache=True)
-def classify_stack(stack, lut, cls, mask):
-    """Class id (``cls``) and tracked-colour mask (``mask``, 0/255) of every pixel of ``stack``."""
-    flat = stack.reshape(-1)
-    c_flat = cls.reshape(-1)
-    m_flat = mask.reshape(-1)
+def classify_stack(stack, lut, row0, rows, cols, cls, crow, runs):
+    """Class id of every pixel of the robot bands of ``stack``, row-compacted, and its runs.
+
+    ``cls`` receives the class image OpenCV labels (non-zero: a tracked colour), without
+    the rows that cannot hold a region: stack rows go in aligned pairs, and a pair with
+    no tracked colour is left out, except one such pair kept after each kept stretch so
+    that no region joins another across the gap. (Pairs keep OpenCV's 2x2-block scan,
+    and so its label numbering, the same as on the whole stack; labelling costs about
+    the same per pixel whatever it holds, and most rows are carpet and walls.)
+    ``crow[y]`` is the ``cls`` row of stack row ``y`` (-1: left out). Everything outside
+    the bands (separator rows, columns past a band's width) is class 0, so no region
+    joins two bands whatever the stack holds there. ``runs`` receives a row per horizontal
+    run of one tracked class: band, band row, first and last-plus-one column, class,
+    ``cls`` row. A run lies in one connected region, so region statistics need only the
+    runs (the renders are flat colours: a few runs a row). Returns (runs, ``cls`` rows).
+    """
     shift = 8 - LUT_BITS
-    for p in range(c_flat.shape[0]):
-        r, g_, b = flat[3 * p] >> shift, flat[3 * p + 1] >> shift, flat[3 * p + 2] >> shift
-        k = lut[(np.int64(r) << (2 * LUT_BITS)) | (np.int64(g_) << LUT_BITS) | np.int64(b)]
-        c_flat[p] = k
-        m_flat[p] = 255 if k != 0 else 0
+    height = stack.shape[0]
+    band = np.full(height, -1, np.int64)
+    for k in range(row0.shape[0]):
+        band[row0[k] : row0[k] + rows[k]] = k
+    n, out_rows, gap_open = 0, 0, False
+    for y0 in range(0, height, 2):
+        first_run = n
+        for y in range(y0, min(y0 + 2, height)):
+            dst = out_rows + y - y0
+            crow[y] = dst
+            k = band[y]
+            if k < 0:
+                for x in range(cls.shape[1]):
+                    cls[dst, x] = 0
+                continue
+            r, w = y - row0[k], cols[k]
+            prev, x0 = 0, 0
+            for x in range(w):
+                q = (
+                    (np.int64(stack[y, x, 0] >> shift) << (2 * LUT_BITS))
+                    | (np.int64(stack[y, x, 1] >> shift) << LUT_BITS)
+                    | np.int64(stack[y, x, 2] >> shift)
+                )
+                c = lut[q]
+                cls[dst, x] = c
+                if c != prev:
+                    if prev != 0:
+                        runs[n, 0], runs[n, 1], runs[n, 2], runs[n, 3], runs[n, 4], runs[n, 5] = (
+                            k,
+                            r,
+                            x0,
+                            x,
+                            prev,
+                            dst,
+                        )
+                        n += 1
+                    prev, x0 = c, x
+            if prev != 0:
+                runs[n, 0], runs[n, 1], runs[n, 2], runs[n, 3], runs[n, 4], runs[n, 5] = (
+                    k,
+                    r,
+                    x0,
+                    w,
+                    prev,
+                    dst,
+                )
+                n += 1
+            for x in range(w, cls.shape[1]):
+                cls[dst, x] = 0
+        if n > first_run:  # a tracked colour in the pair: keep it
+            out_rows += 2
+            gap_open = True
+        elif gap_open:  # the first empty pair after kept ones separates them from what follows
+            out_rows += 2
+            gap_open = False
+        else:
+            for y in range(y0, min(y0 + 2, height)):
+                crow[y] = -1
+    return n, min(out_rows, cls.shape[0])
 
 
 @njit(cache=True)
-def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, persp, mirror, polar, out):
+def blob_stats(
+    labels, cls, crow, n_labels, runs, n_runs, row0, omni, target_cls, own_cls, persp, mirror, polar, out
+):
     """Blobs of every robot band of a labelled stack, into ``out`` (n, 6, 13).
 
-    ``labels`` are OpenCV's connected-component labels of the tracked-colour mask and
-    ``cls`` the class of each pixel; robot ``k`` owns rows ``row0[k]`` to
-    ``row0[k] + rows[k]`` and columns ``0..cols[k]``. ``persp`` = (f, u0, v_horizon),
-    ``mirror`` = (radius, elevation_min, elevation_max), ``polar`` the mirror's pixel
-    bearings and radii (:func:`geometry.mirror_polar`).
+    ``labels`` are OpenCV's connected-component labels of the tracked-colour mask
+    ``cls``, ``crow`` the row of ``cls`` of each stack row and ``runs[:n_runs]`` the runs
+    (:func:`classify_stack`); robot ``k`` owns stack rows ``row0[k]`` on. ``persp`` = (f, u0,
+    v_horizon), ``mirror`` = (radius, elevation_min, elevation_max), ``polar`` the
+    mirror's pixel bearings and radii (:func:`geometry.mirror_polar`).
     """
     f, u0, vh = persp
     radius, emin, emax = mirror
@@ -107,26 +177,17 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
     maxx = np.full(nk, -1, np.int64)
     miny = np.full(nk, 1 << 30, np.int64)
     maxy = np.full(nk, -1, np.int64)
-    sumx = np.zeros(nk)
-    sumy = np.zeros(nk)
     owner = np.full(nk, -1, np.int64)
     n = row0.shape[0]
-    for k in range(n):
-        for r in range(rows[k]):
-            y = row0[k] + r
-            for x in range(cols[k]):
-                lab = labels[y, x]
-                if lab == 0:
-                    continue
-                key = lab * N_CLASSES + cls[y, x]
-                count[key] += 1
-                minx[key] = min(minx[key], x)
-                maxx[key] = max(maxx[key], x)
-                miny[key] = min(miny[key], r)
-                maxy[key] = max(maxy[key], r)
-                sumx[key] += x
-                sumy[key] += r
-                owner[key] = k
+    for i in range(n_runs):
+        k, r, x0, x1, c = runs[i, 0], runs[i, 1], runs[i, 2], runs[i, 3], runs[i, 4]
+        key = labels[runs[i, 5], x0] * N_CLASSES + c
+        count[key] += x1 - x0
+        minx[key] = min(minx[key], x0)
+        maxx[key] = max(maxx[key], x1 - 1)
+        miny[key] = min(miny[key], r)
+        maxy[key] = max(maxy[key], r)
+        owner[key] = k
     # A label holding two colours (OpenCV joined regions that touch across colours, e.g.
     # a robot on either side of the goal) is flood-filled again within one colour; each
     # region gets a fresh label and its own statistics.
@@ -151,7 +212,8 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
         if stack_y.shape[0] < size:
             stack_y = np.empty(size, np.int64)
             stack_x = np.empty(size, np.int64)
-        base = row0[k]
+        # The label's rows are all kept and consecutive in cls (each holds some of it).
+        base = crow[row0[k] + by0] - by0
         for r in range(by0, by1 + 1):
             for x in range(bx0, bx1 + 1):
                 if labels[base + r, x] != lab or next_lab >= cap:
@@ -170,8 +232,6 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
                     count[key] += 1
                     minx[key], maxx[key] = min(minx[key], xx), max(maxx[key], xx)
                     miny[key], maxy[key] = min(miny[key], yy), max(maxy[key], yy)
-                    sumx[key] += xx
-                    sumy[key] += yy
                     for dy in range(-1, 2):
                         for dx in range(-1, 2):
                             ny, nx = yy + dy, xx + dx
@@ -208,6 +268,13 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
                 cand = cur
                 if cand < 0:
                     break
+    # The runs of each band (they come band by band); after the re-split every run lies
+    # in one final label, so a blob's pixels are the runs with its key.
+    band_runs = np.zeros(n + 1, np.int64)
+    for i in range(n_runs):
+        band_runs[runs[i, 0] + 1] = i + 1
+    for k in range(n):
+        band_runs[k + 1] = max(band_runs[k + 1], band_runs[k])
     for k in range(n):
         for s in range(g.N_SLOTS):
             o = out[k, s]
@@ -216,36 +283,32 @@ def blob_stats(labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cl
             key = best[k, s]
             if key < 0:
                 continue
-            lab, c = key // N_CLASSES, key % N_CLASSES
             x0, x1, y0, y1 = minx[key], maxx[key] + 1, miny[key], maxy[key] + 1
             o[g.SEEN] = 1.0
             o[g.X0], o[g.X1], o[g.Y0], o[g.Y1] = x0, x1, y0, y1
             o[g.AREA] = count[key]
             if omni[k]:
                 mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
-                for r in range(y0, y1):
-                    yy = row0[k] + r
-                    for x in range(x0, x1):
-                        mask[r - y0, x - x0] = labels[yy, x] == lab and cls[yy, x] == c
+                for i in range(band_runs[k], band_runs[k + 1]):
+                    r, a, b = runs[i, 1], runs[i, 2], runs[i, 3]
+                    if labels[runs[i, 5], a] * N_CLASSES + runs[i, 4] == key:
+                        mask[r - y0, a - x0 : b - x0] = True
                 g.omni_mask_features(mask, x0, y0, radius, emin, emax, polar, o)
             else:
                 o[g.CX], o[g.CY] = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
                 o[g.BEARING], o[g.ELEVATION] = g.persp_direction(o[g.CX], o[g.CY], f, u0, vh)
-                # Mean column height over the left and right halves of the blob.
-                mid = 0.5 * (x0 + x1 - 1)
-                sl, nl, sr, nr = 0.0, 0, 0.0, 0
-                for x in range(x0, x1):
-                    if x == mid:
-                        continue
-                    h = 0
-                    for r in range(y0, y1):
-                        yy = row0[k] + r
-                        if labels[yy, x] == lab and cls[yy, x] == c:
-                            h += 1
-                    if x < mid:
-                        sl, nl = sl + h, nl + 1
-                    else:
-                        sr, nr = sr + h, nr + 1
+                # Mean column height over the left and right halves of the blob (columns
+                # x < mid and x > mid, mid = (x0 + x1 - 1) / 2): its pixels on either side
+                # over the number of columns there, counted run by run.
+                m = x0 + x1 - 1  # 2 * mid
+                left_end, right_start = (m - 1) // 2 + 1, m // 2 + 1
+                sl, sr = 0.0, 0.0
+                for i in range(band_runs[k], band_runs[k + 1]):
+                    r, a, b = runs[i, 1], runs[i, 2], runs[i, 3]
+                    if labels[runs[i, 5], a] * N_CLASSES + runs[i, 4] == key:
+                        sl += max(min(b, left_end) - a, 0)
+                        sr += max(b - max(a, right_start), 0)
+                nl, nr = max(min(x1, left_end) - x0, 0), max(x1 - max(x0, right_start), 0)
                 o[g.LEFT_H] = sl / nl if nl else y1 - y0
                 o[g.RIGHT_H] = sr / nr if nr else y1 - y0
                 o[g.SPAN] = max(y1 - y0, x1 - x0) if s == g.SLOT_BALL else y1 - y0
@@ -269,8 +332,8 @@ class ColourTracker:
         self._persp = (p.focal, p.centre_u, p.horizon_v)
         self._mirror = (m.radius, m.elevation_min, m.elevation_max)
         self._polar = g.mirror_polar(m)
-        #: Per-frame work arrays (class ids, mask, labels), reused while the stack keeps its shape.
-        self._buffers: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        #: Per-frame work arrays (class ids, labels, their rows, runs), kept while the stack keeps its shape.
+        self._buffers: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     @cached_property
     def lut(self) -> np.ndarray:
@@ -300,15 +363,22 @@ class ColourTracker:
         """Blobs ``(n, 6, 13)`` of the ``n`` robot bands of an RGB ``stack`` (uint8 ``(R, C, 3)``)."""
         if self._buffers is None or self._buffers[0].shape != stack.shape[:2]:
             shape = stack.shape[:2]
-            self._buffers = (np.empty(shape, np.uint8), np.empty(shape, np.uint8), np.empty(shape, np.int32))
-        cls, mask, labels = self._buffers
-        classify_stack(stack, self.lut, cls, mask)
-        n_labels, labels = cv2.connectedComponents(mask, labels, connectivity=8, ltype=cv2.CV_32S)
+            runs = np.empty((shape[0] * shape[1], 6), np.int32)  # at most one run per pixel
+            self._buffers = (
+                np.empty(shape, np.uint8), np.empty(shape, np.int32), np.empty(shape[0], np.int64), runs,
+            )  # fmt: skip
+        cls, labels, crow, runs = self._buffers
+        n_runs, n_rows = classify_stack(stack, self.lut, row0, rows, cols, cls, crow, runs)
+        n_labels = 1
+        if n_rows:  # (OpenCV labels into the buffer, which it returns)
+            n_labels, labels = cv2.connectedComponents(
+                cls[:n_rows], labels[:n_rows], connectivity=8, ltype=cv2.CV_32S
+            )
         if out is None:
             out = np.empty((len(row0), g.N_SLOTS, g.BLOB_SIZE))
         blob_stats(
-            labels, cls, n_labels, row0, rows, cols, omni, target_cls, own_cls, self._persp, self._mirror,
-            self._polar, out,
+            labels, cls, crow, n_labels, runs, n_runs, row0, omni, target_cls, own_cls, self._persp,
+            self._mirror, self._polar, out,
         )  # fmt: skip
         return out
 
