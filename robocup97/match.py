@@ -462,6 +462,10 @@ class _Guard:
     def _as_env_actions(self, out: Any) -> dict[str, Any] | None:
         """Map the team's five actions to the env's agent names; INVALID for a wrong shape."""
         agents = self.agents
+        if (type(out) is list or type(out) is tuple) and len(out) == len(agents) <= TEAM_SIZE:
+            # The usual answer, one action per robot in order: the general path below would
+            # give the same dict, after two ABC checks and two intermediate dicts.
+            return dict(zip(agents, out))
         if isinstance(out, Mapping):
             unknown = [k for k in out if not (isinstance(k, (int, np.integer)) and 0 <= int(k) < TEAM_SIZE)]
             if unknown:

@@ -15,18 +15,19 @@ calibrated by hand:
   distance from its elevation; the robot's whole pose from its two goals (see
   :func:`_mirror_pose`), from which both goals' posts follow.
 
-The conversion runs for all five robots in one compiled call (:func:`blob_points`) so
-a team's perception costs a few microseconds a frame.
+The conversion runs for all five robots in one compiled call (:func:`observed_points5`),
+into the points rows of :mod:`robocup97_teams._skills`, so a team's perception costs a
+microsecond or two a frame.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import Eyes, GoalSighting, View
+from robocup97_teams._skills import BALL_X, OWN, POINTS, ROBOT_X, TARGET, Eyes, guard_jit_cache
 
 from robocup97.field import WORLD
 from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA, OmniCamera, PerspectiveCamera
@@ -52,11 +53,9 @@ from robocup97.vision.geometry import (
     Y1,
 )
 
-#: Columns of :func:`blob_points`' output: ball, target goal (centre, north post, south
-#: post, complete), own goal (same), nearest robot. NaN where not seen.
-BALL_X, TARGET, OWN, ROBOT_X = 0, 2, 9, 16
-POINTS = 18
 _NAN = math.nan
+
+guard_jit_cache(__file__)
 
 _BALL_R = WORLD.ball.radius
 _GOAL_H = WORLD.field.goal_height
@@ -206,23 +205,35 @@ def _goals_from_pose(x, y, h, out):
         out[col + 6] = 1.0
 
 
+#: Columns of a robot's row of camera settings (:func:`camera_rows`): the blob fields'
+#: scale back to pixels, then whether it looks through the mirror, its lens height, the
+#: perspective camera's (f, u0, v_horizon, width, height, forward_offset), the mirror's
+#: (radius, elevation_min, elevation_max), and whether its brain reads the goal it
+#: attacks and its own goal (1.0 or 0.0).
+C_OMNI = BLOB_SIZE
+C_Z, C_PERSP, C_MIRROR, C_GOALS = C_OMNI + 1, C_OMNI + 2, C_OMNI + 8, C_OMNI + 11
+CAMERA_FIELDS = C_GOALS + 2
+
+
 @njit(cache=True)
-def blob_points(blobs, omni, cam_z, persp, omni_cam, out):
+def blob_points(blobs, cameras, out):
     """Robot-frame points (metres) of every robot's blobs: ``blobs`` (n, 6, 13) -> ``out`` (n, 18).
 
-    ``omni[k]`` says robot k looks through the mirror; ``cam_z[k]`` is its lens height.
-    ``persp`` = (f, u0, v_horizon, width, height, forward_offset); ``omni_cam`` =
-    (radius, elevation_min, elevation_max). Columns: see :data:`BALL_X` etc.
+    ``cameras[k]`` describes robot k's camera (columns :data:`C_OMNI` etc.). A goal its
+    brain does not read is left unseen: working out a goal's mouth is most of the cost.
+    Columns of ``out``: see :data:`BALL_X` etc.
     """
-    f, u0, vh, width, height, offset = persp[0], persp[1], persp[2], persp[3], persp[4], persp[5]
-    radius, emin, emax = omni_cam[0], omni_cam[1], omni_cam[2]
-    ppr = radius / (emax - emin)
     out[:] = _NAN
     for k in range(blobs.shape[0]):
+        cam = cameras[k]
+        f, u0, vh = cam[C_PERSP], cam[C_PERSP + 1], cam[C_PERSP + 2]
+        width, height, offset = cam[C_PERSP + 3], cam[C_PERSP + 4], cam[C_PERSP + 5]
+        ppr = cam[C_MIRROR] / (cam[C_MIRROR + 2] - cam[C_MIRROR + 1])
         o = out[k]
-        cz = cam_z[k]
+        cz = cam[C_Z]
         ball = blobs[k, SLOT_BALL]
-        is_omni = omni[k]
+        is_omni = cam[C_OMNI] > 0.5
+        wants_target, wants_own = cam[C_GOALS] > 0.5, cam[C_GOALS + 1] > 0.5
         if ball[SEEN] > 0.5:
             b, e = ball[BEARING], ball[ELEVATION]
             if (not is_omni) and ball[Y1] >= height - 0.5:
@@ -235,13 +246,20 @@ def blob_points(blobs, omni, cam_z, persp, omni_cam, out):
                 d = 6.0
             ox = 0.0 if is_omni else offset
             _put(o, BALL_X, ox + d * math.cos(b), d * math.sin(b))
+        # The goal routines return at once for a goal not in view; checking here as well
+        # halves the cost of a frame without goals (measured: LLVM hoists some of their
+        # side-effect-free trigonometry above that return).
         if is_omni:
-            x, y, h = _mirror_pose(blobs[k, SLOT_TARGET], blobs[k, SLOT_OWN], ppr, cz)
-            if x == x:
-                _goals_from_pose(x, y, h, o)
+            both_seen = not (blobs[k, SLOT_OWN, SEEN] < 0.5 or blobs[k, SLOT_TARGET, SEEN] < 0.5)
+            if (wants_target or wants_own) and both_seen:
+                x, y, h = _mirror_pose(blobs[k, SLOT_TARGET], blobs[k, SLOT_OWN], ppr, cz)
+                if x == x:
+                    _goals_from_pose(x, y, h, o)
         else:
-            _goal_persp(blobs[k, SLOT_TARGET], f, u0, width, offset, True, o, TARGET)
-            _goal_persp(blobs[k, SLOT_OWN], f, u0, width, offset, False, o, OWN)
+            if wants_target and not blobs[k, SLOT_TARGET, SEEN] < 0.5:
+                _goal_persp(blobs[k, SLOT_TARGET], f, u0, width, offset, True, o, TARGET)
+            if wants_own and not blobs[k, SLOT_OWN, SEEN] < 0.5:
+                _goal_persp(blobs[k, SLOT_OWN], f, u0, width, offset, False, o, OWN)
         robot = blobs[k, SLOT_ROBOTS]  # the largest black region: usually the nearest robot
         if robot[SEEN] > 0.5:
             b = robot[BEARING]
@@ -254,37 +272,100 @@ def blob_points(blobs, omni, cam_z, persp, omni_cam, out):
                 _put(o, ROBOT_X, offset + d * math.cos(b), d * math.sin(b))
 
 
+#: The slots :func:`blob_points` reads: ball, both goals and the largest robot region.
+_READ_SLOTS = SLOT_ROBOTS + 1
+
+
 @njit(cache=True)
-def observed_points(flat, scale, blobs, omni, cam_z, persp, omni_cam, out):
-    """:func:`blob_points` of a team's concatenated ``blobs`` observations (normalised as the
-    blobs mode sends them): ``blobs[k] = flat[k] * scale[k]`` back to pixels, then points."""
-    n, fields = blobs.shape[0], blobs.shape[2]
-    per = blobs.shape[1] * fields
-    for k in range(n):
-        for q in range(blobs.shape[1]):
+def _unscale(flat, start, k, cameras, blobs):
+    """``blobs[k]`` from robot k's normalised blobs at ``flat[start:]`` (as the blobs mode
+    sends them: image coordinates divided by the image size), back in pixels.
+
+    Only what :func:`blob_points` reads: the slots up to the largest robot region, and of
+    an unseen slot (``SEEN`` < 0.5) only its ``SEEN`` field (nothing else of it is read).
+    """
+    fields = blobs.shape[2]
+    for q in range(_READ_SLOTS):
+        at = start + q * fields
+        blobs[k, q, SEEN] = flat[at + SEEN] * cameras[k, SEEN]
+        if not blobs[k, q, SEEN] < 0.5:
             for i in range(fields):
-                blobs[k, q, i] = flat[k * per + q * fields + i] * scale[k, i]
-    blob_points(blobs, omni, cam_z, persp, omni_cam, out)
+                blobs[k, q, i] = flat[at + i] * cameras[k, i]
 
 
-def _goal(row: list[float], col: int) -> GoalSighting | None:
-    x = row[col]
-    if x != x:  # NaN: not seen
-        return None
-    complete = row[col + 6] == 1.0
-    return GoalSighting(
-        (x, row[col + 1]),
-        (row[col + 2], row[col + 3]) if complete else None,
-        (row[col + 4], row[col + 5]) if complete else None,
-    )
+@njit(cache=True)
+def observed_points(flat, cameras, blobs, out):
+    """:func:`blob_points` of a team's concatenated ``blobs`` observations; False (and
+    nothing computed) unless ``flat`` holds exactly one observation per robot."""
+    n, per = blobs.shape[0], blobs.shape[1] * blobs.shape[2]
+    if flat.shape[0] != n * per:
+        return False
+    for k in range(n):
+        _unscale(flat, k * per, k, cameras, blobs)
+    blob_points(blobs, cameras, out)
+    return True
+
+
+@njit(cache=True)
+def observed_points5(o0, o1, o2, o3, o4, cameras, blobs, out):
+    """:func:`observed_points` of five robots' observations as they come: a team's usual
+    call, without joining them into one array first (that costs more than the kernel)."""
+    per = blobs.shape[1] * blobs.shape[2]
+    if not (
+        blobs.shape[0] == 5
+        and o0.shape[0] == per
+        and o1.shape[0] == per
+        and o2.shape[0] == per
+        and o3.shape[0] == per
+        and o4.shape[0] == per
+    ):
+        return False
+    _unscale(o0, 0, 0, cameras, blobs)
+    _unscale(o1, 0, 1, cameras, blobs)
+    _unscale(o2, 0, 2, cameras, blobs)
+    _unscale(o3, 0, 3, cameras, blobs)
+    _unscale(o4, 0, 4, cameras, blobs)
+    blob_points(blobs, cameras, out)
+    return True
+
+
+def camera_rows(
+    omni: Sequence[bool],
+    camera_height: Sequence[float],
+    perspective: PerspectiveCamera,
+    mirror: OmniCamera,
+    goals: Sequence[Collection[int]],
+) -> np.ndarray:
+    """Each robot's row of camera settings (columns :data:`C_OMNI` etc.) for the kernels;
+    ``goals[k]``: the goal columns (``TARGET``, ``OWN``) robot k's brain reads."""
+    p = perspective
+    rows = np.zeros((len(omni), CAMERA_FIELDS))
+    for k, is_omni in enumerate(omni):
+        # The blobs mode divides image coordinates by the image size
+        # (robocup97.vision.observe): multiply them back to pixels, per robot's camera.
+        w, h = (mirror.size, mirror.size) if is_omni else (p.width, p.height)
+        rows[k, :BLOB_SIZE] = 1.0
+        rows[k, [CX, X0, X1]] = w
+        rows[k, [CY, Y0, Y1, LEFT_H, RIGHT_H]] = h
+        rows[k, AREA] = w * h
+        rows[k, SPAN] = max(w, h)
+        rows[k, C_OMNI] = 1.0 if is_omni else 0.0
+        rows[k, C_Z] = camera_height[k]
+        persp = (p.focal, p.centre_u, p.horizon_v, p.width, p.height, p.forward_offset)
+        rows[k, C_PERSP : C_PERSP + 6] = persp
+        rows[k, C_MIRROR : C_MIRROR + 3] = (mirror.radius, mirror.elevation_min, mirror.elevation_max)
+        rows[k, C_GOALS : C_GOALS + 2] = (TARGET in goals[k], OWN in goals[k])
+    return rows
 
 
 class BlobEyes(Eyes):
-    """Views of a whole team from its robots' ``blobs`` observations, in one compiled call.
+    """Points (and views) of a whole team from its robots' ``blobs`` observations, in one compiled call.
 
     ``omni[k]`` / ``camera_height[k]`` describe robot k's camera. The cameras are the
     vision room's defaults (:data:`robocup97.vision.camera.ATTACKER_CAMERA`,
-    :data:`~robocup97.vision.camera.GOALIE_CAMERA`).
+    :data:`~robocup97.vision.camera.GOALIE_CAMERA`). ``goals[k]``: the goals robot k's
+    brain reads (columns ``TARGET``/``OWN`` of its points row; default both), the others
+    are reported unseen.
     """
 
     def __init__(
@@ -293,43 +374,31 @@ class BlobEyes(Eyes):
         camera_height: Sequence[float],
         perspective: PerspectiveCamera = ATTACKER_CAMERA,
         mirror: OmniCamera = GOALIE_CAMERA,
+        goals: Sequence[Collection[int]] | None = None,
     ) -> None:
         self.omni = np.array(omni, dtype=np.bool_)
         self.cam_z = np.array(camera_height, dtype=np.float64)
-        p = perspective
-        self.persp = np.array([p.focal, p.centre_u, p.horizon_v, p.width, p.height, p.forward_offset])
-        self.mirror = np.array([mirror.radius, mirror.elevation_min, mirror.elevation_max])
+        goals = [(TARGET, OWN)] * len(self.omni) if goals is None else goals
+        self._cameras = camera_rows(self.omni, self.cam_z, perspective, mirror, goals)
         self._blobs = np.zeros((len(self.omni), N_SLOTS, BLOB_SIZE))
         self._out = np.zeros((len(self.omni), POINTS))
-        # The blobs mode divides image coordinates by the image size (robocup97.vision.observe):
-        # multiply them back to pixels, per robot's camera.
-        scale = np.ones((len(self.omni), BLOB_SIZE))
-        for k, is_omni in enumerate(self.omni):
-            w, h = (mirror.size, mirror.size) if is_omni else (p.width, p.height)
-            scale[k, [CX, X0, X1]] = w
-            scale[k, [CY, Y0, Y1, LEFT_H, RIGHT_H]] = h
-            scale[k, AREA] = w * h
-            scale[k, SPAN] = max(w, h)
-        self._scale = scale
+        self._five = len(self.omni) == 5
         # Compile (or load from numba's cache) now, not inside the first timed act().
-        flat = np.zeros(len(self.omni) * N_SLOTS * BLOB_SIZE, dtype=np.float32)
-        observed_points(flat, scale, self._blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out)
+        blank = np.zeros(N_SLOTS * BLOB_SIZE, dtype=np.float32)
+        self.points([np.zeros(len(self.omni) * N_SLOTS * BLOB_SIZE, dtype=np.float32)])
+        if len(self.omni) == 5:
+            self.points([blank] * 5)
 
-    def see_all(self, observations: Sequence[np.ndarray]) -> list[View]:
-        flat = np.concatenate(observations)
-        if flat.shape != (len(self.omni) * N_SLOTS * BLOB_SIZE,):
+    def points(self, observations: Sequence[np.ndarray]) -> np.ndarray:
+        """The robots' points rows (see :data:`robocup97_teams._skills.BALL_X`), in one
+        compiled call; the array is the eyes' own, rewritten by the next call."""
+        if self._five and len(observations) == 5:
+            ok = observed_points5(*observations, self._cameras, self._blobs, self._out)
+        else:
+            flat = observations[0] if len(observations) == 1 else np.concatenate(observations)
+            ok = observed_points(flat, self._cameras, self._blobs, self._out)
+        if not ok:
             raise ValueError(
                 f"BlobEyes: expected {len(self.omni)} blobs observations of {N_SLOTS * BLOB_SIZE} floats"
             )
-        observed_points(
-            flat, self._scale, self._blobs, self.omni, self.cam_z, self.persp, self.mirror, self._out
-        )
-        return [
-            View(
-                (row[0], row[1]) if row[0] == row[0] else None,
-                _goal(row, TARGET),
-                _goal(row, OWN),
-                (row[ROBOT_X], row[ROBOT_X + 1]) if row[ROBOT_X] == row[ROBOT_X] else None,
-            )
-            for row in self._out.tolist()
-        ]
+        return self._out

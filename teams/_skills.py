@@ -1,37 +1,97 @@
-"""Scripted-team building blocks: what a robot sees (a :class:`View`) and simple skills on it.
+"""Scripted-team building blocks: what a robot sees, and compiled skills on it.
 
 Every shipped scripted team reads the world only through its robots' cameras: an
-*eyes* object turns one robot's observation (``blobs`` mode, or ``truth`` while
-developing) into a :class:`View` of sightings in the robot's own frame (metres,
-``x`` forward, ``y`` to the left). Skills then map a view to drive intents
-(forward, leftward, turn, each in [-1, 1]) and :func:`pws_primitive` /
-:func:`holonomic` turn intents into the env's actions.
+*eyes* object turns the team's observations (``blobs`` mode, or ``truth`` while
+developing) into *points*: one row per robot of its sightings in its own frame
+(metres, ``x`` forward, ``y`` to the left; columns :data:`BALL_X` etc., NaN where
+nothing is seen), or, for reading and tests, into :class:`View` objects.
 
-Everything here is written for speed in plain Python floats: a team's ``act`` runs
-18,000 times a match for five robots, and numpy's per-call overhead on 2-vectors
-costs more than the arithmetic.
+A robot's controller is a :class:`Brain`: its settings and its memory are one record
+of the team's structured array of *brain rows*, and its decision is a numba-compiled
+function of its points row and its record. A team's ``act`` runs 18,000 times a match
+for five robots; per-robot Python (objects, calls, boxed floats) costs several times
+the arithmetic, so :class:`BrainTeam` runs all five brains in one compiled call. The
+skills below are compiled too, and callable from Python.
+
+The compiled skills do the same IEEE operations in the same order as plain Python
+would, with the same C library for the trigonometry. One exception needs care:
+numba's ``math.hypot`` is the C library's, which differs from CPython's in the last
+bit for about 1 in 100 inputs; :func:`hypot` is CPython's algorithm instead, so
+a brain decides exactly as its Python version did.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
+from numba import njit
 
-from robocup97.field import STEP_SECONDS, WORLD, Drive, RobotSpec, Role
+import robocup97
+from robocup97.field import STEP_SECONDS, WORLD, RobotSpec, Role
 from robocup97.teams import Team
 from robocup97.world.drive import PWS_PRIMITIVES
 
 _FIELD = WORLD.field
 HALF_LENGTH = _FIELD.half_length
+HALF_WIDTH = _FIELD.half_width
 HALF_GOAL = _FIELD.goal_width / 2.0
+GOAL_DEPTH = _FIELD.goal_depth
 TAU = 2.0 * math.pi
 
 #: A point in the robot frame (forward m, leftward m), or None when not seen.
 Point = tuple[float, float]
+
+
+# --- keeping numba's cache honest ---------------------------------------------------------
+
+
+def guard_jit_cache(module_file: str) -> None:
+    """Drop ``module_file``'s numba cache when a source its kernels inline has changed.
+
+    numba invalidates a cached kernel only when its own file changes; the teams' kernels
+    inline the skills here and the eyes' kernels, and freeze constants of the field, the
+    drive and the blob layout. Called at the import of every module with kernels (as
+    :func:`robocup97.learning.jitcache.guard` does for the learning room).
+    """
+    here, package = Path(__file__).resolve().parent, Path(robocup97.__file__).resolve().parent
+    sources = [here / "_skills.py", here / "_eyes.py"]
+    sources += [package / "field.py", package / "world" / "drive.py", package / "vision" / "geometry.py"]
+    path = Path(module_file).resolve()
+    cache = path.parent / "__pycache__"
+    stamp = cache / f"{path.stem}.numba-deps"
+    try:
+        digest = hashlib.sha256()
+        for source in sources:
+            digest.update(source.name.encode())
+            digest.update(source.read_bytes())
+        current = digest.hexdigest()
+        if stamp.is_file() and stamp.read_text() == current:
+            return
+        for suffix in ("nbi", "nbc"):
+            for stale in cache.glob(f"{path.stem}.*.{suffix}"):
+                stale.unlink(missing_ok=True)
+        cache.mkdir(exist_ok=True)
+        stamp.write_text(current)
+    except OSError:  # a read-only install: numba caches elsewhere or not at all
+        return
+
+
+guard_jit_cache(__file__)
+
+
+# --- what a robot sees --------------------------------------------------------------------
+
+#: Columns of a robot's points row: the ball (x, y); the goal it attacks and its own goal,
+#: each (centre x, y, north post x, y, south post x, y, complete); the largest robot
+#: region (x, y). NaN where not seen; ``complete`` is 1.0 when both posts are known.
+BALL_X, TARGET, OWN, ROBOT_X = 0, 2, 9, 16
+POINTS = 18
 
 
 @dataclass(slots=True)
@@ -63,25 +123,165 @@ class View:
     robot: Point | None = None
 
 
-class Eyes:
-    """Turns a team's five observations into five :class:`View` s."""
+def _goal_of(row: list[float], col: int) -> GoalSighting | None:
+    if row[col] != row[col]:  # NaN: not seen
+        return None
+    centre = (row[col], row[col + 1])
+    if row[col + 6] == 1.0:
+        return GoalSighting(centre, (row[col + 2], row[col + 3]), (row[col + 4], row[col + 5]))
+    return GoalSighting(centre, None, None)
 
-    def see_all(self, observations: Sequence[Any]) -> list[View]:
+
+def view_of(row: list[float]) -> View:
+    """The :class:`View` of one points row (a list of floats: ``points.tolist()[k]``)."""
+    ball, robot = row[BALL_X], row[ROBOT_X]
+    return View(
+        (ball, row[BALL_X + 1]) if ball == ball else None,
+        _goal_of(row, TARGET),
+        _goal_of(row, OWN),
+        (robot, row[ROBOT_X + 1]) if robot == robot else None,
+    )
+
+
+def points_of(views: Sequence[View], out: np.ndarray) -> np.ndarray:
+    """Write views into points rows (``out``, shape (n, :data:`POINTS`)) and return it."""
+    out[:] = np.nan
+    for row, view in zip(out, views, strict=True):
+        if view.ball is not None:
+            row[BALL_X : BALL_X + 2] = view.ball
+        for col, goal in ((TARGET, view.goal), (OWN, view.own_goal)):
+            if goal is not None:
+                row[col : col + 2] = goal.centre
+                row[col + 6] = 0.0
+                if goal.complete:
+                    row[col + 2 : col + 4], row[col + 4 : col + 6] = goal.north, goal.south
+                    row[col + 6] = 1.0
+        if view.robot is not None:
+            row[ROBOT_X : ROBOT_X + 2] = view.robot
+    return out
+
+
+class Eyes:
+    """Turns a team's five observations into points rows (:meth:`points`) or views."""
+
+    def points(self, observations: Sequence[Any]) -> np.ndarray:
+        """One points row per robot; the array is the eyes' own, rewritten by the next call."""
         raise NotImplementedError
 
+    def see_all(self, observations: Sequence[Any]) -> list[View]:
+        return [view_of(row) for row in self.points(observations).tolist()]
 
-def bearing(p: Point) -> float:
+
+# --- compiled geometry ----------------------------------------------------------------------
+
+_T27 = 134217729.0  # 2**27 + 1: Veltkamp-Dekker splitting
+
+
+@njit(cache=True)
+def _hypot_scaled(a, b, top):
+    """CPython 3.11's ``vector_norm`` (Modules/mathmodule.c) for two finite, non-negative
+    coordinates, ``top`` the larger, > 0: scaled, split, compensated, corrected."""
+    _, top_e = math.frexp(top)
+    if top_e < -1023:  # subnormal: CPython divides by the largest instead of scaling
+        csum, frac = 1.0, 0.0
+        for x in (a, b):
+            x /= top
+            x = x * x
+            old = csum
+            csum += x
+            frac += (old - csum) + x
+        return top * math.sqrt(csum - 1.0 + frac)
+    scale = math.ldexp(1.0, -top_e)
+    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
+    for x in (a, b):
+        x *= scale
+        t = x * _T27
+        hi = t - (t - x)
+        lo = x - hi
+        x = hi * hi
+        old = csum
+        csum += x
+        frac1 += (old - csum) + x
+        x = 2.0 * hi * lo
+        old = csum
+        csum += x
+        frac2 += (old - csum) + x
+        frac3 += lo * lo
+    h = math.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
+    t = h * _T27
+    hi = t - (t - h)
+    lo = h - hi
+    x = -hi * hi
+    old = csum
+    csum += x
+    frac1 += (old - csum) + x
+    x = -2.0 * hi * lo
+    old = csum
+    csum += x
+    frac2 += (old - csum) + x
+    x = -lo * lo
+    old = csum
+    csum += x
+    frac3 += (old - csum) + x
+    x = csum - 1.0 + (frac1 + frac2 + frac3)
+    return (h + x / (2.0 * h)) / scale
+
+
+@njit(cache=True)
+def hypot(x, y):
+    """``math.hypot(x, y)`` exactly as CPython computes it (not the C library's)."""
+    a, b = abs(x), abs(y)
+    top = 0.0
+    if a > top:
+        top = a
+    if b > top:
+        top = b
+    if math.isinf(top):
+        return top
+    if math.isnan(a) or math.isnan(b):
+        return math.nan
+    if top == 0.0:
+        return top
+    return _hypot_scaled(a, b, top)
+
+
+@njit(cache=True)
+def bearing(p):
     """Angle of a robot-frame point, counter-clockwise from straight ahead (rad)."""
     return math.atan2(p[1], p[0])
 
 
-def distance(p: Point) -> float:
-    return math.hypot(p[0], p[1])
+@njit(cache=True)
+def distance(p):
+    return hypot(p[0], p[1])
 
 
-def wrap(angle: float) -> float:
+@njit(cache=True)
+def wrap(angle):
     """An angle in [-pi, pi)."""
     return (angle + math.pi) % TAU - math.pi
+
+
+@njit(cache=True)
+def clip(v, lo=-1.0, hi=1.0):
+    return lo if v < lo else hi if v > hi else v
+
+
+@njit(cache=True)
+def to_world(pose, p):
+    """A robot-frame point in the attacking frame, given the robot's pose there."""
+    x, y, h = pose
+    c, s = math.cos(h), math.sin(h)
+    return x + c * p[0] - s * p[1], y + s * p[0] + c * p[1]
+
+
+@njit(cache=True)
+def to_robot(pose, w):
+    """An attacking-frame point in the robot frame."""
+    x, y, h = pose
+    c, s = math.cos(h), math.sin(h)
+    dx, dy = w[0] - x, w[1] - y
+    return c * dx + s * dy, -s * dx + c * dy
 
 
 def check_setting(owner: str, name: str, value: float, lo: float, hi: float) -> float:
@@ -91,14 +291,11 @@ def check_setting(owner: str, name: str, value: float, lo: float, hi: float) -> 
     return float(value)
 
 
-def clip(v: float, lo: float = -1.0, hi: float = 1.0) -> float:
-    return lo if v < lo else hi if v > hi else v
-
-
 # --- where am I: a pose from the two posts of a goal --------------------------------------
 
 
-def pose_from_goal(goal: GoalSighting, target: bool) -> tuple[float, float, float]:
+@njit(cache=True)
+def pose_from_posts(north, south, target):
     """The robot's (x, y, heading) in the attacking frame, from the posts of one goal.
 
     Two landmarks fix a pose in the plane: the heading is the angle between the
@@ -107,7 +304,8 @@ def pose_from_goal(goal: GoalSighting, target: bool) -> tuple[float, float, floa
     ``+x``, or the team's own, at ``-x``).
     """
     gx = HALF_LENGTH if target else -HALF_LENGTH
-    (nx, ny), (sx, sy) = goal.north, goal.south
+    nx, ny = north
+    sx, sy = south
     heading = wrap(math.pi / 2.0 - math.atan2(ny - sy, nx - sx))
     c, s = math.cos(heading), math.sin(heading)
     # world north post = robot + R(heading) @ north
@@ -116,44 +314,39 @@ def pose_from_goal(goal: GoalSighting, target: bool) -> tuple[float, float, floa
     return x, y, heading
 
 
-def to_world(pose: tuple[float, float, float], p: Point) -> tuple[float, float]:
-    """A robot-frame point in the attacking frame, given the robot's pose there."""
-    x, y, h = pose
-    c, s = math.cos(h), math.sin(h)
-    return x + c * p[0] - s * p[1], y + s * p[0] + c * p[1]
-
-
-def to_robot(pose: tuple[float, float, float], w: tuple[float, float]) -> Point:
-    """An attacking-frame point in the robot frame."""
-    x, y, h = pose
-    c, s = math.cos(h), math.sin(h)
-    dx, dy = w[0] - x, w[1] - y
-    return c * dx + s * dy, -s * dx + c * dy
+def pose_from_goal(goal: GoalSighting, target: bool) -> tuple[float, float, float]:
+    """:func:`pose_from_posts` of a complete :class:`GoalSighting`."""
+    return pose_from_posts(goal.north, goal.south, target)
 
 
 # --- from intents to actions ---------------------------------------------------------------
 
-#: (left, right) motor commands of each primitive id, as Python floats (fast to index).
-_MOTORS: list[list[float]] = PWS_PRIMITIVES.tolist()
-#: Primitive id of each (left, right) motor pair, each in {-1, 0, 1}.
-_PRIMITIVE = {(int(left), int(right)): i for i, (left, right) in enumerate(PWS_PRIMITIVES.tolist())}
+#: Primitive id of each (left, right) motor pair, indexed by motor + 1 (each in {-1, 0, 1}).
+_PRIMITIVE = np.zeros((3, 3), dtype=np.int64)
+for _i, (_left, _right) in enumerate(PWS_PRIMITIVES.tolist()):
+    _PRIMITIVE[int(_left) + 1, int(_right) + 1] = _i
+#: (left, right) motor commands of each primitive id.
+_MOTORS = np.ascontiguousarray(PWS_PRIMITIVES, dtype=np.float64)
 
 
-def _motor(v: float) -> int:
+@njit(cache=True)
+def _motor(v):
     return 1 if v > 0.5 else -1 if v < -0.5 else 0
 
 
-def pws_primitive(forward: float, turn: float) -> int:
+@njit(cache=True)
+def pws_primitive(forward, turn):
     """The PWS primitive nearest to a (forward, turn) intent, each in [-1, 1].
 
     Tank steering: the left track runs at ``forward - turn``, the right at
     ``forward + turn``, each rounded to back/stop/forward. So (1, 0) is both forward,
     (0, 1) spins left on the spot and (1, 0.5) arcs left on the right track alone.
     """
-    return _PRIMITIVE[(_motor(forward - turn), _motor(forward + turn))]
+    return _PRIMITIVE[_motor(forward - turn) + 1, _motor(forward + turn) + 1]
 
 
-def holonomic(forward: float, leftward: float, turn: float) -> tuple[float, float, float]:
+@njit(cache=True)
+def holonomic(forward, leftward, turn):
     """A holonomic action, each component clipped to [-1, 1]."""
     return (clip(forward), clip(leftward), clip(turn))
 
@@ -161,7 +354,8 @@ def holonomic(forward: float, leftward: float, turn: float) -> tuple[float, floa
 # --- skills (intents) ----------------------------------------------------------------------
 
 
-def steer_pws(target: Point, aim_cone: float, turn_gain: float = 2.0) -> tuple[float, float]:
+@njit(cache=True)
+def steer_pws(target, aim_cone, turn_gain=2.0):
     """(forward, turn) that drives a PWS robot at ``target``: spin until it lies within
     ``aim_cone`` (rad) of straight ahead, then drive at it correcting the heading."""
     b = bearing(target)
@@ -171,126 +365,134 @@ def steer_pws(target: Point, aim_cone: float, turn_gain: float = 2.0) -> tuple[f
     return 1.0, turn
 
 
-def behind_ball(ball: Point, goal: Point, offset: float) -> Point:
+@njit(cache=True)
+def behind_ball(ball, goal, offset):
     """The point ``offset`` m behind the ball on the line from the goal through the ball:
     standing there, a robot that drives at the ball pushes it at the goal."""
     dx, dy = goal[0] - ball[0], goal[1] - ball[1]
-    d = math.hypot(dx, dy) or 1.0
+    d = hypot(dx, dy)
+    if d == 0.0:
+        d = 1.0
     return ball[0] - dx / d * offset, ball[1] - dy / d * offset
 
 
-def lined_up(ball: Point, goal: Point, tolerance: float) -> bool:
+@njit(cache=True)
+def lined_up(ball, goal, tolerance):
     """True when the robot, the ball and the goal lie on one line within ``tolerance`` (rad)."""
     return abs(wrap(bearing((goal[0] - ball[0], goal[1] - ball[1])) - bearing(ball))) < tolerance
 
 
-def attack_point(view: View, offset: float, tolerance: float) -> Point | None:
-    """Where an attacker should drive: through the ball at the goal when lined up,
-    else to the point behind the ball; at the ball itself when the goal is not in view."""
-    ball = view.ball
-    if ball is None:
-        return None
-    if view.goal is None:
+@njit(cache=True)
+def seen(p, col):
+    """Whether the sighting at column ``col`` of points row ``p`` is in view."""
+    return p[col] == p[col]
+
+
+@njit(cache=True)
+def attack_point(p, offset, tolerance):
+    """Where an attacker should drive (points row ``p``): through the ball at the goal when
+    lined up, else to the point behind the ball; at the ball itself when the goal is not
+    in view. (NaN, NaN) when the ball is not in view."""
+    if not seen(p, BALL_X):
+        return math.nan, math.nan
+    ball = (p[BALL_X], p[BALL_X + 1])
+    if not seen(p, TARGET):
         return ball
-    goal = view.goal.centre
+    goal = (p[TARGET], p[TARGET + 1])
     if lined_up(ball, goal, tolerance) or distance(ball) < offset * 0.5:
         return ball
     return behind_ball(ball, goal, offset)
 
 
+@njit(cache=True)
+def toward(p, speed):
+    """A holonomic (forward, leftward) at ``speed`` towards a robot-frame point."""
+    d = distance(p)
+    if d == 0.0:
+        d = 1.0
+    return p[0] / d * speed, p[1] / d * speed
+
+
+# --- odometry: a pose from the robot's own commands and goal fixes -------------------------
+
 #: Weight of a new goal fix against the dead-reckoned pose (L: ours).
 FIX_WEIGHT = 0.3
 
 
-def _on_the_field(pose: tuple[float, float, float]) -> bool:
+@njit(cache=True)
+def _on_the_field(pose):
     """Whether a pose lies where a robot can be: on the field or in a goal box."""
     x, y, _ = pose
-    return abs(x) <= HALF_LENGTH + _FIELD.goal_depth and abs(y) <= _FIELD.half_width
+    return abs(x) <= HALF_LENGTH + GOAL_DEPTH and abs(y) <= HALF_WIDTH
 
 
-class Odometry:
-    """A robot's pose estimate in its attacking frame: dead reckoning from its own
-    commands, reset to a goal fix whenever the posts of a goal are in view.
+@njit(cache=True)
+def complete(p, col):
+    """Whether the goal at column ``col`` of points row ``p`` is in view with both posts."""
+    return p[col] == p[col] and p[col + 6] == 1.0
 
-    ``pose`` is None until the first fix of a match and after every kick-off (the
-    referee re-places robots, so the old estimate is void).
+
+@njit(cache=True)
+def fix_pose(r, p):
+    """Odometry of brain record ``r``: take a fix from the nearer complete goal in points row
+    ``p`` (its posts are the sharper landmark).
+
+    A fix from a pixel-quantised goal is rough, so it is blended into the dead-reckoned
+    estimate (weight :data:`FIX_WEIGHT`) rather than replacing it; the first fix after a
+    kick-off is taken whole. A fix off the field (posts paired wrongly, a clipped goal)
+    is refused. ``r.has_pose`` is False until the first fix of a match and after every
+    kick-off (the referee re-places robots, so the old estimate is void).
     """
-
-    __slots__ = ("dt", "is_pws", "max_speed", "max_turn", "pose", "track")
-
-    def __init__(self, spec: RobotSpec) -> None:
-        self.is_pws = spec.drive is Drive.PWS
-        self.max_speed, self.track, self.max_turn = spec.max_speed, spec.track, spec.max_turn_rate
-        self.dt = STEP_SECONDS
-        self.pose: tuple[float, float, float] | None = None
-
-    def kickoff(self) -> None:
-        self.pose = None
-
-    def fix(self, view: View) -> None:
-        """Take a fix from the nearer goal in view (its posts are the sharper landmark).
-
-        A fix from a pixel-quantised goal is rough, so it is blended into the dead-reckoned
-        estimate (weight ``FIX_WEIGHT``) rather than replacing it; the first fix after a
-        kick-off is taken whole.
-        """
-        goal = view.goal if view.goal is not None and view.goal.complete else None
-        own = view.own_goal if view.own_goal is not None and view.own_goal.complete else None
-        if goal is not None and (own is None or distance(goal.centre) <= distance(own.centre)):
-            fix = pose_from_goal(goal, target=True)
-        elif own is not None:
-            fix = pose_from_goal(own, target=False)
-        else:
-            return
-        if not _on_the_field(fix):  # posts paired wrongly or a clipped goal: no fix
-            return
-        if self.pose is None:
-            self.pose = fix
-            return
-        x, y, h = self.pose
-        w = FIX_WEIGHT
-        self.pose = (x + w * (fix[0] - x), y + w * (fix[1] - y), wrap(h + w * wrap(fix[2] - h)))
-
-    def advance(self, action: object) -> None:
-        """Dead-reckon one step of the action just sent."""
-        if self.pose is None:
-            return
-        x, y, h = self.pose
-        if self.is_pws:
-            left, right = _MOTORS[int(action)]  # type: ignore[call-overload]
-            v = 0.5 * (left + right) * self.max_speed
-            lateral = 0.0
-            w = (right - left) * self.max_speed / self.track
-        else:
-            f, lateral, turn = action  # type: ignore[misc]
-            norm = max(1.0, math.hypot(f, lateral))
-            v, lateral = f / norm * self.max_speed, lateral / norm * self.max_speed
-            w = turn * self.max_turn
-        c, s = math.cos(h), math.sin(h)
-        dt = self.dt
-        self.pose = (x + (c * v - s * lateral) * dt, y + (s * v + c * lateral) * dt, wrap(h + w * dt))
+    goal, own = complete(p, TARGET), complete(p, OWN)
+    if goal and (not own or distance((p[TARGET], p[TARGET + 1])) <= distance((p[OWN], p[OWN + 1]))):
+        fix = pose_from_posts((p[TARGET + 2], p[TARGET + 3]), (p[TARGET + 4], p[TARGET + 5]), True)
+    elif own:
+        fix = pose_from_posts((p[OWN + 2], p[OWN + 3]), (p[OWN + 4], p[OWN + 5]), False)
+    else:
+        return
+    if not _on_the_field(fix):
+        return
+    if not r.has_pose:
+        r.x, r.y, r.heading = fix
+        r.has_pose = True
+        return
+    x, y, h = r.x, r.y, r.heading
+    w = FIX_WEIGHT
+    r.x, r.y, r.heading = x + w * (fix[0] - x), y + w * (fix[1] - y), wrap(h + w * wrap(fix[2] - h))
 
 
-def kickoff_in(info: dict) -> bool:
+@njit(cache=True)
+def _dead_reckon(r, v, lateral, w):
+    x, y, h = r.x, r.y, r.heading
+    c, s = math.cos(h), math.sin(h)
+    dt = STEP_SECONDS
+    r.x, r.y, r.heading = x + (c * v - s * lateral) * dt, y + (s * v + c * lateral) * dt, wrap(h + w * dt)
+
+
+@njit(cache=True)
+def advance_pws(r, primitive):
+    """Dead-reckon one step of the PWS primitive just sent."""
+    if r.has_pose:
+        left, right = _MOTORS[primitive, 0], _MOTORS[primitive, 1]
+        _dead_reckon(r, 0.5 * (left + right) * r.max_speed, 0.0, (right - left) * r.max_speed / r.track)
+
+
+@njit(cache=True)
+def advance_holonomic(r, f, lateral, turn):
+    """Dead-reckon one step of the holonomic command just sent."""
+    if r.has_pose:
+        norm = hypot(f, lateral)
+        if not norm > 1.0:  # max(1.0, norm)
+            norm = 1.0
+        _dead_reckon(r, f / norm * r.max_speed, lateral / norm * r.max_speed, turn * r.max_turn)
+
+
+def kickoff_in(info: Mapping[str, Any]) -> bool:
     """True if this step's events include a kick-off (robots were re-placed)."""
     return any(getattr(e, "kind", None) == "kickoff" for e in info.get("events", ()))
 
 
-class SearchMemory:
-    """Which way the ball went out of view, so a search turns that way first (the
-    paper's ball-lost-into-left/right states do the same for the learned attackers)."""
-
-    __slots__ = ("side",)
-
-    def __init__(self) -> None:
-        self.side = 1.0
-
-    def update(self, ball: Point | None) -> None:
-        if ball is not None:
-            self.side = 1.0 if ball[1] >= 0 else -1.0
-
-
-# --- eyes: observations -> views -----------------------------------------------------------
+# --- eyes: observations -> points ----------------------------------------------------------
 
 
 @dataclass(frozen=True)
@@ -315,6 +517,10 @@ class TruthEyes(Eyes):
 
     def __init__(self, cameras: Sequence[CameraModel]) -> None:
         self.cameras = tuple(cameras)
+        self._out = np.zeros((len(self.cameras), POINTS))
+
+    def points(self, observations: Sequence[Any]) -> np.ndarray:
+        return points_of(self.see_all(observations), self._out)
 
     def see_all(self, observations: Sequence[Any]) -> list[View]:
         out = []
@@ -335,13 +541,13 @@ class TruthEyes(Eyes):
     def see(self, observation: object) -> View:
         o = observation.tolist()  # type: ignore[attr-defined]
         pose = (o[0], o[1], math.atan2(o[3], o[2]))
-        view = View()
         ball = to_robot(pose, (o[7], o[8]))
-        view.ball = ball if self._visible(ball) else None
-        view.goal = self._goal(pose, HALF_LENGTH, HALF_GOAL)
-        view.own_goal = self._goal(pose, -HALF_LENGTH, HALF_GOAL)
-        view.robot = self._nearest(pose, o, 11, 9)
-        return view
+        return View(
+            ball if self._visible(ball) else None,
+            self._goal(pose, HALF_LENGTH, HALF_GOAL),
+            self._goal(pose, -HALF_LENGTH, HALF_GOAL),
+            self._nearest(pose, o, 11, 9),
+        )
 
     def _nearest(self, pose: tuple[float, float, float], o: list[float], start: int, n: int) -> Point | None:
         best, best_d = None, math.inf
@@ -353,101 +559,206 @@ class TruthEyes(Eyes):
         return best
 
 
-class Brain:
-    """One robot's controller inside a scripted team.
+def has_mirror(spec: RobotSpec) -> bool:
+    """True for a robot that looks through the omnidirectional mirror: every goalie does,
+    attackers carry the wide lens (the rule of :class:`robocup97.vision.sight.Sight`)."""
+    return spec.role is Role.GOALIE
 
-    Subclasses implement :meth:`decide` (view -> action) and keep their per-match state
-    in :meth:`reset`; :meth:`step` (called by :class:`BrainTeam`) handles what every
-    brain shares: kick-offs, holding the last action between decisions, odometry.
+
+def eyes_for(mode: str, robots: Sequence[RobotSpec], goals: Sequence[Collection[int]] | None = None) -> Eyes:
+    """The eyes that read observation mode ``mode`` for a team of these robots; ``goals[k]``
+    (``blobs`` only): the goal columns robot k's brain reads (default both)."""
+    if mode == "truth":
+        return TruthEyes([OMNIDIRECTIONAL if has_mirror(s) else WIDE_LENS for s in robots])
+    if mode == "blobs":
+        from robocup97_teams._eyes import BlobEyes
+
+        return BlobEyes([has_mirror(s) for s in robots], [s.camera_height for s in robots], goals=goals)
+    raise ValueError(f"scripted teams read the 'truth' or 'blobs' modes, not {mode!r}")
+
+
+# --- brains ---------------------------------------------------------------------------------
+
+#: Record fields every brain has: which brain it is, whether it holds a decided action,
+#: the kick-off flag :meth:`BrainTeam.act` raises, whether it keeps a pose by odometry,
+#: and that pose (in the attacking frame) with the body numbers dead reckoning needs.
+BRAIN_FIELDS: tuple[tuple[str, Any], ...] = (
+    ("kind", np.int64),
+    ("has_last", np.bool_),
+    ("kickoff", np.bool_),
+    ("odometry", np.bool_),
+    ("has_pose", np.bool_),
+    ("x", np.float64),
+    ("y", np.float64),
+    ("heading", np.float64),
+    ("max_speed", np.float64),
+    ("track", np.float64),
+    ("max_turn", np.float64),
+)
+
+
+class Brain:
+    """One robot's controller inside a scripted team: its settings, in Python, and its
+    record (a row of the team's brain rows), which the team's compiled kernel reads.
+
+    Subclasses name the record fields they need (:attr:`fields`: settings and memory),
+    say which compiled decision they are (:attr:`kind`, dispatched on by the team's
+    kernel) and write their settings and fresh memory in :meth:`reset`. A brain with a
+    :attr:`body` keeps a pose by odometry (:func:`fix_pose`, :func:`advance_pws`).
     """
 
-    #: Set by subclasses that keep a pose estimate.
-    odometry: Odometry | None = None
+    kind: ClassVar[int] = -1
+    fields: ClassVar[tuple[tuple[str, Any], ...]] = ()
+    #: The goals (points columns) the brain reads, odometry included: the eyes work out
+    #: only these (a wide-lens goal's mouth is most of their cost) and report others unseen.
+    goals: ClassVar[tuple[int, ...]] = (TARGET, OWN)
+    #: The robot body, for a brain that dead-reckons its pose; None for one that does not.
+    body: RobotSpec | None = None
 
-    def __init__(self) -> None:
-        self.last: object = None
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        """Start a match: settings and fresh memory into ``row`` (zeroed before)."""
+        row["kind"] = self.kind
+        if self.body is not None:
+            row["odometry"] = True
+            row["max_speed"], row["track"] = self.body.max_speed, self.body.track
+            row["max_turn"] = self.body.max_turn_rate
 
-    def reset(self, rng: object) -> None:
-        """Forget the last match. ``rng`` is a ``numpy.random.Generator`` for this robot."""
-        self.last = None
-        if self.odometry is not None:
-            self.odometry.kickoff()
 
-    def on_kickoff(self) -> None:
-        """The referee re-placed everybody: forget where things were."""
-        if self.odometry is not None:
-            self.odometry.kickoff()
-
-    def decide(self, view: View, info: dict) -> object:
-        raise NotImplementedError
-
-    def step(self, view: View | None, info: dict) -> object:
-        """This frame's action; ``view`` is None on frames the team does not think on."""
-        if info.get("events") and kickoff_in(info):
-            self.on_kickoff()
-        if view is not None or self.last is None:
-            view = view or View()
-            if self.odometry is not None:
-                self.odometry.fix(view)
-            self.last = self.decide(view, info)
-        if self.odometry is not None:
-            self.odometry.advance(self.last)
-        return self.last
+def brain_dtype(brains: Sequence[Brain]) -> np.dtype:
+    """The record type of a team's brain rows: :data:`BRAIN_FIELDS` and every brain's fields."""
+    fields: dict[str, Any] = {}
+    for name, kind, *shape in BRAIN_FIELDS + tuple(f for b in brains for f in b.fields):
+        if fields.setdefault(name, (kind, *shape)) != (kind, *shape):
+            raise ValueError(f"brain record field {name!r} declared with two types")
+    return np.dtype([(name, *spec) for name, spec in fields.items()], align=True)
 
 
 class BrainTeam(Team):
-    """A team of five :class:`Brain` s. ``think_every`` (a strength setting, >= 1): a
-    robot decides on every ``think_every``-th frame and holds its action in between,
-    like a slower on-board computer."""
+    """A team of five :class:`Brain` s run by one compiled call a step (:attr:`kernel`).
+
+    ``think_every`` (a strength setting, >= 1): a robot decides on every
+    ``think_every``-th frame and holds its action in between, like a slower on-board
+    computer.
+
+    Subclasses give :meth:`make_brains` and :attr:`kernel`, a compiled function (set as
+    ``kernel = staticmethod(_think)``) ``kernel(points, rows, think, actions)`` which for
+    each robot ``k``
+
+    1. on ``rows[k].kickoff`` (raised by :meth:`act` when the robot's info reports one)
+       forgets where things were (at least the pose: ``has_pose = False``),
+    2. when ``think`` (or before its first decision) takes an odometry fix, decides
+       from ``points[k]`` and writes the action to ``actions[k]`` (``has_last = True``),
+    3. dead-reckons the action held,
+
+    and returns ``(refill, sent)``: True when a brain needs :meth:`refill` (more random
+    draws), and the five actions as Python will send them (:func:`pws_actions`,
+    :func:`holonomic_actions`: boxing a tuple costs less than converting the array).
+    """
 
     #: The observation mode every robot of the team uses (``"blobs"``; ``"truth"`` to develop).
     observation = "blobs"
+    #: True for holonomic robots (actions are 3-tuples), False for PWS (primitive ids).
+    holonomic: ClassVar[bool] = False
+    kernel: ClassVar[Any] = None
 
     def __init__(self, think_every: int = 1) -> None:
         if not isinstance(think_every, int) or think_every < 1:
             raise ValueError(f"{type(self).__name__}: think_every must be an int >= 1, got {think_every!r}")
         self.think_every = think_every
         self.brains: list[Brain] = self.make_brains()
-        self.eyes = eyes_for(self.observation, self.lineup().robots)
-        self._frame = 0
+        n = len(self.brains)
+        self.eyes = eyes_for(self.observation, self.lineup().robots, [b.goals for b in self.brains])
+        self.rows = np.zeros(n, dtype=brain_dtype(self.brains))
+        self._actions = np.zeros((n, 3)) if self.holonomic else np.zeros(n, dtype=np.int64)
+        #: The points of a frame the team does not think on: nothing seen.
+        self._blind = np.full((n, POINTS), np.nan)
+        # Compile (or load from numba's cache) now, not inside the first timed act().
+        self.reset(0)
+        self.kernel(self._blind, self.rows, True, self._actions)
+        self.reset(0)
 
     def make_brains(self) -> list[Brain]:
         raise NotImplementedError
 
     def reset(self, seed: int) -> None:
         self._frame = 0
-        for brain, rng in zip(self.brains, np.random.default_rng(seed).spawn(len(self.brains)), strict=True):
-            brain.reset(rng)
+        self.rows[:] = np.zeros(1, dtype=self.rows.dtype)
+        self._actions[:] = 0
+        for k, (brain, rng) in enumerate(
+            zip(self.brains, np.random.default_rng(seed).spawn(len(self.brains)), strict=True)
+        ):
+            brain.reset(self.rows[k], rng)
+
+    def refill(self) -> None:
+        """Top up what the brains consume (only brains that draw random numbers need it)."""
 
     def act(self, observations: Sequence[Any], infos: Sequence[Mapping[str, Any]]) -> list[Any]:
         think = self._frame % self.think_every == 0
         self._frame += 1
-        views = self.eyes.see_all(observations) if think else (None,) * len(self.brains)
-        return [b.step(v, i) for b, v, i in zip(self.brains, views, infos, strict=True)]
+        for k, info in enumerate(infos):
+            if info.get("events") and kickoff_in(info):
+                self.rows["kickoff"][k] = True
+        points = self.eyes.points(observations) if think else self._blind
+        refill, sent = self.kernel(points, self.rows, think, self._actions)
+        if refill:
+            self.refill()
+        return list(sent)
 
 
 # --- shared robot skills -------------------------------------------------------------------
 
 
+@njit(cache=True)
+def pws_actions(actions):
+    """A team's five primitive ids (``actions``, shape (5,)) as a tuple."""
+    return actions[0], actions[1], actions[2], actions[3], actions[4]
+
+
+@njit(cache=True)
+def holonomic_actions(actions):
+    """A team's five holonomic commands (``actions``, shape (5, 3)) as a tuple of 3-tuples."""
+    a = actions
+    return (
+        (a[0, 0], a[0, 1], a[0, 2]),
+        (a[1, 0], a[1, 1], a[1, 2]),
+        (a[2, 0], a[2, 1], a[2, 2]),
+        (a[3, 0], a[3, 1], a[3, 2]),
+        (a[4, 0], a[4, 1], a[4, 2]),
+    )
+
+
+#: :attr:`Brain.kind` of the shared brains (each team module numbers its own after these).
+STRIKER, KEEPER = 1, 2
+
+
 class Striker(Brain):
     """A PWS forward: drive behind the ball and push it at the goal when the goal is in
-    view, else straight at the ball; with no ball in view, spin the way it was lost."""
+    view, else straight at the ball; with no ball in view, spin the way it was lost
+    (the paper's ball-lost-into-left/right states do the same for the learned attackers)."""
+
+    kind = STRIKER
+    goals = (TARGET,)
+    fields = (("aim_cone", np.float64), ("offset", np.float64), ("line_up", np.float64), ("side", np.float64))
 
     def __init__(self, aim_cone: float = 0.35, offset: float = 0.35, line_up: float = 0.35) -> None:
-        super().__init__()
         self.aim_cone, self.offset, self.line_up = aim_cone, offset, line_up
-        self.memory = SearchMemory()
 
-    def reset(self, rng: object) -> None:
-        super().reset(rng)
-        self.memory = SearchMemory()
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        row["aim_cone"], row["offset"], row["line_up"] = self.aim_cone, self.offset, self.line_up
+        row["side"] = 1.0  # which way the ball went out of view: search left first
 
-    def decide(self, view: View, info: dict) -> int:
-        self.memory.update(view.ball)
-        target = attack_point(view, self.offset, self.line_up)
-        if target is None:
-            return pws_primitive(0.0, self.memory.side)
-        return pws_primitive(*steer_pws(target, self.aim_cone))
+
+@njit(cache=True)
+def striker(r, p):
+    """:class:`Striker` ``r``'s primitive for points row ``p``."""
+    if seen(p, BALL_X):
+        r.side = 1.0 if p[BALL_X + 1] >= 0 else -1.0
+    target = attack_point(p, r.offset, r.line_up)
+    if target[0] != target[0]:
+        return pws_primitive(0.0, r.side)
+    forward, turn = steer_pws(target, r.aim_cone)
+    return pws_primitive(forward, turn)
 
 
 @dataclass(frozen=True)
@@ -474,62 +785,50 @@ class HolonomicKeeper(Brain):
     """A keeper on an omnidirectional drive: it faces the field and strafes along a line
     ``line_offset`` in front of its goal, following the ball's lateral position (or the
     predicted crossing point of a ball coming at the goal), and drives at a ball that
-    comes within ``clear_radius``. Its pose comes from :class:`Odometry` with goal fixes;
+    comes within ``clear_radius``. Its pose comes from odometry with goal fixes;
     without one it turns on the spot to find a goal."""
 
+    kind = KEEPER
+    fields = (
+        *((name, np.float64) for name in KeeperSettings.__dataclass_fields__),
+        ("has_last_ball", np.bool_),
+        ("last_bx", np.float64),
+        ("last_by", np.float64),
+    )
+
     def __init__(self, spec: RobotSpec, settings: KeeperSettings = KEEPER_SETTINGS) -> None:
-        super().__init__()
-        self.settings = settings
-        self.odometry = Odometry(spec)
-        self.last_ball: tuple[float, float] | None = None
+        self.body, self.settings = spec, settings
 
-    def reset(self, rng: object) -> None:
-        super().reset(rng)
-        self.last_ball = None
-
-    def decide(self, view: View, info: dict) -> tuple[float, float, float]:
-        k, pose = self.settings, self.odometry.pose
-        if pose is None:
-            return holonomic(0.0, 0.0, 1.0)
-        x, _, h = pose
-        line_x = -HALF_LENGTH + k.line_offset
-        target_y = 0.0
-        if view.ball is not None:
-            bx, by = to_world(pose, view.ball)
-            if distance(view.ball) < k.clear_radius and bx > x - 0.1:
-                return holonomic(*_toward(view.ball, k.speed), clip(2.0 * bearing(view.ball)))
-            target_y = k.follow * by
-            if self.last_ball is not None:
-                vx, vy = (bx - self.last_ball[0]) / STEP_SECONDS, (by - self.last_ball[1]) / STEP_SECONDS
-                if vx < -k.predict_speed and bx > line_x:
-                    target_y = by + vy * (line_x - bx) / vx
-            self.last_ball = (bx, by)
-        else:
-            self.last_ball = None
-        target_y = clip(target_y, -HALF_GOAL, HALF_GOAL)
-        ex, ey = to_robot(pose, (line_x, target_y))
-        forward, leftward = clip(k.gain * ex, -k.speed, k.speed), clip(k.gain * ey, -k.speed, k.speed)
-        return holonomic(forward, leftward, clip(-2.0 * h))
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        for name in KeeperSettings.__dataclass_fields__:
+            row[name] = getattr(self.settings, name)
 
 
-def _toward(p: Point, speed: float) -> tuple[float, float]:
-    """A holonomic (forward, leftward) at ``speed`` towards a robot-frame point."""
-    d = distance(p) or 1.0
-    return p[0] / d * speed, p[1] / d * speed
-
-
-def has_mirror(spec: RobotSpec) -> bool:
-    """True for a robot that looks through the omnidirectional mirror: every goalie does,
-    attackers carry the wide lens (the rule of :class:`robocup97.vision.sight.Sight`)."""
-    return spec.role is Role.GOALIE
-
-
-def eyes_for(mode: str, robots: Sequence[RobotSpec]) -> Eyes:
-    """The eyes that read observation mode ``mode`` for a team of these robots."""
-    if mode == "truth":
-        return TruthEyes([OMNIDIRECTIONAL if has_mirror(s) else WIDE_LENS for s in robots])
-    if mode == "blobs":
-        from robocup97_teams._eyes import BlobEyes
-
-        return BlobEyes([has_mirror(s) for s in robots], [s.camera_height for s in robots])
-    raise ValueError(f"scripted teams read the 'truth' or 'blobs' modes, not {mode!r}")
+@njit(cache=True)
+def holonomic_keeper(r, p):
+    """:class:`HolonomicKeeper` ``r``'s command for points row ``p``."""
+    if not r.has_pose:
+        return holonomic(0.0, 0.0, 1.0)
+    pose = (r.x, r.y, r.heading)
+    x, h = r.x, r.heading
+    line_x = -HALF_LENGTH + r.line_offset
+    target_y = 0.0
+    if seen(p, BALL_X):
+        ball = (p[BALL_X], p[BALL_X + 1])
+        bx, by = to_world(pose, ball)
+        if distance(ball) < r.clear_radius and bx > x - 0.1:
+            forward, leftward = toward(ball, r.speed)
+            return holonomic(forward, leftward, clip(2.0 * bearing(ball)))
+        target_y = r.follow * by
+        if r.has_last_ball:
+            vx, vy = (bx - r.last_bx) / STEP_SECONDS, (by - r.last_by) / STEP_SECONDS
+            if vx < -r.predict_speed and bx > line_x:
+                target_y = by + vy * (line_x - bx) / vx
+        r.has_last_ball, r.last_bx, r.last_by = True, bx, by
+    else:
+        r.has_last_ball = False
+    target_y = clip(target_y, -HALF_GOAL, HALF_GOAL)
+    ex, ey = to_robot(pose, (line_x, target_y))
+    forward, leftward = clip(r.gain * ex, -r.speed, r.speed), clip(r.gain * ey, -r.speed, r.speed)
+    return holonomic(forward, leftward, clip(-2.0 * h))

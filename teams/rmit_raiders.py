@@ -17,21 +17,31 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
+from numba import njit
 from robocup97_teams._skills import (
+    BALL_X,
     Brain,
     BrainTeam,
     HolonomicKeeper,
     KeeperSettings,
-    View,
+    advance_holonomic,
     bearing,
     check_setting,
     clip,
     distance,
+    fix_pose,
+    guard_jit_cache,
     holonomic,
+    holonomic_actions,
+    holonomic_keeper,
+    seen,
 )
 
 from robocup97.field import ATTACKER, STEP_SECONDS, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
+
+guard_jit_cache(__file__)
 
 #: An omnidirectional-drive robot with an on-board camera (body numbers as the attacker's, L).
 OMNI_ROBOT = dataclasses.replace(ATTACKER, drive=Drive.HOLONOMIC, vision=VisionLink.ONBOARD)
@@ -39,48 +49,101 @@ OMNI_KEEPER = dataclasses.replace(OMNI_ROBOT, role=Role.GOALIE)
 #: The keeper follows the ball less and never predicts a shot (a simpler keeper than UTTORI's).
 RMIT_KEEPER = KeeperSettings(follow=0.5, predict_speed=math.inf, speed=0.7)
 
+SWARMER = 5
+#: A swarmer draws its random numbers in blocks of this many (one numpy call per block);
+#: its record holds two blocks, and the team tops them up between steps.
+BLOCK = 1024
+
 
 class Swarmer(Brain):
     """Straight at the ball, turning to keep it in view; spin when it is lost. With
     ``confusion`` episodes per minute it wanders off in a random direction for
     ``confusion_seconds``."""
 
+    kind = SWARMER
+    goals = ()  # it never looks at a goal
+    fields = (
+        ("speed", np.float64),
+        ("p_confused", np.float64),
+        ("confused_steps", np.int64),
+        ("confused", np.int64),
+        ("wander_f", np.float64),
+        ("wander_l", np.float64),
+        ("wander_t", np.float64),
+        ("next", np.int64),
+        ("draws", np.float64, (2 * BLOCK,)),
+    )
+
     def __init__(self, speed: float, confusion: float, confusion_seconds: float) -> None:
-        super().__init__()
         self.speed = speed
         self.p_confused = confusion / 60.0 * STEP_SECONDS
         self.confused_steps = max(1, round(confusion_seconds / STEP_SECONDS))
-        self.rng = None
-        self.confused, self.wander = 0, (0.0, 0.0, 0.0)
-        self._draws, self._next = None, 0
+        self.rng: np.random.Generator | None = None
 
-    def reset(self, rng: object) -> None:
-        super().reset(rng)
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        row["speed"], row["p_confused"] = self.speed, self.p_confused
+        row["confused_steps"] = self.confused_steps
         self.rng = rng
-        self.confused, self.wander = 0, (0.0, 0.0, 0.0)
-        self._draws, self._next = None, 0
+        row["draws"] = rng.random(2 * BLOCK)
 
-    def _uniform(self) -> float:
-        # Draw in blocks: one numpy call per 1024 frames instead of one per frame.
-        if self._draws is None or self._next >= len(self._draws):
-            self._draws, self._next = self.rng.random(1024).tolist(), 0
-        self._next += 1
-        return self._draws[self._next - 1]
+    def refill(self, row: np.void) -> None:
+        """A used block out, the next one in (the draws stay the generator's stream, in order)."""
+        if row["next"] >= BLOCK:
+            draws = row["draws"]
+            draws[:BLOCK] = draws[BLOCK:]
+            draws[BLOCK:] = self.rng.random(BLOCK)
+            row["next"] -= BLOCK
 
-    def decide(self, view: View, info: dict) -> tuple[float, float, float]:
-        if self.confused > 0:
-            self.confused -= 1
-            return self.wander
-        if self._uniform() < self.p_confused:
-            angle = 2.0 * math.pi * self._uniform()
-            self.confused = self.confused_steps
-            self.wander = holonomic(math.cos(angle) * self.speed, math.sin(angle) * self.speed, 0.0)
-            return self.wander
-        ball = view.ball
-        if ball is None:
-            return holonomic(0.0, 0.0, 0.8)
-        d = distance(ball) or 1.0
-        return holonomic(ball[0] / d * self.speed, ball[1] / d * self.speed, clip(2.0 * bearing(ball)))
+
+@njit(cache=True)
+def _uniform(r):
+    r.next += 1
+    return r.draws[r.next - 1]
+
+
+@njit(cache=True)
+def swarmer(r, p):
+    """:class:`Swarmer` ``r``'s command for points row ``p`` (at most two draws a step)."""
+    if r.confused > 0:
+        r.confused -= 1
+        return r.wander_f, r.wander_l, r.wander_t
+    if _uniform(r) < r.p_confused:
+        angle = 2.0 * math.pi * _uniform(r)
+        r.confused = r.confused_steps
+        wander = holonomic(math.cos(angle) * r.speed, math.sin(angle) * r.speed, 0.0)
+        r.wander_f, r.wander_l, r.wander_t = wander
+        return wander
+    if not seen(p, BALL_X):
+        return holonomic(0.0, 0.0, 0.8)
+    ball = (p[BALL_X], p[BALL_X + 1])
+    d = distance(ball)
+    if d == 0.0:
+        d = 1.0
+    return holonomic(ball[0] / d * r.speed, ball[1] / d * r.speed, clip(2.0 * bearing(ball)))
+
+
+@njit(cache=True)
+def _think(points, rows, think, actions):
+    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`); True when a
+    swarmer has used up a block of draws."""
+    refill = False
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        if r.kickoff:
+            r.kickoff = False
+            r.has_pose = False
+        if think or not r.has_last:
+            p = points[k]
+            if r.odometry:
+                fix_pose(r, p)
+            f, lateral, turn = swarmer(r, p) if r.kind == SWARMER else holonomic_keeper(r, p)
+            actions[k, 0], actions[k, 1], actions[k, 2] = f, lateral, turn
+            r.has_last = True
+            refill |= r.next >= BLOCK
+        if r.odometry:
+            advance_holonomic(r, actions[k, 0], actions[k, 1], actions[k, 2])
+    return refill, holonomic_actions(actions)
 
 
 class RmitRaiders(BrainTeam):
@@ -93,6 +156,8 @@ class RmitRaiders(BrainTeam):
 
     name = "RMIT Raiders"
     colours = ((0, 51, 153), (230, 0, 0))
+    holonomic = True
+    kernel = staticmethod(_think)
 
     def __init__(
         self,
@@ -121,3 +186,8 @@ class RmitRaiders(BrainTeam):
             HolonomicKeeper(OMNI_KEEPER, self.keeper),
             *(Swarmer(self.speed, self.confusion, self.confusion_seconds) for _ in range(4)),
         ]
+
+    def refill(self) -> None:
+        for brain, row in zip(self.brains, self.rows, strict=True):
+            if isinstance(brain, Swarmer):
+                brain.refill(row)

@@ -14,18 +14,26 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
+from numba import njit
 from robocup97_teams._skills import (
+    BALL_X,
+    ROBOT_X,
     Brain,
     BrainTeam,
-    View,
     check_setting,
+    guard_jit_cache,
+    pws_actions,
     pws_primitive,
+    seen,
     steer_pws,
 )
 
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
+
+guard_jit_cache(__file__)
 
 ROBOT = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
@@ -39,22 +47,45 @@ class Reflexes(Brain):
     3. otherwise -> spin on the spot (always the same way).
     """
 
+    kind = 4
+    goals = ()  # it never looks at a goal
+    fields = (("reach2", np.float64), ("aim_cone", np.float64), ("bump", np.float64))
+
     def __init__(self, reach: float, aim_cone: float, bump: float = 0.45) -> None:
-        super().__init__()
         self.reach2, self.aim_cone, self.bump = reach * reach, aim_cone, bump
 
-    def decide(self, view: View, info: dict) -> int:
-        ball = view.ball
-        if ball is not None and ball[0] * ball[0] + ball[1] * ball[1] < self.reach2:
-            return pws_primitive(*steer_pws(ball, self.aim_cone))
-        other = view.robot
-        if other is not None and 0 < other[0] < self.bump and abs(other[1]) < 0.6 * other[0]:
-            return pws_primitive(-1.0, 0.5)
-        if ball is not None:  # seen but beyond reach (the goalkeeper): face it
-            return (
-                pws_primitive(0.0, 1.0 if ball[1] > 0 else -1.0) if abs(ball[1]) > 0.3 * ball[0] else PWS_STOP
-            )
-        return pws_primitive(0.0, -1.0)
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        row["reach2"], row["aim_cone"], row["bump"] = self.reach2, self.aim_cone, self.bump
+
+
+@njit(cache=True)
+def reflexes(r, p):
+    """:class:`Reflexes` ``r``'s primitive for points row ``p``."""
+    ball = seen(p, BALL_X)
+    bx, by = p[BALL_X], p[BALL_X + 1]
+    if ball and bx * bx + by * by < r.reach2:
+        forward, turn = steer_pws((bx, by), r.aim_cone)
+        return pws_primitive(forward, turn)
+    ox, oy = p[ROBOT_X], p[ROBOT_X + 1]
+    if seen(p, ROBOT_X) and 0 < ox < r.bump and abs(oy) < 0.6 * ox:
+        return pws_primitive(-1.0, 0.5)
+    if ball:  # seen but beyond reach (the goalkeeper): face it
+        return pws_primitive(0.0, 1.0 if by > 0 else -1.0) if abs(by) > 0.3 * bx else PWS_STOP
+    return pws_primitive(0.0, -1.0)
+
+
+@njit(cache=True)
+def _think(points, rows, think, actions):
+    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`): reflexes have no
+    memory, so a kick-off changes nothing."""
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        r.kickoff = False
+        if think or not r.has_last:
+            actions[k] = reflexes(r, points[k])
+            r.has_last = True
+    return False, pws_actions(actions)
 
 
 class SpiritOfBolivia(BrainTeam):
@@ -65,6 +96,7 @@ class SpiritOfBolivia(BrainTeam):
 
     name = "The Spirit of Bolivia"
     colours = ((0, 122, 51), (255, 215, 0))
+    kernel = staticmethod(_think)
 
     def __init__(self, keeper_reach: float = 1.0, aim_cone: float = 0.5, think_every: int = 1) -> None:
         check_setting(self.name, "keeper_reach", keeper_reach, 0.0, 10.0)

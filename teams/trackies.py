@@ -23,16 +23,25 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 from robocup97_teams._skills import (
+    BALL_X,
     HALF_GOAL,
     HALF_LENGTH,
+    OWN,
+    POINTS,
     Brain,
-    Odometry,
-    View,
+    advance_pws,
+    brain_dtype,
     clip,
+    complete,
     eyes_for,
+    fix_pose,
+    guard_jit_cache,
+    hypot,
     kickoff_in,
     pws_primitive,
+    seen,
     steer_pws,
     to_robot,
     to_world,
@@ -54,6 +63,8 @@ from robocup97.vision.states import (
     RIGHT,
 )
 from robocup97.world.drive import PWS_STOP
+
+guard_jit_cache(__file__)
 
 
 @dataclass(frozen=True)
@@ -86,6 +97,9 @@ class GoalieRules:
 
 
 GOALIE_RULES = GoalieRules()
+#: Aim cones of a clearance and of the drive back to the line.
+CLEAR_CONE, RETURN_CONE = math.radians(25.0), math.radians(30.0)
+_COUNTS = ("clear_steps", "blind_hold")
 
 
 class RuleGoalie(Brain):
@@ -110,98 +124,142 @@ class RuleGoalie(Brain):
        at the goal faster than ``shot_speed`` it goes to where the ball will cross the
        line instead. Either target is kept within the goal mouth. It steers back onto
        the line as it moves and stops within ``deadband`` of the target.
+
+    The rules are compiled (:func:`rule_goalie`); its record lives in :attr:`rows`.
     """
 
+    kind = 7
+    fields = (
+        *((name, np.int64 if name in _COUNTS else np.float64) for name in GoalieRules.__dataclass_fields__),
+        ("has_last_ball", np.bool_),
+        ("last_bx", np.float64),
+        ("last_by", np.float64),
+        ("vx", np.float64),
+        ("vy", np.float64),
+        ("clearing", np.int64),
+        ("blind", np.int64),
+        ("last_action", np.int64),
+    )
+
     def __init__(self, rules: GoalieRules = GOALIE_RULES) -> None:
-        super().__init__()
         self.rules = rules
         # A single fix from a goal seen at a steep angle can be off by metres (measured:
         # it drove a goalie into the side wall), so the pose is odometry with blended fixes.
-        self.odometry = Odometry(GOALIE)
-        self.reset(None)
+        self.body = GOALIE
+        self.rows = np.zeros(1, dtype=brain_dtype([self]))
+        self.restart()
+        _goalie_step(np.full((1, POINTS), np.nan), self.rows)  # compile now, not in a timed act()
+        self.restart()
 
-    def reset(self, rng: object) -> None:
-        super().reset(rng)
-        self.last_ball: tuple[float, float] | None = None
-        self.velocity = (0.0, 0.0)
-        self.clearing = 0
-        self.blind = 0
-        self.last_action = PWS_STOP
+    def restart(self) -> None:
+        """Start a match: its settings and fresh memory in :attr:`rows`."""
+        self.rows[:] = np.zeros(1, dtype=self.rows.dtype)
+        self.reset(self.rows[0], None)
 
-    def decide(self, view: View, info: dict) -> int:
-        action = self._decide(view)
-        self.last_action = action
-        return action
+    def reset(self, row: np.void, rng: object) -> None:
+        super().reset(row, rng)
+        for name in GoalieRules.__dataclass_fields__:
+            row[name] = getattr(self.rules, name)
+        row["last_action"] = PWS_STOP
 
-    def _decide(self, view: View) -> int:
-        r = self.rules
-        if view.own_goal is None or not view.own_goal.complete:
-            self.blind += 1
-            return self.last_action if self.blind <= r.blind_hold else PWS_STOP
-        self.blind = 0
-        pose = self.odometry.pose
-        if pose is None:
-            return PWS_STOP
-        x, y, heading = pose
-        ball = None if view.ball is None else to_world(pose, view.ball)
-        self._track(ball)
-        line_x = -HALF_LENGTH + r.line_offset
-        if ball is not None:
-            speed = math.hypot(*self.velocity)
-            near = math.hypot(ball[0] - x, ball[1] - y) < r.clear_radius
-            if self.clearing == 0 and speed < r.stopped_speed and near and ball[0] > -HALF_LENGTH:
-                self.clearing = r.clear_steps
-            if self.clearing > 0:
-                self.clearing -= 1
-                if ball[0] > -HALF_LENGTH + r.clear_distance:
-                    self.clearing = 0
-                else:
-                    forward, turn = steer_pws(to_robot(pose, ball), math.radians(25.0))
-                    return pws_primitive(forward, turn)
-        else:
-            self.clearing = 0
-        # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
-        home_y = clip(y, -HALF_GOAL, HALF_GOAL)
-        if abs(x - line_x) > r.return_distance or abs(y - home_y) > r.return_distance:
-            return pws_primitive(*steer_pws(to_robot(pose, (line_x, home_y)), math.radians(30.0)))
-        # Along the line with the plate (left flank) to the field: heading -90 degrees.
-        error = wrap(heading + math.pi / 2.0)
-        if abs(error) > r.realign:
-            return pws_primitive(0.0, -1.0 if error > 0 else 1.0)
-        target_y = self._target_y(ball, line_x)
-        dy = target_y - y
-        # Facing -y, driving forward moves towards -y.
-        forward = 0.0 if abs(dy) < r.deadband else -1.0 if dy > 0 else 1.0
-        # Steer back onto the line: facing -y, turning left (CCW) heads towards +x.
-        wanted = -math.pi / 2.0 + clip(r.line_gain * (line_x - x), -0.6, 0.6) * (forward or 1.0)
-        turn = clip(2.0 * wrap(wanted - heading))
-        if forward == 0.0:
-            turn = 0.0 if abs(error) < r.realign / 2 else turn
-        return pws_primitive(forward, turn * 0.6)
+    def step(self, points: np.ndarray, info: dict) -> int:
+        """This frame's primitive, from the goalie's points row (``points[0]``)."""
+        if info.get("events") and kickoff_in(info):
+            self.rows["kickoff"][0] = True
+        return _goalie_step(points, self.rows)
 
-    def _track(self, ball: tuple[float, float] | None) -> None:
-        a = self.rules.velocity_smoothing
-        if ball is not None and self.last_ball is not None:
-            vx = (ball[0] - self.last_ball[0]) * 30.0
-            vy = (ball[1] - self.last_ball[1]) * 30.0
-            self.velocity = (a * vx + (1 - a) * self.velocity[0], a * vy + (1 - a) * self.velocity[1])
-        elif ball is None:
-            self.velocity = (0.0, 0.0)
-        self.last_ball = ball
 
-    def _target_y(self, ball: tuple[float, float] | None, line_x: float) -> float:
-        if ball is None:
-            return 0.0
-        bx, by = ball
-        vx, vy = self.velocity
-        if vx < -self.rules.shot_speed and bx > line_x:
-            target = by + vy * (line_x - bx) / vx
-        elif bx > line_x + 1e-6:
-            # On the segment from the goal centre to the ball, where it crosses the line.
-            target = by * (line_x + HALF_LENGTH) / (bx + HALF_LENGTH)
-        else:
-            target = by
-        return clip(target, -HALF_GOAL, HALF_GOAL)
+@njit(cache=True)
+def _goalie_step(points, rows):
+    r, p = rows[0], points[0]
+    if r.kickoff:  # the referee re-placed everybody: the pose is void
+        r.kickoff = False
+        r.has_pose = False
+    fix_pose(r, p)
+    action = rule_goalie(r, p)
+    r.last_action = action
+    advance_pws(r, action)
+    return action
+
+
+@njit(cache=True)
+def rule_goalie(r, p):
+    """:class:`RuleGoalie` ``r``'s primitive for points row ``p`` (after its odometry fix)."""
+    if not complete(p, OWN):
+        r.blind += 1
+        return r.last_action if r.blind <= r.blind_hold else PWS_STOP
+    r.blind = 0
+    if not r.has_pose:
+        return PWS_STOP
+    x, y, heading = r.x, r.y, r.heading
+    pose = (x, y, heading)
+    has_ball = seen(p, BALL_X)
+    ball = to_world(pose, (p[BALL_X], p[BALL_X + 1])) if has_ball else (math.nan, math.nan)
+    _track(r, has_ball, ball)
+    line_x = -HALF_LENGTH + r.line_offset
+    if has_ball:
+        speed = hypot(r.vx, r.vy)
+        near = hypot(ball[0] - x, ball[1] - y) < r.clear_radius
+        if r.clearing == 0 and speed < r.stopped_speed and near and ball[0] > -HALF_LENGTH:
+            r.clearing = r.clear_steps
+        if r.clearing > 0:
+            r.clearing -= 1
+            if ball[0] > -HALF_LENGTH + r.clear_distance:
+                r.clearing = 0
+            else:
+                forward, turn = steer_pws(to_robot(pose, ball), CLEAR_CONE)
+                return pws_primitive(forward, turn)
+    else:
+        r.clearing = 0
+    # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
+    home_y = clip(y, -HALF_GOAL, HALF_GOAL)
+    if abs(x - line_x) > r.return_distance or abs(y - home_y) > r.return_distance:
+        forward, turn = steer_pws(to_robot(pose, (line_x, home_y)), RETURN_CONE)
+        return pws_primitive(forward, turn)
+    # Along the line with the plate (left flank) to the field: heading -90 degrees.
+    error = wrap(heading + math.pi / 2.0)
+    if abs(error) > r.realign:
+        return pws_primitive(0.0, -1.0 if error > 0 else 1.0)
+    target_y = _target_y(r, has_ball, ball, line_x)
+    dy = target_y - y
+    # Facing -y, driving forward moves towards -y.
+    forward = 0.0 if abs(dy) < r.deadband else -1.0 if dy > 0 else 1.0
+    # Steer back onto the line: facing -y, turning left (CCW) heads towards +x.
+    moving = forward if forward != 0.0 else 1.0  # (forward or 1.0)
+    wanted = -math.pi / 2.0 + clip(r.line_gain * (line_x - x), -0.6, 0.6) * moving
+    turn = clip(2.0 * wrap(wanted - heading))
+    if forward == 0.0:
+        turn = 0.0 if abs(error) < r.realign / 2 else turn
+    return pws_primitive(forward, turn * 0.6)
+
+
+@njit(cache=True)
+def _track(r, has_ball, ball):
+    """The ball-velocity estimate from successive frames (smoothed), and the last ball."""
+    a = r.velocity_smoothing
+    if has_ball and r.has_last_ball:
+        vx = (ball[0] - r.last_bx) * 30.0
+        vy = (ball[1] - r.last_by) * 30.0
+        r.vx, r.vy = a * vx + (1 - a) * r.vx, a * vy + (1 - a) * r.vy
+    elif not has_ball:
+        r.vx, r.vy = 0.0, 0.0
+    r.has_last_ball, r.last_bx, r.last_by = has_ball, ball[0], ball[1]
+
+
+@njit(cache=True)
+def _target_y(r, has_ball, ball, line_x):
+    if not has_ball:
+        return 0.0
+    bx, by = ball
+    vx, vy = r.vx, r.vy
+    if vx < -r.shot_speed and bx > line_x:
+        target = by + vy * (line_x - bx) / vx
+    elif bx > line_x + 1e-6:
+        # On the segment from the goal centre to the ball, where it crosses the line.
+        target = by * (line_x + HALF_LENGTH) / (bx + HALF_LENGTH)
+    else:
+        target = by
+    return clip(target, -HALF_GOAL, HALF_GOAL)
 
 
 #: A ``state`` observation with nothing in view (robocup97.vision.states numbering).
@@ -347,13 +405,12 @@ class Trackies(Team):
 
     def reset(self, seed: int) -> None:
         rngs = np.random.default_rng(seed).spawn(5)
-        self.goalie.reset(rngs[0])
+        self.goalie.restart()
         for attacker, rng in zip(self.attackers, rngs[1:], strict=True):
             attacker.reset(rng)
 
     def act(self, observations, infos):
-        view = self.goalie_eyes.see_all(observations[:1])[0]
-        actions = [self.goalie.step(view, infos[0])]
+        actions = [self.goalie.step(self.goalie_eyes.points(observations[:1]), infos[0])]
         for attacker, observation, info in zip(self.attackers, observations[1:], infos[1:], strict=True):
             actions.append(attacker.act(observation, info))
         return actions

@@ -19,10 +19,25 @@ import dataclasses
 import math
 from dataclasses import dataclass
 
-from robocup97_teams._skills import Brain, BrainTeam, Striker, View, check_setting, pws_primitive
+import numpy as np
+from numba import njit
+from robocup97_teams._skills import (
+    BALL_X,
+    Brain,
+    BrainTeam,
+    Striker,
+    check_setting,
+    guard_jit_cache,
+    pws_actions,
+    pws_primitive,
+    seen,
+    striker,
+)
 
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
+
+guard_jit_cache(__file__)
 
 #: A converted toy truck: PWS, camera and computer on board (body numbers as the attacker's, L).
 TRUCK = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
@@ -39,45 +54,63 @@ class GuardSettings:
     burst: int = 30
 
 
+GUARD = 3
+
+
 class Guard(Brain):
     """Goalkeeper and defender: stay home, turn to face the ball, rush a ball that comes
     within ``reach`` for ``burst`` frames, then back up the same number of frames (dead
-    reckoning by counting: the least sophisticated way home)."""
+    reckoning by counting: the least sophisticated way home). A kick-off ends a rush."""
+
+    kind = GUARD
+    goals = ()  # it never looks at a goal
+    fields = (("reach", np.float64), ("burst", np.int64), ("rushing", np.int64), ("backing", np.int64))
 
     def __init__(self, settings: GuardSettings) -> None:
-        super().__init__()
         self.settings = settings
-        self.rushing = self.backing = 0
 
-    def reset(self, rng: object) -> None:
-        super().reset(rng)
-        self.rushing = self.backing = 0
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        row["reach"], row["burst"] = self.settings.reach, self.settings.burst
 
-    def on_kickoff(self) -> None:
-        super().on_kickoff()
-        self.rushing = self.backing = 0
 
-    def decide(self, view: View, info: dict) -> int:
-        s = self.settings
-        if self.backing > 0:
-            self.backing -= 1
-            return pws_primitive(-1.0, 0.0)
-        if self.rushing > 0:
-            self.rushing -= 1
-            if self.rushing == 0:
-                self.backing = s.burst
-            if view.ball is not None:
-                return pws_primitive(1.0, 2.0 * view.ball[1] / max(view.ball[0], 0.1))
-            return pws_primitive(1.0, 0.0)
-        if view.ball is None:
-            return pws_primitive(0.0, 1.0)
-        bx, by = view.ball
-        if bx * bx + by * by < s.reach * s.reach and bx > 0:
-            self.rushing = s.burst
-            return pws_primitive(1.0, 0.0)
-        if abs(by) > 0.3 * abs(bx) or bx < 0:
-            return pws_primitive(0.0, 1.0 if by > 0 else -1.0)
-        return pws_primitive(0.0, 0.0)
+@njit(cache=True)
+def guard(r, p):
+    """:class:`Guard` ``r``'s primitive for points row ``p``."""
+    if r.backing > 0:
+        r.backing -= 1
+        return pws_primitive(-1.0, 0.0)
+    bx, by = p[BALL_X], p[BALL_X + 1]
+    if r.rushing > 0:
+        r.rushing -= 1
+        if r.rushing == 0:
+            r.backing = r.burst
+        if seen(p, BALL_X):
+            return pws_primitive(1.0, 2.0 * by / (0.1 if bx < 0.1 else bx))  # max(bx, 0.1)
+        return pws_primitive(1.0, 0.0)
+    if not seen(p, BALL_X):
+        return pws_primitive(0.0, 1.0)
+    if bx * bx + by * by < r.reach * r.reach and bx > 0:
+        r.rushing = r.burst
+        return pws_primitive(1.0, 0.0)
+    if abs(by) > 0.3 * abs(bx) or bx < 0:
+        return pws_primitive(0.0, 1.0 if by > 0 else -1.0)
+    return pws_primitive(0.0, 0.0)
+
+
+@njit(cache=True)
+def _think(points, rows, think, actions):
+    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`)."""
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        if r.kickoff:
+            r.kickoff = False
+            if r.kind == GUARD:
+                r.rushing = r.backing = 0
+        if think or not r.has_last:
+            actions[k] = guard(r, points[k]) if r.kind == GUARD else striker(r, points[k])
+            r.has_last = True
+    return False, pws_actions(actions)
 
 
 class UscDreamteam(BrainTeam):
@@ -90,6 +123,7 @@ class UscDreamteam(BrainTeam):
 
     name = "USC Dreamteam"
     colours = ((153, 0, 0), (255, 204, 0))
+    kernel = staticmethod(_think)
 
     def __init__(
         self,

@@ -18,22 +18,29 @@ the Trackies' (``REMOTE``, L: the Japanese 1997 teams we know of worked that way
 from __future__ import annotations
 
 import dataclasses
-import math
 
+import numpy as np
+from numba import njit
 from robocup97_teams._skills import (
+    BALL_X,
     HALF_LENGTH,
     Brain,
     BrainTeam,
     HolonomicKeeper,
     KeeperSettings,
-    Odometry,
-    View,
+    advance_holonomic,
     attack_point,
     bearing,
     check_setting,
     clip,
     distance,
+    fix_pose,
+    guard_jit_cache,
     holonomic,
+    holonomic_actions,
+    holonomic_keeper,
+    hypot,
+    seen,
     to_robot,
     to_world,
 )
@@ -41,10 +48,14 @@ from robocup97_teams._skills import (
 from robocup97.field import ATTACKER, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
 
+guard_jit_cache(__file__)
+
 #: An omnidirectional-drive robot watched over a radio video link (body numbers as the attacker's, L).
 UTTORI_ROBOT = dataclasses.replace(ATTACKER, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
 UTTORI_KEEPER = dataclasses.replace(UTTORI_ROBOT, role=Role.GOALIE)
 UTTORI_KEEPER_SETTINGS = KeeperSettings()
+
+ORBITER = 6
 
 
 class Orbiter(Brain):
@@ -55,50 +66,94 @@ class Orbiter(Brain):
     inside the zone and otherwise returns to the zone's centre, facing the ball.
     """
 
+    kind = ORBITER
+    fields = (
+        ("speed", np.float64),
+        ("offset", np.float64),
+        ("has_zone", np.bool_),
+        ("zone_x", np.float64),
+        ("zone_y", np.float64),
+        ("zone_r", np.float64),
+    )
+
     def __init__(
         self,
         speed: float,
         offset: float = 0.4,
         zone: tuple[float, float, float] | None = None,
     ) -> None:
-        super().__init__()
-        self.odometry = Odometry(UTTORI_ROBOT)
+        self.body = UTTORI_ROBOT
         self.speed, self.offset, self.zone = speed, offset, zone
 
-    def _move(self, target: tuple[float, float], face: float) -> tuple[float, float, float]:
-        d = distance(target) or 1.0
-        scale = min(1.0, 2.5 * d) * self.speed / d
-        return holonomic(target[0] * scale, target[1] * scale, clip(2.0 * face))
-
-    def decide(self, view: View, info: dict) -> tuple[float, float, float]:
-        pose, ball = self.odometry.pose, view.ball
-        if ball is None:
-            if pose is not None and self.zone is not None:
-                return self._move(to_robot(pose, self.zone[:2]), 0.8)
-            return holonomic(0.0, 0.0, 0.8)
-        if pose is None:  # no pose yet: plain egocentric attack
-            target = attack_point(view, self.offset, 0.3)
-            return self._move(target, bearing(ball))
-        bx, by = to_world(pose, ball)
+    def reset(self, row: np.void, rng: np.random.Generator) -> None:
+        super().reset(row, rng)
+        row["speed"], row["offset"] = self.speed, self.offset
         if self.zone is not None:
-            zx, zy, zr = self.zone
-            if math.hypot(bx - zx, by - zy) > zr:
-                return self._move(to_robot(pose, (zx, zy)), bearing(ball))
-        gx, gy = HALF_LENGTH - bx, -by
-        g = math.hypot(gx, gy) or 1.0
-        ux, uy = gx / g, gy / g
-        # Where the robot stands along and across the ball-to-goal line.
-        rx, ry = pose[0] - bx, pose[1] - by
-        along, across = rx * ux + ry * uy, -rx * uy + ry * ux
-        if along < -0.5 * self.offset and abs(across) < 0.25:
-            # Behind the ball and on the line: push through it towards the goal.
-            return self._move(to_robot(pose, (bx + ux * 0.3, by + uy * 0.3)), bearing(ball))
-        # Orbit: go to the point behind the ball, passing wide of it when on the wrong side.
-        side = 1.0 if across >= 0 else -1.0
-        wide = self.offset if along > -0.5 * self.offset else 0.0
-        px = bx - ux * self.offset - uy * side * wide
-        py = by - uy * self.offset + ux * side * wide
-        return self._move(to_robot(pose, (px, py)), bearing(ball))
+            row["has_zone"] = True
+            row["zone_x"], row["zone_y"], row["zone_r"] = self.zone
+
+
+@njit(cache=True)
+def _move(r, target, face):
+    d = distance(target)
+    if d == 0.0:
+        d = 1.0
+    near = 2.5 * d
+    scale = (near if near < 1.0 else 1.0) * r.speed / d  # min(1.0, 2.5 d): slow down close in
+    return holonomic(target[0] * scale, target[1] * scale, clip(2.0 * face))
+
+
+@njit(cache=True)
+def orbiter(r, p):
+    """:class:`Orbiter` ``r``'s command for points row ``p`` (after its odometry fix)."""
+    pose = (r.x, r.y, r.heading)
+    if not seen(p, BALL_X):
+        if r.has_pose and r.has_zone:
+            return _move(r, to_robot(pose, (r.zone_x, r.zone_y)), 0.8)
+        return holonomic(0.0, 0.0, 0.8)
+    ball = (p[BALL_X], p[BALL_X + 1])
+    if not r.has_pose:  # no pose yet: plain egocentric attack
+        return _move(r, attack_point(p, r.offset, 0.3), bearing(ball))
+    bx, by = to_world(pose, ball)
+    if r.has_zone and hypot(bx - r.zone_x, by - r.zone_y) > r.zone_r:
+        return _move(r, to_robot(pose, (r.zone_x, r.zone_y)), bearing(ball))
+    gx, gy = HALF_LENGTH - bx, -by
+    g = hypot(gx, gy)
+    if g == 0.0:
+        g = 1.0
+    ux, uy = gx / g, gy / g
+    # Where the robot stands along and across the ball-to-goal line.
+    rx, ry = pose[0] - bx, pose[1] - by
+    along, across = rx * ux + ry * uy, -rx * uy + ry * ux
+    if along < -0.5 * r.offset and abs(across) < 0.25:
+        # Behind the ball and on the line: push through it towards the goal.
+        return _move(r, to_robot(pose, (bx + ux * 0.3, by + uy * 0.3)), bearing(ball))
+    # Orbit: go to the point behind the ball, passing wide of it when on the wrong side.
+    side = 1.0 if across >= 0 else -1.0
+    wide = r.offset if along > -0.5 * r.offset else 0.0
+    px = bx - ux * r.offset - uy * side * wide
+    py = by - uy * r.offset + ux * side * wide
+    return _move(r, to_robot(pose, (px, py)), bearing(ball))
+
+
+@njit(cache=True)
+def _think(points, rows, think, actions):
+    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`)."""
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        if r.kickoff:
+            r.kickoff = False
+            r.has_pose = False
+        if think or not r.has_last:
+            p = points[k]
+            if r.odometry:
+                fix_pose(r, p)
+            f, lateral, turn = orbiter(r, p) if r.kind == ORBITER else holonomic_keeper(r, p)
+            actions[k, 0], actions[k, 1], actions[k, 2] = f, lateral, turn
+            r.has_last = True
+        if r.odometry:
+            advance_holonomic(r, actions[k, 0], actions[k, 1], actions[k, 2])
+    return False, holonomic_actions(actions)
 
 
 class UttoriUnited(BrainTeam):
@@ -110,6 +165,8 @@ class UttoriUnited(BrainTeam):
 
     name = "UTTORI United"
     colours = ((255, 140, 0), (0, 0, 128))
+    holonomic = True
+    kernel = staticmethod(_think)
 
     def __init__(
         self,

@@ -27,15 +27,19 @@ This is the interface the Trackies team builds on; it stays stable.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from robocup97.learning.qtable import QTable, TableError, load_table
+from robocup97.learning.senses import BALL_STATES, BALL_VISIBLE, GOAL_STATES, OPPONENT_STATES
 from robocup97.world.drive import PWS_PRIMITIVES, PWS_STOP
 
 __all__ = ["HeldPrimitiveController", "QTable", "ShootAvoidController", "TableError", "load_table"]
 
 #: Re-decide after this many steps in one state when the table does not say (3 s).
 DEFAULT_MAX_HOLD_STEPS = 90
+_INT64 = np.dtype(np.int64)
 
 
 class HeldPrimitiveController:
@@ -76,7 +80,10 @@ class HeldPrimitiveController:
 
     def act(self, state_id: int) -> int:
         """The primitive to drive now, given this step's discrete state id."""
-        state = self._check_state(state_id)
+        return self._act(self._check_state(state_id))
+
+    def _act(self, state: int) -> int:
+        """:meth:`act` for a state id already known to be valid."""
         self.held += 1
         if state != self.state:
             self.state = state
@@ -90,19 +97,32 @@ class HeldPrimitiveController:
         return self.primitive
 
     def _check_state(self, state_id: int) -> int:
-        if isinstance(state_id, bool) or not isinstance(state_id, int | np.integer):
+        if type(state_id) is int:  # the usual case, checked first because act() runs every step
+            state = state_id
+        elif isinstance(state_id, bool) or not isinstance(state_id, int | np.integer):
             raise TypeError(f"state_id must be an int, got {state_id!r}")
-        state = int(state_id)
-        if not 0 <= state < self.n_states:
+        else:
+            state = int(state_id)
+        if not 0 <= state < len(self.table.values):
             raise ValueError(
                 f"state_id {state} is outside [0, {self.n_states}) of table {self.table.state_space!r}"
             )
         return state
 
     def _greedy(self, state: int, exclude: int = -1) -> int:
-        row = self.table.values[state].copy()
+        # Read the table now, not at construction: a re-entered state decides afresh on
+        # whatever the table holds then.
+        row = self.table.values[state]
         if exclude >= 0:
+            row = row.copy()
             row[exclude] = -np.inf
+        if self.rng is None:
+            # argmax is the first of the best (the tie rule), unless the row holds a NaN:
+            # then no action is best and the general path below raises.
+            best = int(row.argmax())
+            value = row[best]
+            if value == value:
+                return best
         best = np.flatnonzero(row == row.max())
         if self.rng is None or len(best) == 1:
             return int(best[0])
@@ -134,6 +154,7 @@ class ShootAvoidController(HeldPrimitiveController):
                 f"got {table.n_states} ({table.state_space!r})"
             )
         super().__init__(table, rng, max_hold_steps)
+        self._extended, self._combined = _state_tables()
 
     def reset(self) -> None:
         super().reset()
@@ -141,29 +162,68 @@ class ShootAvoidController(HeldPrimitiveController):
 
     def combined_state(self, observation) -> int:
         """The combined state id of this frame (updates the last-seen-ball memory)."""
-        from robocup97.learning.coordination import combined_state, extended_ball
-        from robocup97.learning.senses import BALL_STATES, BALL_VISIBLE, GOAL_STATES, OPPONENT_STATES
-
+        # The env's own vector (int64, 1-D): its tolist() already is the ints that converting
+        # each value makes, for a fraction of the cost.
+        fast = type(observation) is np.ndarray and observation.dtype is _INT64 and observation.ndim == 1
         try:
-            _, ball, goal, opponent, occluded = (int(v) for v in observation)
+            values = observation.tolist() if fast else (int(v) for v in observation)
+            _, ball, goal, opponent, occluded = values
         except (TypeError, ValueError):
             raise ValueError(
                 "observation must be the state-mode vector [shooting_id, ball_sub, goal_sub, opponent_sub, "
                 f"occluded], got {observation!r}"
             ) from None
-        limits = (
-            ("ball_sub", ball, BALL_STATES),
-            ("goal_sub", goal, GOAL_STATES),
-            ("opponent_sub", opponent, OPPONENT_STATES),
-            ("occluded", occluded, 2),
-        )
-        for name, value, n in limits:
-            if not 0 <= value < n:
-                raise ValueError(f"{name} {value} is outside [0, {n})")
+        if not (
+            0 <= ball < BALL_STATES
+            and 0 <= goal < GOAL_STATES
+            and 0 <= opponent < OPPONENT_STATES
+            and 0 <= occluded < 2
+        ):
+            limits = (
+                ("ball_sub", ball, BALL_STATES),
+                ("goal_sub", goal, GOAL_STATES),
+                ("opponent_sub", opponent, OPPONENT_STATES),
+                ("occluded", occluded, 2),
+            )
+            for name, value, n in limits:
+                if not 0 <= value < n:
+                    raise ValueError(f"{name} {value} is outside [0, {n})")
         if ball < BALL_VISIBLE:
             self.last_seen_ball = ball
-        return int(combined_state(extended_ball(ball, bool(occluded), self.last_seen_ball), goal, opponent))
+        last = self.last_seen_ball
+        if -1 <= last < BALL_VISIBLE:
+            ball_ext = self._extended[occluded][last + 1][ball]
+        else:  # a memory set from outside: the kernel itself decides
+            from robocup97.learning.coordination import extended_ball
+
+            ball_ext = int(extended_ball(ball, bool(occluded), last))
+        return self._combined[ball_ext][goal][opponent]
 
     def act(self, observation) -> int:  # type: ignore[override]
         """The primitive to drive now, given this step's ``state`` observation vector."""
-        return super().act(self.combined_state(observation))
+        # combined_state checked the substates, so the combined id is in the table's range.
+        return self._act(self.combined_state(observation))
+
+
+@functools.cache
+def _state_tables() -> tuple[list, list]:
+    """Look-up tables of the coordination kernels, made once by calling them on every input.
+
+    ``extended[occluded][last_seen + 1][ball]`` is
+    :func:`~robocup97.learning.coordination.extended_ball` (``last_seen`` in
+    ``[-1, BALL_VISIBLE)``) and ``combined[ball_ext][goal][opponent]`` is
+    :func:`~robocup97.learning.coordination.combined_state`, both as Python ints: indexing
+    nested lists costs far less per step than two compiled calls.
+    """
+    from robocup97.learning.coordination import BALL_EXTENDED, combined_state, extended_ball
+
+    memories = range(-1, BALL_VISIBLE)
+    extended = [
+        [[int(extended_ball(b, bool(occ), last)) for b in range(BALL_STATES)] for last in memories]
+        for occ in range(2)
+    ]
+    combined = [
+        [[int(combined_state(e, g, o)) for o in range(OPPONENT_STATES)] for g in range(GOAL_STATES)]
+        for e in range(BALL_EXTENDED)
+    ]
+    return extended, combined
