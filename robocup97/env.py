@@ -227,11 +227,8 @@ class RoboCup97Env(ParallelEnv):
             "score": {"home": self.referee.score[0], "away": self.referee.score[1]},
             "events": tuple(events),
         }
-        # One shallow copy per agent (the score dict is shared within a step).
-        infos = {a: base.copy() for a in self.possible_agents}
-        for agent, entry in zip(self.possible_agents, extra):
-            if entry:
-                infos[agent].update(entry)
+        # One dict per agent (the score dict is shared within a step).
+        infos = {agent: {**base, **entry} for agent, entry in zip(self.possible_agents, extra)}
         return dict(zip(self.possible_agents, obs)), infos
 
     # --- beyond PettingZoo -----------------------------------------------------------------
@@ -274,9 +271,19 @@ class RoboCup97Env(ParallelEnv):
         return {"home": self.referee.score[0], "away": self.referee.score[1]}
 
     def robot_stats(self) -> dict[str, np.ndarray]:
-        """Per-robot totals so far: ``distance`` driven (m), ball ``touches``, ``shots``."""
+        """Per-robot totals so far: ``distance`` driven (m), ball ``touches``, ``shots`` and
+        ``frames_corrupted`` (camera frames the video link corrupted, 0 without vision)."""
         ref = self.referee
-        return {"distance": ref.distance.copy(), "touches": ref.touches.copy(), "shots": ref.shots.copy()}
+        corrupted = np.zeros(len(self.specs), dtype=np.int64)
+        for mode in self.modes:
+            for robot, count in getattr(mode, "corrupted_frames", dict)().items():
+                corrupted[robot] = count
+        return {
+            "distance": ref.distance.copy(),
+            "touches": ref.touches.copy(),
+            "shots": ref.shots.copy(),
+            "frames_corrupted": corrupted,
+        }
 
     def render(self) -> np.ndarray | None:
         if self.render_mode is None:
@@ -315,7 +322,12 @@ def _primitive(action: Any, agent: str) -> int:
     raise ActionError(agent, action, "an int primitive id in [0, 9) (see robocup97.world.drive)")
 
 
-def _holonomic(action: Any, agent: str) -> np.ndarray:
+def _holonomic(action: Any, agent: str) -> np.ndarray | list[float]:
+    if type(action) is np.ndarray and action.shape == (3,) and action.dtype.kind == "f":
+        # The usual case, checked on Python floats (NaN fails the comparison too).
+        values = action.tolist()
+        if all(-1.0 <= v <= 1.0 for v in values):
+            return values
     expected = "3 finite floats in [-1, 1] (forward, leftward, turn)"
     try:
         value = np.asarray(action, dtype=np.float64)

@@ -325,8 +325,8 @@ class MatchResult:
     ``robots`` holds one dict per robot (home 0-4 then away 0-4) with keys ``agent``,
     ``team`` (name), ``side`` (``"home"``/``"away"``), ``number`` (0-4), ``role``,
     ``drive``, ``vision`` (link), ``observation`` (mode), ``distance`` (m driven),
-    ``touches``, ``shots``, ``frames_corrupted`` (steps whose camera frame the link
-    corrupted) and ``dropout`` (that count over ``steps``).
+    ``touches``, ``shots``, ``frames_corrupted`` (camera frames the link
+    corrupted, the kick-off frame included) and ``dropout`` (that count over ``steps``).
     ``home_act_seconds``/``away_act_seconds`` are the wall-clock seconds spent in the
     team's ``act``; ``wall_time`` is the whole call.
     """
@@ -657,7 +657,6 @@ def _play(
     specs = lineups[0].robots + lineups[1].robots
     total = int(rules.match_steps)
     recorder = _Recorder(all_agents, specs, total) if record else None
-    corrupted = np.zeros(len(all_agents), dtype=np.int64)
     steps = 0
     try:
         observations, infos = env.reset(seed=seed)
@@ -684,10 +683,6 @@ def _play(
                     guard.fault(Status.INVALID, f"{guard.side} team {guard.team.name!r}: {exc}")
                     break
                 steps += 1
-                for j, agent in enumerate(all_agents):
-                    info = infos.get(agent)
-                    if info is not None and info.get("frame_corrupted", False):
-                        corrupted[j] += 1
                 if recorder is not None:
                     recorder.add(actions, env.state_hash())
                 if progress is not None and steps % PROGRESS_EVERY == 0:
@@ -696,6 +691,7 @@ def _play(
             progress(steps, total)
         score = env.score
         stats = env.robot_stats()
+        corrupted = stats["frames_corrupted"]
         events = list(env.events)
     finally:
         env.close()

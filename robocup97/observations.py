@@ -37,7 +37,8 @@ class ObservationContext:
 
     ``noise`` names the transmission-noise profile (see :mod:`robocup97.vision.noise`);
     ``options`` carries mode-specific settings passed to the env as
-    ``observation_options``.
+    ``observation_options``. ``shared`` is the env's scratch space where modes keep
+    machinery they share (the vision modes' one camera pass a step).
     """
 
     specs: tuple[RobotSpec, ...]
@@ -45,6 +46,7 @@ class ObservationContext:
     world: World = WORLD
     noise: str = "clean"
     options: Mapping[str, Any] = field(default_factory=dict)
+    shared: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
 class ObservationMode(ABC):

@@ -988,13 +988,12 @@ def _ray_box_2d(cam_x, cam_y, dx, dy, robots, j):
 
 
 @njit(cache=True)
-def _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j):
-    """Distance along a pixel ray (horizontal direction (dx, dy), slope s) to robot j's box."""
-    t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
+def _slope_hit(t0, t1, cam_z, s, hgt):
+    """Distance along a pixel ray of slope ``s`` to a box of height ``hgt`` whose footprint
+    the ray's horizontal line enters at ``t0`` and leaves at ``t1`` (1e18: a miss)."""
     if t1 < 0.0 or t0 > t1:
         return 1e18
     t0 = max(t0, 0.0)
-    hgt = robots[j, 5]
     za = cam_z + s * t0
     if 0.0 <= za <= hgt:
         return t0
@@ -1018,6 +1017,10 @@ def omni_raster(
     goal, the ball), exactly as the renderer casts it, so a small blob gets the same
     pixels on both paths; its features come from :func:`omni_mask_features`. For
     robots every black pixel in the box counts.
+
+    A pixel's ray is its bearing column's horizontal line plus its own slope, so where
+    that line crosses each robot's footprint is worked out once per column and shared
+    by the column's pixels.
     """
     column, slope, cos_b, sin_b = rays[1], rays[2], rays[3], rays[4]
     size = int(2 * radius)
@@ -1040,24 +1043,45 @@ def omni_raster(
         ):
             cand[nc] = j
             nc += 1
+    n_columns = cos_b.shape[0]
+    # Per bearing column: its horizontal direction and each candidate's entry/exit distances.
+    done = np.zeros(n_columns, np.bool_)
+    col_dx = np.empty(n_columns)
+    col_dy = np.empty(n_columns)
+    col_t = np.empty((n_columns, max(nc, 1), 2))
     ch, sh = math.cos(heading), math.sin(heading)
     mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
     zr = cam_z - r
     sign = 1.0 if goal_x > 0 else -1.0
+    wx, wy = bx - cam_x, by - cam_y
+    ball_in_play = abs(bx) <= half_length
+    goal_ahead = cam_x * sign < abs(goal_x)
     for y in range(y0, y1):
         for x in range(x0, x1):
             p = y * size + x
             k = column[p]
             if k < 0:
                 continue
-            dx, dy = ch * cos_b[k] - sh * sin_b[k], sh * cos_b[k] + ch * sin_b[k]
+            if not done[k]:
+                done[k] = True
+                col_dx[k] = ch * cos_b[k] - sh * sin_b[k]
+                col_dy[k] = sh * cos_b[k] + ch * sin_b[k]
+                for q in range(nc):
+                    t0, t1 = _ray_box_2d(cam_x, cam_y, col_dx[k], col_dy[k], robots, cand[q])
+                    col_t[k, q, 0], col_t[k, q, 1] = t0, t1
+            dx, dy = col_dx[k], col_dy[k]
             s = slope[p]
+            if kind == 2:
+                for q in range(nc):
+                    if _slope_hit(col_t[k, q, 0], col_t[k, q, 1], cam_z, s, robots[cand[q], 5]) < 1e17:
+                        mask[y - y0, x - x0] = True
+                        break
+                continue
             # The ball along this ray (ray-sphere, as the renderer does it).
-            wx, wy = bx - cam_x, by - cam_y
             tc = wx * dx + wy * dy
             dp = abs(-wx * dy + wy * dx)
             t_ball = 1e18
-            if dp < r and abs(bx) <= half_length:
+            if dp < r and ball_in_play:
                 qa, qb = 1.0 + s * s, -2.0 * tc + 2.0 * s * zr
                 qc = tc * tc + dp * dp + zr * zr - r * r
                 disc = qb * qb - 4.0 * qa * qc
@@ -1065,17 +1089,11 @@ def omni_raster(
                     t = (-qb - math.sqrt(disc)) / (2.0 * qa)
                     if t > 0.0:
                         t_ball = t
-            if kind == 2:
-                for q in range(nc):
-                    if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < 1e17:
-                        mask[y - y0, x - x0] = True
-                        break
-                continue
             if kind == 0:
                 t_obj = t_ball
             else:
                 t_obj = 1e18
-                if abs(dx) > 1e-12 and cam_x * sign < abs(goal_x):
+                if abs(dx) > 1e-12 and goal_ahead:
                     t = (goal_x - cam_x) / dx
                     if t > 0.0 and abs(cam_y + t * dy) <= half_w and 0.0 <= cam_z + s * t <= goal_h:
                         t_obj = t
@@ -1085,7 +1103,7 @@ def omni_raster(
                 continue
             hidden = False
             for q in range(nc):
-                if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < t_obj:
+                if _slope_hit(col_t[k, q, 0], col_t[k, q, 1], cam_z, s, robots[cand[q], 5]) < t_obj:
                     hidden = True
                     break
             mask[y - y0, x - x0] = not hidden
@@ -1097,23 +1115,41 @@ REFINE_FIELDS = ("centre_half_angle", "robot_medium_px", "robot_large_px", "marg
 
 
 @njit(cache=True)
+def _robot_class(blob, radius, refine):
+    """The opponent class (position * 3 + size) of a mirror robot blob, and whether its
+    analytic bearing or span lies within ``margin_px`` of a class boundary."""
+    centre, medium, large, margin = refine[0], refine[1], refine[2], refine[3]
+    rc = max(math.hypot(blob[CX] - radius, blob[CY] - radius), 1.0)
+    bearing, span = blob[BEARING], blob[SPAN]
+    position = 0 if bearing > centre else (2 if bearing < -centre else 1)
+    size = 2 if span >= large else (1 if span >= medium else 0)
+    near_edge = abs(abs(bearing) - centre) * rc < margin
+    near = near_edge or abs(span - medium) < margin or abs(span - large) < margin
+    return position * 3 + size, near
+
+
+@njit(cache=True)
 def _robots_near_a_boundary(blobs, contender, radius, refine):
     """Whether counting the mirror's robot blobs on the pixel grid could change the state.
 
     The analytic blobs differ from the counted ones by a pixel or two, so only a largest
     robot blob within ``margin_px`` of a class boundary (the centre sector's edges, the
-    medium and large spans), or a second blob that could be the largest, needs them.
+    medium and large spans) needs them, or a second blob that could be the largest
+    (area at least ``contender``) and would give another opponent substate.
     """
     top = blobs[SLOT_ROBOTS]
     if top[SEEN] == 0.0:
         return False
-    centre, medium, large, margin = refine[0], refine[1], refine[2], refine[3]
-    if blobs[SLOT_ROBOTS + 1, SEEN] > 0.0 and blobs[SLOT_ROBOTS + 1, AREA] >= contender:
+    top_class, near = _robot_class(top, radius, refine)
+    if near:
         return True
-    rc = max(math.hypot(top[CX] - radius, top[CY] - radius), 1.0)
-    if abs(abs(top[BEARING]) - centre) * rc < margin:
-        return True
-    return abs(top[SPAN] - medium) < margin or abs(top[SPAN] - large) < margin
+    for slot in range(SLOT_ROBOTS + 1, N_SLOTS):
+        b = blobs[slot]
+        if b[SEEN] > 0.0 and b[AREA] >= contender:
+            cls, near = _robot_class(b, radius, refine)
+            if near or cls != top_class:
+                return True
+    return False
 
 
 @njit(cache=True)

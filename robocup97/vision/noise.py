@@ -135,14 +135,16 @@ class LinkChannel:
         self.bad = (rng.random(n) < link.bad_fraction) & self.remote
         self.corrupted_frames = np.zeros(n, dtype=np.int64)
         c = np.cumsum([link.black_and_white, link.snow, link.repeat])
-        self._cuts = c / c[-1]
+        #: Cumulative shares of the bad-frame kinds (black and white, snow, repeat).
+        self.cuts = c / c[-1]
         self._block = np.empty((0, n, 2))
         self._next = 0
 
     #: Frames of uniforms drawn at once (the stream is the same as drawing frame by frame).
     BLOCK = 512
 
-    def _uniforms(self) -> np.ndarray:
+    def next_uniforms(self) -> np.ndarray:
+        """The next frame's two uniforms per robot, for :func:`step_links` (advances the stream)."""
         if self._next >= len(self._block):
             self._block = self.rng.random((self.BLOCK, len(self.remote), 2))
             self._next = 0
@@ -152,15 +154,15 @@ class LinkChannel:
     def step(self) -> np.ndarray:
         """This frame's kind per robot (:data:`FRAME_KINDS` indices) as int64 ``(n,)``."""
         kinds = np.empty(len(self.remote), np.int64)
-        _step_links(
-            self._uniforms(), self.bad, self.remote, self.link.p_bad, self.link.p_good, self._cuts, kinds,
+        step_links(
+            self.next_uniforms(), self.bad, self.remote, self.link.p_bad, self.link.p_good, self.cuts, kinds,
             self.corrupted_frames,
         )  # fmt: skip
         return kinds
 
 
 @njit(cache=True)
-def _step_links(u, bad, remote, p_bad, p_good, cuts, kinds, corrupted):
+def step_links(u, bad, remote, p_bad, p_good, cuts, kinds, corrupted):
     """One frame of every Gilbert-Elliott link (in place): state flips, then the frame's kind."""
     for k in range(bad.shape[0]):
         flip = u[k, 0] < p_good if bad[k] else u[k, 0] < p_bad

@@ -28,10 +28,14 @@ from typing import Any
 
 import numpy as np
 from gymnasium import spaces
+from numba import njit
 
+from robocup97.field import Role
 from robocup97.observations import ObservationContext, ObservationMode, register
 from robocup97.vision import geometry as g
+from robocup97.vision import noise as nz
 from robocup97.vision import states as st
+from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA
 from robocup97.vision.noise import FRAME_KINDS
 from robocup97.vision.sight import VISION_PATHS, Sight
 from robocup97.world.snapshot import Snapshot
@@ -47,36 +51,100 @@ def _vision_path(options: Any) -> str:
     return path
 
 
+class _SharedSight:
+    """One :class:`Sight` for every robot of an env that sees on the same vision path.
+
+    The ``state`` and ``blobs`` modes of one env (say, one team on each) register their
+    robots here, so each step is one compiled pass over all their cameras instead of
+    one per mode. It is built at the first reset, reset once per env reset (from the
+    first mode's generator) and stepped once per snapshot.
+    """
+
+    def __init__(self, context: ObservationContext, path: str, tracking_only: bool) -> None:
+        nz.profile(context.noise)  # a bad profile name fails when the env is built
+        self.context, self.path, self.tracking_only = context, path, tracking_only
+        self.robots: list[int] = []
+        self.sight: Sight | None = None
+        self._reset_for: Snapshot | None = None
+        self._seen: Snapshot | None = None
+
+    @classmethod
+    def of(cls, context: ObservationContext, path: str, tracking_only: bool) -> _SharedSight:
+        """The env's shared sight for ``path`` (made on first use)."""
+        key = ("sight", path, tracking_only)
+        if key not in context.shared:
+            context.shared[key] = cls(context, path, tracking_only)
+        return context.shared[key]
+
+    def register(self, robots: Sequence[int]) -> None:
+        self.robots = sorted(set(self.robots) | set(robots))
+        self.sight = None  # rebuilt at the next reset with every robot
+
+    def rows(self, robots: Sequence[int]) -> np.ndarray:
+        """Where ``robots`` are in the shared sight's arrays."""
+        return np.array([self.robots.index(r) for r in robots], dtype=np.intp)
+
+    def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:
+        if snapshot is self._reset_for:
+            return
+        if self.sight is None:
+            c = self.context
+            self.sight = Sight(
+                c.specs, self.robots, c.world, c.noise, self.path, tracking_only=self.tracking_only
+            )
+        self.sight.reset(rng)
+        self._reset_for, self._seen = snapshot, None
+
+    def see(self, snapshot: Snapshot) -> Sight:
+        if self.sight is None:
+            raise RuntimeError("vision mode observed before reset()")
+        if snapshot is not self._seen:
+            self.sight.step(snapshot)
+            self._seen = snapshot
+        return self.sight
+
+
 class _VisionMode(ObservationMode):
-    """Shared machinery: one :class:`Sight` for all robots of the mode."""
+    """Shared machinery: the robots' rows of the env's shared :class:`Sight`."""
 
     def __init__(self, context: ObservationContext, robots: Sequence[int], path: str | None = None) -> None:
         super().__init__(context, robots)
-        self.sight = Sight(
-            context.specs, self.robots, context.world, context.noise, path or _vision_path(context.options),
-            tracking_only=path is None,  # state and blobs only track their frames; pixels shows them
-        )  # fmt: skip
-        self._index = {r: k for k, r in enumerate(self.robots)}
+        # state and blobs only track their frames; pixels shows them.
+        path_name = path or _vision_path(context.options)
+        self.shared = _SharedSight.of(context, path_name, tracking_only=path is None)
+        self.shared.register(self.robots)
+        self._rows: np.ndarray | None = None
+
+    @property
+    def sight(self) -> Sight:
+        return self.shared.sight
 
     def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:
-        self.sight.reset(rng)
+        self.shared.reset(snapshot, rng)
+        self._rows = self.shared.rows(self.robots)
+
+    def _see(self, snapshot: Snapshot) -> Sight:
+        return self.shared.see(snapshot)
 
     def _infos(self) -> list[dict[str, Any]]:
-        kinds = self.sight.kinds.tolist()
-        counts = self.sight.corrupted_frames.tolist()
+        rows = self._rows
+        kinds = self.sight.kinds[rows].tolist()
+        counts = self.sight.link.corrupted_frames[rows].tolist()
         return [
             {"frame_corrupted": kind != 0, "frame_noise": FRAME_KINDS[kind], "corrupted_frames": count}
             for kind, count in zip(kinds, counts)
         ]
 
     def views(self) -> list[tuple[int, np.ndarray]]:
-        if self.sight.snapshot is None:
+        if self.sight is None or self.sight.snapshot is None:
             return []
-        return list(zip(self.robots, self.sight.images()))
+        images = self.sight.images()
+        return [(r, images[k]) for r, k in zip(self.robots, self._rows)]
 
     def corrupted_frames(self) -> dict[int, int]:
         """Corrupted frames per robot (world index) since the last reset."""
-        return {int(r): int(c) for r, c in zip(self.robots, self.sight.corrupted_frames)}
+        counts = self.sight.corrupted_frames
+        return {int(r): int(counts[k]) for r, k in zip(self.robots, self._rows)}
 
 
 @register
@@ -94,8 +162,8 @@ class StateObservation(_VisionMode):
         return self._space
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        self.sight.step(snapshot)
-        return list(self.sight.states.copy()), self._infos()
+        sight = self._see(snapshot)
+        return list(sight.states[self._rows]), self._infos()  # fancy indexing copies
 
 
 #: Per-field (low, high) of a ``blobs`` observation after normalisation.
@@ -119,27 +187,28 @@ class BlobsObservation(_VisionMode):
         high = np.array([_BLOB_BOUNDS[f][1] for f in g.BLOB_FIELDS] * g.N_SLOTS, dtype=np.float32)
         self._space = spaces.Box(low, high, dtype=np.float32)
         self._low, self._high = low, high
-        s = self.sight
         # Divisors that normalise each field of each robot's camera.
         div = np.ones((len(self.robots), g.BLOB_SIZE))
-        w = s.cols.astype(np.float64)
-        h = s.rows.astype(np.float64)
+        omni = np.array([context.specs[r].role is Role.GOALIE for r in self.robots])
+        w = np.where(omni, GOALIE_CAMERA.size, ATTACKER_CAMERA.width).astype(np.float64)
+        h = np.where(omni, GOALIE_CAMERA.size, ATTACKER_CAMERA.height).astype(np.float64)
         for i in (g.CX, g.X0, g.X1):
             div[:, i] = w
         for i in (g.CY, g.Y0, g.Y1, g.LEFT_H, g.RIGHT_H):
             div[:, i] = h
         div[:, g.AREA] = w * h
         div[:, g.SPAN] = np.maximum(w, h)
-        self._div = div[:, None, :]
+        shape = (len(self.robots), g.N_SLOTS, g.BLOB_SIZE)
+        self._div = np.ascontiguousarray(np.broadcast_to(div[:, None, :], shape))
 
     def space(self, robot: int) -> spaces.Space:
         return self._space
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        self.sight.step(snapshot)
-        flat = (self.sight.blobs / self._div).reshape(len(self.robots), BLOBS_SIZE)
-        obs = np.clip(flat, self._low, self._high).astype(np.float32)
-        return list(obs), self._infos()
+        sight = self._see(snapshot)
+        out = np.empty((len(self.robots), BLOBS_SIZE), np.float32)  # fresh: callers may keep it
+        _blob_vectors(sight.blobs, self._rows, self._div, self._low, self._high, out)
+        return list(out), self._infos()
 
 
 @register
@@ -150,15 +219,31 @@ class PixelsObservation(_VisionMode):
 
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:
         super().__init__(context, robots, path="pixels")
-        s = self.sight
+        shapes = {
+            True: (GOALIE_CAMERA.size, GOALIE_CAMERA.size, 3),
+            False: (ATTACKER_CAMERA.height, ATTACKER_CAMERA.width, 3),
+        }
         self._spaces = {
-            r: spaces.Box(0, 255, shape=(int(s.rows[k]), int(s.cols[k]), 3), dtype=np.uint8)
-            for k, r in enumerate(self.robots)
+            r: spaces.Box(0, 255, shape=shapes[context.specs[r].role is Role.GOALIE], dtype=np.uint8)
+            for r in self.robots
         }
 
     def space(self, robot: int) -> spaces.Space:
         return self._spaces[robot]
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        self.sight.step(snapshot)
-        return self.sight.images(), self._infos()
+        images = self._see(snapshot).images()
+        return [images[k] for k in self._rows], self._infos()
+
+
+@njit(cache=True)
+def _blob_vectors(blobs, rows, div, low, high, out):
+    """Each observer's blobs (``rows`` of the shared sight) normalised, clipped, flattened into ``out``."""
+    for i in range(rows.shape[0]):
+        k = rows[i]
+        c = 0
+        for slot in range(blobs.shape[1]):
+            for f in range(blobs.shape[2]):
+                v = blobs[k, slot, f] / div[i, slot, f]
+                out[i, c] = min(max(v, low[c]), high[c])
+                c += 1

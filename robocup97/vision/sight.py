@@ -8,8 +8,10 @@ lost-left/right memory of the states. It runs one of two paths, with the same no
 * ``"pixels"``: every camera is rendered (:func:`camera.render_stack`), corrupted, and
   tracked by the OpenCV colour tracker (:class:`tracker.ColourTracker`).
 
-All robots of the group are handled in one pass per step (one numba call per stage).
-Attackers carry the wide-lens perspective camera, goalies the omnidirectional mirror.
+All robots of the group are handled in one pass per step: on the geometric path one
+compiled call places the cameras, computes the blobs, applies lighting and the links'
+noise and updates the states. Attackers carry the wide-lens perspective camera,
+goalies the omnidirectional mirror.
 """
 
 from __future__ import annotations
@@ -99,15 +101,23 @@ class Sight:
         self.prev_blobs = np.zeros_like(self.blobs)
         self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
         self.memory = np.tile(np.array(st.FRESH_MEMORY, np.int64), (n, 1))
-        self.kinds = np.zeros(n, np.int64)
         self._cams = np.zeros((n, 6))
         self._cams[:, 3] = self.robots
         self._cams[:, 4] = self.omni
         self._cams[:, 2] = self._height
         self._target_cls = np.zeros(n, np.int64)
         self._own_cls = np.zeros(n, np.int64)
+        #: Whether each robot's target and own goal pass the thresholds under the lights.
+        self._goals_lit = np.ones((n, 2), np.bool_)
         depth = self.profile.lighting.depth
         field = world.field
+        link = self.profile.link
+        # The scalars of the compiled geometric frame, in one array (see _geometric_frame).
+        self._consts = np.array([
+            world.ball.radius, field.goal_width / 2.0, field.goal_height, field.half_length, field.half_width,
+            depth, link.snow_density, link.p_bad, link.p_good, perspective.focal, mirror.pixels_per_radian,
+        ])  # fmt: skip
+        self.kinds = np.zeros(n, np.int64)
         # Lighting on the fast path: a goal (fixed in place) and the ball (wherever it is)
         # are seen only if their lit colour still passes the tracker's thresholds.
         goal_gain = lighting_gain(field.half_length, 0.0, depth, field.half_length, field.half_width)
@@ -119,10 +129,10 @@ class Sight:
         # Whether the lit ball passes the thresholds, per step of brightness (the renderer
         # lights the whole ball by the gain at its centre, so the tracker sees one colour).
         ball_rgb = np.array(Colour.BALL.value)
-        self._ball_visible = [
+        self._ball_visible = np.array([
             self.tracker.classify_rgb(ball_rgb * (i / _GAIN_STEPS)) == BALL_CLASS
             for i in range(_GAIN_STEPS + 1)
-        ]
+        ])  # fmt: skip
         self._attacks: tuple[Side, Side] | None = None
         self._target_sides: list[Side] = []
         self.link: nz.LinkChannel | None = None
@@ -140,6 +150,7 @@ class Sight:
         self.link = nz.LinkChannel(self.profile.link, self.remote, np.random.default_rng(link_seq))
         self._snow_rng = np.random.default_rng(snow_seq)
         self.memory[:] = np.array(st.FRESH_MEMORY, np.int64)
+        self.kinds[:] = 0
         self.blobs[:] = 0.0
         self.prev_blobs[:] = 0.0
         self.stack[:] = 0
@@ -161,48 +172,42 @@ class Sight:
         if self.link is None:
             raise RuntimeError("Sight.step called before reset(rng)")
         self.snapshot = snapshot
-        self._prepare(snapshot)
-        self.kinds = self.link.step()
         if self.path == "pixels":
+            self._prepare(snapshot)
+            self.kinds[:] = self.link.step()
             self._see_pixels(snapshot)
+            st.all_substates(self.blobs, self.omni, *self.scales, self.memory, self.states)
+            self.prev_blobs[:] = self.blobs
         else:
             self._see_geometric(snapshot)
-        st.all_substates(self.blobs, self.omni, *self.scales, self.memory, self.states)
-        self.prev_blobs[:] = self.blobs
 
     # --- the stages ------------------------------------------------------------------------
 
     def _prepare(self, snapshot: Snapshot) -> None:
-        i = self.robots
-        _place_cameras(snapshot.robots, i, self._offset, self._table, self._cams)
-        if snapshot.attacks != self._attacks:  # only at kick-off and half-time
-            self._attacks = snapshot.attacks
-            sides = [snapshot.target_goal(int(robot)) for robot in i]
-            self._target_sides = sides
-            self._cams[:, 5] = [side.sign * self.world.field.half_length for side in sides]
-            self._target_cls[:] = [BLUE_CLASS if side is Side.BLUE else YELLOW_CLASS for side in sides]
-            self._own_cls[:] = [YELLOW_CLASS if side is Side.BLUE else BLUE_CLASS for side in sides]
+        _place_cameras(snapshot.robots, self.robots, self._offset, self._table, self._cams)
+        self._aim(snapshot)
+
+    def _aim(self, snapshot: Snapshot) -> None:
+        """Which goal each robot attacks (changes only at kick-off and half-time)."""
+        if snapshot.attacks == self._attacks:
+            return
+        self._attacks = snapshot.attacks
+        sides = [snapshot.target_goal(int(robot)) for robot in self.robots]
+        self._target_sides = sides
+        self._cams[:, 5] = [side.sign * self.world.field.half_length for side in sides]
+        self._target_cls[:] = [BLUE_CLASS if side is Side.BLUE else YELLOW_CLASS for side in sides]
+        self._own_cls[:] = [YELLOW_CLASS if side is Side.BLUE else BLUE_CLASS for side in sides]
+        self._goals_lit[:] = [(self._goal_visible[side], self._goal_visible[side.other]) for side in sides]
 
     def _see_geometric(self, snapshot: Snapshot) -> None:
-        w = self.world
-        bx, by = float(snapshot.ball[0]), float(snapshot.ball[1])
-        g.all_blobs(
-            self._cams, self._table, bx, by, w.ball.radius, w.field.goal_width / 2.0, w.field.goal_height,
-            w.field.half_length, self._persp, self._mirror, self._o_rays, self._refine, self.blobs,
+        self._aim(snapshot)
+        link = self.link
+        _geometric_frame(
+            snapshot.robots, snapshot.ball, self.robots, self._offset, self._table, self._cams, self._consts,
+            self._persp, self._mirror, self._o_rays, self._refine, link.next_uniforms(), link.bad,
+            link.remote, link.cuts, link.corrupted_frames, self._ball_visible, self._goals_lit, self.omni,
+            self.kinds, self.blobs, self.prev_blobs, self.memory, self.states,
         )  # fmt: skip
-        depth = self.profile.lighting.depth
-        if depth > 0.0:
-            f = w.field
-            gain = lighting_gain(bx, by, depth, f.half_length, f.half_width)
-            if not self._ball_visible[min(int(gain * _GAIN_STEPS), _GAIN_STEPS)]:
-                self.blobs[:, g.SLOT_BALL] = 0.0
-            if not all(self._goal_visible.values()):
-                for k, target in enumerate(self._target_sides):
-                    if not self._goal_visible[target]:
-                        self.blobs[k, g.SLOT_TARGET] = 0.0
-                    if not self._goal_visible[target.other]:
-                        self.blobs[k, g.SLOT_OWN] = 0.0
-        nz.corrupt_blobs(self.blobs, self.prev_blobs, self.kinds, self.profile.link.snow_density)
 
     def render(self, snapshot: Snapshot, light_background: bool = True) -> None:
         """Draw every robot's camera into :attr:`stack` (lit, before link noise).
@@ -266,6 +271,38 @@ class Sight:
                 self.profile.link.snow_density,
             )  # fmt: skip
         return [self.stack[r : r + h, :c].copy() for r, h, c in zip(self.row0, self.rows, self.cols)]
+
+
+@njit(cache=True)
+def _geometric_frame(
+    robots, ball, observers, offset, table, cams, consts, persp, mirror, rays, refine, uniforms, bad, remote,
+    cuts, corrupted, ball_lit, goals_lit, omni, kinds, blobs, prev_blobs, memory, states,
+):  # fmt: skip
+    """One frame of the geometric path for every observer, in place: cameras, blobs,
+    lighting, the links' noise, then the states (``consts``: see ``Sight._consts``)."""
+    ball_r, goal_half_w, goal_h, half_length, half_width, depth = consts[0:6]
+    density, p_bad, p_good, persp_scale, omni_scale = consts[6:11]
+    _place_cameras(robots, observers, offset, table, cams)
+    bx, by = ball[0], ball[1]
+    g.all_blobs(
+        cams, table, bx, by, ball_r, goal_half_w, goal_h, half_length, persp, mirror, rays, refine, blobs
+    )
+    if depth > 0.0:
+        # The renderer lights the whole ball by the gain at its centre (one colour); goals
+        # stand where the light is fixed, so whether they pass is known per robot.
+        gain = lighting_gain(bx, by, depth, half_length, half_width)
+        ball_seen = ball_lit[min(int(gain * _GAIN_STEPS), _GAIN_STEPS)]
+        for k in range(blobs.shape[0]):
+            if not ball_seen:
+                blobs[k, g.SLOT_BALL, :] = 0.0
+            if not goals_lit[k, 0]:
+                blobs[k, g.SLOT_TARGET, :] = 0.0
+            if not goals_lit[k, 1]:
+                blobs[k, g.SLOT_OWN, :] = 0.0
+    nz.step_links(uniforms, bad, remote, p_bad, p_good, cuts, kinds, corrupted)
+    nz.corrupt_blobs(blobs, prev_blobs, kinds, density)
+    st.all_substates(blobs, omni, persp_scale, omni_scale, memory, states)
+    prev_blobs[:] = blobs
 
 
 @njit(cache=True)
