@@ -641,6 +641,40 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     out[RIGHT_H] = sr / nr if nr else span
 
 
+#: Odd polynomial for atan on [0, 1] (least-squares fit towards minimax; error < 4e-8 rad).
+_ATAN_COEFFS = (
+    0.9999993356972791, -0.3332986103137708, 0.19946567268461854, -0.13908634173641343,
+    0.09642203459748983, -0.055912357227670635, 0.021862952587408748, -0.004054560364233485,
+)  # fmt: skip
+
+
+@njit(cache=True)
+def fast_atan2(y, x):
+    """``math.atan2`` to within 4e-8 rad (a thousandth of a pixel here) at a quarter of
+    the cost: the mirror's kernels take hundreds a frame."""
+    ax, ay = abs(x), abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return math.atan2(y, x)
+    swap = ay > ax
+    t = ax / ay if swap else ay / ax
+    t2 = t * t
+    r = _ATAN_COEFFS[7]
+    for k in range(6, -1, -1):  # Horner
+        r = r * t2 + _ATAN_COEFFS[k]
+    r *= t
+    if swap:
+        r = 0.5 * math.pi - r
+    if x < 0.0:
+        r = math.pi - r
+    return math.copysign(r, y)  # the sign of y, -0.0 included, as math.atan2
+
+
+@njit(cache=True)
+def fast_hypot(x, y):
+    """``math.hypot`` without its overflow guard (field distances are small)."""
+    return math.sqrt(x * x + y * y)
+
+
 @njit(cache=True)
 def _wrap(a):
     """``a`` wrapped into [-pi, pi) by whole turns."""
@@ -659,7 +693,7 @@ def _rect_distance(px, py, ox, oy, oh, half_l, half_w):
     c, s = math.cos(oh), math.sin(oh)
     lx, ly = (px - ox) * c + (py - oy) * s, -(px - ox) * s + (py - oy) * c
     dx, dy = max(abs(lx) - half_l, 0.0), max(abs(ly) - half_w, 0.0)
-    return math.hypot(dx, dy)
+    return fast_hypot(dx, dy)
 
 
 @njit(cache=True)
@@ -682,21 +716,21 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
         hl_, hw_ = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
         _footprint_camera(cam_x, cam_y, c, s, ox, oy, oh, hl_, hw_, fw, lf)
         wx, wy = ox - cam_x, oy - cam_y
-        bc = math.atan2(-wx * s + wy * c, wx * c + wy * s)
+        bc = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
         blo, bhi, dfar = 1e18, -1e18, 0.0
         for i in range(4):
-            b = _near(math.atan2(lf[i], fw[i]), bc)
+            b = _near(fast_atan2(lf[i], fw[i]), bc)
             blo, bhi = min(blo, b), max(bhi, b)
-            dfar = max(dfar, math.hypot(fw[i], lf[i]))
+            dfar = max(dfar, fast_hypot(fw[i], lf[i]))
         dnear = max(_rect_distance(cam_x, cam_y, ox, oy, oh, hl_, hw_), NEAR)
         hgt = robots[j, 5]
-        elo = math.atan2(-cam_z, dnear)
-        ehi = math.atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
+        elo = fast_atan2(-cam_z, dnear)
+        ehi = fast_atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
         elo, ehi = max(elo, emin), min(ehi, emax)
         if ehi <= elo:
             continue
         out[j, S_VIS] = 1.0
-        out[j, S_DIST] = math.hypot(wx, wy)
+        out[j, S_DIST] = fast_hypot(wx, wy)
         out[j, S_BLO], out[j, S_BHI] = blo, bhi
         out[j, S_ELO], out[j, S_EHI] = elo, ehi
         # Image area: cast rays across the bearings it covers; each sees the box from its
@@ -712,8 +746,8 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
             if t1 <= t0 or t1 <= 0.0:
                 continue
             t0 = max(t0, NEAR)
-            e_b = max(math.atan2(-cam_z, t0), emin)
-            e_t = min(math.atan2(hgt - cam_z, t1 if hgt < cam_z else t0), emax)
+            e_b = max(fast_atan2(-cam_z, t0), emin)
+            e_t = min(fast_atan2(hgt - cam_z, t1 if hgt < cam_z else t0), emax)
             if e_t > e_b:
                 r0, r1 = omni_radius(e_b, radius, emin, emax), omni_radius(e_t, radius, emin, emax)
                 area += 0.5 * (r1 * r1 - r0 * r0) * (bhi - blo) / SIL_COLUMNS
@@ -775,14 +809,14 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
     c, s = math.cos(heading), math.sin(heading)
     wx, wy = bx - cam_x, by - cam_y
     fwd, left = wx * c + wy * s, -wx * s + wy * c
-    dh = math.hypot(fwd, left)
+    dh = fast_hypot(fwd, left)
     if dh <= r * 1.05:
         return
-    beta = math.atan2(left, fwd)
+    beta = fast_atan2(left, fwd)
     gamma = math.asin(r / dh)
     zc = r - cam_z
-    eps = math.atan2(zc, dh)
-    delta = math.asin(min(r / math.hypot(dh, zc), 1.0))
+    eps = fast_atan2(zc, dh)
+    delta = math.asin(min(r / fast_hypot(dh, zc), 1.0))
     e0, e1 = eps - delta, eps + delta
     lo = np.empty(sil.shape[0] + 2)
     hi = np.empty(sil.shape[0] + 2)
@@ -830,8 +864,8 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
     ref = 0.0
     # The robots in front of the goal, their bearing intervals unwrapped about its middle.
     wx, wy = goal_x - cam_x, -cam_y
-    mid_goal = math.atan2(-wx * s + wy * c, wx * c + wy * s)
-    far = math.hypot(abs(wx), abs(cam_y) + half_w)
+    mid_goal = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
+    far = fast_hypot(abs(wx), abs(cam_y) + half_w)
     occ = np.empty(sil.shape[0], np.int64)
     occ_lo = np.empty(sil.shape[0])
     occ_hi = np.empty(sil.shape[0])
@@ -846,11 +880,11 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
         py = half_w - 2.0 * half_w * i / (n - 1)
         wx, wy = goal_x - cam_x, py - cam_y
         fwd, left = wx * c + wy * s, -wx * s + wy * c
-        b = math.atan2(left, fwd)
+        b = fast_atan2(left, fwd)
         ref = _near(b, mid_goal) if i == 0 else _near(b, ref)
         bs[i] = ref
-        d = math.hypot(wx, wy)
-        eb, et = math.atan2(-cam_z, d), math.atan2(goal_h - cam_z, d)
+        d = fast_hypot(wx, wy)
+        eb, et = fast_atan2(-cam_z, d), fast_atan2(goal_h - cam_z, d)
         for q in range(n_occ):
             if sil[occ[q], S_DIST] < d and occ_lo[q] <= ref <= occ_hi[q]:
                 eb = max(eb, sil[occ[q], S_EHI])
@@ -954,9 +988,11 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
 # --- small regions of the mirror image, counted on its pixel grid -------------------------------
 
 #: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel
-#: (robots: a smaller limit, as there are more of them; both trade speed for agreement).
+#: (robots: a smaller limit, as there are more of them; both trade speed for agreement;
+#: measured on 10,000 random robot-poses: agreement is 97.85 % with robot boxes up to
+#: 400 or up to 100 pixels counted, 97.25 % with none).
 OMNI_RASTER: int = 400
-OMNI_RASTER_ROBOTS: int = 400
+OMNI_RASTER_ROBOTS: int = 100
 #: A mirror robot blob is counted on the pixel grid only when its analytic span or
 #: bearing lies within this many pixels of a state boundary (measured: agreement with
 #: the pixel path stays within 0.1 point of always counting, at a fraction of the cost).
@@ -1224,12 +1260,12 @@ def all_blobs(
             # Small regions: count their pixels on the mirror's grid (see omni_raster).
             box = np.empty(4)
             wx, wy = ball_x - cx, ball_y - cy
-            dh = math.hypot(wx, wy)
+            dh = fast_hypot(wx, wy)
             if dh > ball_r * 1.05:
-                beta = _wrap(math.atan2(wy, wx) - heading)
+                beta = _wrap(fast_atan2(wy, wx) - heading)
                 gam = math.asin(ball_r / dh)
-                eps = math.atan2(ball_r - cz, dh)
-                dlt = math.asin(min(ball_r / math.hypot(dh, ball_r - cz), 1.0))
+                eps = fast_atan2(ball_r - cz, dh)
+                dlt = math.asin(min(ball_r / fast_hypot(dh, ball_r - cz), 1.0))
                 e0, e1 = max(eps - dlt, emin), min(eps + dlt, emax)
                 if e1 > e0:
                     _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
