@@ -450,7 +450,8 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
             area += h
         if area > best_area:
             best_area, best, x0b, x1b, y0b, y1b = area, i, x0, x1, y0, y1
-            best_h[:] = hs
+            for q in range(x1 - x0):  # element by element: a slice copy costs more here
+                best_h[q] = hs[q]
     if best < 0 or best_area < MIN_AREA:
         return
     ncol = x1b - x0b
@@ -1195,9 +1196,8 @@ def _sort_robot_slots(blobs):
         for b in range(a + 1, N_SLOTS):
             seen_first = blobs[b, SEEN] > blobs[a, SEEN]
             if seen_first or (blobs[b, SEEN] == blobs[a, SEEN] and blobs[b, AREA] > blobs[a, AREA]):
-                tmp = blobs[a].copy()
-                blobs[a] = blobs[b]
-                blobs[b] = tmp
+                for f in range(BLOB_SIZE):  # swap in place (no temporary array)
+                    blobs[a, f], blobs[b, f] = blobs[b, f], blobs[a, f]
 
 
 # --- every robot, one step -------------------------------------------------------------------

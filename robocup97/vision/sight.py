@@ -302,7 +302,11 @@ def _geometric_frame(
     nz.step_links(uniforms, bad, remote, p_bad, p_good, cuts, kinds, corrupted)
     nz.corrupt_blobs(blobs, prev_blobs, kinds, density)
     st.all_substates(blobs, omni, persp_scale, omni_scale, memory, states)
-    prev_blobs[:] = blobs
+    # Element by element: numba's whole-array slice assignment costs microseconds here.
+    for k in range(blobs.shape[0]):
+        for slot in range(blobs.shape[1]):
+            for f in range(blobs.shape[2]):
+                prev_blobs[k, slot, f] = blobs[k, slot, f]
 
 
 @njit(cache=True)
