@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
-from robocup97.learning import jitcache
+from robocup97 import jitcache
 from robocup97.learning.evaluate import Z95
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
 from robocup97.learning.qtable import QTable, make_meta

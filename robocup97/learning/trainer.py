@@ -11,7 +11,7 @@ goal ends the episode with 0. An episode that runs out of time is cut without an
 update (a truncation, not a failure the robot caused).
 
 The loops are ``@njit(cache=True)`` but inline kernels of other modules, which numba's
-cache does not track; :mod:`robocup97.learning.jitcache` drops this module's cache
+cache does not track; :mod:`robocup97.jitcache` drops this module's cache
 when any of those sources changes.
 """
 
@@ -24,8 +24,8 @@ import pandas as pd
 from numba import njit
 from tqdm import tqdm
 
+from robocup97 import jitcache
 from robocup97.field import ATTACKER, WORLD, RobotSpec, World
-from robocup97.learning import jitcache
 from robocup97.learning.lem import ANYWHERE, SET_NAMES, LemCriterion, delta_q_step, schedule, set_value
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
 from robocup97.learning.qtable import QTable, make_meta

@@ -989,11 +989,10 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
 # --- small regions of the mirror image, counted on its pixel grid -------------------------------
 
 #: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel
-#: (robots: a smaller limit, as there are more of them; both trade speed for agreement;
-#: measured on 10,000 random robot-poses: agreement is 97.85 % with robot boxes up to
-#: 400 or up to 100 pixels counted, 97.25 % with none).
+#: (both trade speed for agreement; measured on 10,000 random robot-poses: agreement is
+#: 97.85 % with robot boxes up to 400 pixels counted, 97.33 % up to 200, 97.25 % with none).
 OMNI_RASTER: int = 400
-OMNI_RASTER_ROBOTS: int = 100
+OMNI_RASTER_ROBOTS: int = 400
 #: A mirror robot blob is counted on the pixel grid only when its analytic span or
 #: bearing lies within this many pixels of a state boundary (measured: agreement with
 #: the pixel path stays within 0.1 point of always counting, at a fraction of the cost).
@@ -1022,6 +1021,23 @@ def _ray_box_2d(cam_x, cam_y, dx, dy, robots, j):
                 a_, b_ = b_, a_
             t0, t1 = max(t0, a_), min(t1, b_)
     return t0, t1
+
+
+@njit(cache=True)
+def _slope_window(t0, t1, cam_z, hgt):
+    """The pixel-ray slopes that hit a box of height ``hgt`` whose footprint the ray's
+    horizontal line enters at ``t0`` and leaves at ``t1``: ``(lo, hi)``, empty if lo > hi.
+
+    The same hits as :func:`_slope_hit` as a window: the side faces from the foot up
+    to the top edge, then the roof (seen from above) out to the far side.
+    """
+    if t1 < 0.0 or t0 > t1:
+        return 1.0, -1.0
+    t0 = max(t0, 1e-12)
+    lo, hi = -cam_z / t0, (hgt - cam_z) / t0
+    if hgt < cam_z:
+        hi = max(hi, min((hgt - cam_z) / t1, 0.0))
+    return lo, hi
 
 
 @njit(cache=True)
@@ -1086,6 +1102,7 @@ def omni_raster(
     col_dx = np.empty(n_columns)
     col_dy = np.empty(n_columns)
     col_t = np.empty((n_columns, max(nc, 1), 2))
+    col_w = np.empty((n_columns, max(nc, 1), 2))  # robots: the slope window that hits each
     ch, sh = math.cos(heading), math.sin(heading)
     mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
     zr = cam_z - r
@@ -1106,11 +1123,14 @@ def omni_raster(
                 for q in range(nc):
                     t0, t1 = _ray_box_2d(cam_x, cam_y, col_dx[k], col_dy[k], robots, cand[q])
                     col_t[k, q, 0], col_t[k, q, 1] = t0, t1
+                    if kind == 2:
+                        lo, hi = _slope_window(t0, t1, cam_z, robots[cand[q], 5])
+                        col_w[k, q, 0], col_w[k, q, 1] = lo, hi
             dx, dy = col_dx[k], col_dy[k]
             s = slope[p]
             if kind == 2:
                 for q in range(nc):
-                    if _slope_hit(col_t[k, q, 0], col_t[k, q, 1], cam_z, s, robots[cand[q], 5]) < 1e17:
+                    if col_w[k, q, 0] <= s <= col_w[k, q, 1]:
                         mask[y - y0, x - x0] = True
                         break
                 continue

@@ -22,6 +22,7 @@ from collections.abc import Sequence
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.field import Colour, Role, Side, VisionLink, World
 from robocup97.vision import geometry as g
 from robocup97.vision import noise as nz
@@ -39,6 +40,9 @@ from robocup97.vision.camera import (
 )
 from robocup97.vision.tracker import BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, ColourTracker
 from robocup97.world.snapshot import HEADING, Snapshot, X, Y
+
+# The geometric frame inlines the kernels of geometry, states and noise.
+jitcache.guard(__file__)
 
 VISION_PATHS: tuple[str, ...] = ("geometric", "pixels")
 #: Brightness steps at which the fast path decides whether the lit ball is still red.

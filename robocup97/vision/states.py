@@ -38,9 +38,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.field import ATTACKER
 from robocup97.vision import geometry as g
 from robocup97.vision.camera import ATTACKER_CAMERA
+
+# The attacker views inline the geometry kernels.
+jitcache.guard(__file__)
 
 BALL_STATES = 12
 GOAL_STATES = 30

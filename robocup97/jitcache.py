@@ -13,12 +13,12 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
-_PACKAGE = Path(__file__).resolve().parent.parent  # robocup97/
+_PACKAGE = Path(__file__).resolve().parent  # robocup97/
 
 
 def _dependency_hash() -> str:
     digest = hashlib.sha256()
-    files = [_PACKAGE / "field.py", *sorted((_PACKAGE / "learning").glob("*.py"))]
+    files = [_PACKAGE / "field.py", _PACKAGE / "jitcache.py", *sorted((_PACKAGE / "learning").glob("*.py"))]
     files += sorted((_PACKAGE / "vision").glob("*.py"))
     files += sorted((_PACKAGE / "world").glob("*.py"))
     for path in files:
