@@ -149,8 +149,9 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
 
     ``robots`` is the ``(N, 8)`` body table (:func:`body_table`). Row j of ``out``:
     visible, u0, u1, v_top, v_bottom (the silhouette's bounding box, clipped to the
-    image), horizontal distance from the lens to the body's centre, and the bearing
-    interval it covers. Row ``self_index`` is the camera's own body (never visible).
+    image), horizontal distance from the lens to the body's centre and the image area
+    (the bearing columns, used by the mirror only, stay 0). Row ``self_index`` is the
+    camera's own body (never visible).
     """
     c, s = math.cos(heading), math.sin(heading)
     fw = np.empty(4)
@@ -180,12 +181,9 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
             continue
         hgt = robots[j, 5]
         ulo, uhi = 1e18, -1e18
-        blo, bhi = 1e18, -1e18
         for i in range(m):
             u = u0 - f * clf[i] / cfw[i]
             ulo, uhi = min(ulo, u), max(uhi, u)
-            b = math.atan2(clf[i], cfw[i])
-            blo, bhi = min(blo, b), max(bhi, b)
         if uhi <= 0.0 or ulo >= width:
             continue
         ulo, uhi = max(pixel_lo(ulo), 0), min(pixel_hi(uhi), width)
@@ -220,7 +218,6 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
         out[j, S_VT], out[j, S_VB] = vt, vb
         out[j, S_DIST] = math.hypot(robots[j, 0] - cam_x, robots[j, 1] - cam_y)
         out[j, S_AREA] = col_sum / max(col_n, 1) * (uhi - ulo)
-        out[j, S_BLO], out[j, S_BHI] = blo, bhi
 
 
 @njit(cache=True)
@@ -426,6 +423,13 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
         )
         if sil[j, S_VT] <= max(top, 0.0) + 0.5:
             n = _subtract(lo, hi, n, sil[j, S_U0], sil[j, S_U1])
+    # The robots whose columns meet the goal's: only they can hide its bottom anywhere.
+    near = np.empty(n_sil, np.int64)
+    n_near = 0
+    for j in range(n_sil):
+        if sil[j, S_VIS] > 0.0 and sil[j, S_U1] > max(ua, 0.0) - 1.0 and sil[j, S_U0] < min(ub, width) + 1.0:
+            near[n_near] = j
+            n_near += 1
     best_area, best = 0.0, -1
     x0b, x1b, y0b, y1b = 0, 0, 0, 0
     hs = np.zeros(int(width) + 1)
@@ -439,8 +443,9 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
             depth = _column_depth(cam_x, cam_y, c, s, u, f, u0, goal_x)
             top = ta + (tb - ta) * (u - ua) / span
             bot = ba + (bb - ba) * (u - ua) / span
-            for j in range(n_sil):
-                if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < depth and sil[j, S_U0] <= x < sil[j, S_U1]:
+            for q in range(n_near):
+                j = near[q]
+                if sil[j, S_DIST] < depth and sil[j, S_U0] <= x < sil[j, S_U1]:
                     bot = min(bot, sil[j, S_VT])
             r0, r1 = max(pixel_lo(top), 0), min(pixel_hi(bot), int(height))
             h = max(r1 - r0, 0)

@@ -104,6 +104,10 @@ class _SharedSight:
         return self.sight
 
 
+def _info_entry(kind: int, corrupted: int) -> dict[str, Any]:
+    return {"frame_corrupted": kind != 0, "frame_noise": FRAME_KINDS[kind], "corrupted_frames": corrupted}
+
+
 class _VisionMode(ObservationMode):
     """Shared machinery: the robots' rows of the env's shared :class:`Sight`."""
 
@@ -122,18 +126,19 @@ class _VisionMode(ObservationMode):
     def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:
         self.shared.reset(snapshot, rng)
         self._rows = self.shared.rows(self.robots)
+        self._entries = [_info_entry(0, 0) for _ in self.robots]
 
     def _see(self, snapshot: Snapshot) -> Sight:
         return self.shared.see(snapshot)
 
     def _infos(self) -> list[dict[str, Any]]:
-        rows = self._rows
-        kinds = self.sight.kinds[rows].tolist()
-        counts = self.sight.link.corrupted_frames[rows].tolist()
-        return [
-            {"frame_corrupted": kind != 0, "frame_noise": FRAME_KINDS[kind], "corrupted_frames": count}
-            for kind, count in zip(kinds, counts)
-        ]
+        # A robot's entry changes only in and just after a corrupted frame: the others are
+        # handed on as they were (the env copies every entry into the agent's info).
+        entries, counts = self._entries, self.sight.link.corrupted_frames
+        for i, kind in enumerate(self.sight.kinds[self._rows].tolist()):
+            if kind or entries[i]["frame_corrupted"]:
+                entries[i] = _info_entry(kind, int(counts[self._rows[i]]))
+        return entries
 
     def views(self) -> list[tuple[int, np.ndarray]]:
         if self.sight is None or self.sight.snapshot is None:
