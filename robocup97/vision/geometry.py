@@ -1264,26 +1264,14 @@ def all_blobs(
         o = out[k]
         if cams[k, 4] > 0.0:
             omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
-            omni_ball(
-                cx,
-                cy,
-                cz,
-                heading,
-                ball_x,
-                ball_y,
-                ball_r,
-                radius,
-                emin,
-                emax,
-                sil,
-                half_length,
-                o[SLOT_BALL],
-            )
             omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
             omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
             omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
-            # Small regions: count their pixels on the mirror's grid (see omni_raster).
+            # Small regions: count their pixels on the mirror's grid (see omni_raster). A
+            # small ball is only counted (the count replaces the whole blob), a larger one
+            # is worked out analytically.
             box = np.empty(4)
+            counted = False
             wx, wy = ball_x - cx, ball_y - cy
             dh = fast_hypot(wx, wy)
             if dh > ball_r * 1.05:
@@ -1299,6 +1287,12 @@ def all_blobs(
                             0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                             goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
                         )  # fmt: skip
+                        counted = True
+            if not counted:
+                omni_ball(
+                    cx, cy, cz, heading, ball_x, ball_y, ball_r, radius, emin, emax, sil, half_length,
+                    o[SLOT_BALL],
+                )  # fmt: skip
             for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
                 b = o[slot]
                 if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
