@@ -54,6 +54,7 @@ import enum
 import importlib.metadata
 import json
 import math
+import operator
 import signal
 import sys
 import threading
@@ -664,16 +665,17 @@ def _play(
             recorder.hashes.append(env.state_hash())
         for side_index, guard in enumerate(guards):
             guard.reset(_team_seed(seed, side_index))
+        # Each side's five entries of the env's dicts, as a tuple, in one C call.
+        views = [operator.itemgetter(*guard.agents) for guard in guards]
         with _Watchdog(guards):
-            while env.agents and all(g.status is Status.OK for g in guards):
+            ok = Status.OK
+            while env.agents and guards[0].status is ok and guards[1].status is ok:
                 actions: dict[str, Any] = {}
-                for guard in guards:
-                    got = guard.act(
-                        tuple(observations[a] for a in guard.agents), tuple(infos[a] for a in guard.agents)
-                    )
+                for guard, view in zip(guards, views):
+                    got = guard.act(view(observations), view(infos))
                     if got is not None:
                         actions.update(got)
-                if any(g.status is not Status.OK for g in guards):
+                if guards[0].status is not ok or guards[1].status is not ok:
                     break
                 try:
                     observations, _, _, _, infos = env.step(actions)
