@@ -101,6 +101,7 @@ class Sight:
                        float(perspective.width), float(perspective.height))  # fmt: skip
         self._mirror = (mirror.radius, mirror.elevation_min, mirror.elevation_max)
         self._refine = st.mirror_refine(mirror.pixels_per_radian)
+        self._scales = (perspective.focal, mirror.pixels_per_radian)  # focal is computed (tan)
         self.blobs = np.zeros((n, g.N_SLOTS, g.BLOB_SIZE))
         self.prev_blobs = np.zeros_like(self.blobs)
         self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
@@ -146,7 +147,7 @@ class Sight:
     @property
     def scales(self) -> tuple[float, float]:
         """Pixels per radian of the perspective and mirror cameras (for :func:`states.blob_size`)."""
-        return self.perspective.focal, self.mirror.pixels_per_radian
+        return self._scales
 
     def reset(self, rng: np.random.Generator) -> None:
         """Forget every frame and memory; the link and snow draw from children of ``rng``."""

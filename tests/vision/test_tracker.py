@@ -61,6 +61,24 @@ def test_regions_split_by_colour_are_separate_blobs():
     assert blobs[g.SLOT_TARGET, g.AREA] == 50
 
 
+def test_black_regions_touching_the_separator_stay_in_their_bands():
+    # Two stacked bands, each with a robot flush against the separator row between them
+    # (a black separator once joined them into one region spanning both robots).
+    h, w = 10, 12
+    stack = np.zeros((2 * (h + 1), w, 3), np.uint8)
+    stack[:h] = stack[h + 1 : 2 * h + 1] = Colour.CARPET.value
+    stack[6:h, 2:6] = Colour.ROBOT.value  # band 0, touching its bottom edge
+    stack[h + 1 : h + 4, 7:11] = Colour.ROBOT.value  # band 1, touching its top edge
+    row0, rows, cols = np.array([0, h + 1]), np.array([h, h]), np.array([w, w])
+    blobs = TRACKER.track_stack(
+        stack, row0, rows, cols, np.zeros(2, np.bool_), np.full(2, YELLOW_CLASS), np.full(2, BLUE_CLASS)
+    )
+    for band, area in ((0, 16), (1, 12)):
+        robot = blobs[band, g.SLOT_ROBOTS]
+        assert robot[g.SEEN] and robot[g.AREA] == area
+        assert not blobs[band, g.SLOT_ROBOTS + 1, g.SEEN]
+
+
 def test_mirror_blob_bearing_points_at_the_ball():
     img = images(snapshot({0: (0.0, 0.0, 0.0)}, (0.7, 0.7)), robots=(0,))[0]
     ball = TRACKER.track(img, omni=True, target_cls=YELLOW_CLASS, own_cls=BLUE_CLASS)[g.SLOT_BALL]
