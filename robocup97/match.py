@@ -54,6 +54,7 @@ import enum
 import importlib.metadata
 import json
 import math
+import operator
 import signal
 import sys
 import threading
@@ -325,8 +326,8 @@ class MatchResult:
     ``robots`` holds one dict per robot (home 0-4 then away 0-4) with keys ``agent``,
     ``team`` (name), ``side`` (``"home"``/``"away"``), ``number`` (0-4), ``role``,
     ``drive``, ``vision`` (link), ``observation`` (mode), ``distance`` (m driven),
-    ``touches``, ``shots``, ``frames_corrupted`` (steps whose camera frame the link
-    corrupted) and ``dropout`` (that count over ``steps``).
+    ``touches``, ``shots``, ``frames_corrupted`` (camera frames the link
+    corrupted, the kick-off frame included) and ``dropout`` (that count over ``steps``).
     ``home_act_seconds``/``away_act_seconds`` are the wall-clock seconds spent in the
     team's ``act``; ``wall_time`` is the whole call.
     """
@@ -661,7 +662,6 @@ def _play(
     specs = lineups[0].robots + lineups[1].robots
     total = int(rules.match_steps)
     recorder = _Recorder(all_agents, specs, total) if record else None
-    corrupted = np.zeros(len(all_agents), dtype=np.int64)
     steps = 0
     try:
         observations, infos = env.reset(seed=seed)
@@ -669,16 +669,17 @@ def _play(
             recorder.hashes.append(env.state_hash())
         for side_index, guard in enumerate(guards):
             guard.reset(_team_seed(seed, side_index))
+        # Each side's five entries of the env's dicts, as a tuple, in one C call.
+        views = [operator.itemgetter(*guard.agents) for guard in guards]
         with _Watchdog(guards):
-            while env.agents and all(g.status is Status.OK for g in guards):
+            ok = Status.OK
+            while env.agents and guards[0].status is ok and guards[1].status is ok:
                 actions: dict[str, Any] = {}
-                for guard in guards:
-                    got = guard.act(
-                        tuple(observations[a] for a in guard.agents), tuple(infos[a] for a in guard.agents)
-                    )
+                for guard, view in zip(guards, views):
+                    got = guard.act(view(observations), view(infos))
                     if got is not None:
                         actions.update(got)
-                if any(g.status is not Status.OK for g in guards):
+                if guards[0].status is not ok or guards[1].status is not ok:
                     break
                 try:
                     observations, _, _, _, infos = env.step(actions)
@@ -688,10 +689,6 @@ def _play(
                     guard.fault(Status.INVALID, f"{guard.side} team {guard.team.name!r}: {exc}")
                     break
                 steps += 1
-                for j, agent in enumerate(all_agents):
-                    info = infos.get(agent)
-                    if info is not None and info.get("frame_corrupted", False):
-                        corrupted[j] += 1
                 if recorder is not None:
                     recorder.add(actions, env.state_hash())
                 if progress is not None and steps % PROGRESS_EVERY == 0:
@@ -700,6 +697,7 @@ def _play(
             progress(steps, total)
         score = env.score
         stats = env.robot_stats()
+        corrupted = stats["frames_corrupted"]
         events = list(env.events)
     finally:
         env.close()

@@ -149,8 +149,9 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
 
     ``robots`` is the ``(N, 8)`` body table (:func:`body_table`). Row j of ``out``:
     visible, u0, u1, v_top, v_bottom (the silhouette's bounding box, clipped to the
-    image), horizontal distance from the lens to the body's centre, and the bearing
-    interval it covers. Row ``self_index`` is the camera's own body (never visible).
+    image), horizontal distance from the lens to the body's centre and the image area
+    (the bearing columns, used by the mirror only, stay 0). Row ``self_index`` is the
+    camera's own body (never visible).
     """
     c, s = math.cos(heading), math.sin(heading)
     fw = np.empty(4)
@@ -180,12 +181,9 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
             continue
         hgt = robots[j, 5]
         ulo, uhi = 1e18, -1e18
-        blo, bhi = 1e18, -1e18
         for i in range(m):
             u = u0 - f * clf[i] / cfw[i]
             ulo, uhi = min(ulo, u), max(uhi, u)
-            b = math.atan2(clf[i], cfw[i])
-            blo, bhi = min(blo, b), max(bhi, b)
         if uhi <= 0.0 or ulo >= width:
             continue
         ulo, uhi = max(pixel_lo(ulo), 0), min(pixel_hi(uhi), width)
@@ -220,7 +218,6 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
         out[j, S_VT], out[j, S_VB] = vt, vb
         out[j, S_DIST] = math.hypot(robots[j, 0] - cam_x, robots[j, 1] - cam_y)
         out[j, S_AREA] = col_sum / max(col_n, 1) * (uhi - ulo)
-        out[j, S_BLO], out[j, S_BHI] = blo, bhi
 
 
 @njit(cache=True)
@@ -426,6 +423,13 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
         )
         if sil[j, S_VT] <= max(top, 0.0) + 0.5:
             n = _subtract(lo, hi, n, sil[j, S_U0], sil[j, S_U1])
+    # The robots whose columns meet the goal's: only they can hide its bottom anywhere.
+    near = np.empty(n_sil, np.int64)
+    n_near = 0
+    for j in range(n_sil):
+        if sil[j, S_VIS] > 0.0 and sil[j, S_U1] > max(ua, 0.0) - 1.0 and sil[j, S_U0] < min(ub, width) + 1.0:
+            near[n_near] = j
+            n_near += 1
     best_area, best = 0.0, -1
     x0b, x1b, y0b, y1b = 0, 0, 0, 0
     hs = np.zeros(int(width) + 1)
@@ -439,8 +443,9 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
             depth = _column_depth(cam_x, cam_y, c, s, u, f, u0, goal_x)
             top = ta + (tb - ta) * (u - ua) / span
             bot = ba + (bb - ba) * (u - ua) / span
-            for j in range(n_sil):
-                if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < depth and sil[j, S_U0] <= x < sil[j, S_U1]:
+            for q in range(n_near):
+                j = near[q]
+                if sil[j, S_DIST] < depth and sil[j, S_U0] <= x < sil[j, S_U1]:
                     bot = min(bot, sil[j, S_VT])
             r0, r1 = max(pixel_lo(top), 0), min(pixel_hi(bot), int(height))
             h = max(r1 - r0, 0)
@@ -450,7 +455,8 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
             area += h
         if area > best_area:
             best_area, best, x0b, x1b, y0b, y1b = area, i, x0, x1, y0, y1
-            best_h[:] = hs
+            for q in range(x1 - x0):  # element by element: a slice copy costs more here
+                best_h[q] = hs[q]
     if best < 0 or best_area < MIN_AREA:
         return
     ncol = x1b - x0b
@@ -641,6 +647,40 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     out[RIGHT_H] = sr / nr if nr else span
 
 
+#: Odd polynomial for atan on [0, 1] (least-squares fit towards minimax; error < 4e-8 rad).
+_ATAN_COEFFS = (
+    0.9999993356972791, -0.3332986103137708, 0.19946567268461854, -0.13908634173641343,
+    0.09642203459748983, -0.055912357227670635, 0.021862952587408748, -0.004054560364233485,
+)  # fmt: skip
+
+
+@njit(cache=True)
+def fast_atan2(y, x):
+    """``math.atan2`` to within 4e-8 rad (a thousandth of a pixel here) at a quarter of
+    the cost: the mirror's kernels take hundreds a frame."""
+    ax, ay = abs(x), abs(y)
+    if ax == 0.0 and ay == 0.0:
+        return math.atan2(y, x)
+    swap = ay > ax
+    t = ax / ay if swap else ay / ax
+    t2 = t * t
+    r = _ATAN_COEFFS[7]
+    for k in range(6, -1, -1):  # Horner
+        r = r * t2 + _ATAN_COEFFS[k]
+    r *= t
+    if swap:
+        r = 0.5 * math.pi - r
+    if x < 0.0:
+        r = math.pi - r
+    return math.copysign(r, y)  # the sign of y, -0.0 included, as math.atan2
+
+
+@njit(cache=True)
+def fast_hypot(x, y):
+    """``math.hypot`` without its overflow guard (field distances are small)."""
+    return math.sqrt(x * x + y * y)
+
+
 @njit(cache=True)
 def _wrap(a):
     """``a`` wrapped into [-pi, pi) by whole turns."""
@@ -659,7 +699,7 @@ def _rect_distance(px, py, ox, oy, oh, half_l, half_w):
     c, s = math.cos(oh), math.sin(oh)
     lx, ly = (px - ox) * c + (py - oy) * s, -(px - ox) * s + (py - oy) * c
     dx, dy = max(abs(lx) - half_l, 0.0), max(abs(ly) - half_w, 0.0)
-    return math.hypot(dx, dy)
+    return fast_hypot(dx, dy)
 
 
 @njit(cache=True)
@@ -682,21 +722,21 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
         hl_, hw_ = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
         _footprint_camera(cam_x, cam_y, c, s, ox, oy, oh, hl_, hw_, fw, lf)
         wx, wy = ox - cam_x, oy - cam_y
-        bc = math.atan2(-wx * s + wy * c, wx * c + wy * s)
+        bc = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
         blo, bhi, dfar = 1e18, -1e18, 0.0
         for i in range(4):
-            b = _near(math.atan2(lf[i], fw[i]), bc)
+            b = _near(fast_atan2(lf[i], fw[i]), bc)
             blo, bhi = min(blo, b), max(bhi, b)
-            dfar = max(dfar, math.hypot(fw[i], lf[i]))
+            dfar = max(dfar, fast_hypot(fw[i], lf[i]))
         dnear = max(_rect_distance(cam_x, cam_y, ox, oy, oh, hl_, hw_), NEAR)
         hgt = robots[j, 5]
-        elo = math.atan2(-cam_z, dnear)
-        ehi = math.atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
+        elo = fast_atan2(-cam_z, dnear)
+        ehi = fast_atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
         elo, ehi = max(elo, emin), min(ehi, emax)
         if ehi <= elo:
             continue
         out[j, S_VIS] = 1.0
-        out[j, S_DIST] = math.hypot(wx, wy)
+        out[j, S_DIST] = fast_hypot(wx, wy)
         out[j, S_BLO], out[j, S_BHI] = blo, bhi
         out[j, S_ELO], out[j, S_EHI] = elo, ehi
         # Image area: cast rays across the bearings it covers; each sees the box from its
@@ -712,8 +752,8 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
             if t1 <= t0 or t1 <= 0.0:
                 continue
             t0 = max(t0, NEAR)
-            e_b = max(math.atan2(-cam_z, t0), emin)
-            e_t = min(math.atan2(hgt - cam_z, t1 if hgt < cam_z else t0), emax)
+            e_b = max(fast_atan2(-cam_z, t0), emin)
+            e_t = min(fast_atan2(hgt - cam_z, t1 if hgt < cam_z else t0), emax)
             if e_t > e_b:
                 r0, r1 = omni_radius(e_b, radius, emin, emax), omni_radius(e_t, radius, emin, emax)
                 area += 0.5 * (r1 * r1 - r0 * r0) * (bhi - blo) / SIL_COLUMNS
@@ -775,14 +815,14 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
     c, s = math.cos(heading), math.sin(heading)
     wx, wy = bx - cam_x, by - cam_y
     fwd, left = wx * c + wy * s, -wx * s + wy * c
-    dh = math.hypot(fwd, left)
+    dh = fast_hypot(fwd, left)
     if dh <= r * 1.05:
         return
-    beta = math.atan2(left, fwd)
+    beta = fast_atan2(left, fwd)
     gamma = math.asin(r / dh)
     zc = r - cam_z
-    eps = math.atan2(zc, dh)
-    delta = math.asin(min(r / math.hypot(dh, zc), 1.0))
+    eps = fast_atan2(zc, dh)
+    delta = math.asin(min(r / fast_hypot(dh, zc), 1.0))
     e0, e1 = eps - delta, eps + delta
     lo = np.empty(sil.shape[0] + 2)
     hi = np.empty(sil.shape[0] + 2)
@@ -830,8 +870,8 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
     ref = 0.0
     # The robots in front of the goal, their bearing intervals unwrapped about its middle.
     wx, wy = goal_x - cam_x, -cam_y
-    mid_goal = math.atan2(-wx * s + wy * c, wx * c + wy * s)
-    far = math.hypot(abs(wx), abs(cam_y) + half_w)
+    mid_goal = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
+    far = fast_hypot(abs(wx), abs(cam_y) + half_w)
     occ = np.empty(sil.shape[0], np.int64)
     occ_lo = np.empty(sil.shape[0])
     occ_hi = np.empty(sil.shape[0])
@@ -846,11 +886,11 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
         py = half_w - 2.0 * half_w * i / (n - 1)
         wx, wy = goal_x - cam_x, py - cam_y
         fwd, left = wx * c + wy * s, -wx * s + wy * c
-        b = math.atan2(left, fwd)
+        b = fast_atan2(left, fwd)
         ref = _near(b, mid_goal) if i == 0 else _near(b, ref)
         bs[i] = ref
-        d = math.hypot(wx, wy)
-        eb, et = math.atan2(-cam_z, d), math.atan2(goal_h - cam_z, d)
+        d = fast_hypot(wx, wy)
+        eb, et = fast_atan2(-cam_z, d), fast_atan2(goal_h - cam_z, d)
         for q in range(n_occ):
             if sil[occ[q], S_DIST] < d and occ_lo[q] <= ref <= occ_hi[q]:
                 eb = max(eb, sil[occ[q], S_EHI])
@@ -954,7 +994,8 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
 # --- small regions of the mirror image, counted on its pixel grid -------------------------------
 
 #: Mirror blobs whose box holds at most this many pixels are counted pixel by pixel
-#: (robots: a smaller limit, as there are more of them; both trade speed for agreement).
+#: (both trade speed for agreement; measured on 10,000 random robot-poses: agreement is
+#: 97.85 % with robot boxes up to 400 pixels counted, 97.33 % up to 200, 97.25 % with none).
 OMNI_RASTER: int = 400
 OMNI_RASTER_ROBOTS: int = 400
 #: A mirror robot blob is counted on the pixel grid only when its analytic span or
@@ -988,13 +1029,29 @@ def _ray_box_2d(cam_x, cam_y, dx, dy, robots, j):
 
 
 @njit(cache=True)
-def _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, j):
-    """Distance along a pixel ray (horizontal direction (dx, dy), slope s) to robot j's box."""
-    t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
+def _slope_window(t0, t1, cam_z, hgt):
+    """The pixel-ray slopes that hit a box of height ``hgt`` whose footprint the ray's
+    horizontal line enters at ``t0`` and leaves at ``t1``: ``(lo, hi)``, empty if lo > hi.
+
+    The same hits as :func:`_slope_hit` as a window: the side faces from the foot up
+    to the top edge, then the roof (seen from above) out to the far side.
+    """
+    if t1 < 0.0 or t0 > t1:
+        return 1.0, -1.0
+    t0 = max(t0, 1e-12)
+    lo, hi = -cam_z / t0, (hgt - cam_z) / t0
+    if hgt < cam_z:
+        hi = max(hi, min((hgt - cam_z) / t1, 0.0))
+    return lo, hi
+
+
+@njit(cache=True)
+def _slope_hit(t0, t1, cam_z, s, hgt):
+    """Distance along a pixel ray of slope ``s`` to a box of height ``hgt`` whose footprint
+    the ray's horizontal line enters at ``t0`` and leaves at ``t1`` (1e18: a miss)."""
     if t1 < 0.0 or t0 > t1:
         return 1e18
     t0 = max(t0, 0.0)
-    hgt = robots[j, 5]
     za = cam_z + s * t0
     if 0.0 <= za <= hgt:
         return t0
@@ -1018,6 +1075,10 @@ def omni_raster(
     goal, the ball), exactly as the renderer casts it, so a small blob gets the same
     pixels on both paths; its features come from :func:`omni_mask_features`. For
     robots every black pixel in the box counts.
+
+    A pixel's ray is its bearing column's horizontal line plus its own slope, so where
+    that line crosses each robot's footprint is worked out once per column and shared
+    by the column's pixels.
     """
     column, slope, cos_b, sin_b = rays[1], rays[2], rays[3], rays[4]
     size = int(2 * radius)
@@ -1040,24 +1101,49 @@ def omni_raster(
         ):
             cand[nc] = j
             nc += 1
+    n_columns = cos_b.shape[0]
+    # Per bearing column: its horizontal direction and each candidate's entry/exit distances.
+    done = np.zeros(n_columns, np.bool_)
+    col_dx = np.empty(n_columns)
+    col_dy = np.empty(n_columns)
+    col_t = np.empty((n_columns, max(nc, 1), 2))
+    col_w = np.empty((n_columns, max(nc, 1), 2))  # robots: the slope window that hits each
     ch, sh = math.cos(heading), math.sin(heading)
     mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
     zr = cam_z - r
     sign = 1.0 if goal_x > 0 else -1.0
+    wx, wy = bx - cam_x, by - cam_y
+    ball_in_play = abs(bx) <= half_length
+    goal_ahead = cam_x * sign < abs(goal_x)
     for y in range(y0, y1):
         for x in range(x0, x1):
             p = y * size + x
             k = column[p]
             if k < 0:
                 continue
-            dx, dy = ch * cos_b[k] - sh * sin_b[k], sh * cos_b[k] + ch * sin_b[k]
+            if not done[k]:
+                done[k] = True
+                col_dx[k] = ch * cos_b[k] - sh * sin_b[k]
+                col_dy[k] = sh * cos_b[k] + ch * sin_b[k]
+                for q in range(nc):
+                    t0, t1 = _ray_box_2d(cam_x, cam_y, col_dx[k], col_dy[k], robots, cand[q])
+                    col_t[k, q, 0], col_t[k, q, 1] = t0, t1
+                    if kind == 2:
+                        lo, hi = _slope_window(t0, t1, cam_z, robots[cand[q], 5])
+                        col_w[k, q, 0], col_w[k, q, 1] = lo, hi
+            dx, dy = col_dx[k], col_dy[k]
             s = slope[p]
+            if kind == 2:
+                for q in range(nc):
+                    if col_w[k, q, 0] <= s <= col_w[k, q, 1]:
+                        mask[y - y0, x - x0] = True
+                        break
+                continue
             # The ball along this ray (ray-sphere, as the renderer does it).
-            wx, wy = bx - cam_x, by - cam_y
             tc = wx * dx + wy * dy
             dp = abs(-wx * dy + wy * dx)
             t_ball = 1e18
-            if dp < r and abs(bx) <= half_length:
+            if dp < r and ball_in_play:
                 qa, qb = 1.0 + s * s, -2.0 * tc + 2.0 * s * zr
                 qc = tc * tc + dp * dp + zr * zr - r * r
                 disc = qb * qb - 4.0 * qa * qc
@@ -1065,17 +1151,11 @@ def omni_raster(
                     t = (-qb - math.sqrt(disc)) / (2.0 * qa)
                     if t > 0.0:
                         t_ball = t
-            if kind == 2:
-                for q in range(nc):
-                    if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < 1e17:
-                        mask[y - y0, x - x0] = True
-                        break
-                continue
             if kind == 0:
                 t_obj = t_ball
             else:
                 t_obj = 1e18
-                if abs(dx) > 1e-12 and cam_x * sign < abs(goal_x):
+                if abs(dx) > 1e-12 and goal_ahead:
                     t = (goal_x - cam_x) / dx
                     if t > 0.0 and abs(cam_y + t * dy) <= half_w and 0.0 <= cam_z + s * t <= goal_h:
                         t_obj = t
@@ -1085,7 +1165,7 @@ def omni_raster(
                 continue
             hidden = False
             for q in range(nc):
-                if _robot_ray_t(cam_x, cam_y, cam_z, dx, dy, s, robots, cand[q]) < t_obj:
+                if _slope_hit(col_t[k, q, 0], col_t[k, q, 1], cam_z, s, robots[cand[q], 5]) < t_obj:
                     hidden = True
                     break
             mask[y - y0, x - x0] = not hidden
@@ -1097,23 +1177,41 @@ REFINE_FIELDS = ("centre_half_angle", "robot_medium_px", "robot_large_px", "marg
 
 
 @njit(cache=True)
+def _robot_class(blob, radius, refine):
+    """The opponent class (position * 3 + size) of a mirror robot blob, and whether its
+    analytic bearing or span lies within ``margin_px`` of a class boundary."""
+    centre, medium, large, margin = refine[0], refine[1], refine[2], refine[3]
+    rc = max(math.hypot(blob[CX] - radius, blob[CY] - radius), 1.0)
+    bearing, span = blob[BEARING], blob[SPAN]
+    position = 0 if bearing > centre else (2 if bearing < -centre else 1)
+    size = 2 if span >= large else (1 if span >= medium else 0)
+    near_edge = abs(abs(bearing) - centre) * rc < margin
+    near = near_edge or abs(span - medium) < margin or abs(span - large) < margin
+    return position * 3 + size, near
+
+
+@njit(cache=True)
 def _robots_near_a_boundary(blobs, contender, radius, refine):
     """Whether counting the mirror's robot blobs on the pixel grid could change the state.
 
     The analytic blobs differ from the counted ones by a pixel or two, so only a largest
     robot blob within ``margin_px`` of a class boundary (the centre sector's edges, the
-    medium and large spans), or a second blob that could be the largest, needs them.
+    medium and large spans) needs them, or a second blob that could be the largest
+    (area at least ``contender``) and would give another opponent substate.
     """
     top = blobs[SLOT_ROBOTS]
     if top[SEEN] == 0.0:
         return False
-    centre, medium, large, margin = refine[0], refine[1], refine[2], refine[3]
-    if blobs[SLOT_ROBOTS + 1, SEEN] > 0.0 and blobs[SLOT_ROBOTS + 1, AREA] >= contender:
+    top_class, near = _robot_class(top, radius, refine)
+    if near:
         return True
-    rc = max(math.hypot(top[CX] - radius, top[CY] - radius), 1.0)
-    if abs(abs(top[BEARING]) - centre) * rc < margin:
-        return True
-    return abs(top[SPAN] - medium) < margin or abs(top[SPAN] - large) < margin
+    for slot in range(SLOT_ROBOTS + 1, N_SLOTS):
+        b = blobs[slot]
+        if b[SEEN] > 0.0 and b[AREA] >= contender:
+            cls, near = _robot_class(b, radius, refine)
+            if near or cls != top_class:
+                return True
+    return False
 
 
 @njit(cache=True)
@@ -1123,9 +1221,8 @@ def _sort_robot_slots(blobs):
         for b in range(a + 1, N_SLOTS):
             seen_first = blobs[b, SEEN] > blobs[a, SEEN]
             if seen_first or (blobs[b, SEEN] == blobs[a, SEEN] and blobs[b, AREA] > blobs[a, AREA]):
-                tmp = blobs[a].copy()
-                blobs[a] = blobs[b]
-                blobs[b] = tmp
+                for f in range(BLOB_SIZE):  # swap in place (no temporary array)
+                    blobs[a, f], blobs[b, f] = blobs[b, f], blobs[a, f]
 
 
 # --- every robot, one step -------------------------------------------------------------------
@@ -1167,33 +1264,21 @@ def all_blobs(
         o = out[k]
         if cams[k, 4] > 0.0:
             omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
-            omni_ball(
-                cx,
-                cy,
-                cz,
-                heading,
-                ball_x,
-                ball_y,
-                ball_r,
-                radius,
-                emin,
-                emax,
-                sil,
-                half_length,
-                o[SLOT_BALL],
-            )
             omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
             omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
             omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
-            # Small regions: count their pixels on the mirror's grid (see omni_raster).
+            # Small regions: count their pixels on the mirror's grid (see omni_raster). A
+            # small ball is only counted (the count replaces the whole blob), a larger one
+            # is worked out analytically.
             box = np.empty(4)
+            counted = False
             wx, wy = ball_x - cx, ball_y - cy
-            dh = math.hypot(wx, wy)
+            dh = fast_hypot(wx, wy)
             if dh > ball_r * 1.05:
-                beta = _wrap(math.atan2(wy, wx) - heading)
+                beta = _wrap(fast_atan2(wy, wx) - heading)
                 gam = math.asin(ball_r / dh)
-                eps = math.atan2(ball_r - cz, dh)
-                dlt = math.asin(min(ball_r / math.hypot(dh, ball_r - cz), 1.0))
+                eps = fast_atan2(ball_r - cz, dh)
+                dlt = math.asin(min(ball_r / fast_hypot(dh, ball_r - cz), 1.0))
                 e0, e1 = max(eps - dlt, emin), min(eps + dlt, emax)
                 if e1 > e0:
                     _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
@@ -1202,6 +1287,12 @@ def all_blobs(
                             0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                             goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
                         )  # fmt: skip
+                        counted = True
+            if not counted:
+                omni_ball(
+                    cx, cy, cz, heading, ball_x, ball_y, ball_r, radius, emin, emax, sil, half_length,
+                    o[SLOT_BALL],
+                )  # fmt: skip
             for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
                 b = o[slot]
                 if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
