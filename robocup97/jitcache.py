@@ -11,29 +11,32 @@ module's cache files so numba compiles afresh.
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Sequence
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent  # robocup97/
 
 
-def _dependency_hash() -> str:
+def _dependency_hash(extra: Sequence[Path]) -> str:
     digest = hashlib.sha256()
     files = [_PACKAGE / "field.py", _PACKAGE / "jitcache.py", *sorted((_PACKAGE / "learning").glob("*.py"))]
     files += sorted((_PACKAGE / "vision").glob("*.py"))
     files += sorted((_PACKAGE / "world").glob("*.py"))
+    files += [Path(p) for p in extra]
     for path in files:
         digest.update(path.name.encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
 
 
-def guard(module_file: str) -> None:
-    """Drop the numba cache of ``module_file`` if any source it may inline has changed."""
+def guard(module_file: str, extra: Sequence[str | Path] = ()) -> None:
+    """Drop the numba cache of ``module_file`` if any source it may inline has changed:
+    the package's kernel rooms, plus ``extra`` files (a team's own skill modules, say)."""
     path = Path(module_file).resolve()
     cache = path.parent / "__pycache__"
     stamp = cache / f"{path.stem}.numba-deps"
     try:
-        current = _dependency_hash()
+        current = _dependency_hash([Path(p) for p in extra])
         if stamp.is_file() and stamp.read_text() == current:
             return
         for suffix in ("nbi", "nbc"):

@@ -22,7 +22,6 @@ a brain decides exactly as its Python version did.
 
 from __future__ import annotations
 
-import hashlib
 import math
 from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass
@@ -32,7 +31,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-import robocup97
+from robocup97 import jitcache
 from robocup97.field import STEP_SECONDS, WORLD, RobotSpec, Role
 from robocup97.teams import Team
 from robocup97.world.drive import PWS_PRIMITIVES
@@ -54,32 +53,12 @@ Point = tuple[float, float]
 def guard_jit_cache(module_file: str) -> None:
     """Drop ``module_file``'s numba cache when a source its kernels inline has changed.
 
-    numba invalidates a cached kernel only when its own file changes; the teams' kernels
-    inline the skills here and the eyes' kernels, and freeze constants of the field, the
-    drive and the blob layout. Called at the import of every module with kernels (as
-    :func:`robocup97.learning.jitcache.guard` does for the learning room).
+    The teams' kernels inline the skills here and the eyes' kernels, and freeze
+    constants of the field, the drive and the blob layout; called at the import of
+    every team module with kernels (see :func:`robocup97.jitcache.guard`).
     """
-    here, package = Path(__file__).resolve().parent, Path(robocup97.__file__).resolve().parent
-    sources = [here / "_skills.py", here / "_eyes.py"]
-    sources += [package / "field.py", package / "world" / "drive.py", package / "vision" / "geometry.py"]
-    path = Path(module_file).resolve()
-    cache = path.parent / "__pycache__"
-    stamp = cache / f"{path.stem}.numba-deps"
-    try:
-        digest = hashlib.sha256()
-        for source in sources:
-            digest.update(source.name.encode())
-            digest.update(source.read_bytes())
-        current = digest.hexdigest()
-        if stamp.is_file() and stamp.read_text() == current:
-            return
-        for suffix in ("nbi", "nbc"):
-            for stale in cache.glob(f"{path.stem}.*.{suffix}"):
-                stale.unlink(missing_ok=True)
-        cache.mkdir(exist_ok=True)
-        stamp.write_text(current)
-    except OSError:  # a read-only install: numba caches elsewhere or not at all
-        return
+    here = Path(__file__).resolve().parent
+    jitcache.guard(module_file, extra=(here / "_skills.py", here / "_eyes.py"))
 
 
 guard_jit_cache(__file__)
