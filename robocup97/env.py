@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import numbers
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -119,6 +119,7 @@ class RoboCup97Env(ParallelEnv):
         self._pws_agents = [(i, a) for i, a in enumerate(self.possible_agents) if pws[i]]
         self._holonomic_agents = [(i, a) for i, a in enumerate(self.possible_agents) if not pws[i]]
         self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
+        self._holonomic_rows = np.array([i for i, _ in self._holonomic_agents], dtype=np.intp)
         self._primitives = np.zeros(len(self._pws_agents), dtype=np.intp)
         self.action_spaces = {a: action_space(s) for a, s in zip(self.possible_agents, self.specs)}
         context = ObservationContext(self.specs, self.team, world, noise, dict(observation_options or {}))
@@ -193,7 +194,7 @@ class RoboCup97Env(ParallelEnv):
         return observations, rewards, terminations, truncations, infos
 
     def _set_commands(self, actions: Mapping[str, Any]) -> None:
-        if not isinstance(actions, Mapping):
+        if type(actions) is not dict and not isinstance(actions, Mapping):
             raise ActionError("<all>", actions, "a dict from agent name to action")
         if actions.keys() != self.action_spaces.keys():
             missing = [a for a in self.possible_agents if a not in actions]
@@ -210,8 +211,10 @@ class RoboCup97Env(ParallelEnv):
                 action = _primitive(action, agent)
             primitives[k] = action
         self._commands[self._pws_rows, :2] = PWS_PRIMITIVES[primitives]
-        for i, agent in self._holonomic_agents:
-            self._commands[i] = _holonomic(actions[agent], agent)
+        if self._holonomic_agents:  # all rows in one numpy assignment
+            self._commands[self._holonomic_rows] = [
+                _holonomic(actions[a], a) for _, a in self._holonomic_agents
+            ]
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
         obs: list[Any] = [None] * len(self.specs)
@@ -322,12 +325,20 @@ def _primitive(action: Any, agent: str) -> int:
     raise ActionError(agent, action, "an int primitive id in [0, 9) (see robocup97.world.drive)")
 
 
-def _holonomic(action: Any, agent: str) -> np.ndarray | list[float]:
-    if type(action) is np.ndarray and action.shape == (3,) and action.dtype.kind == "f":
-        # The usual case, checked on Python floats (NaN fails the comparison too).
-        values = action.tolist()
-        if all(-1.0 <= v <= 1.0 for v in values):
-            return values
+def _holonomic(action: Any, agent: str) -> Sequence[float]:
+    # The usual cases (three Python floats, or a float array), checked on Python floats:
+    # NaN fails the comparisons too. Anything else takes the full check below.
+    kind = type(action)
+    if kind is np.ndarray and action.shape == (3,) and action.dtype.kind == "f":
+        action = action.tolist()
+        kind = list
+    if (kind is tuple or kind is list) and len(action) == 3:
+        a, b, c = action
+        if (
+            type(a) is float and type(b) is float and type(c) is float
+            and -1.0 <= a <= 1.0 and -1.0 <= b <= 1.0 and -1.0 <= c <= 1.0
+        ):  # fmt: skip
+            return action
     expected = "3 finite floats in [-1, 1] (forward, leftward, turn)"
     try:
         value = np.asarray(action, dtype=np.float64)
