@@ -14,10 +14,8 @@ the arithmetic, so :class:`BrainTeam` runs all five brains in one compiled call.
 skills below are compiled too, and callable from Python.
 
 The compiled skills do the same IEEE operations in the same order as plain Python
-would, with the same C library for the trigonometry. One exception needs care:
-numba's ``math.hypot`` is the C library's, which differs from CPython's in the last
-bit for about 1 in 100 inputs; :func:`hypot` is CPython's algorithm instead, so
-a brain decides exactly as its Python version did.
+would, with the same C library for the trigonometry (numba's ``math.hypot`` is the C
+library's, which can differ from CPython's in the last bit).
 """
 
 from __future__ import annotations
@@ -153,75 +151,11 @@ class Eyes:
 
 # --- compiled geometry ----------------------------------------------------------------------
 
-_T27 = 134217729.0  # 2**27 + 1: Veltkamp-Dekker splitting
-
-
-@njit(cache=True)
-def _hypot_scaled(a, b, top):
-    """CPython 3.11's ``vector_norm`` (Modules/mathmodule.c) for two finite, non-negative
-    coordinates, ``top`` the larger, > 0: scaled, split, compensated, corrected."""
-    _, top_e = math.frexp(top)
-    if top_e < -1023:  # subnormal: CPython divides by the largest instead of scaling
-        csum, frac = 1.0, 0.0
-        for x in (a, b):
-            x /= top
-            x = x * x
-            old = csum
-            csum += x
-            frac += (old - csum) + x
-        return top * math.sqrt(csum - 1.0 + frac)
-    scale = math.ldexp(1.0, -top_e)
-    csum, frac1, frac2, frac3 = 1.0, 0.0, 0.0, 0.0
-    for x in (a, b):
-        x *= scale
-        t = x * _T27
-        hi = t - (t - x)
-        lo = x - hi
-        x = hi * hi
-        old = csum
-        csum += x
-        frac1 += (old - csum) + x
-        x = 2.0 * hi * lo
-        old = csum
-        csum += x
-        frac2 += (old - csum) + x
-        frac3 += lo * lo
-    h = math.sqrt(csum - 1.0 + (frac1 + frac2 + frac3))
-    t = h * _T27
-    hi = t - (t - h)
-    lo = h - hi
-    x = -hi * hi
-    old = csum
-    csum += x
-    frac1 += (old - csum) + x
-    x = -2.0 * hi * lo
-    old = csum
-    csum += x
-    frac2 += (old - csum) + x
-    x = -lo * lo
-    old = csum
-    csum += x
-    frac3 += (old - csum) + x
-    x = csum - 1.0 + (frac1 + frac2 + frac3)
-    return (h + x / (2.0 * h)) / scale
-
 
 @njit(cache=True)
 def hypot(x, y):
-    """``math.hypot(x, y)`` exactly as CPython computes it (not the C library's)."""
-    a, b = abs(x), abs(y)
-    top = 0.0
-    if a > top:
-        top = a
-    if b > top:
-        top = b
-    if math.isinf(top):
-        return top
-    if math.isnan(a) or math.isnan(b):
-        return math.nan
-    if top == 0.0:
-        return top
-    return _hypot_scaled(a, b, top)
+    """``math.hypot`` for the kernels and for Python callers alike."""
+    return math.hypot(x, y)
 
 
 @njit(cache=True)
