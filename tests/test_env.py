@@ -130,7 +130,10 @@ def test_missing_and_unknown_agents(env):
         env.step(actions)
 
 
-@pytest.mark.parametrize("bad", [[0, 0, 2.0], [math.nan, 0, 0], [1, 1], "fast", None])
+@pytest.mark.parametrize(
+    "bad",
+    [[0, 0, 2.0], [math.nan, 0, 0], (0.0, math.nan, 0.0), (0.0, 0.0, -math.inf), [1, 1], "fast", None],
+)
 def test_bad_holonomic_action(bad):
     holo = RobotSpec(drive=Drive.HOLONOMIC)
     env = robocup97.parallel_env(rules=SHORT, away=Lineup("omni", (holo,) * 5))
@@ -140,6 +143,16 @@ def test_bad_holonomic_action(bad):
     actions["away_0"] = bad
     with pytest.raises(ActionError, match="away_0"):
         env.step(actions)
+
+
+@pytest.mark.parametrize("good", [(0.5, -0.5, 1.0), [1, 0, -1], np.array([0.1, 0.2, 0.3], np.float32)])
+def test_holonomic_actions_as_tuples_lists_and_arrays(good):
+    holo = RobotSpec(drive=Drive.HOLONOMIC)
+    env = robocup97.parallel_env(rules=SHORT, away=Lineup("omni", (holo,) * 5))
+    env.reset(seed=0)
+    actions = {a: 4 for a in env.possible_agents[:5]} | {a: good for a in env.possible_agents[5:]}
+    env.step(actions)
+    assert np.allclose(env._commands[5], np.asarray(good, dtype=np.float64))
 
 
 def test_infos_carry_score_clock_and_events(env):

@@ -10,6 +10,9 @@ from pettingzoo.utils import parallel_to_aec
 import robocup97
 from robocup97 import Lineup
 from robocup97.referee import MatchRules
+from robocup97.vision import geometry as g
+from robocup97.vision.camera import ATTACKER_CAMERA
+from robocup97.vision.sight import Sight
 
 SHORT = MatchRules(match_seconds=4.0)
 MODES = [
@@ -96,6 +99,32 @@ def test_teams_choose_modes_and_a_bad_vision_path_is_named():
         make("state", "rays")
     with pytest.raises(ValueError, match="unknown noise profile"):
         make("state", noise="loud")
+
+
+def test_state_and_blobs_modes_share_one_sight_and_each_robot_gets_its_own_row():
+    env = make("state", away_mode="blobs", noise="clean")
+    state_mode, blobs_mode = env.modes
+    assert state_mode.shared is blobs_mode.shared  # one camera pass a step for all ten
+    obs, _ = env.reset(seed=3)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        obs, *_ = env.step({a: int(rng.integers(9)) for a in env.agents})
+    # The same frames seen by a sight of one robot alone give that robot's observation.
+    sight = state_mode.sight
+    for robot, agent, mode in ((2, "home_2", state_mode), (7, "away_2", blobs_mode)):
+        alone = Sight(sight.specs, [robot], sight.world, "clean")
+        alone.reset(np.random.default_rng(0))
+        alone.memory[:] = sight.memory[sight.robots.tolist().index(robot)]
+        alone.prev_blobs[:] = sight.prev_blobs[sight.robots.tolist().index(robot)]
+        snapshot = sight.snapshot
+        alone.step(snapshot)
+        if mode is state_mode:
+            assert np.array_equal(obs[agent], alone.states[0])
+        else:  # the first slot (the ball): seen flag, centre x over width, area over pixels
+            cam = ATTACKER_CAMERA
+            ball = alone.blobs[0, g.SLOT_BALL]
+            expected = (ball[g.SEEN], ball[g.CX] / cam.width, ball[g.AREA] / (cam.width * cam.height))
+            assert np.allclose(obs[agent][[g.SEEN, g.CX, g.AREA]], expected, atol=1e-6)
 
 
 def test_render_shows_the_cameras_after_noise():
