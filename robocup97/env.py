@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 from gymnasium.utils import seeding
+from numba import njit
 from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
@@ -210,7 +211,7 @@ class RoboCup97Env(ParallelEnv):
             if type(action) is not int or not 0 <= action < 9:
                 action = _primitive(action, agent)
             primitives[k] = action
-        self._commands[self._pws_rows, :2] = PWS_PRIMITIVES[primitives]
+        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
         if self._holonomic_agents:  # all rows in one numpy assignment
             self._commands[self._holonomic_rows] = [
                 _holonomic(actions[a], a) for _, a in self._holonomic_agents
@@ -357,3 +358,11 @@ def parallel_env(**kwargs: Any) -> RoboCup97Env:
 def env(**kwargs: Any):
     """The AEC (turn-by-turn) view of :func:`parallel_env`, with PettingZoo's order checks."""
     return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))
+
+
+@njit(cache=True)
+def _pws_commands(primitives, rows, table, commands):
+    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings)."""
+    for k in range(rows.shape[0]):
+        commands[rows[k], 0] = table[primitives[k], 0]
+        commands[rows[k], 1] = table[primitives[k], 1]

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 
 import numpy as np
+from numba import njit
 
 from robocup97.field import MATCH_SECONDS, STEP_SECONDS, WORLD, RobotSpec, Role, Side, World
 from robocup97.world.physics import Physics, inside_field
@@ -176,6 +177,9 @@ class Referee:
         self._stuck_steps = max(1, round(rules.stuck_seconds / STEP_SECONDS))
         self._margin = np.array([s.radius for s in specs])
         self._prev_xy = np.zeros((len(specs), 2))
+        # A goal: the whole ball past the goal line, between the posts.
+        self._goal_line = world.field.half_length + world.ball.radius
+        self._half_mouth = world.field.goal_width / 2
         self.reset_counters()
 
     def reset_counters(self) -> None:
@@ -218,15 +222,10 @@ class Referee:
         """
         events: list[Event] = []
         goals = [0, 0]
-        xy = physics.robots[:, :2]
-        moved = xy - self._prev_xy
-        self.distance += np.sqrt(np.einsum("ij,ij->i", moved, moved))
-        self._prev_xy[:] = xy
-        if physics.touches.any():
+        if _drive_on(physics.robots, self._prev_xy, self.distance, physics.touches):
             self._count_touches(physics)
-        bx, by = physics.ball[0], physics.ball[1]
-        field, radius = self.world.field, self.world.ball.radius
-        if abs(bx) > field.half_length + radius and abs(by) < field.goal_width / 2:
+        bx, by = physics.ball[0].item(), physics.ball[1].item()
+        if abs(bx) > self._goal_line and abs(by) < self._half_mouth:
             events += self._goal(step, physics, Side.BLUE if bx < 0 else Side.YELLOW, goals)
         elif math.hypot(bx - self._anchor[0], by - self._anchor[1]) > self.rules.stuck_radius:
             self._anchor, self._anchor_step = (bx, by), step
@@ -293,3 +292,17 @@ class Referee:
         self._prev_xy[:] = physics.robots[:, :2]
         self._anchor, self._anchor_step = (float(sx), float(sy)), step
         return self._event(step, EventKind.STUCK_RESTART)
+
+
+@njit(cache=True)
+def _drive_on(robots, prev_xy, distance, touches):
+    """Add each robot's path this step to ``distance`` and remember where it is; whether any
+    robot touched the ball (one compiled pass instead of a few numpy calls a step)."""
+    for i in range(robots.shape[0]):
+        dx, dy = robots[i, 0] - prev_xy[i, 0], robots[i, 1] - prev_xy[i, 1]
+        distance[i] += math.sqrt(dx * dx + dy * dy)
+        prev_xy[i, 0], prev_xy[i, 1] = robots[i, 0], robots[i, 1]
+    touched = 0
+    for i in range(touches.shape[0]):
+        touched += touches[i]
+    return touched > 0
