@@ -26,19 +26,22 @@ from robocup97.tournament import run as run_tournament
 
 
 def _table1(match_seconds: float, repeats: int) -> None:
-    walls, overheads, per_match = [], [], []
+    walls, cpus, overheads, per_match = [], [], [], []
     for k in range(repeats):
-        start = time.perf_counter()
+        start, cpu_start = time.perf_counter(), time.process_time()
         res = run_tournament("robocup97", seed=k, match_seconds=match_seconds)
         wall = time.perf_counter() - start
         played = float(res.matches["wall_time"].sum())
         walls.append(wall)
+        # CPU time of this process: what the replay costs one core, whatever else the host runs.
+        cpus.append(time.process_time() - cpu_start)
         overheads.append(wall - played)
         per_match.append(played / len(res.matches))
     wall = statistics.median(walls)
     print(
         f"Table 1 replay, 5 x {match_seconds:g} s matches, 1 core: median {wall:.2f} s over {repeats} run(s) "
-        f"(runs: {', '.join(f'{w:.2f}' for w in walls)}); per match {statistics.median(per_match):.2f} s; "
+        f"(runs: {', '.join(f'{w:.2f}' for w in walls)}; CPU {', '.join(f'{c:.2f}' for c in cpus)} s); "
+        f"per match {statistics.median(per_match):.2f} s; "
         f"runner overhead {statistics.median(overheads):.2f} s"
     )
     if match_seconds != MATCH_SECONDS:
