@@ -127,6 +127,7 @@ class _VisionMode(ObservationMode):
         self.shared.reset(snapshot, rng)
         self._rows = self.shared.rows(self.robots)
         self._entries = [_info_entry(0, 0) for _ in self.robots]
+        self._clean_kinds, self._all_clean = [0] * len(self.robots), True
 
     def _see(self, snapshot: Snapshot) -> Sight:
         return self.shared.see(snapshot)
@@ -134,10 +135,15 @@ class _VisionMode(ObservationMode):
     def _infos(self) -> list[dict[str, Any]]:
         # A robot's entry changes only in and just after a corrupted frame: the others are
         # handed on as they were (the env copies every entry into the agent's info).
-        entries, counts = self._entries, self.sight.link.corrupted_frames
-        for i, kind in enumerate(self.sight.kinds[self._rows].tolist()):
+        sight = self.shared.sight
+        kinds = sight.kinds[self._rows].tolist()
+        if kinds == self._clean_kinds and self._all_clean:
+            return self._entries  # the usual frame: every link clean now and before
+        entries, counts = self._entries, sight.link.corrupted_frames
+        for i, kind in enumerate(kinds):
             if kind or entries[i]["frame_corrupted"]:
                 entries[i] = _info_entry(kind, int(counts[self._rows[i]]))
+        self._all_clean = kinds == self._clean_kinds
         return entries
 
     def views(self) -> list[tuple[int, np.ndarray]]:

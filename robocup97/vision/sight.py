@@ -152,7 +152,15 @@ class Sight:
     def reset(self, rng: np.random.Generator) -> None:
         """Forget every frame and memory; the link and snow draw from children of ``rng``."""
         link_seq, snow_seq = np.random.SeedSequence(int(rng.integers(2**63))).spawn(2)
-        self.link = nz.LinkChannel(self.profile.link, self.remote, np.random.default_rng(link_seq))
+        self.link = link = nz.LinkChannel(self.profile.link, self.remote, np.random.default_rng(link_seq))
+        # What the compiled frame reads and writes besides the snapshot: the same arrays
+        # every step (updated in place), gathered once per match.
+        self._frame_args = (
+            self.robots, self._offset, self._table, self._cams, self._consts, self._persp, self._mirror,
+            self._o_rays, self._refine, link.bad, link.remote, link.cuts, link.corrupted_frames,
+            self._ball_visible, self._goals_lit, self.omni, self.kinds, self.blobs, self.prev_blobs,
+            self.memory, self.states,
+        )  # fmt: skip
         self._snow_rng = np.random.default_rng(snow_seq)
         self.memory[:] = np.array(st.FRESH_MEMORY, np.int64)
         self.kinds[:] = 0
@@ -206,13 +214,7 @@ class Sight:
 
     def _see_geometric(self, snapshot: Snapshot) -> None:
         self._aim(snapshot)
-        link = self.link
-        _geometric_frame(
-            snapshot.robots, snapshot.ball, self.robots, self._offset, self._table, self._cams, self._consts,
-            self._persp, self._mirror, self._o_rays, self._refine, link.next_uniforms(), link.bad,
-            link.remote, link.cuts, link.corrupted_frames, self._ball_visible, self._goals_lit, self.omni,
-            self.kinds, self.blobs, self.prev_blobs, self.memory, self.states,
-        )  # fmt: skip
+        _geometric_frame(snapshot.robots, snapshot.ball, self.link.next_uniforms(), *self._frame_args)
 
     def render(self, snapshot: Snapshot, light_background: bool = True) -> None:
         """Draw every robot's camera into :attr:`stack` (lit, before link noise).
@@ -280,7 +282,7 @@ class Sight:
 
 @njit(cache=True)
 def _geometric_frame(
-    robots, ball, observers, offset, table, cams, consts, persp, mirror, rays, refine, uniforms, bad, remote,
+    robots, ball, uniforms, observers, offset, table, cams, consts, persp, mirror, rays, refine, bad, remote,
     cuts, corrupted, ball_lit, goals_lit, omni, kinds, blobs, prev_blobs, memory, states,
 ):  # fmt: skip
     """One frame of the geometric path for every observer, in place: cameras, blobs,
