@@ -81,7 +81,7 @@ def run(quick: bool = False, *, match_seconds: float | None = None, replays: int
     seconds = match_seconds or (30.0 if quick else MATCH_SECONDS)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"load average before: {load:.2f} on {os.cpu_count()} cores (a busy machine slows every figure)")
-    _table1(seconds, 1 if quick else 3)
+    _table1(seconds, 1 if quick else 5)
     _throughput(seconds, replays or (4 if quick else 20))
 
 
