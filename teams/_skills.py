@@ -400,6 +400,29 @@ def advance_holonomic(r, f, lateral, turn):
         _dead_reckon(r, f / norm * r.max_speed, lateral / norm * r.max_speed, turn * r.max_turn)
 
 
+@njit(cache=True)
+def holonomic_turn_begins(r, p, think):
+    """The shared start of a holonomic odometry robot's step: a kick-off re-placed it (its
+    pose is unknown again); True when it decides this frame (after fixing its pose on
+    what it sees). End the step with :func:`holonomic_turn_ends`."""
+    if r.kickoff:
+        r.kickoff = False
+        r.has_pose = False
+    if think or not r.has_last:
+        if r.odometry:
+            fix_pose(r, p)
+        r.has_last = True
+        return True
+    return False
+
+
+@njit(cache=True)
+def holonomic_turn_ends(r, action):
+    """Dead-reckon the command ``action`` (forward, leftward, turn) the robot sends this frame."""
+    if r.odometry:
+        advance_holonomic(r, action[0], action[1], action[2])
+
+
 def kickoff_in(info: Mapping[str, Any]) -> bool:
     """True if this step's events include a kick-off (robots were re-placed)."""
     return any(getattr(e, "kind", None) == "kickoff" for e in info.get("events", ()))

@@ -25,16 +25,16 @@ from robocup97_teams._skills import (
     BrainTeam,
     HolonomicKeeper,
     KeeperSettings,
-    advance_holonomic,
     bearing,
     check_setting,
     clip,
     distance,
-    fix_pose,
     guard_jit_cache,
     holonomic,
     holonomic_actions,
     holonomic_keeper,
+    holonomic_turn_begins,
+    holonomic_turn_ends,
     seen,
 )
 
@@ -129,20 +129,11 @@ def _think(points, rows, think, actions):
     swarmer has used up a block of draws."""
     refill = False
     for k in range(rows.shape[0]):
-        r = rows[k]
-        if r.kickoff:
-            r.kickoff = False
-            r.has_pose = False
-        if think or not r.has_last:
-            p = points[k]
-            if r.odometry:
-                fix_pose(r, p)
-            f, lateral, turn = swarmer(r, p) if r.kind == SWARMER else holonomic_keeper(r, p)
-            actions[k, 0], actions[k, 1], actions[k, 2] = f, lateral, turn
-            r.has_last = True
+        r, p = rows[k], points[k]
+        if holonomic_turn_begins(r, p, think):
+            actions[k] = swarmer(r, p) if r.kind == SWARMER else holonomic_keeper(r, p)
             refill |= r.next >= BLOCK
-        if r.odometry:
-            advance_holonomic(r, actions[k, 0], actions[k, 1], actions[k, 2])
+        holonomic_turn_ends(r, actions[k])
     return refill, holonomic_actions(actions)
 
 

@@ -28,17 +28,17 @@ from robocup97_teams._skills import (
     BrainTeam,
     HolonomicKeeper,
     KeeperSettings,
-    advance_holonomic,
     attack_point,
     bearing,
     check_setting,
     clip,
     distance,
-    fix_pose,
     guard_jit_cache,
     holonomic,
     holonomic_actions,
     holonomic_keeper,
+    holonomic_turn_begins,
+    holonomic_turn_ends,
     hypot,
     seen,
     to_robot,
@@ -140,19 +140,10 @@ def orbiter(r, p):
 def _think(points, rows, think, actions):
     """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`)."""
     for k in range(rows.shape[0]):
-        r = rows[k]
-        if r.kickoff:
-            r.kickoff = False
-            r.has_pose = False
-        if think or not r.has_last:
-            p = points[k]
-            if r.odometry:
-                fix_pose(r, p)
-            f, lateral, turn = orbiter(r, p) if r.kind == ORBITER else holonomic_keeper(r, p)
-            actions[k, 0], actions[k, 1], actions[k, 2] = f, lateral, turn
-            r.has_last = True
-        if r.odometry:
-            advance_holonomic(r, actions[k, 0], actions[k, 1], actions[k, 2])
+        r, p = rows[k], points[k]
+        if holonomic_turn_begins(r, p, think):
+            actions[k] = orbiter(r, p) if r.kind == ORBITER else holonomic_keeper(r, p)
+        holonomic_turn_ends(r, actions[k])
     return False, holonomic_actions(actions)
 
 

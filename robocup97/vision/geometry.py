@@ -1172,6 +1172,19 @@ def omni_raster(
     omni_mask_features(mask, x0, y0, radius, emin, emax, (rays[5], rays[6]), out)
 
 
+@njit(cache=True)
+def _blob_box(blob, box):
+    """``box`` (x0, x1, y0, y1) set to the blob's bounding box; returns it."""
+    box[0], box[1], box[2], box[3] = blob[X0], blob[X1], blob[Y0], blob[Y1]
+    return box
+
+
+@njit(cache=True)
+def _countable(box, limit):
+    """Whether the region ``box`` (with the raster's one-pixel border) is small enough to count."""
+    return (box[1] - box[0] + 2) * (box[3] - box[2] + 2) <= limit
+
+
 #: Columns of the ``refine`` argument of :func:`all_blobs`.
 REFINE_FIELDS = ("centre_half_angle", "robot_medium_px", "robot_large_px", "margin_px")
 
@@ -1282,7 +1295,7 @@ def all_blobs(
                 e0, e1 = max(eps - dlt, emin), min(eps + dlt, emax)
                 if e1 > e0:
                     _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
-                    if (box[1] - box[0] + 2) * (box[3] - box[2] + 2) <= OMNI_RASTER:
+                    if _countable(box, OMNI_RASTER):
                         omni_raster(
                             0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                             goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
@@ -1295,8 +1308,7 @@ def all_blobs(
                 )  # fmt: skip
             for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
                 b = o[slot]
-                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER:
-                    box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
+                if b[SEEN] > 0.0 and _countable(_blob_box(b, box), OMNI_RASTER):
                     omni_raster(
                         1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,
@@ -1311,8 +1323,7 @@ def all_blobs(
                 b = o[slot]
                 if b[AREA] < contender:
                     continue
-                if b[SEEN] > 0.0 and (b[X1] - b[X0] + 2) * (b[Y1] - b[Y0] + 2) <= OMNI_RASTER_ROBOTS:
-                    box[0], box[1], box[2], box[3] = b[X0], b[X1], b[Y0], b[Y1]
+                if b[SEEN] > 0.0 and _countable(_blob_box(b, box), OMNI_RASTER_ROBOTS):
                     omni_raster(
                         2, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
                         goal_half_w, goal_h, rays, box, radius, emin, emax, b,

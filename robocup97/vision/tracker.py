@@ -111,36 +111,22 @@ def classify_stack(stack, lut, row0, rows, cols, cls, crow, runs):
                 continue
             r, w = y - row0[k], cols[k]
             prev, x0 = 0, 0
-            for x in range(w):
-                q = (
-                    (np.int64(stack[y, x, 0] >> shift) << (2 * LUT_BITS))
-                    | (np.int64(stack[y, x, 1] >> shift) << LUT_BITS)
-                    | np.int64(stack[y, x, 2] >> shift)
-                )
-                c = lut[q]
-                cls[dst, x] = c
+            for x in range(w + 1):  # the column past the band (class 0) closes the last run
+                c = 0
+                if x < w:
+                    q = (
+                        (np.int64(stack[y, x, 0] >> shift) << (2 * LUT_BITS))
+                        | (np.int64(stack[y, x, 1] >> shift) << LUT_BITS)
+                        | np.int64(stack[y, x, 2] >> shift)
+                    )
+                    c = lut[q]
+                    cls[dst, x] = c
                 if c != prev:
                     if prev != 0:
-                        runs[n, 0], runs[n, 1], runs[n, 2], runs[n, 3], runs[n, 4], runs[n, 5] = (
-                            k,
-                            r,
-                            x0,
-                            x,
-                            prev,
-                            dst,
-                        )
+                        runs[n, 0], runs[n, 1], runs[n, 2] = k, r, x0
+                        runs[n, 3], runs[n, 4], runs[n, 5] = x, prev, dst
                         n += 1
                     prev, x0 = c, x
-            if prev != 0:
-                runs[n, 0], runs[n, 1], runs[n, 2], runs[n, 3], runs[n, 4], runs[n, 5] = (
-                    k,
-                    r,
-                    x0,
-                    w,
-                    prev,
-                    dst,
-                )
-                n += 1
             for x in range(w, cls.shape[1]):
                 cls[dst, x] = 0
         if n > first_run:  # a tracked colour in the pair: keep it
