@@ -280,7 +280,7 @@ class RoboCup97Env(ParallelEnv):
         ref = self.referee
         corrupted = np.zeros(len(self.specs), dtype=np.int64)
         for mode in self.modes:
-            for robot, count in getattr(mode, "corrupted_frames", dict)().items():
+            for robot, count in mode.corrupted_frames().items():
                 corrupted[robot] = count
         return {
             "distance": ref.distance.copy(),

@@ -73,6 +73,10 @@ class ObservationMode(ABC):
         """Optional (robot, RGB image) pairs of the last frames, for ``render()``."""
         return []
 
+    def corrupted_frames(self) -> dict[int, int]:
+        """Camera frames the video link corrupted per robot since reset (none without vision)."""
+        return {}
+
 
 _REGISTRY: dict[str, type[ObservationMode]] = {}
 #: Modes that live in other modules, imported the first time they are asked for.
