@@ -114,9 +114,11 @@ def camera_pose(rx, ry, rh, offset):
 
 
 @njit(cache=True)
-def _footprint_camera(cam_x, cam_y, c, s, ox, oy, oh, half_l, half_w, fw, lf):
-    """Footprint corners of a box in the camera frame (forward, left), counter-clockwise."""
-    co, so = math.cos(oh), math.sin(oh)
+def _footprint_camera(cam_x, cam_y, c, s, robots, j, fw, lf):
+    """Footprint corners of body ``j`` of the body table in the camera frame (forward, left),
+    counter-clockwise."""
+    ox, oy, co, so = robots[j, 0], robots[j, 1], robots[j, 6], robots[j, 7]
+    half_l, half_w = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
     for k in range(4):
         a = 1.0 if k == 0 or k == 3 else -1.0
         b = 1.0 if k < 2 else -1.0
@@ -158,24 +160,23 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
     lf = np.empty(4)
     cfw = np.empty(8)
     clf = np.empty(8)
+    # The image's left and right edges as lines left = k * forward in the camera frame
+    # (with the lengths of their normals), to pass over bodies wholly outside the view.
+    k_left, k_right = u0 / f, (width - u0) / f
+    n_left, n_right = math.sqrt(1.0 + k_left * k_left), math.sqrt(1.0 + k_right * k_right)
     for j in range(robots.shape[0]):
         for q in range(SIL_SIZE):
             out[j, q] = 0.0
         if j == self_index:
             continue
-        _footprint_camera(
-            cam_x,
-            cam_y,
-            c,
-            s,
-            robots[j, 0],
-            robots[j, 1],
-            robots[j, 2],
-            0.5 * robots[j, 3],
-            0.5 * robots[j, 4],
-            fw,
-            lf,
-        )
+        # The footprint lies within `reach` of its centre: behind the near plane or beyond
+        # an image edge means no silhouette (the margin keeps rounding on the safe side).
+        wx, wy = robots[j, 0] - cam_x, robots[j, 1] - cam_y
+        fc, lc = wx * c + wy * s, -wx * s + wy * c
+        reach = 0.5 * math.sqrt(robots[j, 3] ** 2 + robots[j, 4] ** 2) + 1e-6
+        if fc + reach < NEAR or lc - k_left * fc > reach * n_left or -lc - k_right * fc > reach * n_right:
+            continue
+        _footprint_camera(cam_x, cam_y, c, s, robots, j, fw, lf)
         m = _clip_near(fw, lf, 4, NEAR, cfw, clf)
         if m == 0:
             continue
@@ -575,7 +576,24 @@ def omni_direction(x, y, radius, emin, emax):
 
 @njit(cache=True)
 def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
-    """Blob features of a region of the mirror image given as a mask over its box at (x0, y0).
+    """Blob features of a region of the mirror image given as a mask over its box at (x0, y0)
+    (see :func:`omni_pixel_features`)."""
+    size = int(2 * radius)
+    h, w = mask.shape
+    pixels = np.empty(h * w, np.int64)
+    n = 0
+    for r in range(h):
+        for c in range(w):
+            if mask[r, c]:
+                pixels[n] = (r + y0) * size + c + x0
+                n += 1
+    omni_pixel_features(pixels, n, radius, emin, emax, polar, out)
+
+
+@njit(cache=True)
+def omni_pixel_features(pixels, n, radius, emin, emax, polar, out):
+    """Blob features of the mirror-image region made of the first ``n`` flat pixel indices
+    of ``pixels`` (row-major order: ``y * size + x``).
 
     Shared by the tracker and the fast path, so both measure alike: centroid, bearing
     and elevation of the centroid, bounding box, pixel count, and the radial extents
@@ -585,46 +603,35 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     ``polar`` = (bearing, radius) of every pixel of the image (:func:`mirror_polar`).
     """
     _clear(out)
+    if n < MIN_AREA:
+        return
     pix_bearing, pix_rho = polar
     size = int(2 * radius)
-    h, w = mask.shape
-    count, sx, sy = 0, 0.0, 0.0
+    sx, sy = 0.0, 0.0
     bx0, bx1, by0, by1 = 1 << 30, -1, 1 << 30, -1
-    for r in range(h):
-        for c in range(w):
-            if mask[r, c]:
-                count += 1
-                sx += c + x0
-                sy += r + y0
-                bx0, bx1, by0, by1 = (
-                    min(bx0, c + x0),
-                    max(bx1, c + x0 + 1),
-                    min(by0, r + y0),
-                    max(by1, r + y0 + 1),
-                )
-    if count < MIN_AREA:
-        return
-    cx, cy = sx / count + 0.5, sy / count + 0.5
+    for i in range(n):
+        y, x = divmod(pixels[i], size)
+        sx += x
+        sy += y
+        bx0, bx1, by0, by1 = min(bx0, x), max(bx1, x + 1), min(by0, y), max(by1, y + 1)
+    cx, cy = sx / n + 0.5, sy / n + 0.5
     bc, ec = omni_direction(cx, cy, radius, emin, emax)
     rc = max(math.hypot(cx - radius, cy - radius), 1.0)
     nb = 256
     lo_r = np.full(nb, 1e18)
     hi_r = np.full(nb, -1e18)
     bmin, bmax = nb, -1
-    for r in range(h):
-        for c in range(w):
-            if not mask[r, c]:
-                continue
-            p = (r + y0) * size + c + x0
-            rel = pix_bearing[p] - bc
-            if rel > math.pi:
-                rel -= 2.0 * math.pi
-            elif rel < -math.pi:
-                rel += 2.0 * math.pi
-            b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
-            rho = pix_rho[p]
-            lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
-            bmin, bmax = min(bmin, b), max(bmax, b)
+    for i in range(n):
+        p = pixels[i]
+        rel = pix_bearing[p] - bc
+        if rel > math.pi:
+            rel -= 2.0 * math.pi
+        elif rel < -math.pi:
+            rel += 2.0 * math.pi
+        b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
+        rho = pix_rho[p]
+        lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
+        bmin, bmax = min(bmin, b), max(bmax, b)
     span = 0.0
     mid = 0.5 * (bmin + bmax)
     sl, nl, sr, nr = 0.0, 0, 0.0, 0
@@ -640,7 +647,7 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     out[SEEN] = 1.0
     out[CX], out[CY] = cx, cy
     out[X0], out[X1], out[Y0], out[Y1] = bx0, bx1, by0, by1
-    out[AREA] = count
+    out[AREA] = n
     out[BEARING], out[ELEVATION] = bc, ec
     out[SPAN] = span
     out[LEFT_H] = sl / nl if nl else span
@@ -694,9 +701,10 @@ def _near(a, ref):
 
 
 @njit(cache=True)
-def _rect_distance(px, py, ox, oy, oh, half_l, half_w):
-    """Distance from point (px, py) to an oriented rectangle (0 inside)."""
-    c, s = math.cos(oh), math.sin(oh)
+def _rect_distance(px, py, robots, j):
+    """Distance from point (px, py) to body ``j``'s footprint (0 inside)."""
+    ox, oy, c, s = robots[j, 0], robots[j, 1], robots[j, 6], robots[j, 7]
+    half_l, half_w = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
     lx, ly = (px - ox) * c + (py - oy) * s, -(px - ox) * s + (py - oy) * c
     dx, dy = max(abs(lx) - half_l, 0.0), max(abs(ly) - half_w, 0.0)
     return fast_hypot(dx, dy)
@@ -718,17 +726,15 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
             out[j, q] = 0.0
         if j == self_index:
             continue
-        ox, oy, oh = robots[j, 0], robots[j, 1], robots[j, 2]
-        hl_, hw_ = 0.5 * robots[j, 3], 0.5 * robots[j, 4]
-        _footprint_camera(cam_x, cam_y, c, s, ox, oy, oh, hl_, hw_, fw, lf)
-        wx, wy = ox - cam_x, oy - cam_y
+        _footprint_camera(cam_x, cam_y, c, s, robots, j, fw, lf)
+        wx, wy = robots[j, 0] - cam_x, robots[j, 1] - cam_y
         bc = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
         blo, bhi, dfar = 1e18, -1e18, 0.0
         for i in range(4):
             b = _near(fast_atan2(lf[i], fw[i]), bc)
             blo, bhi = min(blo, b), max(bhi, b)
             dfar = max(dfar, fast_hypot(fw[i], lf[i]))
-        dnear = max(_rect_distance(cam_x, cam_y, ox, oy, oh, hl_, hw_), NEAR)
+        dnear = max(_rect_distance(cam_x, cam_y, robots, j), NEAR)
         hgt = robots[j, 5]
         elo = fast_atan2(-cam_z, dnear)
         ehi = fast_atan2(hgt - cam_z, dfar if hgt < cam_z else dnear)
@@ -1073,12 +1079,14 @@ def omni_raster(
     ``sil`` the robots' mirror silhouettes and ``box`` (x0, x1, y0, y1) the region to
     scan. Each pixel's ray is cast at the object and at the nearer robots (and, for a
     goal, the ball), exactly as the renderer casts it, so a small blob gets the same
-    pixels on both paths; its features come from :func:`omni_mask_features`. For
+    pixels on both paths; its features come from :func:`omni_pixel_features`. For
     robots every black pixel in the box counts.
 
-    A pixel's ray is its bearing column's horizontal line plus its own slope, so where
-    that line crosses each robot's footprint is worked out once per column and shared
-    by the column's pixels.
+    A pixel's ray is its bearing column's horizontal line plus its own slope, so all that
+    depends on the line alone is worked out once per column and shared by its pixels:
+    which robots' footprints the line crosses ahead (and where; for robots, the window
+    of slopes that hits each), where it meets the goal mouth and how near the ball it
+    passes.
     """
     column, slope, cos_b, sin_b = rays[1], rays[2], rays[3], rays[4]
     size = int(2 * radius)
@@ -1102,14 +1110,18 @@ def omni_raster(
             cand[nc] = j
             nc += 1
     n_columns = cos_b.shape[0]
-    # Per bearing column: its horizontal direction and each candidate's entry/exit distances.
     done = np.zeros(n_columns, np.bool_)
-    col_dx = np.empty(n_columns)
-    col_dy = np.empty(n_columns)
-    col_t = np.empty((n_columns, max(nc, 1), 2))
-    col_w = np.empty((n_columns, max(nc, 1), 2))  # robots: the slope window that hits each
+    # Per column: the robots whose footprint its line crosses ahead, as (entry, exit,
+    # height) or, for kind 2, the slope window that hits each; then the goal mouth's
+    # distance (1e18: missed) and the ball's distance along and off the line.
+    n_hit = np.empty(n_columns, np.int64)
+    hits = np.empty((n_columns, max(nc, 1), 3))
+    col_goal = np.empty(n_columns)
+    col_tc = np.empty(n_columns)
+    col_dp = np.empty(n_columns)
     ch, sh = math.cos(heading), math.sin(heading)
-    mask = np.zeros((y1 - y0, x1 - x0), np.bool_)
+    pixels = np.empty((y1 - y0) * (x1 - x0), np.int64)
+    n = 0
     zr = cam_z - r
     sign = 1.0 if goal_x > 0 else -1.0
     wx, wy = bx - cam_x, by - cam_y
@@ -1123,53 +1135,67 @@ def omni_raster(
                 continue
             if not done[k]:
                 done[k] = True
-                col_dx[k] = ch * cos_b[k] - sh * sin_b[k]
-                col_dy[k] = sh * cos_b[k] + ch * sin_b[k]
+                dx = ch * cos_b[k] - sh * sin_b[k]
+                dy = sh * cos_b[k] + ch * sin_b[k]
+                m = 0
                 for q in range(nc):
-                    t0, t1 = _ray_box_2d(cam_x, cam_y, col_dx[k], col_dy[k], robots, cand[q])
-                    col_t[k, q, 0], col_t[k, q, 1] = t0, t1
+                    j = cand[q]
+                    t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
                     if kind == 2:
-                        lo, hi = _slope_window(t0, t1, cam_z, robots[cand[q], 5])
-                        col_w[k, q, 0], col_w[k, q, 1] = lo, hi
-            dx, dy = col_dx[k], col_dy[k]
+                        lo, hi = _slope_window(t0, t1, cam_z, robots[j, 5])
+                        if lo <= hi:
+                            hits[k, m, 0], hits[k, m, 1] = lo, hi
+                            m += 1
+                    elif t1 >= 0.0 and t0 <= t1:  # else a miss (see _slope_hit)
+                        hits[k, m, 0], hits[k, m, 1], hits[k, m, 2] = t0, t1, robots[j, 5]
+                        m += 1
+                n_hit[k] = m
+                col_tc[k] = wx * dx + wy * dy
+                col_dp[k] = abs(-wx * dy + wy * dx)
+                col_goal[k] = 1e18
+                if abs(dx) > 1e-12 and goal_ahead:
+                    t = (goal_x - cam_x) / dx
+                    if t > 0.0 and abs(cam_y + t * dy) <= half_w:
+                        col_goal[k] = t
             s = slope[p]
             if kind == 2:
-                for q in range(nc):
-                    if col_w[k, q, 0] <= s <= col_w[k, q, 1]:
-                        mask[y - y0, x - x0] = True
+                for q in range(n_hit[k]):
+                    if hits[k, q, 0] <= s <= hits[k, q, 1]:
+                        pixels[n] = p
+                        n += 1
                         break
                 continue
-            # The ball along this ray (ray-sphere, as the renderer does it).
-            tc = wx * dx + wy * dy
-            dp = abs(-wx * dy + wy * dx)
-            t_ball = 1e18
+            t_obj = 1e18
+            if kind == 1:
+                t = col_goal[k]
+                if t < 1e17 and 0.0 <= cam_z + s * t <= goal_h:
+                    t_obj = t
+                else:
+                    continue
+            # The ball along this ray (ray-sphere, as the renderer does it): the object
+            # itself (kind 0) or in front of the goal.
+            tc, dp = col_tc[k], col_dp[k]
             if dp < r and ball_in_play:
                 qa, qb = 1.0 + s * s, -2.0 * tc + 2.0 * s * zr
                 qc = tc * tc + dp * dp + zr * zr - r * r
                 disc = qb * qb - 4.0 * qa * qc
                 if disc >= 0.0:
                     t = (-qb - math.sqrt(disc)) / (2.0 * qa)
-                    if t > 0.0:
-                        t_ball = t
-            if kind == 0:
-                t_obj = t_ball
-            else:
-                t_obj = 1e18
-                if abs(dx) > 1e-12 and goal_ahead:
-                    t = (goal_x - cam_x) / dx
-                    if t > 0.0 and abs(cam_y + t * dy) <= half_w and 0.0 <= cam_z + s * t <= goal_h:
+                    if t > 0.0 and t < t_obj:
+                        if kind == 1:
+                            continue  # the ball hides the goal here
                         t_obj = t
-                if t_ball < t_obj:
-                    continue
             if t_obj >= 1e17:
                 continue
             hidden = False
-            for q in range(nc):
-                if _slope_hit(col_t[k, q, 0], col_t[k, q, 1], cam_z, s, robots[cand[q], 5]) < t_obj:
+            for q in range(n_hit[k]):
+                if _slope_hit(hits[k, q, 0], hits[k, q, 1], cam_z, s, hits[k, q, 2]) < t_obj:
                     hidden = True
                     break
-            mask[y - y0, x - x0] = not hidden
-    omni_mask_features(mask, x0, y0, radius, emin, emax, (rays[5], rays[6]), out)
+            if not hidden:
+                pixels[n] = p
+                n += 1
+    omni_pixel_features(pixels, n, radius, emin, emax, (rays[5], rays[6]), out)
 
 
 @njit(cache=True)
