@@ -1283,8 +1283,10 @@ def all_blobs(
 ):  # fmt: skip
     """The geometric tracker output of every observing robot for one step, into ``out`` (n, 6, 13).
 
-    ``cams`` is ``(n, 6)``: lens x, y, height, robot index, mirror flag (0/1) and the x
-    of the goal the robot attacks (its own goal is at minus that). ``robots`` is the
+    ``cams`` is ``(n, 6)`` or ``(n, 7)``: lens x, y, height, robot index, mirror flag
+    (0/1), the x of the goal the robot attacks (its own goal is at minus that) and
+    whether its own goal is wanted (0 leaves that slot empty: the states never read it;
+    without the column it is always worked out). ``robots`` is the
     ``(N, 6)`` body table; ``persp`` = (f, u0, v_horizon, width, height), ``omni`` =
     (radius, elevation_min, elevation_max), ``rays`` the mirror's ray table
     (:func:`mirror_rays`; small mirror blobs are counted on it), ``refine`` the state
@@ -1300,11 +1302,15 @@ def all_blobs(
         j = int(cams[k, 3])
         heading = robots[j, 2]
         gx = cams[k, 5]
+        own_goal = cams.shape[1] < 7 or cams[k, 6] > 0.0
         o = out[k]
+        if not own_goal:
+            _clear(o[SLOT_OWN])
         if cams[k, 4] > 0.0:
             omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
             omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
-            omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
+            if own_goal:
+                omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
             omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
             # Small regions: count their pixels on the mirror's grid (see omni_raster). A
             # small ball is only counted (the count replaces the whole blob), a larger one
@@ -1361,7 +1367,8 @@ def all_blobs(
                 cx, cy, cz, heading, ball_x, ball_y, ball_r, f, u0, vh, pw, ph, sil, half_length, o[SLOT_BALL]
             )
             persp_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_TARGET])
-            persp_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_OWN])
+            if own_goal:
+                persp_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_OWN])
             robot_blobs(sil, o[SLOT_ROBOTS:], f, u0, vh)
 
 

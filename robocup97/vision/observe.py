@@ -64,6 +64,7 @@ class _SharedSight:
         nz.profile(context.noise)  # a bad profile name fails when the env is built
         self.context, self.path, self.tracking_only = context, path, tracking_only
         self.robots: list[int] = []
+        self.states_only: set[int] = set()
         self.sight: Sight | None = None
         self._reset_for: Snapshot | None = None
         self._seen: Snapshot | None = None
@@ -76,8 +77,11 @@ class _SharedSight:
             context.shared[key] = cls(context, path, tracking_only)
         return context.shared[key]
 
-    def register(self, robots: Sequence[int]) -> None:
+    def register(self, robots: Sequence[int], states_only: bool = False) -> None:
+        """Add ``robots``; ``states_only``: their mode reads only the states, not the blobs."""
         self.robots = sorted(set(self.robots) | set(robots))
+        if states_only:
+            self.states_only |= set(robots)
         self.sight = None  # rebuilt at the next reset with every robot
 
     def rows(self, robots: Sequence[int]) -> np.ndarray:
@@ -90,8 +94,9 @@ class _SharedSight:
         if self.sight is None:
             c = self.context
             self.sight = Sight(
-                c.specs, self.robots, c.world, c.noise, self.path, tracking_only=self.tracking_only
-            )
+                c.specs, self.robots, c.world, c.noise, self.path, tracking_only=self.tracking_only,
+                states_only=sorted(self.states_only),
+            )  # fmt: skip
         self.sight.reset(rng)
         self._reset_for, self._seen = snapshot, None
 
@@ -111,12 +116,15 @@ def _info_entry(kind: int, corrupted: int) -> dict[str, Any]:
 class _VisionMode(ObservationMode):
     """Shared machinery: the robots' rows of the env's shared :class:`Sight`."""
 
+    #: The mode reads only the states of its robots (not their blobs).
+    states_only = False
+
     def __init__(self, context: ObservationContext, robots: Sequence[int], path: str | None = None) -> None:
         super().__init__(context, robots)
         # state and blobs only track their frames; pixels shows them.
         path_name = path or _vision_path(context.options)
         self.shared = _SharedSight.of(context, path_name, tracking_only=path is None)
-        self.shared.register(self.robots)
+        self.shared.register(self.robots, self.states_only)
         self._rows: np.ndarray | None = None
 
     @property
@@ -163,6 +171,7 @@ class StateObservation(_VisionMode):
     """The paper's discrete states (see the module docstring)."""
 
     name = "state"
+    states_only = True
     NVEC = (st.SHOOTING_STATES, st.BALL_STATES, st.GOAL_STATES, st.OPPONENT_STATES, 2)
 
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:

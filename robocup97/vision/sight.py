@@ -62,6 +62,7 @@ class Sight:
         perspective: PerspectiveCamera = ATTACKER_CAMERA,
         mirror: OmniCamera = GOALIE_CAMERA,
         tracking_only: bool = False,
+        states_only: Sequence[int] = (),
     ) -> None:
         if path not in VISION_PATHS:
             raise ValueError(f"vision_path must be one of {', '.join(VISION_PATHS)}, got {path!r}")
@@ -69,6 +70,9 @@ class Sight:
         #: The frames are only tracked (``state``/``blobs`` modes): the pixel path may skip
         #: lighting the carpet and walls, which never changes a blob (see :meth:`render`).
         self.tracking_only = tracking_only
+        #: Robots (world indices) whose blobs only the states read (``state`` mode): the
+        #: geometric path leaves their own-goal slot empty, which no state reads.
+        self.states_only = frozenset(int(r) for r in states_only)
         self.specs = tuple(specs)
         self.robots = np.array(robots, dtype=np.int64)
         self.world = world
@@ -106,7 +110,8 @@ class Sight:
         self.prev_blobs = np.zeros_like(self.blobs)
         self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
         self.memory = np.tile(np.array(st.FRESH_MEMORY, np.int64), (n, 1))
-        self._cams = np.zeros((n, 6))
+        self._cams = np.zeros((n, 7))
+        self._cams[:, 6] = [int(r) not in self.states_only for r in self.robots]
         self._cams[:, 3] = self.robots
         self._cams[:, 4] = self.omni
         self._cams[:, 2] = self._height

@@ -127,6 +127,27 @@ def test_state_and_blobs_modes_share_one_sight_and_each_robot_gets_its_own_row()
             assert np.allclose(obs[agent][[g.SEEN, g.CX, g.AREA]], expected, atol=1e-6)
 
 
+def test_state_mode_skips_the_own_goal_no_state_reads_and_keeps_every_state():
+    env = make("state", away_mode="blobs", noise="clean")
+    env.reset(seed=5)
+    sight = env.modes[0].sight
+    full = Sight(sight.specs, sight.robots.tolist(), sight.world, "clean")  # every blob
+    full.reset(np.random.default_rng(0))
+    home = [k for k, r in enumerate(sight.robots) if r in sight.states_only]
+    assert sight.states_only == frozenset(range(5)) and len(home) == 5
+    rng = np.random.default_rng(5)
+    own_seen = 0
+    for _ in range(80):
+        env.step({a: int(rng.integers(9)) for a in env.agents})
+        full.step(sight.snapshot)
+        assert np.array_equal(sight.states, full.states)
+        assert not sight.blobs[home, g.SLOT_OWN].any()  # left empty for state-only robots
+        away = [k for k in range(10) if k not in home]
+        assert np.array_equal(sight.blobs[away], full.blobs[away])
+        own_seen += int(full.blobs[home, g.SLOT_OWN, g.SEEN].sum())
+    assert own_seen > 0  # the full sight did see their own goal
+
+
 def test_render_shows_the_cameras_after_noise():
     env = make("state", render_mode="rgb_array")
     env.reset(seed=0)
