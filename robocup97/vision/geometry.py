@@ -953,6 +953,34 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
 
 
 @njit(cache=True)
+def _omni_goal_box(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, box):
+    """Whether a goal mouth is in the mirror's view; ``box`` (x0, x1, y0, y1) set to the box
+    of its whole image (its bearings between the posts, its elevations from the foot to
+    the crossbar at the nearest and farthest points), whatever robots hide of it."""
+    sign = 1.0 if goal_x > 0 else -1.0
+    if cam_x * sign >= abs(goal_x):
+        return False
+    c, s = math.cos(heading), math.sin(heading)
+    wx = goal_x - cam_x
+    b0, b1 = 0.0, 0.0
+    for i in range(2):
+        wy = (half_w if i == 0 else -half_w) - cam_y
+        b = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
+        if i == 0:
+            b0 = b
+        else:
+            b1 = _near(b, b0)
+    near = abs(wx) if abs(cam_y) <= half_w else fast_hypot(wx, abs(cam_y) - half_w)
+    far = fast_hypot(wx, abs(cam_y) + half_w)
+    e0 = max(fast_atan2(-cam_z, near), emin)
+    e1 = min(max(fast_atan2(goal_h - cam_z, near), fast_atan2(goal_h - cam_z, far)), emax)
+    if e1 <= e0:
+        return False
+    _polar_bbox(min(b0, b1), max(b0, b1), e0, e1, radius, emin, emax, box)
+    return True
+
+
+@njit(cache=True)
 def omni_robot_blobs(sil, out, radius, emin, emax):
     """Black blobs of the mirror camera, largest first, into ``out`` (K, 13); returns the count.
 
@@ -1308,14 +1336,27 @@ def all_blobs(
             _clear(o[SLOT_OWN])
         if cams[k, 4] > 0.0:
             omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
-            omni_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_TARGET])
-            if own_goal:
-                omni_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, radius, emin, emax, sil, o[SLOT_OWN])
             omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
             # Small regions: count their pixels on the mirror's grid (see omni_raster). A
-            # small ball is only counted (the count replaces the whole blob), a larger one
-            # is worked out analytically.
+            # small ball or goal is only counted (the count replaces the whole blob); a goal
+            # whose whole image (hidden parts included) is large is worked out analytically
+            # first, then counted if what is left in view is small.
             box = np.empty(4)
+            for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
+                b = o[slot]
+                if slot == SLOT_OWN and not own_goal:
+                    continue
+                if not _omni_goal_box(cx, cy, cz, heading, gxs, goal_half_w, goal_h, radius, emin, emax, box):
+                    _clear(b)
+                    continue
+                if not _countable(box, OMNI_RASTER):
+                    omni_goal(cx, cy, cz, heading, gxs, goal_half_w, goal_h, radius, emin, emax, sil, b)
+                    if b[SEEN] == 0.0 or not _countable(_blob_box(b, box), OMNI_RASTER):
+                        continue
+                omni_raster(
+                    1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
+                    goal_half_w, goal_h, rays, box, radius, emin, emax, b,
+                )  # fmt: skip
             counted = False
             wx, wy = ball_x - cx, ball_y - cy
             dh = fast_hypot(wx, wy)
@@ -1338,13 +1379,6 @@ def all_blobs(
                     cx, cy, cz, heading, ball_x, ball_y, ball_r, radius, emin, emax, sil, half_length,
                     o[SLOT_BALL],
                 )  # fmt: skip
-            for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
-                b = o[slot]
-                if b[SEEN] > 0.0 and _countable(_blob_box(b, box), OMNI_RASTER):
-                    omni_raster(
-                        1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
-                        goal_half_w, goal_h, rays, box, radius, emin, emax, b,
-                    )  # fmt: skip
             # Only robots that could be the largest (the opponent of the states) are worth
             # counting exactly, and only when the analytic blob is near a state boundary;
             # the others keep their analytic blobs.
