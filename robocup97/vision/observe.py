@@ -133,7 +133,10 @@ class _VisionMode(ObservationMode):
 
     def reset(self, snapshot: Snapshot, rng: np.random.Generator) -> None:
         self.shared.reset(snapshot, rng)
-        self._rows = self.shared.rows(self.robots)
+        self._rows = rows = self.shared.rows(self.robots)
+        # A team's robots are usually consecutive rows: a slice is cheaper to take.
+        consecutive = len(rows) > 0 and bool((np.diff(rows) == 1).all())
+        self._take: slice | np.ndarray = slice(int(rows[0]), int(rows[-1]) + 1) if consecutive else rows
         self._entries = [_info_entry(0, 0) for _ in self.robots]
         self._clean_kinds, self._all_clean = [0] * len(self.robots), True
 
@@ -144,7 +147,7 @@ class _VisionMode(ObservationMode):
         # A robot's entry changes only in and just after a corrupted frame: the others are
         # handed on as they were (the env copies every entry into the agent's info).
         sight = self.shared.sight
-        kinds = sight.kinds[self._rows].tolist()
+        kinds = sight.kinds[self._take].tolist()
         if kinds == self._clean_kinds and self._all_clean:
             return self._entries  # the usual frame: every link clean now and before
         entries, counts = self._entries, sight.link.corrupted_frames
@@ -182,8 +185,10 @@ class StateObservation(_VisionMode):
         return self._space
 
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        sight = self._see(snapshot)
-        return list(sight.states[self._rows]), self._infos()  # fancy indexing copies
+        states = self._see(snapshot).states[self._take]
+        if isinstance(self._take, slice):  # a view: observations must outlive the step
+            states = states.copy()
+        return list(states), self._infos()
 
 
 #: Per-field (low, high) of a ``blobs`` observation after normalisation.
