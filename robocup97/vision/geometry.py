@@ -618,20 +618,23 @@ def omni_pixel_features(pixels, n, radius, emin, emax, polar, out):
     bc, ec = omni_direction(cx, cy, radius, emin, emax)
     rc = max(math.hypot(cx - radius, cy - radius), 1.0)
     nb = 256
-    lo_r = np.full(nb, 1e18)
-    hi_r = np.full(nb, -1e18)
+    # Each pixel's bin first, then extents over just the bins in use.
+    bins = np.empty(n, np.int64)
     bmin, bmax = nb, -1
     for i in range(n):
-        p = pixels[i]
-        rel = pix_bearing[p] - bc
+        rel = pix_bearing[pixels[i]] - bc
         if rel > math.pi:
             rel -= 2.0 * math.pi
         elif rel < -math.pi:
             rel += 2.0 * math.pi
         b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
-        rho = pix_rho[p]
-        lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
+        bins[i] = b
         bmin, bmax = min(bmin, b), max(bmax, b)
+    lo_r = np.full(nb, 1e18)
+    hi_r = np.full(nb, -1e18)
+    for i in range(n):
+        b, rho = bins[i], pix_rho[pixels[i]]
+        lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
     span = 0.0
     mid = 0.5 * (bmin + bmax)
     sl, nl, sr, nr = 0.0, 0, 0.0, 0
@@ -714,9 +717,10 @@ def _rect_distance(px, py, robots, j):
 def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, emin, emax, out):
     """Mirror-image footprint of every robot body, into ``out`` (N, 10) (see :func:`persp_silhouettes`).
 
-    Per row: visible, bounding box (u0, u1, v_top, v_bottom), distance to the body's
-    centre, bearing interval (lo <= hi, unwrapped about the body's centre bearing) and
-    the elevation interval it covers (from its nearest foot up to its top edge).
+    Per row: visible, distance to the body's centre, bearing interval (lo <= hi,
+    unwrapped about the body's centre bearing), the elevation interval it covers (from
+    its nearest foot up to its top edge) and the image area; the bounding-box columns
+    stay 0 (nothing of the mirror reads them).
     """
     c, s = math.cos(heading), math.sin(heading)
     fw = np.empty(4)
@@ -764,7 +768,6 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
                 r0, r1 = omni_radius(e_b, radius, emin, emax), omni_radius(e_t, radius, emin, emax)
                 area += 0.5 * (r1 * r1 - r0 * r0) * (bhi - blo) / SIL_COLUMNS
         out[j, S_AREA] = area
-        _polar_bbox(blo, bhi, elo, ehi, radius, emin, emax, out[j, S_U0 : S_VB + 1])
 
 
 @njit(cache=True)
@@ -1116,40 +1119,44 @@ def omni_raster(
     of slopes that hits each), where it meets the goal mouth and how near the ball it
     passes.
     """
-    column, slope, cos_b, sin_b = rays[1], rays[2], rays[3], rays[4]
+    bearing, column, slope, cos_b, sin_b = rays[0], rays[1], rays[2], rays[3], rays[4]
     size = int(2 * radius)
     x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
     y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
     if x1 <= x0 or y1 <= y0:
         _clear(out)
         return
-    # Only robots whose image box meets the scanned box can cover its pixels.
+    # Only robots whose bearings meet the scanned box's can cover its pixels (a pixel's
+    # ray takes its column's bearing, within half a column of the pixel's own).
+    box_mid, box_half = _box_bearings(x0, x1, y0, y1, radius)
+    box_half += math.pi / cos_b.shape[0]
     cand = np.empty(robots.shape[0], np.int64)
+    mid = np.empty(robots.shape[0])  # the middle and half width of each one's bearings
+    half = np.empty(robots.shape[0])
     nc = 0
     for j in range(robots.shape[0]):
         if j == self_index or sil[j, S_VIS] == 0.0:
             continue
-        if (
-            sil[j, S_U0] <= x1 + 1
-            and sil[j, S_U1] >= x0 - 1
-            and sil[j, S_VT] <= y1 + 1
-            and sil[j, S_VB] >= y0 - 1
-        ):
-            cand[nc] = j
+        m = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
+        h = 0.5 * (sil[j, S_BHI] - sil[j, S_BLO]) + 1e-6  # past the bearings' rounding
+        if abs(_wrap(m - box_mid)) <= h + box_half:
+            cand[nc], mid[nc], half[nc] = j, m, h
             nc += 1
-    n_columns = cos_b.shape[0]
-    done = np.zeros(n_columns, np.bool_)
-    # Per column: the robots whose footprint its line crosses ahead, as (entry, exit,
-    # height) or, for kind 2, the slope window that hits each; then the goal mouth's
-    # distance (1e18: missed) and the ball's distance along and off the line.
-    n_hit = np.empty(n_columns, np.int64)
-    hits = np.empty((n_columns, max(nc, 1), 3))
-    col_goal = np.empty(n_columns)
-    col_tc = np.empty(n_columns)
-    col_dp = np.empty(n_columns)
+    # Per column met (numbered in the order met): the robots whose footprint its line
+    # crosses ahead, as (entry, exit, height) or, for kind 2, the slope window that hits
+    # each; then the goal mouth's distance (1e18: missed) and the ball's distance along
+    # and off the line. A box meets at most one column per pixel.
+    n_box = (y1 - y0) * (x1 - x0)
+    met = np.full(cos_b.shape[0], -1, np.int32)
+    n_met = min(n_box, cos_b.shape[0])
+    n_hit = np.empty(n_met, np.int64)
+    hits = np.empty((n_met, max(nc, 1), 3))
+    col_goal = np.empty(n_met)
+    col_tc = np.empty(n_met)
+    col_dp = np.empty(n_met)
     ch, sh = math.cos(heading), math.sin(heading)
-    pixels = np.empty((y1 - y0) * (x1 - x0), np.int64)
-    n = 0
+    pixels = np.empty(n_box, np.int64)
+    n, n_cols = 0, 0
     zr = cam_z - r
     sign = 1.0 if goal_x > 0 else -1.0
     wx, wy = bx - cam_x, by - cam_y
@@ -1158,15 +1165,21 @@ def omni_raster(
     for y in range(y0, y1):
         for x in range(x0, x1):
             p = y * size + x
-            k = column[p]
-            if k < 0:
+            col = column[p]
+            if col < 0:
                 continue
-            if not done[k]:
-                done[k] = True
-                dx = ch * cos_b[k] - sh * sin_b[k]
-                dy = sh * cos_b[k] + ch * sin_b[k]
+            k = met[col]
+            if k < 0:
+                k = n_cols
+                met[col] = k
+                n_cols += 1
+                dx = ch * cos_b[col] - sh * sin_b[col]
+                dy = sh * cos_b[col] + ch * sin_b[col]
                 m = 0
                 for q in range(nc):
+                    # A line outside a footprint's bearings misses it.
+                    if abs(_wrap(bearing[col] - mid[q])) > half[q]:
+                        continue
                     j = cand[q]
                     t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
                     if kind == 2:
@@ -1224,6 +1237,23 @@ def omni_raster(
                 pixels[n] = p
                 n += 1
     omni_pixel_features(pixels, n, radius, emin, emax, (rays[5], rays[6]), out)
+
+
+@njit(cache=True)
+def _box_bearings(x0, x1, y0, y1, radius):
+    """Middle and half width of the bearings of the mirror-image rectangle [x0, x1] x [y0, y1]
+    (half a turn if it holds the image centre)."""
+    if x0 <= radius <= x1 and y0 <= radius <= y1:
+        return 0.0, math.pi
+    lo, hi, ref = 1e18, -1e18, 0.0
+    for i in range(4):
+        x = x0 if i < 2 else x1
+        y = y0 if i % 2 == 0 else y1
+        b = fast_atan2(radius - x, radius - y)  # up is forward, left is left (omni_point)
+        ref = b if i == 0 else ref
+        b = _near(b, ref)
+        lo, hi = min(lo, b), max(hi, b)
+    return 0.5 * (lo + hi), 0.5 * (hi - lo) + 1e-6
 
 
 @njit(cache=True)
