@@ -1100,36 +1100,85 @@ def _slope_hit(t0, t1, cam_z, s, hgt):
 
 
 @njit(cache=True)
+def _slope_run(slopes, a, b, lo, hi):
+    """The run ``[i0, i1)`` of ``slopes[a:b]`` (falling) that lies within [lo, hi]."""
+    left, right = a, b
+    while left < right:  # the first slope <= hi
+        m = (left + right) // 2
+        if slopes[m] > hi:
+            left = m + 1
+        else:
+            right = m
+    i0, right = left, b
+    while left < right:  # the first slope < lo
+        m = (left + right) // 2
+        if slopes[m] >= lo:
+            left = m + 1
+        else:
+            right = m
+    return i0, left
+
+
+#: Slack on the slope windows that pick a plane's pixels, past rounding; each pixel is
+#: then tested exactly.
+_SLOPE_SLACK = 1e-9
+
+
+@njit(cache=True)
 def omni_raster(
     kind, cam_x, cam_y, cam_z, heading, robots, self_index, sil, bx, by, r, half_length, goal_x, half_w,
     goal_h, rays, box, radius, emin, emax, out,
 ):  # fmt: skip
     """Blob of the ball (``kind`` 0), a goal mouth (1) or robots (2) counted on the mirror's pixel rays.
 
-    ``rays`` is the mirror's ray table (:func:`mirror_rays`), ``robots`` the body table,
-    ``sil`` the robots' mirror silhouettes and ``box`` (x0, x1, y0, y1) the region to
-    scan. Each pixel's ray is cast at the object and at the nearer robots (and, for a
-    goal, the ball), exactly as the renderer casts it, so a small blob gets the same
-    pixels on both paths; its features come from :func:`omni_pixel_features`. For
-    robots every black pixel in the box counts.
+    ``rays`` is the mirror's ray table (:func:`mirror_rays`), ``robots`` the body table
+    and ``sil`` the robots' mirror silhouettes. Each pixel's ray is cast at the object
+    and at the nearer robots (and, for a goal, the ball), exactly as the renderer casts
+    it, so a small blob gets the same pixels on both paths; its features come from
+    :func:`omni_pixel_features`. For robots every black pixel in ``box`` (x0, x1, y0,
+    y1; with a one-pixel border) counts.
 
-    A pixel's ray is its bearing column's horizontal line plus its own slope, so all that
-    depends on the line alone is worked out once per column and shared by its pixels:
-    which robots' footprints the line crosses ahead (and where; for robots, the window
-    of slopes that hits each), where it meets the goal mouth and how near the ball it
-    passes.
+    The renderer's pixels share ray planes (one per bearing column), each a line on
+    the floor with the plane's pixels sorted by slope. So the raster goes plane by
+    plane over the bearings the object covers: it works out once per plane which robot
+    footprints the line crosses ahead (and where), where it meets the goal mouth and
+    how near the ball it passes, and then tests only the run of the plane's pixels
+    whose slopes can see the object.
     """
-    bearing, column, slope, cos_b, sin_b = rays[0], rays[1], rays[2], rays[3], rays[4]
+    bearing, cos_b, sin_b, pix_bearing, pix_rho, start, pslope, ppix = rays
+    n_planes = bearing.shape[0]
     size = int(2 * radius)
     x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
     y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
-    if x1 <= x0 or y1 <= y0:
-        _clear(out)
-        return
-    # Only robots whose bearings meet the scanned box's can cover its pixels (a pixel's
-    # ray takes its column's bearing, within half a column of the pixel's own).
-    box_mid, box_half = _box_bearings(x0, x1, y0, y1, radius)
-    box_half += math.pi / cos_b.shape[0]
+    c, sn = math.cos(heading), math.sin(heading)
+    wx, wy = bx - cam_x, by - cam_y
+    zr = cam_z - r
+    ball_in_play = abs(bx) <= half_length
+    goal_ahead = cam_x * (1.0 if goal_x > 0 else -1.0) < abs(goal_x)
+    # The bearings (from the heading) to visit, mid +- half, and for the ball its slopes.
+    s_lo, s_hi = -1e18, 1e18
+    if kind == 0:
+        dh = fast_hypot(wx, wy)
+        if not ball_in_play or dh <= r:
+            _clear(out)
+            return
+        b_mid, b_half = fast_atan2(-wx * sn + wy * c, wx * c + wy * sn), math.asin(r / dh)
+        eps = fast_atan2(r - cam_z, dh)
+        dlt = math.asin(min(r / fast_hypot(dh, r - cam_z), 1.0))
+        s_lo = math.tan(max(eps - dlt, -1.55)) - _SLOPE_SLACK
+        s_hi = math.tan(min(eps + dlt, 1.55)) + _SLOPE_SLACK
+    elif kind == 1:
+        gx = goal_x - cam_x
+        b0 = fast_atan2(-gx * sn + (half_w - cam_y) * c, gx * c + (half_w - cam_y) * sn)
+        b1 = _near(fast_atan2(-gx * sn + (-half_w - cam_y) * c, gx * c + (-half_w - cam_y) * sn), b0)
+        b_mid, b_half = 0.5 * (b0 + b1), 0.5 * abs(b1 - b0)
+    else:
+        if x1 <= x0 or y1 <= y0:
+            _clear(out)
+            return
+        b_mid, b_half = _box_bearings(x0, x1, y0, y1, radius)
+    b_half += 1e-6  # past the bearings' rounding
+    # Only robots whose bearings meet these can hide (or, kind 2, be) the object.
     cand = np.empty(robots.shape[0], np.int64)
     mid = np.empty(robots.shape[0])  # the middle and half width of each one's bearings
     half = np.empty(robots.shape[0])
@@ -1138,85 +1187,82 @@ def omni_raster(
         if j == self_index or sil[j, S_VIS] == 0.0:
             continue
         m = 0.5 * (sil[j, S_BLO] + sil[j, S_BHI])
-        h = 0.5 * (sil[j, S_BHI] - sil[j, S_BLO]) + 1e-6  # past the bearings' rounding
-        if abs(_wrap(m - box_mid)) <= h + box_half:
+        h = 0.5 * (sil[j, S_BHI] - sil[j, S_BLO]) + 1e-6
+        if abs(_wrap(m - b_mid)) <= h + b_half:
             cand[nc], mid[nc], half[nc] = j, m, h
             nc += 1
-    # Per column met (numbered in the order met): the robots whose footprint its line
-    # crosses ahead, as (entry, exit, height) or, for kind 2, the slope window that hits
-    # each; then the goal mouth's distance (1e18: missed) and the ball's distance along
-    # and off the line. A box meets at most one column per pixel.
-    n_box = (y1 - y0) * (x1 - x0)
-    met = np.full(cos_b.shape[0], -1, np.int32)
-    n_met = min(n_box, cos_b.shape[0])
-    n_hit = np.empty(n_met, np.int64)
-    hits = np.empty((n_met, max(nc, 1), 3))
-    col_goal = np.empty(n_met)
-    col_tc = np.empty(n_met)
-    col_dp = np.empty(n_met)
-    ch, sh = math.cos(heading), math.sin(heading)
-    pixels = np.empty(n_box, np.int64)
-    n, n_cols = 0, 0
-    zr = cam_z - r
-    sign = 1.0 if goal_x > 0 else -1.0
-    wx, wy = bx - cam_x, by - cam_y
-    ball_in_play = abs(bx) <= half_length
-    goal_ahead = cam_x * sign < abs(goal_x)
-    for y in range(y0, y1):
-        for x in range(x0, x1):
-            p = y * size + x
-            col = column[p]
-            if col < 0:
-                continue
-            k = met[col]
-            if k < 0:
-                k = n_cols
-                met[col] = k
-                n_cols += 1
-                dx = ch * cos_b[col] - sh * sin_b[col]
-                dy = sh * cos_b[col] + ch * sin_b[col]
-                m = 0
-                for q in range(nc):
-                    # A line outside a footprint's bearings misses it.
-                    if abs(_wrap(bearing[col] - mid[q])) > half[q]:
-                        continue
-                    j = cand[q]
-                    t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
-                    if kind == 2:
-                        lo, hi = _slope_window(t0, t1, cam_z, robots[j, 5])
-                        if lo <= hi:
-                            hits[k, m, 0], hits[k, m, 1] = lo, hi
-                            m += 1
-                    elif t1 >= 0.0 and t0 <= t1:  # else a miss (see _slope_hit)
-                        hits[k, m, 0], hits[k, m, 1], hits[k, m, 2] = t0, t1, robots[j, 5]
-                        m += 1
-                n_hit[k] = m
-                col_tc[k] = wx * dx + wy * dy
-                col_dp[k] = abs(-wx * dy + wy * dx)
-                col_goal[k] = 1e18
-                if abs(dx) > 1e-12 and goal_ahead:
-                    t = (goal_x - cam_x) / dx
-                    if t > 0.0 and abs(cam_y + t * dy) <= half_w:
-                        col_goal[k] = t
-            s = slope[p]
+    # The planes whose bearing lies within b_mid +- b_half.
+    step = TWO_PI / n_planes
+    k0 = math.floor((b_mid - b_half) / step)
+    k1 = math.ceil((b_mid + b_half) / step)
+    if k1 - k0 + 1 > n_planes:
+        k0, k1 = 0, n_planes - 1
+    longest = 0
+    for kk in range(k0, k1 + 1):
+        k = kk % n_planes
+        longest = max(longest, start[k + 1] - start[k])
+    pixels = np.empty((k1 - k0 + 1) * longest, np.int64)
+    hits = np.empty((max(nc, 1), 3))  # this plane's robots: (entry, exit, height) or a slope window
+    n = 0
+    for kk in range(k0, k1 + 1):
+        k = kk % n_planes
+        dx = c * cos_b[k] - sn * sin_b[k]
+        dy = sn * cos_b[k] + c * sin_b[k]
+        m = 0
+        w_lo, w_hi = 1e18, -1e18
+        for q in range(nc):
+            if abs(_wrap(bearing[k] - mid[q])) > half[q]:
+                continue  # a line outside a footprint's bearings misses it
+            j = cand[q]
+            t0, t1 = _ray_box_2d(cam_x, cam_y, dx, dy, robots, j)
             if kind == 2:
-                for q in range(n_hit[k]):
-                    if hits[k, q, 0] <= s <= hits[k, q, 1]:
+                lo, hi = _slope_window(t0, t1, cam_z, robots[j, 5])
+                if lo <= hi:
+                    hits[m, 0], hits[m, 1] = lo, hi
+                    w_lo, w_hi = min(w_lo, lo), max(w_hi, hi)
+                    m += 1
+            elif t1 >= 0.0 and t0 <= t1:  # else a miss (see _slope_hit)
+                hits[m, 0], hits[m, 1], hits[m, 2] = t0, t1, robots[j, 5]
+                m += 1
+        t_goal = 1e18
+        if kind == 2:
+            if m == 0:
+                continue
+            s_lo, s_hi = w_lo - _SLOPE_SLACK, w_hi + _SLOPE_SLACK
+        elif kind == 1:
+            if abs(dx) > 1e-12 and goal_ahead:
+                t = (goal_x - cam_x) / dx
+                if t > 0.0 and abs(cam_y + t * dy) <= half_w:
+                    t_goal = t
+            if t_goal >= 1e17:
+                continue
+            s_lo, s_hi = -cam_z / t_goal - _SLOPE_SLACK, (goal_h - cam_z) / t_goal + _SLOPE_SLACK
+        tc = wx * dx + wy * dy
+        dp = abs(-wx * dy + wy * dx)
+        ball_near = dp < r and ball_in_play
+        if kind == 0 and not ball_near:
+            continue
+        i0, i1 = _slope_run(pslope, start[k], start[k + 1], s_lo, s_hi)
+        for i in range(i0, i1):
+            p, s = ppix[i], pslope[i]
+            if kind == 2:
+                y, x = divmod(p, size)
+                if not (x0 <= x < x1 and y0 <= y < y1):
+                    continue
+                for q in range(m):
+                    if hits[q, 0] <= s <= hits[q, 1]:
                         pixels[n] = p
                         n += 1
                         break
                 continue
             t_obj = 1e18
             if kind == 1:
-                t = col_goal[k]
-                if t < 1e17 and 0.0 <= cam_z + s * t <= goal_h:
-                    t_obj = t
-                else:
+                if not 0.0 <= cam_z + s * t_goal <= goal_h:
                     continue
+                t_obj = t_goal
             # The ball along this ray (ray-sphere, as the renderer does it): the object
             # itself (kind 0) or in front of the goal.
-            tc, dp = col_tc[k], col_dp[k]
-            if dp < r and ball_in_play:
+            if ball_near:
                 qa, qb = 1.0 + s * s, -2.0 * tc + 2.0 * s * zr
                 qc = tc * tc + dp * dp + zr * zr - r * r
                 disc = qb * qb - 4.0 * qa * qc
@@ -1229,14 +1275,14 @@ def omni_raster(
             if t_obj >= 1e17:
                 continue
             hidden = False
-            for q in range(n_hit[k]):
-                if _slope_hit(hits[k, q, 0], hits[k, q, 1], cam_z, s, hits[k, q, 2]) < t_obj:
+            for q in range(m):
+                if _slope_hit(hits[q, 0], hits[q, 1], cam_z, s, hits[q, 2]) < t_obj:
                     hidden = True
                     break
             if not hidden:
                 pixels[n] = p
                 n += 1
-    omni_pixel_features(pixels, n, radius, emin, emax, (rays[5], rays[6]), out)
+    omni_pixel_features(pixels, n, radius, emin, emax, (pix_bearing, pix_rho), out)
 
 
 @njit(cache=True)
@@ -1446,10 +1492,14 @@ def mirror_polar(camera) -> tuple[np.ndarray, np.ndarray]:
 def mirror_rays(camera) -> tuple:
     """A mirror camera's ray table as :func:`all_blobs` takes it.
 
-    (ray bearing, column, slope, cos and sin of the ray bearings, pixel bearing, pixel radius).
+    (ray-plane bearing, its cos and sin, pixel bearing, pixel radius (flat pixel index),
+    then the planes' pixels: plane ``k`` holds entries ``start[k]:start[k + 1]`` of the
+    slopes (falling) and flat pixel indices; see :attr:`camera.RayTable.planes`).
     """
     r = camera.rays
-    return (r.bearing, r.column, r.slope, np.cos(r.bearing), np.sin(r.bearing), *mirror_polar(camera))
+    start, slope, _, row, col = r.planes[:5]
+    pixel = row.astype(np.int64) * r.width + col.astype(np.int64)
+    return (r.bearing, np.cos(r.bearing), np.sin(r.bearing), *mirror_polar(camera), start, slope, pixel)
 
 
 OMNI_RAYS = mirror_rays(GOALIE_CAMERA)
