@@ -232,7 +232,7 @@ class RoboCup97Env(ParallelEnv):
             "events": tuple(events),
         }
         # One dict per agent (the score dict is shared within a step).
-        infos = {agent: {**base, **entry} for agent, entry in zip(self.possible_agents, extra)}
+        infos = {agent: base | entry for agent, entry in zip(self.possible_agents, extra)}
         return dict(zip(self.possible_agents, obs)), infos
 
     # --- beyond PettingZoo -----------------------------------------------------------------
