@@ -122,10 +122,12 @@ class Sight:
         depth = self.profile.lighting.depth
         field = world.field
         link = self.profile.link
-        # The scalars of the compiled geometric frame, in one array (see _geometric_frame).
+        # The scalars of the compiled geometric frame, in one array (one argument is
+        # cheaper to hand over than tuples; see _geometric_frame).
         self._consts = np.array([
             world.ball.radius, field.goal_width / 2.0, field.goal_height, field.half_length, field.half_width,
             depth, link.snow_density, link.p_bad, link.p_good, perspective.focal, mirror.pixels_per_radian,
+            *self._persp, *self._mirror, *self._refine,
         ])  # fmt: skip
         self.kinds = np.zeros(n, np.int64)
         # Lighting on the fast path: a goal (fixed in place) and the ball (wherever it is)
@@ -161,10 +163,9 @@ class Sight:
         # What the compiled frame reads and writes besides the snapshot: the same arrays
         # every step (updated in place), gathered once per match.
         self._frame_args = (
-            self.robots, self._offset, self._table, self._cams, self._consts, self._persp, self._mirror,
-            self._o_rays, self._refine, link.bad, link.remote, link.cuts, link.corrupted_frames,
-            self._ball_visible, self._goals_lit, self.omni, self.kinds, self.blobs, self.prev_blobs,
-            self.memory, self.states,
+            self.robots, self._offset, self._table, self._cams, self._consts, self._o_rays, link.bad,
+            link.remote, link.cuts, link.corrupted_frames, self._ball_visible, self._goals_lit, self.omni,
+            self.kinds, self.blobs, self.prev_blobs, self.memory, self.states,
         )  # fmt: skip
         self._snow_rng = np.random.default_rng(snow_seq)
         self.memory[:] = np.array(st.FRESH_MEMORY, np.int64)
@@ -287,13 +288,16 @@ class Sight:
 
 @njit(cache=True)
 def _geometric_frame(
-    robots, ball, uniforms, observers, offset, table, cams, consts, persp, mirror, rays, refine, bad, remote,
-    cuts, corrupted, ball_lit, goals_lit, omni, kinds, blobs, prev_blobs, memory, states,
+    robots, ball, uniforms, observers, offset, table, cams, consts, rays, bad, remote, cuts, corrupted,
+    ball_lit, goals_lit, omni, kinds, blobs, prev_blobs, memory, states,
 ):  # fmt: skip
     """One frame of the geometric path for every observer, in place: cameras, blobs,
     lighting, the links' noise, then the states (``consts``: see ``Sight._consts``)."""
     ball_r, goal_half_w, goal_h, half_length, half_width, depth = consts[0:6]
     density, p_bad, p_good, persp_scale, omni_scale = consts[6:11]
+    persp = (consts[11], consts[12], consts[13], consts[14], consts[15])
+    mirror = (consts[16], consts[17], consts[18])
+    refine = (consts[19], consts[20], consts[21], consts[22])
     _place_cameras(robots, observers, offset, table, cams)
     bx, by = ball[0], ball[1]
     g.all_blobs(
