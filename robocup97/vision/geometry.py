@@ -41,6 +41,9 @@ BLOB_SIZE = len(BLOB_FIELDS)
 
 #: Smallest blob, in pixels, that the tracker reports (L: below it a region is noise).
 MIN_AREA: float = 2.0
+#: Rows of the float scratch the kernels share (see :func:`all_blobs`): per call, rows
+#: 0-5 for the kernel's own arrays, 5-6 for :func:`omni_pixel_features`, 7 for a box.
+SCRATCH_ROWS: int = 8
 #: Strips across a goal mouth when integrating its mirror image.
 OMNI_GOAL_STRIPS: int = 16
 #: Blobs whose bounding box holds at most this many pixels are counted pixel by pixel.
@@ -146,7 +149,7 @@ def _clip_near(fw, lf, n, near, cfw, clf):
 
 
 @njit(cache=True)
-def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, vh, width, height, out):
+def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, vh, width, height, out, work):
     """Image footprint of every robot body for a perspective camera, into ``out`` (N, 10).
 
     ``robots`` is the ``(N, 8)`` body table (:func:`body_table`). Row j of ``out``:
@@ -156,10 +159,7 @@ def persp_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, f, u0, v
     camera's own body (never visible).
     """
     c, s = math.cos(heading), math.sin(heading)
-    fw = np.empty(4)
-    lf = np.empty(4)
-    cfw = np.empty(8)
-    clf = np.empty(8)
+    fw, lf, cfw, clf = work[0, :4], work[1, :4], work[2, :8], work[3, :8]
     # The image's left and right edges as lines left = k * forward in the camera frame
     # (with the lengths of their normals), to pass over bodies wholly outside the view.
     k_left, k_right = u0 / f, (width - u0) / f
@@ -253,7 +253,9 @@ def _subtract(lo, hi, n, a, b):
 
 
 @njit(cache=True)
-def persp_ball(cam_x, cam_y, cam_z, heading, bx, by, r, f, u0, vh, width, height, sil, half_length, out):
+def persp_ball(
+    cam_x, cam_y, cam_z, heading, bx, by, r, f, u0, vh, width, height, sil, half_length, out, work
+):
     """Blob of the ball (sphere of radius r resting at (bx, by)) in a perspective camera.
 
     ``sil`` are the robots' silhouettes (:func:`persp_silhouettes`; pass ``(0, 10)`` for
@@ -288,8 +290,7 @@ def persp_ball(cam_x, cam_y, cam_z, heading, bx, by, r, f, u0, vh, width, height
     ax, ay = 0.5 * (u_right - u_left), 0.5 * (v_bot - v_top)
     if ax <= 0.0 or ay <= 0.0:
         return
-    lo = np.empty(sil.shape[0] + 2)
-    hi = np.empty(sil.shape[0] + 2)
+    lo, hi = work[0], work[1]
     lo[0], hi[0] = max(u_left, 0.0), min(u_right, width)
     n = 1 if hi[0] > lo[0] else 0
     for j in range(sil.shape[0]):
@@ -364,7 +365,9 @@ def _column_depth(cam_x, cam_y, c, s, u, f, u0, goal_x):
 
 
 @njit(cache=True)
-def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, width, height, sil, out):
+def persp_goal(
+    cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, width, height, sil, out, work, iwork
+):
     """Blob of the goal whose mouth spans y in [-half_w, half_w] at x = goal_x (height goal_h).
 
     The mouth is a flat rectangle in the goal line, visible from the field side only.
@@ -379,8 +382,7 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
     if cam_x * sign >= abs(goal_x):
         return
     c, s = math.cos(heading), math.sin(heading)
-    pts_f = np.empty(2)
-    pts_l = np.empty(2)
+    pts_f, pts_l = work[4, :2], work[5, :2]
     for i in range(2):
         py = half_w if i == 0 else -half_w
         wx, wy = goal_x - cam_x, py - cam_y
@@ -406,8 +408,7 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
     span = ub - ua
     # Visible column intervals: the image minus robots that hide the goal's full height.
     n_sil = sil.shape[0]
-    lo = np.empty(n_sil + 2)
-    hi = np.empty(n_sil + 2)
+    lo, hi = work[0], work[1]
     lo[0], hi[0] = max(ua, 0.0), min(ub, width)
     n = 1 if hi[0] > lo[0] else 0
     for j in range(n_sil):
@@ -425,7 +426,7 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
         if sil[j, S_VT] <= max(top, 0.0) + 0.5:
             n = _subtract(lo, hi, n, sil[j, S_U0], sil[j, S_U1])
     # The robots whose columns meet the goal's: only they can hide its bottom anywhere.
-    near = np.empty(n_sil, np.int64)
+    near = iwork[0]
     n_near = 0
     for j in range(n_sil):
         if sil[j, S_VIS] > 0.0 and sil[j, S_U1] > max(ua, 0.0) - 1.0 and sil[j, S_U0] < min(ub, width) + 1.0:
@@ -433,8 +434,7 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
             n_near += 1
     best_area, best = 0.0, -1
     x0b, x1b, y0b, y1b = 0, 0, 0, 0
-    hs = np.zeros(int(width) + 1)
-    best_h = np.zeros(int(width) + 1)
+    hs, best_h = work[2], work[3]
     for i in range(n):
         x0, x1 = max(pixel_lo(lo[i]), 0), min(pixel_hi(hi[i]), int(width))
         area, y0, y1 = 0.0, 1 << 30, -1
@@ -483,28 +483,29 @@ def persp_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, f, u0, vh, 
 
 
 @njit(cache=True)
-def _sil_boxes(sil, i0, i1, i2, i3):
-    """Four chosen columns of every visible silhouette plus its area, and which are big enough."""
+def _sil_boxes(sil, i0, i1, i2, i3, work):
+    """Four chosen columns of every visible silhouette plus its area (``box`` (n, 5), a view
+    of work rows 0-4), and which are big enough (``alive``, work row 5: 1.0 or 0.0)."""
     n = sil.shape[0]
-    box = np.zeros((n, 5))
-    alive = np.zeros(n, np.bool_)
+    box, alive = work[:5, :n].T, work[5, :n]
     for j in range(n):
+        alive[j] = 0.0
         if sil[j, S_VIS] > 0.0:
             box[j, 0], box[j, 1], box[j, 2], box[j, 3] = sil[j, i0], sil[j, i1], sil[j, i2], sil[j, i3]
             box[j, 4] = sil[j, S_AREA]
-            alive[j] = box[j, 4] >= MIN_AREA
+            alive[j] = 1.0 if box[j, 4] >= MIN_AREA else 0.0
     return box, alive
 
 
 @njit(cache=True)
-def robot_blobs(sil, out, f, u0, vh):
+def robot_blobs(sil, out, f, u0, vh, work):
     """Merge overlapping robot silhouettes into black blobs, largest first, into ``out`` (K, 13).
 
     Touching black bodies make one region for the tracker, so overlapping boxes are
     merged (their bounding boxes joined). Returns the number of blobs written (<= K).
     """
     n = sil.shape[0]
-    box, alive = _sil_boxes(sil, S_U0, S_VT, S_U1, S_VB)  # u0, v0, u1, v1, area
+    box, alive = _sil_boxes(sil, S_U0, S_VT, S_U1, S_VB, work)  # u0, v0, u1, v1, area
     merged = True
     while merged:
         merged = False
@@ -527,7 +528,7 @@ def robot_blobs(sil, out, f, u0, vh):
                     box[a, 4] = box[a, 4] + box[b, 4] - max(ox, 0.0) * max(oy, 0.0)
                     box[a, 0], box[a, 1] = min(box[a, 0], box[b, 0]), min(box[a, 1], box[b, 1])
                     box[a, 2], box[a, 3] = max(box[a, 2], box[b, 2]), max(box[a, 3], box[b, 3])
-                    alive[b] = False
+                    alive[b] = 0.0
                     merged = True
     k = 0
     for q in range(out.shape[0]):
@@ -539,7 +540,7 @@ def robot_blobs(sil, out, f, u0, vh):
                 best, best_area = j, box[j, 4]
         if best < 0:
             break
-        alive[best] = False
+        alive[best] = 0.0
         o = out[k]
         o[SEEN] = 1.0
         o[X0], o[Y0], o[X1], o[Y1] = box[best, 0], box[best, 1], box[best, 2], box[best, 3]
@@ -580,18 +581,19 @@ def omni_mask_features(mask, x0, y0, radius, emin, emax, polar, out):
     (see :func:`omni_pixel_features`)."""
     size = int(2 * radius)
     h, w = mask.shape
-    pixels = np.empty(h * w, np.int64)
+    work, iwork = np.empty((SCRATCH_ROWS, 256)), np.empty((3, max(h * w, 1)), np.int64)
+    pixels = iwork[1]
     n = 0
     for r in range(h):
         for c in range(w):
             if mask[r, c]:
                 pixels[n] = (r + y0) * size + c + x0
                 n += 1
-    omni_pixel_features(pixels, n, radius, emin, emax, polar, out)
+    omni_pixel_features(pixels, n, radius, emin, emax, polar, out, work, iwork)
 
 
 @njit(cache=True)
-def omni_pixel_features(pixels, n, radius, emin, emax, polar, out):
+def omni_pixel_features(pixels, n, radius, emin, emax, polar, out, work, iwork):
     """Blob features of the mirror-image region made of the first ``n`` flat pixel indices
     of ``pixels`` (row-major order: ``y * size + x``).
 
@@ -619,7 +621,7 @@ def omni_pixel_features(pixels, n, radius, emin, emax, polar, out):
     rc = max(math.hypot(cx - radius, cy - radius), 1.0)
     nb = 256
     # Each pixel's bin first, then extents over just the bins in use.
-    bins = np.empty(n, np.int64)
+    bins = iwork[2]
     bmin, bmax = nb, -1
     for i in range(n):
         rel = pix_bearing[pixels[i]] - bc
@@ -630,8 +632,9 @@ def omni_pixel_features(pixels, n, radius, emin, emax, polar, out):
         b = min(max(math.floor(rel * rc) + nb // 2, 0), nb - 1)
         bins[i] = b
         bmin, bmax = min(bmin, b), max(bmax, b)
-    lo_r = np.full(nb, 1e18)
-    hi_r = np.full(nb, -1e18)
+    lo_r, hi_r = work[5, :nb], work[6, :nb]
+    for b in range(bmin, bmax + 1):
+        lo_r[b], hi_r[b] = 1e18, -1e18
     for i in range(n):
         b, rho = bins[i], pix_rho[pixels[i]]
         lo_r[b], hi_r[b] = min(lo_r[b], rho), max(hi_r[b], rho)
@@ -714,7 +717,7 @@ def _rect_distance(px, py, robots, j):
 
 
 @njit(cache=True)
-def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, emin, emax, out):
+def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, emin, emax, out, work):
     """Mirror-image footprint of every robot body, into ``out`` (N, 10) (see :func:`persp_silhouettes`).
 
     Per row: visible, distance to the body's centre, bearing interval (lo <= hi,
@@ -723,8 +726,7 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
     stay 0 (nothing of the mirror reads them).
     """
     c, s = math.cos(heading), math.sin(heading)
-    fw = np.empty(4)
-    lf = np.empty(4)
+    fw, lf = work[0, :4], work[1, :4]
     for j in range(robots.shape[0]):
         for q in range(SIL_SIZE):
             out[j, q] = 0.0
@@ -771,7 +773,7 @@ def omni_silhouettes(cam_x, cam_y, cam_z, heading, robots, self_index, radius, e
 
 
 @njit(cache=True)
-def _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box):
+def _polar_bbox(b0, b1, e0, e1, radius, emin, emax):
     """Bounding box (u0, u1, v0, v1) of the image region bearing [b0, b1] x elevation [e0, e1]."""
     r0, r1 = omni_radius(e0, radius, emin, emax), omni_radius(e1, radius, emin, emax)
     u0, u1, v0, v1 = 1e18, -1e18, 1e18, -1e18
@@ -784,7 +786,7 @@ def _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box):
             x, y = radius - r * s, radius - r * c
             u0, u1, v0, v1 = min(u0, x), max(u1, x), min(v0, y), max(v1, y)
         c, s = c * cd - s * sd, s * cd + c * sd
-    box[0], box[1], box[2], box[3] = u0, u1, v0, v1
+    return u0, u1, v0, v1
 
 
 @njit(cache=True)
@@ -800,18 +802,16 @@ def _polar_blob(b0, b1, e0, e1, radius, emin, emax, out):
     sinc = math.sin(half) / half if half > 1e-9 else 1.0
     rc = 2.0 / 3.0 * (r1**3 - r0**3) / (r1 * r1 - r0 * r0) * sinc
     bm = 0.5 * (b0 + b1)
-    box = np.empty(4)
-    _polar_bbox(b0, b1, e0, e1, radius, emin, emax, box)
     out[SEEN] = 1.0
     out[CX], out[CY] = omni_point(bm, rc, radius)
-    out[X0], out[X1], out[Y0], out[Y1] = box[0], box[1], box[2], box[3]
+    out[X0], out[X1], out[Y0], out[Y1] = _polar_bbox(b0, b1, e0, e1, radius, emin, emax)
     out[AREA] = area
     out[LEFT_H] = out[RIGHT_H] = out[SPAN] = r1 - r0
     out[BEARING], out[ELEVATION] = omni_direction(out[CX], out[CY], radius, emin, emax)
 
 
 @njit(cache=True)
-def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, half_length, out):
+def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, half_length, out, work):
     """Blob of the ball in the mirror camera; nearer robots hide it (see :func:`persp_ball`).
 
     A robot covering the ball's whole bearing range leaves only the part above the
@@ -833,8 +833,7 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
     eps = fast_atan2(zc, dh)
     delta = math.asin(min(r / fast_hypot(dh, zc), 1.0))
     e0, e1 = eps - delta, eps + delta
-    lo = np.empty(sil.shape[0] + 2)
-    hi = np.empty(sil.shape[0] + 2)
+    lo, hi = work[0], work[1]
     lo[0], hi[0] = beta - gamma, beta + gamma
     n = 1
     for j in range(sil.shape[0]):
@@ -860,7 +859,9 @@ def omni_ball(cam_x, cam_y, cam_z, heading, bx, by, r, radius, emin, emax, sil, 
 
 
 @njit(cache=True)
-def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, sil, out):
+def omni_goal(
+    cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin, emax, sil, out, work, iwork
+):
     """Blob of a goal mouth in the mirror camera, integrated over strips across the mouth.
 
     ``left_h``/``right_h`` are the mean radial extents over the counter-clockwise and
@@ -873,17 +874,13 @@ def omni_goal(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius, emin
         return
     c, s = math.cos(heading), math.sin(heading)
     n = OMNI_GOAL_STRIPS + 1
-    bs = np.empty(n)
-    rb = np.empty(n)
-    rt = np.empty(n)
+    bs, rb, rt = work[0], work[1], work[2]
     ref = 0.0
     # The robots in front of the goal, their bearing intervals unwrapped about its middle.
     wx, wy = goal_x - cam_x, -cam_y
     mid_goal = fast_atan2(-wx * s + wy * c, wx * c + wy * s)
     far = fast_hypot(abs(wx), abs(cam_y) + half_w)
-    occ = np.empty(sil.shape[0], np.int64)
-    occ_lo = np.empty(sil.shape[0])
-    occ_hi = np.empty(sil.shape[0])
+    occ, occ_lo, occ_hi = iwork[0], work[3], work[4]
     n_occ = 0
     for j in range(sil.shape[0]):
         if sil[j, S_VIS] > 0.0 and sil[j, S_DIST] < far:
@@ -979,19 +976,19 @@ def _omni_goal_box(cam_x, cam_y, cam_z, heading, goal_x, half_w, goal_h, radius,
     e1 = min(max(fast_atan2(goal_h - cam_z, near), fast_atan2(goal_h - cam_z, far)), emax)
     if e1 <= e0:
         return False
-    _polar_bbox(min(b0, b1), max(b0, b1), e0, e1, radius, emin, emax, box)
+    box[0], box[1], box[2], box[3] = _polar_bbox(min(b0, b1), max(b0, b1), e0, e1, radius, emin, emax)
     return True
 
 
 @njit(cache=True)
-def omni_robot_blobs(sil, out, radius, emin, emax):
+def omni_robot_blobs(sil, out, radius, emin, emax, work):
     """Black blobs of the mirror camera, largest first, into ``out`` (K, 13); returns the count.
 
     Bodies whose image regions overlap make one region, as for the tracker: their
     bearing and elevation intervals are joined.
     """
     n = sil.shape[0]
-    box, alive = _sil_boxes(sil, S_BLO, S_BHI, S_ELO, S_EHI)  # bearing lo, hi, elevation lo, hi, area
+    box, alive = _sil_boxes(sil, S_BLO, S_BHI, S_ELO, S_EHI, work)  # bearing lo, hi, elevation lo, hi, area
     merged = True
     while merged:
         merged = False
@@ -1008,7 +1005,7 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
                     box[a, 0], box[a, 1] = min(box[a, 0], b0), max(box[a, 1], b1)
                     box[a, 2], box[a, 3] = min(box[a, 2], box[b, 2]), max(box[a, 3], box[b, 3])
                     box[a, 4] += box[b, 4]
-                    alive[b] = False
+                    alive[b] = 0.0
                     merged = True
     for q in range(out.shape[0]):
         _clear(out[q])
@@ -1020,7 +1017,7 @@ def omni_robot_blobs(sil, out, radius, emin, emax):
                 best, best_area = j, box[j, 4]
         if best < 0:
             break
-        alive[best] = False
+        alive[best] = 0.0
         _polar_blob(box[best, 0], box[best, 1], box[best, 2], box[best, 3], radius, emin, emax, out[k])
         if out[k, SEEN] > 0.0:
             out[k, AREA] = best_area
@@ -1127,7 +1124,7 @@ _SLOPE_SLACK = 1e-9
 @njit(cache=True)
 def omni_raster(
     kind, cam_x, cam_y, cam_z, heading, robots, self_index, sil, bx, by, r, half_length, goal_x, half_w,
-    goal_h, rays, box, radius, emin, emax, out,
+    goal_h, rays, box, radius, emin, emax, out, work, iwork,
 ):  # fmt: skip
     """Blob of the ball (``kind`` 0), a goal mouth (1) or robots (2) counted on the mirror's pixel rays.
 
@@ -1179,9 +1176,7 @@ def omni_raster(
         b_mid, b_half = _box_bearings(x0, x1, y0, y1, radius)
     b_half += 1e-6  # past the bearings' rounding
     # Only robots whose bearings meet these can hide (or, kind 2, be) the object.
-    cand = np.empty(robots.shape[0], np.int64)
-    mid = np.empty(robots.shape[0])  # the middle and half width of each one's bearings
-    half = np.empty(robots.shape[0])
+    cand, mid, half = iwork[0], work[0], work[1]  # each one's bearings: middle, half width
     nc = 0
     for j in range(robots.shape[0]):
         if j == self_index or sil[j, S_VIS] == 0.0:
@@ -1197,12 +1192,8 @@ def omni_raster(
     k1 = math.ceil((b_mid + b_half) / step)
     if k1 - k0 + 1 > n_planes:
         k0, k1 = 0, n_planes - 1
-    longest = 0
-    for kk in range(k0, k1 + 1):
-        k = kk % n_planes
-        longest = max(longest, start[k + 1] - start[k])
-    pixels = np.empty((k1 - k0 + 1) * longest, np.int64)
-    hits = np.empty((max(nc, 1), 3))  # this plane's robots: (entry, exit, height) or a slope window
+    pixels = iwork[1]  # at most every pixel of the mirror
+    hits = work[2:5].T  # this plane's robots: (entry, exit, height) or a slope window
     n = 0
     for kk in range(k0, k1 + 1):
         k = kk % n_planes
@@ -1282,7 +1273,7 @@ def omni_raster(
             if not hidden:
                 pixels[n] = p
                 n += 1
-    omni_pixel_features(pixels, n, radius, emin, emax, (pix_bearing, pix_rho), out)
+    omni_pixel_features(pixels, n, radius, emin, emax, (pix_bearing, pix_rho), out, work, iwork)
 
 
 @njit(cache=True)
@@ -1399,8 +1390,18 @@ def all_blobs(
     """
     f, u0, vh, pw, ph = persp
     radius, emin, emax = omni
+    n = robots.shape[0]
     body = body_table(robots)
-    sil = np.empty((robots.shape[0], SIL_SIZE))
+    sil = np.empty((n, SIL_SIZE))
+    # The kernels' scratch, made once here rather than as small arrays in every call
+    # (allocations were a tenth of the time): float rows long enough for any of them
+    # and int rows for robot indices and, with a mirror, its pixels.
+    work = np.empty((SCRATCH_ROWS, max(256, n + 2, int(pw) + 1, OMNI_GOAL_STRIPS + 1)))
+    mirrors = False
+    for k in range(cams.shape[0]):
+        mirrors = mirrors or cams[k, 4] > 0.0
+    iwork = np.empty((3, max(n, rays[7].shape[0] if mirrors else 0)), np.int64)
+    box = work[7, :4]
     for k in range(cams.shape[0]):
         cx, cy, cz = cams[k, 0], cams[k, 1], cams[k, 2]
         j = int(cams[k, 3])
@@ -1411,13 +1412,12 @@ def all_blobs(
         if not own_goal:
             _clear(o[SLOT_OWN])
         if cams[k, 4] > 0.0:
-            omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil)
-            omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax)
+            omni_silhouettes(cx, cy, cz, heading, body, j, radius, emin, emax, sil, work)
+            omni_robot_blobs(sil, o[SLOT_ROBOTS:], radius, emin, emax, work)
             # Small regions: count their pixels on the mirror's grid (see omni_raster). A
             # small ball or goal is only counted (the count replaces the whole blob); a goal
             # whose whole image (hidden parts included) is large is worked out analytically
             # first, then counted if what is left in view is small.
-            box = np.empty(4)
             for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
                 b = o[slot]
                 if slot == SLOT_OWN and not own_goal:
@@ -1426,12 +1426,14 @@ def all_blobs(
                     _clear(b)
                     continue
                 if not _countable(box, OMNI_RASTER):
-                    omni_goal(cx, cy, cz, heading, gxs, goal_half_w, goal_h, radius, emin, emax, sil, b)
+                    omni_goal(
+                        cx, cy, cz, heading, gxs, goal_half_w, goal_h, radius, emin, emax, sil, b, work, iwork
+                    )
                     if b[SEEN] == 0.0 or not _countable(_blob_box(b, box), OMNI_RASTER):
                         continue
                 omni_raster(
                     1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
-                    goal_half_w, goal_h, rays, box, radius, emin, emax, b,
+                    goal_half_w, goal_h, rays, box, radius, emin, emax, b, work, iwork,
                 )  # fmt: skip
             counted = False
             wx, wy = ball_x - cx, ball_y - cy
@@ -1443,17 +1445,19 @@ def all_blobs(
                 dlt = math.asin(min(ball_r / fast_hypot(dh, ball_r - cz), 1.0))
                 e0, e1 = max(eps - dlt, emin), min(eps + dlt, emax)
                 if e1 > e0:
-                    _polar_bbox(beta - gam, beta + gam, e0, e1, radius, emin, emax, box)
+                    box[0], box[1], box[2], box[3] = _polar_bbox(
+                        beta - gam, beta + gam, e0, e1, radius, emin, emax
+                    )
                     if _countable(box, OMNI_RASTER):
                         omni_raster(
                             0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
-                            goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL],
+                            goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL], work, iwork,
                         )  # fmt: skip
                         counted = True
             if not counted:
                 omni_ball(
                     cx, cy, cz, heading, ball_x, ball_y, ball_r, radius, emin, emax, sil, half_length,
-                    o[SLOT_BALL],
+                    o[SLOT_BALL], work,
                 )  # fmt: skip
             # Only robots that could be the largest (the opponent of the states) are worth
             # counting exactly, and only when the analytic blob is near a state boundary;
@@ -1468,18 +1472,36 @@ def all_blobs(
                 if b[SEEN] > 0.0 and _countable(_blob_box(b, box), OMNI_RASTER_ROBOTS):
                     omni_raster(
                         2, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
-                        goal_half_w, goal_h, rays, box, radius, emin, emax, b,
+                        goal_half_w, goal_h, rays, box, radius, emin, emax, b, work, iwork,
                     )  # fmt: skip
             _sort_robot_slots(o)
         else:
-            persp_silhouettes(cx, cy, cz, heading, body, j, f, u0, vh, pw, ph, sil)
+            persp_silhouettes(cx, cy, cz, heading, body, j, f, u0, vh, pw, ph, sil, work)
             persp_ball(
-                cx, cy, cz, heading, ball_x, ball_y, ball_r, f, u0, vh, pw, ph, sil, half_length, o[SLOT_BALL]
-            )
-            persp_goal(cx, cy, cz, heading, gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_TARGET])
-            if own_goal:
-                persp_goal(cx, cy, cz, heading, -gx, goal_half_w, goal_h, f, u0, vh, pw, ph, sil, o[SLOT_OWN])
-            robot_blobs(sil, o[SLOT_ROBOTS:], f, u0, vh)
+                cx, cy, cz, heading, ball_x, ball_y, ball_r, f, u0, vh, pw, ph, sil, half_length,
+                o[SLOT_BALL], work,
+            )  # fmt: skip
+            for slot, gxs in ((SLOT_TARGET, gx), (SLOT_OWN, -gx)):
+                if slot == SLOT_TARGET or own_goal:
+                    persp_goal(
+                        cx,
+                        cy,
+                        cz,
+                        heading,
+                        gxs,
+                        goal_half_w,
+                        goal_h,
+                        f,
+                        u0,
+                        vh,
+                        pw,
+                        ph,
+                        sil,
+                        o[slot],
+                        work,
+                        iwork,
+                    )
+            robot_blobs(sil, o[SLOT_ROBOTS:], f, u0, vh, work)
 
 
 def mirror_polar(camera) -> tuple[np.ndarray, np.ndarray]:
