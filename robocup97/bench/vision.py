@@ -7,7 +7,8 @@
   process and wall time.
 * Full match: the same seeded match (same actions) in ``truth`` mode and with all ten
   robots in ``state`` mode on each vision path, in one run; the difference is what vision
-  adds. The issue's targets: geometric adds under 1 s, pixels under 20 s for the match
+  adds (for the geometric path the median over five alternating truth/state pairs).
+  The issue's targets: geometric adds under 1 s, pixels under 20 s for the match
   on one core, so OpenCV is held to one thread (``cv2.setNumThreads(1)``; by default it
   would also use a second core, which process CPU time counts too); the pixel match is
   also shown with OpenCV's default threads, for reference.
@@ -153,16 +154,23 @@ def _run(quick: bool, default_threads: int) -> None:
         )
     print(f"\nfull match of {steps} steps ({steps / 30:.0f} s of play), all ten robots seeing every step:")
     rows = {}
-    runs = 1 if quick else 3
-    for mode, path in (("truth", "geometric"), ("state", "geometric"), ("state", "pixels")):
-        cpu, wall = [], []
-        for k in range(runs if path == "geometric" else 1):
-            c, w = match_seconds(mode, path, steps, seed=100 + k)
-            cpu.append(c)
-            wall.append(w)
-        rows[(mode, path)] = (statistics.median(cpu), statistics.median(wall))
+    runs = 1 if quick else 5
+    # Truth and geometric-state matches alternate, each pair on one seed, so that drifts
+    # in the host's speed fall on both; what vision adds is the median of the pairs'
+    # differences.
+    pairs = {("truth", "geometric"): [], ("state", "geometric"): []}
+    for k in range(runs):
+        for key in pairs:
+            pairs[key].append(match_seconds(*key, steps, seed=100 + k % 3))
+    pairs[("state", "pixels")] = [match_seconds("state", "pixels", steps, seed=100)]
+    for (mode, path), runs_of in pairs.items():
+        rows[(mode, path)] = tuple(statistics.median(r[i] for r in runs_of) for i in (0, 1))
         label = "truth (no vision)" if mode == "truth" else f"state, {path} path"
-        print(f"  {label:22s} {rows[(mode, path)][0]:7.2f} s CPU   {rows[(mode, path)][1]:7.2f} s wall")
+        cpu, wall = rows[(mode, path)]
+        spread = f"   ({len(runs_of)} runs, median)" if len(runs_of) > 1 else ""
+        print(f"  {label:22s} {cpu:7.2f} s CPU   {wall:7.2f} s wall{spread}")
+    truth, state = pairs[("truth", "geometric")], pairs[("state", "geometric")]
+    added_geometric = tuple(statistics.median(b[i] - a[i] for a, b in zip(truth, state)) for i in (0, 1))
     cv2.setNumThreads(default_threads)
     c, w = match_seconds("state", "pixels", steps, seed=100)
     cv2.setNumThreads(1)
@@ -172,13 +180,16 @@ def _run(quick: bool, default_threads: int) -> None:
     scale = 18000 / steps  # the targets are for a full 10-minute match
     for path, target in (("geometric", 1.0), ("pixels", 20.0)):
         c, w = rows[("state", path)]
-        added = (c - base_c) * scale
+        if path == "geometric":  # the median of the paired differences
+            added, added_wall = added_geometric[0] * scale, added_geometric[1] * scale
+        else:
+            added, added_wall = (c - base_c) * scale, (w - base_w) * scale
         total = c * scale if path == "pixels" else added
         what = "full match" if path == "pixels" else "added by vision"
         verdict = "meets" if total < target else "MISSES"
         print(
             f"  {path:9s} vision, per full match: adds {added:6.2f} s CPU "
-            f"({(w - base_w) * scale:6.2f} s wall); {what} {total:.2f} s CPU "
+            f"({added_wall:6.2f} s wall); {what} {total:.2f} s CPU "
             f"-> {verdict} the < {target:.0f} s target"
         )
     poses = 200 if quick else 1000
