@@ -1,0 +1,65 @@
+"""The geometric fast path's own kernels: the mirror's pixel counts and their helpers."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robocup97.field import WORLD
+from robocup97.vision import geometry as g
+from robocup97.vision.agreement import LINEUP, random_snapshot
+from robocup97.vision.camera import GOALIE_CAMERA
+from robocup97.vision.sight import Sight
+
+GOALIES = [0, 5]
+FIELDS = [g.SEEN, g.CX, g.CY, g.X0, g.X1, g.Y0, g.Y1, g.AREA, g.SPAN, g.LEFT_H, g.RIGHT_H]
+
+
+def _small(blob) -> bool:
+    return blob[g.SEEN] > 0 and (blob[g.X1] - blob[g.X0] + 2) * (blob[g.Y1] - blob[g.Y0] + 2) <= g.OMNI_RASTER
+
+
+def test_mirror_counts_a_small_ball_exactly_as_the_tracker_and_most_small_goals():
+    rng = np.random.default_rng(7)
+    paths = {p: Sight(LINEUP, GOALIES, WORLD, "clean", p) for p in ("geometric", "pixels")}
+    for sight in paths.values():
+        sight.reset(np.random.default_rng(0))
+    counted = {g.SLOT_BALL: [0, 0], g.SLOT_TARGET: [0, 0], g.SLOT_OWN: [0, 0]}  # [small, identical]
+    for _ in range(150):
+        snap = random_snapshot(rng)
+        for sight in paths.values():
+            sight.step(snap)
+        fast, pixels = paths["geometric"].blobs, paths["pixels"].blobs
+        for k in range(len(GOALIES)):
+            for slot, tally in counted.items():
+                if _small(pixels[k, slot]):
+                    tally[0] += 1
+                    tally[1] += int(np.allclose(fast[k, slot, FIELDS], pixels[k, slot, FIELDS], atol=1e-9))
+    small_balls, same_balls = counted[g.SLOT_BALL]
+    assert small_balls > 100 and same_balls == small_balls  # the same rays, the same pixels
+    for slot in (g.SLOT_TARGET, g.SLOT_OWN):
+        small, same = counted[slot]
+        # A goal split in two by a robot is one region for the count, the larger half for
+        # the tracker; a goal first worked out analytically may miss a pixel.
+        assert small > 100 and same >= 0.85 * small, (slot, small, same)
+
+
+def test_slope_run_finds_the_run_of_a_falling_plane_within_a_window():
+    rng = np.random.default_rng(3)
+    for _ in range(200):
+        slopes = np.sort(rng.normal(size=int(rng.integers(0, 30))))[::-1].copy()
+        lo, hi = np.sort(rng.normal(size=2))
+        a = int(rng.integers(0, len(slopes) + 1))
+        b = int(rng.integers(a, len(slopes) + 1))
+        i0, i1 = g._slope_run(slopes, a, b, lo, hi)
+        inside = [i for i in range(a, b) if lo <= slopes[i] <= hi]
+        assert list(range(i0, i1)) == inside
+
+
+def test_the_mirror_planes_hold_every_pixel_inside_the_mirror_once_by_falling_slope():
+    start, slope, pixel = g.OMNI_RAYS[5:8]
+    xs = np.arange(GOALIE_CAMERA.size) + 0.5 - GOALIE_CAMERA.radius
+    inside = np.flatnonzero(np.hypot(*np.meshgrid(xs, xs)).ravel() < GOALIE_CAMERA.radius)
+    assert start[-1] == len(pixel) == len(inside)
+    assert sorted(pixel.tolist()) == inside.tolist()
+    for k in range(len(start) - 1):
+        assert np.all(np.diff(slope[start[k] : start[k + 1]]) <= 0.0)
