@@ -602,7 +602,9 @@ def omni_pixel_features(pixels, n, radius, emin, emax, polar, out, work, iwork):
     per bearing bin of about one pixel at the centroid radius: ``span`` the largest,
     ``left_h``/``right_h`` the mean over the counter-clockwise and clockwise halves.
     Leaves ``out`` cleared if the region has fewer than :data:`MIN_AREA` pixels.
-    ``polar`` = (bearing, radius) of every pixel of the image (:func:`mirror_polar`).
+    ``polar`` = (bearing, radius) of every pixel of the image (:func:`mirror_polar`);
+    float rows 5-6 of ``work`` (256 long) and int row 2 of ``iwork`` (``n`` long) are
+    its scratch.
     """
     _clear(out)
     if n < MIN_AREA:
@@ -1133,7 +1135,8 @@ def omni_raster(
     and at the nearer robots (and, for a goal, the ball), exactly as the renderer casts
     it, so a small blob gets the same pixels on both paths; its features come from
     :func:`omni_pixel_features`. For robots every black pixel in ``box`` (x0, x1, y0,
-    y1; with a one-pixel border) counts.
+    y1; with a one-pixel border) counts. ``work``/``iwork`` are :func:`all_blobs`'s
+    scratch (float rows 0-6, int rows 0-2).
 
     The renderer's pixels share ray planes (one per bearing column), each a line on
     the floor with the plane's pixels sorted by slope. So the raster goes plane by
