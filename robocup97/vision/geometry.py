@@ -41,8 +41,9 @@ BLOB_SIZE = len(BLOB_FIELDS)
 
 #: Smallest blob, in pixels, that the tracker reports (L: below it a region is noise).
 MIN_AREA: float = 2.0
-#: Rows of the float scratch the kernels share (see :func:`all_blobs`): per call, rows
-#: 0-5 for the kernel's own arrays, 5-6 for :func:`omni_pixel_features`, 7 for a box.
+#: Rows of the float scratch the kernels share (made by :func:`all_blobs`, used one
+#: kernel at a time): rows 0-5 for a kernel's own arrays (the raster's only 0-4, since it
+#: hands rows 5-6 on to :func:`omni_pixel_features`), row 7 for all_blobs' region box.
 SCRATCH_ROWS: int = 8
 #: Strips across a goal mouth when integrating its mirror image.
 OMNI_GOAL_STRIPS: int = 16
