@@ -1177,7 +1177,9 @@ def omni_raster(
         if x1 <= x0 or y1 <= y0:
             _clear(out)
             return
+        # A pixel's ray takes its plane's bearing, within half a plane of its own.
         b_mid, b_half = _box_bearings(x0, x1, y0, y1, radius)
+        b_half += math.pi / n_planes
     b_half += 1e-6  # past the bearings' rounding
     # Only robots whose bearings meet these can hide (or, kind 2, be) the object.
     cand, mid, half = iwork[0], work[0], work[1]  # each one's bearings: middle, half width
@@ -1232,11 +1234,13 @@ def omni_raster(
             if t_goal >= 1e17:
                 continue
             s_lo, s_hi = -cam_z / t_goal - _SLOPE_SLACK, (goal_h - cam_z) / t_goal + _SLOPE_SLACK
-        tc = wx * dx + wy * dy
-        dp = abs(-wx * dy + wy * dx)
-        ball_near = dp < r and ball_in_play
-        if kind == 0 and not ball_near:
-            continue
+        tc, dp, ball_near = 0.0, 0.0, False  # robots (kind 2) ignore the ball
+        if kind != 2:
+            tc = wx * dx + wy * dy
+            dp = abs(-wx * dy + wy * dx)
+            ball_near = dp < r and ball_in_play
+            if kind == 0 and not ball_near:
+                continue
         i0, i1 = _slope_run(pslope, start[k], start[k + 1], s_lo, s_hi)
         for i in range(i0, i1):
             p, s = ppix[i], pslope[i]
@@ -1294,7 +1298,7 @@ def _box_bearings(x0, x1, y0, y1, radius):
         ref = b if i == 0 else ref
         b = _near(b, ref)
         lo, hi = min(lo, b), max(hi, b)
-    return 0.5 * (lo + hi), 0.5 * (hi - lo) + 1e-6
+    return 0.5 * (lo + hi), 0.5 * (hi - lo)
 
 
 @njit(cache=True)

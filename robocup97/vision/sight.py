@@ -101,10 +101,6 @@ class Sight:
         self._o_tab = mirror.rays.kernel_args()
         self._o_rays = g.mirror_rays(mirror)
         self._scene = Scene.of(world).kernel_args()
-        self._persp = (perspective.focal, perspective.centre_u, perspective.horizon_v,
-                       float(perspective.width), float(perspective.height))  # fmt: skip
-        self._mirror = (mirror.radius, mirror.elevation_min, mirror.elevation_max)
-        self._refine = st.mirror_refine(mirror.pixels_per_radian)
         self._scales = (perspective.focal, mirror.pixels_per_radian)  # focal is computed (tan)
         self.blobs = np.zeros((n, g.N_SLOTS, g.BLOB_SIZE))
         self.prev_blobs = np.zeros_like(self.blobs)
@@ -127,7 +123,9 @@ class Sight:
         self._consts = np.array([
             world.ball.radius, field.goal_width / 2.0, field.goal_height, field.half_length, field.half_width,
             depth, link.snow_density, link.p_bad, link.p_good, perspective.focal, mirror.pixels_per_radian,
-            *self._persp, *self._mirror, *self._refine,
+            perspective.focal, perspective.centre_u, perspective.horizon_v, float(perspective.width),
+            float(perspective.height), mirror.radius, mirror.elevation_min, mirror.elevation_max,
+            *st.mirror_refine(mirror.pixels_per_radian),
         ])  # fmt: skip
         self.kinds = np.zeros(n, np.int64)
         # Lighting on the fast path: a goal (fixed in place) and the ball (wherever it is)

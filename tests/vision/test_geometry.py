@@ -63,3 +63,62 @@ def test_the_mirror_planes_hold_every_pixel_inside_the_mirror_once_by_falling_sl
     assert sorted(pixel.tolist()) == inside.tolist()
     for k in range(len(start) - 1):
         assert np.all(np.diff(slope[start[k] : start[k + 1]]) <= 0.0)
+
+
+def _robot_pixels_brute_force(cam, heading, body, self_index, box):
+    """Every pixel of ``box`` (with the raster's border) whose ray meets a robot, one by one."""
+    rays, size = GOALIE_CAMERA.rays, GOALIE_CAMERA.size
+    x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
+    y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
+    count = 0
+    for y in range(y0, y1):
+        for x in range(x0, x1):
+            k = rays.column[y * size + x]
+            if k < 0:
+                continue
+            cb, sb, c, sn = np.cos(rays.bearing[k]), np.sin(rays.bearing[k]), np.cos(heading), np.sin(heading)
+            dx, dy = c * cb - sn * sb, sn * cb + c * sb  # as the raster turns a plane
+            s = rays.slope[y * size + x]
+            for j in range(len(body)):
+                if j == self_index:
+                    continue
+                t0, t1 = g._ray_box_2d(cam[0], cam[1], dx, dy, body, j)
+                lo, hi = g._slope_window(t0, t1, cam[2], body[j, 5])
+                if lo <= s <= hi:
+                    count += 1
+                    break
+    return count
+
+
+def test_mirror_robot_count_takes_every_robot_pixel_of_its_box():
+    rng = np.random.default_rng(11)
+    sight = Sight(LINEUP, GOALIES, WORLD, "clean", "geometric")
+    sight.reset(np.random.default_rng(0))
+    radius, emin, emax = GOALIE_CAMERA.radius, GOALIE_CAMERA.elevation_min, GOALIE_CAMERA.elevation_max
+    work, iwork = np.empty((g.SCRATCH_ROWS, 256)), np.empty((3, len(g.OMNI_RAYS[7])), np.int64)
+    checked = 0
+    while checked < 40:
+        snap = random_snapshot(rng)
+        sight.step(snap)
+        body = g.body_table(sight._table)
+        for k, robot in enumerate(GOALIES):
+            cam, heading = sight._cams[k], snap.robots[robot, 2]
+            blob = sight.blobs[k, g.SLOT_ROBOTS]
+            if not _small(blob):
+                continue
+            sil = np.zeros((len(LINEUP), g.SIL_SIZE))
+            g.omni_silhouettes(cam[0], cam[1], cam[2], heading, body, robot, radius, emin, emax, sil, work)
+            # The blob's own box, and a small one inside it that cuts through the robot
+            # (its edge pixels' planes lie partly outside the box's bearings).
+            cx, cy = int(blob[g.CX]), int(blob[g.CY])
+            inner = np.array([cx - 1.0, cx + 1.0, cy - 1.0, cy + 1.0])
+            for box in (blob[[g.X0, g.X1, g.Y0, g.Y1]].copy(), inner):
+                out = np.zeros(g.BLOB_SIZE)
+                g.omni_raster(
+                    2, cam[0], cam[1], cam[2], heading, body, robot, sil, 0.0, 0.0, WORLD.ball.radius,
+                    WORLD.field.half_length, cam[5], WORLD.field.goal_width / 2, WORLD.field.goal_height,
+                    g.OMNI_RAYS, box, radius, emin, emax, out, work, iwork,
+                )  # fmt: skip
+                expected = _robot_pixels_brute_force(cam, heading, body, robot, box)
+                assert out[g.AREA] == (expected if expected >= g.MIN_AREA else 0)
+            checked += 1
