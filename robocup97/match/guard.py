@@ -1,0 +1,214 @@
+"""A team's guard: the statuses a team can end a match with, its time budget and the hang watchdog.
+
+The guard stands between the match loop and a team: it calls the team's ``reset`` and
+``act``, times them, and turns anything wrong into a :class:`Status` and a message
+instead of an exception. The match loop (:mod:`robocup97.match.play`) applies the
+forfeit rule to the statuses.
+
+Statuses
+--------
+* ``OK``: the team played to the end (or until the other side faulted).
+* ``ERROR``: its ``reset`` or ``act`` raised; the traceback is kept.
+* ``INVALID``: it returned something that is not five valid actions (an action
+  outside the robot's space, NaN, a wrong type, a missing or unknown robot); the
+  message names the robot (the env's agent name, e.g. ``"away_3"``) and the value.
+* ``TIMEOUT``: it was too slow (see *time budget*).
+
+Time budget
+-----------
+A team's ``act`` gets ``step_budget_s`` of wall-clock time per step (default one video
+frame, 1/30 s: the 1997 robots were controlled at frame rate). Time above the budget is
+drawn from a per-match overage bank of ``overage_s`` (default 10 s), as kaggle's
+environments do, so a garbage-collection pause or a busy shared machine does not
+forfeit a good team; when the bank is spent the team gets ``TIMEOUT``. Measuring costs
+two ``perf_counter`` calls per team per step. A team that never returns (an endless
+loop) is interrupted by a ``SIGALRM`` watchdog once it has used its step budget and
+the whole bank, when the match runs in a process's main thread on a platform with
+``setitimer`` (a run in another thread, e.g. a Dask worker thread, only measures: a
+hang there cannot be interrupted from Python).
+"""
+
+from __future__ import annotations
+
+import enum
+import signal
+import threading
+import time
+import traceback
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robocup97.lineup import TEAM_SIZE
+from robocup97.teams import Team
+
+#: Default per-step wall-clock budget of one team's ``act`` (s): one video frame.
+DEFAULT_STEP_BUDGET_S = 1.0 / 30.0
+#: Default per-match overage bank (s) for steps that go over the budget.
+DEFAULT_OVERAGE_S = 10.0
+#: How often the hang watchdog looks (s).
+_WATCHDOG_PERIOD_S = 0.1
+
+
+class Status(enum.StrEnum):
+    """How a team ended its match (see the module docstring)."""
+
+    OK = "OK"
+    ERROR = "ERROR"
+    INVALID = "INVALID"
+    TIMEOUT = "TIMEOUT"
+
+
+class TeamHang(BaseException):
+    """Raised inside a hanging ``act`` by the watchdog. A BaseException, so a team's own
+    ``except Exception`` cannot swallow it."""
+
+
+@dataclass
+class Guard:
+    """One side's team, its time accounts and its fault, if any."""
+
+    side: str
+    team: Team
+    step_budget_s: float
+    overage_s: float
+    status: Status = Status.OK
+    error: str | None = None
+    act_seconds: float = 0.0
+    #: perf_counter at the start of the running act, or None (read by the watchdog).
+    running_since: float | None = None
+    agents: tuple[str, ...] = field(default_factory=tuple)
+
+    def fault(self, status: Status, message: str) -> None:
+        if self.status is Status.OK:
+            self.status, self.error = status, message
+
+    @property
+    def hang_limit_s(self) -> float:
+        return self.step_budget_s + self.overage_s
+
+    def reset(self, seed: int) -> None:
+        try:
+            self.team.reset(seed)
+        except Exception:
+            self.fault(
+                Status.ERROR, f"{self.side} team {self.team.name!r} reset() raised:\n{traceback.format_exc()}"
+            )
+
+    def act(self, observations: tuple[Any, ...], infos: tuple[Any, ...]) -> dict[str, Any] | None:
+        """The team's actions as an env dict, or None after recording a fault."""
+        start = time.perf_counter()
+        self.running_since = start
+        failure = None
+        try:
+            # Nested so that the watchdog's interrupt, wherever it lands before
+            # running_since is cleared, is caught by the outer handler.
+            try:
+                out = self.team.act(observations, infos)
+            except Exception:
+                failure = traceback.format_exc()
+            finally:
+                self.running_since = None
+        except TeamHang:
+            self.act_seconds += time.perf_counter() - start
+            self.fault(
+                Status.TIMEOUT,
+                f"{self.side} team {self.team.name!r}: act() ran {self.hang_limit_s:.2f} s without returning "
+                f"(step budget {self.step_budget_s:.4f} s + overage bank {self.overage_s:.2f} s): "
+                "interrupted",
+            )
+            return None
+        elapsed = time.perf_counter() - start
+        self.act_seconds += elapsed
+        if failure is not None:
+            self.fault(Status.ERROR, f"{self.side} team {self.team.name!r} act() raised:\n{failure}")
+            return None
+        if elapsed > self.step_budget_s:
+            self.overage_s -= elapsed - self.step_budget_s
+            if self.overage_s < 0:
+                self.fault(
+                    Status.TIMEOUT,
+                    f"{self.side} team {self.team.name!r}: act() took {elapsed:.3f} s at this step, over the "
+                    f"{self.step_budget_s:.4f} s budget, and the per-match overage bank is spent",
+                )
+                return None
+        return self._as_env_actions(out)
+
+    def _as_env_actions(self, out: Any) -> dict[str, Any] | None:
+        """Map the team's five actions to the env's agent names; INVALID for a wrong shape."""
+        agents = self.agents
+        if (type(out) is list or type(out) is tuple) and len(out) == len(agents) <= TEAM_SIZE:
+            # The usual answer, one action per robot in order: the general path below would
+            # give the same dict, after two ABC checks and two intermediate dicts.
+            return dict(zip(agents, out))
+        if isinstance(out, Mapping):
+            unknown = [k for k in out if not (isinstance(k, (int, np.integer)) and 0 <= int(k) < TEAM_SIZE)]
+            if unknown:
+                self.fault(
+                    Status.INVALID,
+                    f"{self.side} team {self.team.name!r}: act() returned actions for unknown robot "
+                    f"{unknown[0]!r}; expected robot numbers 0-{TEAM_SIZE - 1}",
+                )
+                return None
+            by_number = {int(k): v for k, v in out.items()}
+        elif isinstance(out, (Sequence, np.ndarray)) and not isinstance(out, (str, bytes)):
+            if len(out) > TEAM_SIZE:
+                self.fault(
+                    Status.INVALID,
+                    f"{self.side} team {self.team.name!r}: act() returned {len(out)} actions; "
+                    f"expected {TEAM_SIZE}",
+                )
+                return None
+            by_number = dict(enumerate(out))
+        else:
+            self.fault(
+                Status.INVALID,
+                f"{self.side} team {self.team.name!r}: act() returned {out!r}; expected a sequence of "
+                f"{TEAM_SIZE} actions or a mapping {{robot number: action}}",
+            )
+            return None
+        for k, agent in enumerate(agents):
+            if k not in by_number:
+                self.fault(
+                    Status.INVALID,
+                    f"action for robot {agent!r} is missing: {self.side} team {self.team.name!r} "
+                    f"gave actions for robots {sorted(by_number)}",
+                )
+                return None
+        return {agent: by_number[k] for k, agent in enumerate(agents)}
+
+
+class Watchdog:
+    """Interrupts an ``act`` that has run past its side's hang limit (SIGALRM, main thread only)."""
+
+    def __init__(self, guards: Sequence[Guard]) -> None:
+        self.guards = guards
+        self.active = False
+        self._previous: Any = None
+
+    def __enter__(self) -> Watchdog:
+        if (
+            hasattr(signal, "setitimer")
+            and threading.current_thread() is threading.main_thread()
+            and signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0)
+        ):
+            self._previous = signal.signal(signal.SIGALRM, self._check)
+            signal.setitimer(signal.ITIMER_REAL, _WATCHDOG_PERIOD_S, _WATCHDOG_PERIOD_S)
+            self.active = True
+        return self
+
+    def _check(self, signum: int, frame: Any) -> None:
+        now = time.perf_counter()
+        for guard in self.guards:
+            since = guard.running_since
+            if since is not None and now - since > guard.hang_limit_s:
+                guard.running_since = None
+                raise TeamHang
+
+    def __exit__(self, *exc: object) -> None:
+        if self.active:
+            signal.setitimer(signal.ITIMER_REAL, 0.0, 0.0)
+            signal.signal(signal.SIGALRM, self._previous)
+            self.active = False

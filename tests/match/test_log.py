@@ -1,0 +1,49 @@
+"""The match log: saved, loaded, and re-simulated hash for hash without the teams."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robocup97.field import ATTACKER, GOALIE
+from robocup97.match import MatchLog, play_match
+
+from .players import HOLO, SHORT, Faulty, Pusher
+
+
+def _resimulate(log: MatchLog) -> list[str]:
+    env = log.make_env()
+    env.reset(seed=log.seed)
+    hashes = [env.state_hash()]
+    for k in range(log.steps):
+        env.step(log.actions(k))
+        hashes.append(env.state_hash())
+    return hashes
+
+
+def test_a_log_re_simulates_hash_for_hash_without_the_teams(tmp_path):
+    holo = (GOALIE,) + (HOLO,) * 2 + (ATTACKER,) * 2
+    result = play_match(Pusher(), Pusher(holo), seed=9, rules=SHORT, noise="clean", record=True)
+    log = result.log
+    assert log.steps == result.steps == 90 and len(log.hashes) == 91
+    assert log.pws_actions.dtype == np.int8 and log.pws_actions.shape == (90, 8)
+    assert log.holonomic_actions.shape == (90, 2, 3)
+    assert log.versions["numpy"] == np.__version__
+    path = log.save(tmp_path / "match.npz")
+    loaded = MatchLog.load(path)
+    assert loaded.config == log.config and loaded.hashes == log.hashes and loaded.seed == 9
+    assert np.array_equal(loaded.holonomic_actions, log.holonomic_actions)
+    assert _resimulate(loaded) == list(log.hashes)
+
+
+def test_a_forfeited_match_logs_the_steps_played():
+    result = play_match(Pusher(), Faulty("raise", at=20), seed=3, rules=SHORT, noise="clean", record=True)
+    assert result.log.steps == result.steps == 19
+    assert _resimulate(result.log) == list(result.log.hashes)
+
+
+def test_a_broken_log_file_is_refused(tmp_path):
+    bad = tmp_path / "bad.npz"
+    bad.write_bytes(b"not a log")
+    with pytest.raises(ValueError, match="not a robocup97 match log"):
+        MatchLog.load(bad)

@@ -1,0 +1,94 @@
+"""play_match: a complete result, seeds, arguments, and the forfeit rule."""
+
+from __future__ import annotations
+
+import pytest
+
+from robocup97.match import MatchResult, Status, play_match
+from robocup97.referee import Event
+from robocup97.teams import TeamLoadError
+
+from .players import SHORT, Faulty, Pusher
+
+
+def test_plays_to_full_time_with_a_complete_result():
+    calls = []
+    result = play_match(
+        Pusher(), Pusher(), seed=4, rules=SHORT, noise="clean", progress=lambda s, t: calls.append(s)
+    )
+    assert isinstance(result, MatchResult)
+    assert result.steps == SHORT.match_steps == 90
+    assert result.home_status is Status.OK and result.away_status is Status.OK
+    assert result.forfeit is None and result.error is None and result.log is None
+    assert result.home == result.away == "Pushers"
+    assert all(isinstance(e, Event) for e in result.events)
+    assert result.events[0].kind == "kickoff" and result.events[-1].kind == "full_time"
+    goals = [e for e in result.events if e.kind == "goal"]
+    assert result.home_goals + result.away_goals == len(goals)
+    assert len(result.robots) == 10
+    assert [r["agent"] for r in result.robots] == [f"home_{k}" for k in range(5)] + [
+        f"away_{k}" for k in range(5)
+    ]
+    assert result.robots[0]["role"] == "goalie" and result.robots[1]["drive"] == "pws"
+    assert sum(r["distance"] for r in result.robots) > 1.0
+    assert result.home_uses_truth and result.away_uses_truth
+    assert calls and calls[-1] == 90
+    assert result.home_act_seconds > 0 and result.wall_time > result.home_act_seconds
+
+
+def test_same_seed_same_match_and_a_team_object_can_play_again():
+    home, away = Pusher(), Pusher()
+    a = play_match(home, away, seed=11, rules=SHORT, noise="clean", record=True)
+    b = play_match(home, away, seed=11, rules=SHORT, noise="clean", record=True)
+    c = play_match(Pusher(), Pusher(), seed=12, rules=SHORT, noise="clean", record=True)
+    assert a.log.hashes == b.log.hashes
+    assert a.events == b.events and a.robots == b.robots
+    assert a.log.hashes != c.log.hashes
+
+
+def test_seed_must_be_a_whole_number():
+    for bad in (-1, 1.5, "abc", None, True):
+        with pytest.raises(ValueError, match="seed"):
+            play_match(Pusher(), Pusher(), seed=bad, rules=SHORT)
+
+
+def test_one_team_object_cannot_play_both_sides():
+    team = Pusher()
+    with pytest.raises(ValueError, match="two team objects"):
+        play_match(team, team, seed=0, rules=SHORT)
+
+
+def test_unknown_reference_fails_before_play():
+    with pytest.raises(TeamLoadError, match="no such team"):
+        play_match("no_such_team", Pusher(), seed=0, rules=SHORT)
+
+
+def test_both_sides_faulting_in_one_step_both_forfeit():
+    result = play_match(
+        Faulty("raise", at=6), Faulty("out of space", at=6), seed=3, rules=SHORT, noise="clean"
+    )
+    assert result.home_status is Status.ERROR
+    # The away team's actions are judged only if the home team's act returned; here it
+    # raised, so the env never saw the away team's bad action.
+    assert result.forfeit in ("home", "both")
+    result = play_match(Faulty("raise", at=6), Faulty("raise", at=6), seed=3, rules=SHORT, noise="clean")
+    assert result.home_status is Status.ERROR and result.away_status is Status.ERROR
+    assert result.forfeit == "both" and result.winner is None
+
+
+def test_bad_arguments_name_themselves():
+    with pytest.raises(ValueError, match="rules must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules={"match_seconds": 3})
+    with pytest.raises(ValueError, match="noise must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, noise=None)
+    with pytest.raises(ValueError, match="progress must be"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, progress=5)
+    with pytest.raises(ValueError, match="vision_path"):
+        play_match("spirit_of_bolivia", "usc_dreamteam", seed=0, rules=SHORT, vision_path="x-ray")
+
+
+def test_budget_arguments_are_checked():
+    with pytest.raises(ValueError, match="step_budget_s"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, step_budget_s=0)
+    with pytest.raises(ValueError, match="overage_s"):
+        play_match(Pusher(), Pusher(), seed=0, rules=SHORT, overage_s=-1)
