@@ -1,4 +1,4 @@
-"""Tournament results: tidy pandas tables, their stable column types, and the results folder.
+"""Tournament results: tidy pandas tables and their stable column types.
 
 Three tables, one row per thing (see :data:`MATCH_COLUMNS`, :data:`EVENT_COLUMNS`,
 :data:`ROBOT_COLUMNS` for every column's meaning):
@@ -11,22 +11,14 @@ Rows are always sorted by (fixture, replay[, ...]) and built from per-match *rec
 (plain JSON dicts made by the worker that played the match), so the tables do not
 depend on the order in which workers finished.
 
-A results folder (``--out DIR``) holds ``manifest.json``, one record per finished match
-under ``records/`` and, once the run is complete, each table as ``<table>.csv`` and
-``<table>.parquet``. Every file is written atomically (a temporary file in the same
-folder, then :func:`os.replace`): a run killed at any moment leaves each file either
-complete or absent, never half-written, and a failed replace leaves the old file
-intact. Restarting with the same folder plays only the matches whose record is missing.
+The results folder that keeps records and tables on disk (``--out DIR``) is
+:mod:`robocup97.tournament.store`.
 """
 
 from __future__ import annotations
 
-import contextlib
-import json
-import os
-import tempfile
-from collections.abc import Callable, Iterable, Mapping, Sequence
-from pathlib import Path
+import importlib
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -219,119 +211,22 @@ def reproducible(matches: pd.DataFrame) -> pd.DataFrame:
     return matches.drop(columns=["wall_time", "cpu_time"])
 
 
-# --- atomic files ------------------------------------------------------------------------------------
+# --- names that moved ---------------------------------------------------------------------------
 
-_TMP_PREFIX = ".tmp-"
-#: The process's file-creation mask (read once: os.umask can only be read by setting it).
-_UMASK = os.umask(0o022)
-os.umask(_UMASK)
-
-
-def atomic_write(path: str | Path, write: Callable[[Path], None]) -> None:
-    """Create ``path`` by ``write(temp_path)`` then :func:`os.replace`: readers never see a partial file.
-
-    The temporary file sits in the same folder (so the replace is atomic on one file
-    system) and is fsync'ed first. If writing or replacing fails, the temporary file is
-    removed and any previous ``path`` is left as it was.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=_TMP_PREFIX + path.name + ".", dir=path.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    try:
-        write(tmp)
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; results are ordinary files
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
-        raise
+#: The atomic writers moved to robocup97.atomic and the results folder to
+#: robocup97.tournament.store; both stay importable from here, where the docs name them.
+_MOVED = {
+    "atomic_write": "robocup97.atomic",
+    "atomic_write_text": "robocup97.atomic",
+    "atomic_write_json": "robocup97.atomic",
+    "ResultsFolder": "robocup97.tournament.store",
+    "ResultsFolderError": "robocup97.tournament.store",
+    "read_tables": "robocup97.tournament.store",
+}
 
 
-def atomic_write_text(path: str | Path, text: str) -> None:
-    atomic_write(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
-
-
-def atomic_write_json(path: str | Path, obj: Any) -> None:
-    atomic_write_text(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
-
-
-# --- the results folder --------------------------------------------------------------------------
-
-
-class ResultsFolderError(ValueError):
-    """A results folder that belongs to a different run (other schedule, seed or settings)."""
-
-
-class ResultsFolder:
-    """``--out DIR``: the manifest, one record per finished match, and the finished tables."""
-
-    MANIFEST = "manifest.json"
-    RECORDS = "records"
-
-    def __init__(self, root: str | Path) -> None:
-        self.root = Path(root)
-        self.records_dir = self.root / self.RECORDS
-
-    def record_path(self, fixture: int, replay: int) -> Path:
-        return self.records_dir / f"f{fixture:04d}-r{replay:05d}.json"
-
-    def open(self, manifest: Mapping[str, Any], identity_keys: Sequence[str]) -> None:
-        """Create the folder, or check that its manifest is of the same run, and clear stale temp files.
-
-        ``identity_keys`` name the manifest entries that must match for a resume
-        (schedule text, root seed, settings...); others (command line, versions,
-        replays) are updated to this run's.
-        """
-        self.records_dir.mkdir(parents=True, exist_ok=True)
-        for folder in (self.root, self.records_dir):
-            for stale in folder.glob(_TMP_PREFIX + "*"):
-                stale.unlink()  # left by a run killed mid-write; the real file (if any) is intact
-        path = self.root / self.MANIFEST
-        if path.exists():
-            old = json.loads(path.read_text(encoding="utf-8"))
-            for key in identity_keys:
-                if old.get(key) != manifest.get(key):
-                    raise ResultsFolderError(
-                        f"{self.root}: this results folder holds another run ({key} differs: "
-                        f"{_short(old.get(key))} there, {_short(manifest.get(key))} now); "
-                        "use a new --out folder or the same schedule, seed and settings"
-                    )
-        atomic_write_json(path, manifest)
-
-    def done(self) -> set[tuple[int, int]]:
-        """(fixture, replay) of every finished match."""
-        out = set()
-        for p in self.records_dir.glob("f*-r*.json"):
-            f, r = p.stem.split("-")
-            out.add((int(f[1:]), int(r[1:])))
-        return out
-
-    def save_record(self, record: Mapping[str, Any]) -> None:
-        atomic_write_json(self.record_path(record["fixture"], record["replay"]), record)
-
-    def load_record(self, fixture: int, replay: int) -> dict[str, Any]:
-        return json.loads(self.record_path(fixture, replay).read_text(encoding="utf-8"))
-
-    def write_tables(self, frames: Mapping[str, pd.DataFrame]) -> None:
-        """Each table as CSV and Parquet (pyarrow), atomically."""
-        for name, df in frames.items():
-            atomic_write(self.root / f"{name}.csv", lambda tmp, df=df: df.to_csv(tmp, index=False))
-            atomic_write(
-                self.root / f"{name}.parquet",
-                lambda tmp, df=df: df.to_parquet(tmp, engine="pyarrow", index=False),
-            )
-
-
-def read_tables(root: str | Path) -> dict[str, pd.DataFrame]:
-    """The tables of a finished results folder, from Parquet (dtypes kept)."""
-    root = Path(root)
-    return {name: pd.read_parquet(root / f"{name}.parquet", engine="pyarrow") for name in TABLES}
-
-
-def _short(value: Any) -> str:
-    text = repr(value)
-    return text if len(text) < 60 else text[:57] + "..."
+def __getattr__(name: str) -> Any:
+    # Looked up on first use: robocup97.tournament.store imports this module.
+    if name in _MOVED:
+        return getattr(importlib.import_module(_MOVED[name]), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import sys
 from pathlib import Path
 
@@ -22,3 +23,36 @@ def short_schedule():
     from robocup97 import schedule
 
     return schedule.load("robocup97", team_check=no_team_check).with_settings(match_seconds=4.0)
+
+
+def same_tables(a, b) -> None:
+    """Two runs' tables are equal, timing columns aside."""
+    import pandas as pd
+
+    from robocup97 import results
+
+    pd.testing.assert_frame_equal(results.reproducible(a.matches), results.reproducible(b.matches))
+    pd.testing.assert_frame_equal(a.events, b.events)
+    pd.testing.assert_frame_equal(a.robots, b.robots)
+
+
+#: The shipped teams are installed (robocup97_teams); a bare checkout's tests skip what needs them.
+SHIPPED_TEAMS = importlib.util.find_spec("robocup97_teams.registry") is not None
+WANDERERS = f"{HERE / 'wanderers.py'}:Wanderers"
+CRASHER = f"{HERE / 'wanderers.py'}:Crasher"
+#: Two user team files in a 3 s league: a faulty fixture and a friendly one.
+USER_SCHEDULE = f"""
+[tournament]
+name = "user teams"
+[settings]
+match_seconds = 3.0
+noise = "clean"
+[[fixture]]
+stage = "faulty"
+home = "{WANDERERS}"
+away = "{CRASHER}"
+[[fixture]]
+stage = "friendly"
+home = "{WANDERERS}"
+away = "{WANDERERS}"
+"""

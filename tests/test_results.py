@@ -1,44 +1,15 @@
-from __future__ import annotations
+"""The results tables: typed, sorted, and their dtypes as documented."""
 
-import os
+from __future__ import annotations
 
 import pandas as pd
 import pytest
 
 from robocup97 import results
-from robocup97.results import ResultsFolder, ResultsFolderError, atomic_write_text
+from robocup97.tournament.store import ResultsFolder
 
 
-def test_atomic_write_keeps_the_old_file_when_the_replace_fails(tmp_path, monkeypatch):
-    target = tmp_path / "matches.csv"
-    atomic_write_text(target, "old contents\n")
-
-    def broken_replace(src, dst):
-        raise OSError("disk full (simulated)")
-
-    monkeypatch.setattr(os, "replace", broken_replace)
-    with pytest.raises(OSError, match="simulated"):
-        atomic_write_text(target, "new contents\n")
-    monkeypatch.undo()
-    assert target.read_text() == "old contents\n"
-    assert [p.name for p in tmp_path.iterdir()] == ["matches.csv"]  # no temp file left behind
-
-
-def test_atomic_write_keeps_the_old_file_when_the_writer_fails(tmp_path):
-    target = tmp_path / "t.parquet"
-    atomic_write_text(target, "v1")
-
-    def half_write(tmp):
-        tmp.write_text("partial")
-        raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        results.atomic_write(target, half_write)
-    assert target.read_text() == "v1"
-    assert len(list(tmp_path.iterdir())) == 1
-
-
-def _record(fixture, replay, **kw):
+def make_record(fixture, replay, **kw):
     rec = {
         "fixture": fixture,
         "replay": replay,
@@ -80,7 +51,11 @@ def _record(fixture, replay, **kw):
 
 
 def test_tables_are_typed_sorted_and_survive_parquet(tmp_path):
-    recs = [_record(1, 0), _record(0, 1), _record(0, 0, forfeit="away", away_status="ERROR", home_goals=0)]
+    recs = [
+        make_record(1, 0),
+        make_record(0, 1),
+        make_record(0, 0, forfeit="away", away_status="ERROR", home_goals=0),
+    ]
     t = results.tables(recs, teams=("a", "b", "c"), stages=("final",))
     m, e, r = t["matches"], t["events"], t["robots"]
     assert list(m.columns) == list(results.MATCH_COLUMNS)
@@ -103,30 +78,25 @@ def test_tables_are_typed_sorted_and_survive_parquet(tmp_path):
         assert (tmp_path / f"{name}.csv").exists()
 
 
-def test_results_folder_refuses_another_runs_folder(tmp_path):
-    folder = ResultsFolder(tmp_path)
-    folder.open({"root_seed": 1, "schedule_text": "x"}, ("root_seed", "schedule_text"))
-    folder.save_record(_record(0, 0))
-    (folder.records_dir / ".tmp-f0001-r00000.json.abc").write_text("{half")  # a killed write
-    folder.open({"root_seed": 1, "schedule_text": "x", "command": ["new"]}, ("root_seed", "schedule_text"))
-    assert folder.done() == {(0, 0)}
-    assert not list(folder.records_dir.glob(".tmp-*"))
-    with pytest.raises(ResultsFolderError, match="root_seed differs"):
-        folder.open({"root_seed": 2, "schedule_text": "x"}, ("root_seed", "schedule_text"))
-
-
-def test_atomic_files_get_ordinary_permissions(tmp_path):
-    target = tmp_path / "m.json"
-    results.atomic_write_json(target, {"a": 1})
-    mask = os.umask(0)
-    os.umask(mask)
-    assert target.stat().st_mode & 0o777 == 0o666 & ~mask
-
-
 def test_every_column_has_its_documented_dtype():
-    t = results.tables([_record(0, 0), _record(1, 0)], teams=("a", "b"), stages=("final",))
+    t = results.tables([make_record(0, 0), make_record(1, 0)], teams=("a", "b"), stages=("final",))
     empty = results.tables([], teams=("a", "b"), stages=("final",))
     for frames in (t, empty):
         for name, columns in results.TABLES.items():
             got = {c: str(frames[name][c].dtype) for c in frames[name].columns}
             assert got == {c: d for c, (d, _) in columns.items()}, name
+
+
+def test_the_moved_store_names_are_importable_where_the_docs_name_them():
+    from robocup97 import atomic
+    from robocup97.results import ResultsFolder, ResultsFolderError, atomic_write_text, read_tables
+    from robocup97.tournament import store
+
+    assert (ResultsFolder, ResultsFolderError, read_tables) == (
+        store.ResultsFolder,
+        store.ResultsFolderError,
+        store.read_tables,
+    )
+    assert atomic_write_text is atomic.atomic_write_text
+    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
+        results.nothing  # noqa: B018

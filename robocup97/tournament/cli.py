@@ -1,0 +1,142 @@
+"""``python -m robocup97.tournament``: run a schedule from the shell and print its tables.
+
+With no arguments it replays the Trackies' RoboCup-97 matches (``tournaments/robocup97.toml``,
+the paper's Table 1) once and prints the simulated scores beside the 1997 ones. ``--help``
+lists the options.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from robocup97 import results as res_mod
+from robocup97 import schedule as sched_mod
+from robocup97.tournament.figure import plot
+from robocup97.tournament.runner import DEFAULT_SCHEDULE, run
+from robocup97.tournament.views import FORMATS, POINTS_DRAW, POINTS_WIN, format_frame, summary_view
+
+#: Forfeits the command lists one by one (the rest are counted).
+MAX_FORFEIT_LINES = 10
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m robocup97.tournament",
+        description="Replay RoboCup-97 middle-size matches. With no arguments: the Trackies' five matches "
+        "(the paper's Table 1) once, ten-minute 5-vs-5 matches, simulated scores beside the 1997 ones.",
+        epilog=f"Shipped schedules: {', '.join(sched_mod.shipped())}. Results tables are described in "
+        "robocup97.results; docs/tournament.md has a pandas example.",
+    )
+    p.add_argument(
+        "schedule",
+        nargs="?",
+        default=DEFAULT_SCHEDULE,
+        help="a schedule TOML file or the name of a shipped one (default: %(default)s)",
+    )
+    p.add_argument(
+        "--replays",
+        type=int,
+        default=1,
+        metavar="N",
+        help="seeded replays of the whole schedule; N > 1 prints a per-fixture summary (default: 1)",
+    )
+    p.add_argument(
+        "--seed", type=int, default=0, help="root seed (int >= 0) of every match seed (default: 0)"
+    )
+    p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default: 1)")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) to map the matches over",
+    )
+    p.add_argument(
+        "--out",
+        metavar="DIR",
+        help="results folder: CSV + Parquet tables, manifest.json; rerun with it to resume",
+    )
+    p.add_argument(
+        "--logs",
+        action="store_true",
+        help="keep every match's log in DIR/logs (needs --out) for python -m robocup97.replay",
+    )
+    p.add_argument("--vision", choices=sched_mod.VISION_PATHS, help="override the schedule's vision path")
+    p.add_argument("--noise", help="override the schedule's noise profile (e.g. clean, robocup97)")
+    p.add_argument(
+        "--match-seconds",
+        type=float,
+        metavar="S",
+        help="override the match length in seconds of play (e.g. 30 for a quick look)",
+    )
+    p.add_argument("--plot", metavar="PNG", help="also save a results figure (W/D/L and goals beside 1997)")
+    p.add_argument("--format", choices=FORMATS, default="text", help="output format (default: %(default)s)")
+    p.add_argument(
+        "--no-progress", action="store_true", help="no progress bar (it is off anyway when not a terminal)"
+    )
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    argv_list = list(sys.argv if argv is None else ["python -m robocup97.tournament", *argv])
+    try:
+        res = run(
+            args.schedule,
+            replays=args.replays,
+            seed=args.seed,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            out=args.out,
+            vision=args.vision,
+            noise=args.noise,
+            match_seconds=args.match_seconds,
+            logs=args.logs,
+            progress=False if args.no_progress else None,
+            command=argv_list,
+        )
+    except (ValueError, res_mod.ResultsFolderError) as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        again = " (run the same command again to finish the rest)" if args.out else ""
+        print(
+            f"interrupted; finished matches are kept in {args.out}{again}" if args.out else "interrupted",
+            file=sys.stderr,
+        )
+        return 130
+    s = res.schedule.settings
+    if args.format == "text":
+        print(
+            f"{res.schedule.name}\n{len(res.schedule.fixtures)} fixtures x {res.replays} replay(s), "
+            f"{s.match_seconds:g} s matches, noise {s.noise!r}, vision {s.vision!r}, "
+            f"root seed {res.root_seed}\n"
+        )
+    if res.replays > 1:
+        view = res.summary() if args.format in ("csv", "json") else summary_view(res.summary())
+    else:
+        view = res.table1()
+    print(format_frame(view, args.format))
+    if args.format in ("text", "markdown") and not any(f.played_1997 for f in res.schedule.fixtures):
+        # A league (no 1997 results to compare with): its table is what one reads first.
+        print(f"\nstandings ({len(res.matches)} matches, {POINTS_WIN} points a win, {POINTS_DRAW} a draw)\n")
+        print(format_frame(res.standings(), args.format))
+    if args.plot:
+        plot(res, args.plot)
+    forfeits = res.matches[res.matches["forfeit"] != "none"]
+    if args.format == "text":
+        for row in forfeits.head(MAX_FORFEIT_LINES).itertuples():
+            last = (row.error or "").strip().splitlines()  # a traceback's last line says what failed
+            print(
+                f"forfeit: fixture {row.fixture} replay {row.replay} ({row.forfeit}): "
+                f"{last[-1] if last else 'no message'}"
+            )
+        if len(forfeits) > MAX_FORFEIT_LINES:
+            print(
+                f"... and {len(forfeits) - MAX_FORFEIT_LINES} more forfeits (matches.error has every message)"
+            )
+        print(
+            f"\n{res.played} match(es) played in {res.elapsed:.1f} s"
+            + (f"; results in {res.out}" if res.out else "")
+        )
+    return 0

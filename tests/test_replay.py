@@ -1,0 +1,72 @@
+"""The replay: re-simulates a log hash for hash, finds a tampered step, films an MP4."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import cv2
+import numpy as np
+import pytest
+
+from robocup97 import replay
+from robocup97.match import MatchLog, play_match
+
+from .match.players import SHORT, Pusher
+
+
+@pytest.fixture(scope="module")
+def logged(tmp_path_factory):
+    """A 3 s (90-step) match's log on disk."""
+    result = play_match(Pusher(), Pusher(), seed=2, rules=SHORT, noise="clean", record=True)
+    return result.log.save(tmp_path_factory.mktemp("logged") / "f0001-r00000.npz")
+
+
+def test_replay_checks_every_hash(logged):
+    report = replay.replay(logged)
+    assert report.ok and report.steps == 90 and report.checked == 91
+    proc = subprocess.run(
+        [sys.executable, "-m", "robocup97.replay", str(logged)], capture_output=True, text=True
+    )
+    assert proc.returncode == 0 and "OK, 91 state hashes match" in proc.stdout
+
+
+def _tampered(log: MatchLog, **changes) -> MatchLog:
+    fields = {k: getattr(log, k) for k in log.__dataclass_fields__}
+    return MatchLog(**(fields | changes))
+
+
+def test_a_tampered_log_is_detected(logged, tmp_path):
+    log = MatchLog.load(logged)
+    hashes = list(log.hashes)
+    hashes[40] = "0" * len(hashes[40])
+    report = replay.replay(_tampered(log, hashes=tuple(hashes)))
+    assert not report.ok and report.diverged_at == 39 and report.checked == 40
+    actions = log.pws_actions.copy()
+    actions[20, 3] = (actions[20, 3] + 4) % 9  # robot home_3 drives differently from step 20
+    bad = _tampered(log, pws_actions=actions).save(tmp_path / "bad.npz")
+    proc = subprocess.run(
+        [sys.executable, "-m", "robocup97.replay", str(bad)], capture_output=True, text=True
+    )
+    assert proc.returncode == 1 and "DIVERGED after step" in proc.stdout
+    assert replay.replay(bad).diverged_at >= 20
+    (tmp_path / "junk.npz").write_bytes(b"not a log")
+    proc = subprocess.run(
+        [sys.executable, "-m", "robocup97.replay", str(tmp_path / "junk.npz")], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and "not a robocup97 match log" in proc.stderr
+
+
+def test_replay_writes_an_mp4_that_opencv_opens(logged, tmp_path):
+    video = tmp_path / "match.mp4"
+    report = replay.replay(logged, video=video, every=3)
+    assert report.ok and report.frames_written == 1 + 90 // 3
+    cap = cv2.VideoCapture(str(video))
+    try:
+        assert cap.isOpened()
+        assert int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) == report.frames_written
+        ok, frame = cap.read()
+        assert ok and frame.ndim == 3 and frame.shape[0] > 200 and frame.shape[1] > 400
+        assert float(np.std(frame)) > 10  # a picture, not a blank frame
+    finally:
+        cap.release()

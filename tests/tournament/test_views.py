@@ -1,0 +1,55 @@
+"""The views of a run: Table 1, the summary over replays, the standings."""
+
+from __future__ import annotations
+
+import fakeplay
+import numpy as np
+import pytest
+from conftest import no_team_check
+
+from robocup97 import schedule
+from robocup97.tournament import run
+
+
+def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):
+    res = run(short_schedule, seed=2, play=fakeplay.fake_play)
+    t = res.table1()
+    assert len(t) == 5
+    assert t["1997"].tolist() == ["1-0", "2-2", "1-0", "0-0", "0-1"]
+    assert t["date"].tolist()[0] == "25 August"
+    assert t["1997 own goals"].tolist()[1] == "2 own goals by usc_dreamteam"  # fake teams keep their refs
+    sims = [tuple(map(int, s.split("-"))) for s in t["simulated"]]
+    assert sims == list(zip(res.matches["home_goals"], res.matches["away_goals"], strict=True))
+    goals = res.events[res.events["kind"] == "goal"]
+    assert sum(s.count("'") for s in t["simulated scorers"]) == len(goals)
+    assert sum(s.count("(own goal)") for s in t["simulated scorers"]) == int(goals["own_goal"].sum())
+
+
+def test_summary_over_replays(short_schedule):
+    res = run(short_schedule, replays=12, seed=4, play=fakeplay.fake_play)
+    s = res.summary()
+    assert len(s) == 5 and (s["replays"] == 12).all()
+    assert np.allclose(s["win %"] + s["draw %"] + s["loss %"], 100.0)
+    assert (s["gf lo95"] <= s["goals for"]).all() and (s["goals for"] <= s["gf hi95"]).all()
+    m = res.matches[res.matches["fixture"] == 1]
+    assert s.loc[1, "goals for"] == pytest.approx(m["home_goals"].mean())
+    assert s.loc[1, "p_1997_score"] == pytest.approx(((m["home_goals"] == 2) & (m["away_goals"] == 2)).mean())
+    assert s["gd_1997_percentile"].min() >= 0 and s["gd_1997_percentile"].max() <= 100
+
+
+def test_standings_apply_the_forfeit_rule_and_the_three_point_win():
+    s = schedule.parse(
+        '[tournament]\nname="t"\n[settings]\nmatch_seconds=2.0\n[round_robin]\nteams=["a","crasher","b"]\nlegs=2\n',
+        team_check=no_team_check,
+    )
+    res = run(s, replays=3, seed=8, play=fakeplay.fake_play)
+    table = res.standings().set_index("team")
+    assert table.loc["crasher", "forfeits"] == 12 and table.loc["crasher", "lost"] == 12  # 4 fixtures x 3
+    assert table.loc["crasher", "points"] == 0
+    assert (table["played"] == 12).all()
+    assert (table["won"] + table["drawn"] + table["lost"] == table["played"]).all()
+    assert (table["points"] == 3 * table["won"] + table["drawn"]).all()
+    m = res.matches
+    a_goals = m.loc[m["home"] == "a", "home_goals"].sum() + m.loc[m["away"] == "a", "away_goals"].sum()
+    assert table.loc["a", "goals_for"] == a_goals
+    assert list(table["points"]) == sorted(table["points"], reverse=True)
