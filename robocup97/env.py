@@ -350,6 +350,12 @@ def _holonomic(action: Any, agent: str) -> Sequence[float]:
     return value
 
 
+def check_action(drive: Drive, action: Any, agent: str) -> None:
+    """Raise :class:`ActionError` unless a robot with ``drive`` can take ``action``: the check of
+    :meth:`RoboCup97Env.step`, without stepping (the match room judges both teams with it)."""
+    (_primitive if drive is Drive.PWS else _holonomic)(action, agent)
+
+
 def parallel_env(**kwargs: Any) -> RoboCup97Env:
     """Build a :class:`RoboCup97Env` (PettingZoo Parallel API); see its docstring for arguments."""
     return RoboCup97Env(**kwargs)

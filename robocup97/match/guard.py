@@ -41,6 +41,9 @@ from typing import Any
 
 import numpy as np
 
+from robocup97.env import check_action
+from robocup97.errors import ActionError
+from robocup97.field import Drive
 from robocup97.lineup import TEAM_SIZE
 from robocup97.teams import Team
 
@@ -80,10 +83,26 @@ class Guard:
     #: perf_counter at the start of the running act, or None (read by the watchdog).
     running_since: float | None = None
     agents: tuple[str, ...] = field(default_factory=tuple)
+    #: Each robot's drive, in the order of ``agents`` (what its action must be).
+    drives: tuple[Drive, ...] = field(default_factory=tuple)
 
     def fault(self, status: Status, message: str) -> None:
         if self.status is Status.OK:
             self.status, self.error = status, message
+
+    def judge(self, actions: Mapping[str, Any]) -> None:
+        """INVALID for the first of this team's actions that its robot cannot take.
+
+        The env checks the same when it steps, but stops at the first bad action of either
+        team; the match loop calls this for each team when a step cannot be played, so
+        that both teams' faults of one step are found.
+        """
+        for agent, drive in zip(self.agents, self.drives):
+            try:
+                check_action(drive, actions[agent], agent)
+            except ActionError as exc:
+                self.fault(Status.INVALID, f"{self.side} team {self.team.name!r}: {exc}")
+                return
 
     @property
     def hang_limit_s(self) -> float:

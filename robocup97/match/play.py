@@ -7,7 +7,9 @@ actually scored until then (the events agree with them), and :attr:`MatchResult.
 names the side that forfeited (``"home"``, ``"away"``, or ``"both"`` when both fault in
 the same step, which is a loss for both and a win for neither).
 :attr:`MatchResult.winner` applies the rule. Both teams are asked for actions every
-step before either fault is judged, so neither side's fault hides the other's.
+step, and at a step that cannot be played each side that returned actions has all of
+them checked (a missing robot, a value outside its robot's space) before any side is
+charged, so neither side's fault hides the other's.
 """
 
 from __future__ import annotations
@@ -120,6 +122,19 @@ def play_match(
         _close(teams, owned)
 
 
+def _judge(guards: list[Guard], got: list[dict[str, Any] | None], exc: ActionError | None = None) -> None:
+    """At a step that cannot be played, find every side's fault: each side that returned actions
+    has them checked as the env would, so that both teams faulting in one step both forfeit."""
+    for guard, actions in zip(guards, got):
+        if actions is not None:
+            guard.judge(actions)
+    if exc is not None and all(g.status is Status.OK for g in guards):
+        # The env refused something no robot's own check refuses: charge the robot it names.
+        side = exc.agent.split("_", 1)[0] if isinstance(exc.agent, str) else ""
+        guard = guards[SIDES.index(side)] if side in SIDES else guards[0]
+        guard.fault(Status.INVALID, f"{guard.side} team {guard.team.name!r}: {exc}")
+
+
 def _close(teams: list[Team], owned: list[bool]) -> None:
     """Close the teams this module loaded (a caller's own team objects stay open)."""
     for team, own in zip(teams, owned, strict=False):
@@ -150,8 +165,9 @@ def _play(
         home=lineups[0], away=lineups[1], rules=rules, noise=noise, observation_options=options
     )
     guards = [Guard(side, team, step_budget_s, overage_s) for side, team in zip(SIDES, teams, strict=True)]
-    for guard in guards:
+    for guard, lineup in zip(guards, lineups):
         guard.agents = tuple(f"{guard.side}_{k}" for k in range(TEAM_SIZE))
+        guard.drives = tuple(spec.drive for spec in lineup.robots)
     all_agents = guards[0].agents + guards[1].agents
     specs = lineups[0].robots + lineups[1].robots
     total = int(rules.match_steps)
@@ -168,19 +184,15 @@ def _play(
         with Watchdog(guards):
             ok = Status.OK
             while env.agents and guards[0].status is ok and guards[1].status is ok:
-                actions: dict[str, Any] = {}
-                for guard, view in zip(guards, views):
-                    got = guard.act(view(observations), view(infos))
-                    if got is not None:
-                        actions.update(got)
-                if guards[0].status is not ok or guards[1].status is not ok:
+                got = [guard.act(view(observations), view(infos)) for guard, view in zip(guards, views)]
+                if got[0] is None or got[1] is None:  # a side faulted in act: judge the other's actions too
+                    _judge(guards, got)
                     break
+                actions = got[0] | got[1]
                 try:
                     observations, _, _, _, infos = env.step(actions)
-                except ActionError as exc:
-                    side = exc.agent.split("_", 1)[0] if isinstance(exc.agent, str) else ""
-                    guard = guards[SIDES.index(side)] if side in SIDES else guards[0]
-                    guard.fault(Status.INVALID, f"{guard.side} team {guard.team.name!r}: {exc}")
+                except ActionError as exc:  # the env stops at the first bad action: judge both sides
+                    _judge(guards, got, exc)
                     break
                 steps += 1
                 if recorder is not None:

@@ -18,3 +18,31 @@ def test_the_command_line_plays_lists_and_refuses_bad_teams(tmp_path, capsys):
     assert main(["--list"]) == 0 and "trackies" in capsys.readouterr().out
     assert main(["no_such_team", "trackies", "--seconds", "1"]) == 2
     assert "no such team" in capsys.readouterr().err
+
+
+NINE = """
+from robocup97.field import ATTACKER, GOALIE
+from robocup97.lineup import Lineup
+from robocup97.teams import Team
+
+
+class Nine(Team):
+    name = "Nine"
+
+    def lineup(self):
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+
+    def act(self, observations, infos):
+        return [9] * 5
+"""
+
+
+def test_two_teams_invalid_on_the_same_step_both_forfeit(tmp_path, capsys):
+    from robocup97.match import main
+
+    (tmp_path / "bad.py").write_text(NINE)
+    team = f"{tmp_path / 'bad.py'}:Nine"
+    assert main([team, team, "--seconds", "1"]) == 0
+    captured = capsys.readouterr()
+    assert "Nine 0-0 Nine (forfeit: both; INVALID/INVALID)" in captured.out
+    assert "'home_0' is 9" in captured.err and "'away_0' is 9" in captured.err

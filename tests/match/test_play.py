@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import pytest
 
+from robocup97.field import ATTACKER, GOALIE
 from robocup97.match import MatchResult, Status, play_match
 from robocup97.referee import Event
 from robocup97.teams import TeamLoadError
 
-from .players import SHORT, Faulty, Pusher
+from .players import HOLO, SHORT, Faulty, Pusher
+
+PWS = (GOALIE,) + (ATTACKER,) * 4
 
 
 def test_plays_to_full_time_with_a_complete_result():
@@ -63,17 +66,40 @@ def test_unknown_reference_fails_before_play():
         play_match("no_such_team", Pusher(), seed=0, rules=SHORT)
 
 
-def test_both_sides_faulting_in_one_step_both_forfeit():
+HOLONOMIC = (GOALIE,) + (HOLO,) * 4
+
+
+@pytest.mark.parametrize(
+    ("home", "away", "statuses", "named"),
+    [
+        # the Nine v Nine: both return 9s, which only the env's check refuses
+        (("out of space", PWS), ("out of space", PWS), ("INVALID", "INVALID"), ("'home_2'", "'away_2'")),
+        # one side raises, the other returns a bad value
+        (("raise", PWS), ("out of space", PWS), ("ERROR", "INVALID"), ("divided by zero", "'away_2'")),
+        # a bad value against a missing robot (the guard's own shape check)
+        (("nan", HOLONOMIC), ("missing list", PWS), ("INVALID", "INVALID"), ("'home_1'", "'away_4'")),
+        (("missing key", PWS), ("negative", PWS), ("INVALID", "INVALID"), ("'home_3'", "'away_3'")),
+        (("raise", PWS), ("raise", PWS), ("ERROR", "ERROR"), ("home team", "away team")),
+    ],
+)
+def test_both_sides_faulting_in_one_step_both_forfeit(home, away, statuses, named):
     result = play_match(
-        Faulty("raise", at=6), Faulty("out of space", at=6), seed=3, rules=SHORT, noise="clean"
+        Faulty(home[0], at=6, robots=home[1]),
+        Faulty(away[0], at=6, robots=away[1]),
+        seed=3,
+        rules=SHORT,
+        noise="clean",
     )
-    assert result.home_status is Status.ERROR
-    # The away team's actions are judged only if the home team's act returned; here it
-    # raised, so the env never saw the away team's bad action.
-    assert result.forfeit in ("home", "both")
-    result = play_match(Faulty("raise", at=6), Faulty("raise", at=6), seed=3, rules=SHORT, noise="clean")
-    assert result.home_status is Status.ERROR and result.away_status is Status.ERROR
-    assert result.forfeit == "both" and result.winner is None
+    assert (result.home_status.value, result.away_status.value) == statuses
+    assert result.forfeit == "both" and result.winner is None and result.steps == 5
+    for text in named:
+        assert text in result.error
+
+
+def test_a_fault_on_one_side_only_forfeits_that_side():
+    result = play_match(Pusher(), Faulty("out of space", at=6), seed=3, rules=SHORT, noise="clean")
+    assert (result.home_status, result.away_status, result.forfeit) == (Status.OK, Status.INVALID, "away")
+    assert result.winner == "home" and "'away_2'" in result.error and "home team" not in result.error
 
 
 def test_bad_arguments_name_themselves():
