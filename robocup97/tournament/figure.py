@@ -28,8 +28,8 @@ def plot(res: TournamentResult, path: str | Path | None = None) -> Any:
 
     s = res.summary()
     labels = [
-        f"{d}, {st}\n{o}" if d else f"{st}\n{o}"
-        for d, st, o in zip(s["date"], s["stage"], s["opponent"], strict=True)
+        f"{d}, {st}\n{t} v {o}" if d else f"{st}\n{t} v {o}"
+        for d, st, t, o in zip(s["date"], s["stage"], s["team"], s["opponent"], strict=True)
     ]
     y = np.arange(len(s))[::-1]
     fig, (ax_res, ax_goals) = plt.subplots(1, 2, figsize=(11, 1.1 * len(s) + 1.6), sharey=True)

@@ -250,6 +250,7 @@ def summary_view(summary_frame: pd.DataFrame) -> pd.DataFrame:
         {
             "date": s["date"],
             "stage": s["stage"],
+            "team": s["team"],  # the home team: in a league it changes from row to row
             "opponent": s["opponent"],
             "n": s["replays"],
             "W/D/L %": [

@@ -7,7 +7,7 @@ import sys
 
 import pandas as pd
 import pytest
-from conftest import SHIPPED_TEAMS, USER_SCHEDULE
+from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE
 
 from robocup97 import results
 
@@ -55,8 +55,8 @@ def test_cli_formats_summary_and_no_progress_bar_off_a_terminal(tmp_path):
     assert proc.returncode == 0, proc.stderr
     summary_text, standings_title, standings_text = proc.stdout.strip().split("\n\n")
     lines = summary_text.splitlines()
-    assert lines[0].startswith("| stage | opponent | n | W/D/L % |") and lines[1].startswith("|---|")
-    assert len(lines) == 4 and "| Crasher | 2 | 100/0/0 |" in lines[2]
+    assert lines[0].startswith("| stage | team | opponent | n | W/D/L % |") and lines[1].startswith("|---|")
+    assert len(lines) == 4 and "| Wanderers | Crasher | 2 | 100/0/0 |" in lines[2]
     assert standings_title.startswith("standings (4 matches")  # a league without 1997 results
     assert standings_text.splitlines()[0].startswith("| team | played | won |")
     assert proc.stderr == ""  # no progress bar when stderr is not a terminal
@@ -76,3 +76,35 @@ def test_cli_errors_exit_2_with_the_reason(tmp_path):
     assert proc.returncode == 2 and "settings.match_second: unknown key" in proc.stderr
     assert "seed must be an integer >= 0" in _cli("--seed", "-4").stderr
     assert "neither a .toml file nor a shipped schedule" in _cli("robocup98").stderr
+
+
+_FILE = HERE / "wanderers.py"
+LEAGUE = f"""
+[tournament]
+name = "a league of three"
+[settings]
+match_seconds = 1.0
+noise = "clean"
+[round_robin]
+teams = ["{_FILE}:Wanderers", "{_FILE}:Roamers", "{_FILE}:Ramblers"]
+"""
+
+
+def test_league_summaries_and_figure_name_the_home_team(tmp_path, capsys):
+    from robocup97.tournament import main
+
+    path = tmp_path / "league.toml"
+    path.write_text(LEAGUE)
+    png = tmp_path / "league.png"
+    args = [str(path), "--replays", "3", "--no-progress"]
+    assert main([*args, "--format", "markdown", "--plot", str(png), "--out", str(tmp_path / "o")]) == 0
+    rows = capsys.readouterr().out.split("\n\n")[0].splitlines()[2:]
+    pairs = [["Wanderers", "Roamers"], ["Wanderers", "Ramblers"], ["Roamers", "Ramblers"]]
+    assert [row.split(" | ")[1:3] for row in rows] == pairs
+    assert main([*args, "--format", "text", "--out", str(tmp_path / "o")]) == 0  # resumed: nothing played
+    text = capsys.readouterr().out.splitlines()
+    header = next(k for k, line in enumerate(text) if line.split()[:3] == ["stage", "team", "opponent"])
+    assert [line.split()[2:4] for line in text[header + 1 : header + 4]] == pairs
+    import matplotlib.image
+
+    assert matplotlib.image.imread(png).shape[2] in (3, 4)

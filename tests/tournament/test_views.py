@@ -8,7 +8,7 @@ import pytest
 from conftest import no_team_check
 
 from robocup97 import schedule
-from robocup97.tournament import run
+from robocup97.tournament import format_frame, run, summary_view
 
 
 def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):
@@ -53,3 +53,18 @@ def test_standings_apply_the_forfeit_rule_and_the_three_point_win():
     a_goals = m.loc[m["home"] == "a", "home_goals"].sum() + m.loc[m["away"] == "a", "away_goals"].sum()
     assert table.loc["a", "goals_for"] == a_goals
     assert list(table["points"]) == sorted(table["points"], reverse=True)
+
+
+def test_league_summaries_name_the_home_team_of_every_fixture():
+    league = schedule.parse(
+        '[tournament]\nname="t"\n[settings]\nmatch_seconds=2.0\n[round_robin]\nteams=["a","b","bolivia"]\n',
+        team_check=no_team_check,
+    )
+    view = summary_view(run(league, replays=3, seed=1, play=fakeplay.fake_play).summary())
+    pairs = [["a", "b"], ["a", "bolivia"], ["b", "bolivia"]]
+    assert [list(p) for p in zip(view["team"], view["opponent"], strict=True)] == pairs
+    text = format_frame(view, "text").splitlines()
+    assert [line.split()[2:4] for line in text[1:]] == pairs  # "round robin" is two words
+    markdown = format_frame(view, "markdown").splitlines()
+    assert markdown[0].startswith("| stage | team | opponent | n |")
+    assert [row.split(" | ")[1:3] for row in markdown[2:]] == pairs

@@ -1,7 +1,8 @@
-"""Two small teams for the runner's end-to-end tests, loaded by file path like a user's own team.
+"""Small teams for the runner's end-to-end tests, loaded by file path like a user's own team.
 
 ``Wanderers`` drives random PWS primitives from its seeded generator (so seeded replays
-are reproducible); ``Crasher`` does the same but raises at step 5, like a buggy team.
+are reproducible); ``Roamers`` and ``Ramblers`` are the same under other names (a league
+needs distinct teams); ``Crasher`` does the same but raises at step 5, like a buggy team.
 """
 
 from __future__ import annotations
@@ -33,3 +34,11 @@ class Crasher(Wanderers):
         if infos[0]["step"] >= 5:
             raise RuntimeError("Crasher.act fails at step 5")
         return super().act(observations, infos)
+
+
+class Roamers(Wanderers):
+    name = "Roamers"
+
+
+class Ramblers(Wanderers):
+    name = "Ramblers"
