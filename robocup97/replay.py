@@ -150,16 +150,14 @@ def replay(
     that differs (the rest of a diverged replay means nothing).
     """
     path = str(log) if not isinstance(log, MatchLog) else "<log>"
-    if not isinstance(log, MatchLog):
-        log = MatchLog.load(log)
     if isinstance(every, bool) or not isinstance(every, int) or every < 1:
         raise ValueError(f"every must be an integer >= 1, got {every!r}")
     if not (isinstance(fps, int | float) and fps > 0):
         raise ValueError(f"fps must be a number > 0, got {fps!r}")
-    if len(log.hashes) != log.steps + 1:
-        raise ValueError(
-            f"{path}: the log has {len(log.hashes)} hashes for {log.steps} steps; expected steps + 1"
-        )
+    if isinstance(log, MatchLog):
+        log.check(path)
+    else:
+        log = MatchLog.load(log)  # MatchLogError (a ValueError) naming the file if it is not a whole log
     here = package_versions()
     report = ReplayReport(
         path,
@@ -206,7 +204,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         prog="python -m robocup97.replay",
         description="Re-simulate a match log, check every per-step state hash, optionally write an MP4.",
         epilog="Exit status: 0 every hash matched, 1 the replay diverged (tampered log or other versions), "
-        "2 the log could not be read.",
+        "2 the log could not be read (missing, damaged, truncated, another format) or a bad option, "
+        "130 interrupted.",
     )
     p.add_argument("log", help="a match log (.npz) written by the tournament's --logs or MatchLog.save")
     p.add_argument("--video", metavar="OUT.mp4", help="write the replay as an MP4 video (OpenCV, 'mp4v')")
@@ -223,6 +222,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (OSError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     print(report.describe())
     return 0 if report.ok else 1
 

@@ -12,6 +12,7 @@ import pytest
 from robocup97 import replay
 from robocup97.match import MatchLog, play_match
 
+from .files import damaged
 from .match.players import SHORT, Pusher
 
 
@@ -70,3 +71,18 @@ def test_replay_writes_an_mp4_that_opencv_opens(logged, tmp_path):
         assert float(np.std(frame)) > 10  # a picture, not a blank frame
     finally:
         cap.release()
+
+
+def test_a_damaged_log_gives_one_line_and_exit_2(logged, tmp_path, capsys):
+    for what, bad in damaged(logged.read_bytes()).items():
+        path = tmp_path / "bad.npz"
+        path.write_bytes(bad)
+        assert replay.main([str(path)]) == 2, what
+        captured = capsys.readouterr()
+        assert captured.out == "" and captured.err.count("\n") == 1, what
+        assert captured.err.startswith(f"error: {path}: could not be read"), what
+    path.write_bytes(logged.read_bytes()[:1000])  # and as a command: exit 2, not a traceback's 1
+    proc = subprocess.run(
+        [sys.executable, "-m", "robocup97.replay", str(path)], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "could not be read" in proc.stderr

@@ -21,8 +21,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from robocup97.atomic import atomic_write
 from robocup97.field import Drive, RobotSpec
-from robocup97.lineup import Lineup
+from robocup97.lineup import TEAM_SIZE, Lineup
+from robocup97.world.drive import PWS_PRIMITIVES
 
 if TYPE_CHECKING:
     from robocup97.referee import MatchRules
@@ -150,8 +152,37 @@ class MatchLog:
 
         return parallel_env(**{**self.env_kwargs(), **overrides})
 
+    def check(self, source: str = "<log>") -> None:
+        """Raise :class:`MatchLogError` unless the log can be replayed: its configuration builds
+        an env, its arrays have one row per step for exactly the line-ups' robots, every
+        action is in its robot's space and there is one hash more than steps."""
+        try:
+            kwargs = self.env_kwargs()
+            drives = [spec.drive for lineup in (kwargs["home"], kwargs["away"]) for spec in lineup.robots]
+        except Exception as exc:  # a damaged config fails anywhere in building the dataclasses
+            raise MatchLogError(source, f"its configuration is damaged ({_reason(exc)})") from exc
+        agents = [f"{side}_{k}" for side in ("home", "away") for k in range(TEAM_SIZE)]
+        pws = tuple(a for a, d in zip(agents, drives) if d is Drive.PWS)
+        if (self.pws_agents, self.holonomic_agents) != (pws, tuple(a for a in agents if a not in pws)):
+            raise MatchLogError(source, "its robots do not match the line-ups of its configuration")
+        n, p, h = self.steps, self.pws_actions, self.holonomic_actions
+        if p.ndim != 2 or p.shape[1] != len(pws) or p.dtype.kind not in "iu":
+            raise MatchLogError(
+                source, f"PWS actions of shape {p.shape} {p.dtype}; expected ({n}, {len(pws)}) int"
+            )
+        if h.shape != (n, len(self.holonomic_agents), 3) or h.dtype.kind != "f":
+            raise MatchLogError(
+                source, f"holonomic actions of shape {h.shape}; expected ({n}, {len(agents) - len(pws)}, 3)"
+            )
+        if p.size and not ((p >= 0).all() and (p < len(PWS_PRIMITIVES)).all()):
+            raise MatchLogError(source, f"a PWS action outside [0, {len(PWS_PRIMITIVES)})")
+        if h.size and not (np.isfinite(h).all() and np.abs(h).max() <= 1.0):
+            raise MatchLogError(source, "a holonomic action that is not finite or outside [-1, 1]")
+        if len(self.hashes) != n + 1:
+            raise MatchLogError(source, f"{len(self.hashes)} hashes for {n} steps; expected steps + 1")
+
     def save(self, path: str | Path) -> Path:
-        """Write the log as one ``.npz`` file (no pickles)."""
+        """Write the log as one ``.npz`` file (no pickles), atomically (:mod:`robocup97.atomic`)."""
         path = Path(path)
         header = {
             "format": LOG_FORMAT,
@@ -161,38 +192,74 @@ class MatchLog:
             "pws_agents": list(self.pws_agents),
             "holonomic_agents": list(self.holonomic_agents),
         }
-        with path.open("wb") as fh:
-            np.savez_compressed(
-                fh,
-                header=np.array(json.dumps(header)),
-                pws_actions=self.pws_actions,
-                holonomic_actions=self.holonomic_actions,
-                hashes=_pack_hashes(self.hashes),
-            )
+
+        def write(tmp: Path) -> None:
+            with tmp.open("wb") as fh:
+                np.savez_compressed(
+                    fh,
+                    header=np.array(json.dumps(header)),
+                    pws_actions=self.pws_actions,
+                    holonomic_actions=self.holonomic_actions,
+                    hashes=_pack_hashes(self.hashes),
+                )
+
+        atomic_write(path, write)
         return path
 
     @classmethod
     def load(cls, path: str | Path) -> MatchLog:
-        """Read a log written by :meth:`save`; a clear error if it is not one."""
-        path = Path(path)
+        """Read a log written by :meth:`save` and :meth:`check` it.
+
+        Raises :class:`MatchLogError` (a ``ValueError``) naming the file for anything that is
+        not a whole, readable log: a missing or unreadable file, a damaged or truncated one,
+        another format.
+        """
+        source = str(path)
         try:
             with np.load(path, allow_pickle=False) as data:
                 header = json.loads(str(data["header"]))
                 pws, holo, hashes = data["pws_actions"], data["holonomic_actions"], data["hashes"]
-        except (OSError, KeyError, ValueError) as exc:
-            raise ValueError(f"{str(path)!r} is not a robocup97 match log: {exc}") from exc
-        if header.get("format") != LOG_FORMAT:
-            raise ValueError(f"{str(path)!r}: log format {header.get('format')!r}; expected {LOG_FORMAT}")
-        return cls(
-            config=header["config"],
-            seed=int(header["seed"]),
-            versions=header["versions"],
-            pws_agents=tuple(header["pws_agents"]),
-            holonomic_agents=tuple(header["holonomic_agents"]),
-            pws_actions=pws,
-            holonomic_actions=holo,
-            hashes=_unpack_hashes(hashes),
-        )
+        except OSError as exc:
+            raise MatchLogError(source, _reason(exc)) from exc
+        except Exception as exc:  # damage shows in zipfile, zlib, numpy or json, as any of their errors
+            raise MatchLogError(source, f"not a robocup97 match log ({_reason(exc)})") from exc
+        if not isinstance(header, dict) or header.get("format") != LOG_FORMAT:
+            found = header.get("format") if isinstance(header, dict) else None
+            raise MatchLogError(source, f"log format {found!r}; this robocup97 reads format {LOG_FORMAT}")
+        try:
+            log = cls(
+                config=header["config"],
+                seed=int(header["seed"]),
+                versions=dict(header["versions"]),
+                pws_agents=tuple(header["pws_agents"]),
+                holonomic_agents=tuple(header["holonomic_agents"]),
+                pws_actions=pws,
+                holonomic_actions=holo,
+                hashes=_unpack_hashes(hashes),
+            )
+        except Exception as exc:
+            raise MatchLogError(source, f"its header is damaged ({_reason(exc)})") from exc
+        log.check(source)
+        return log
+
+
+class MatchLogError(ValueError):
+    """A file that is not a whole, readable match log (missing, damaged, truncated, another format)."""
+
+    def __init__(self, source: str, reason: str) -> None:
+        self.source, self.reason = source, reason
+        super().__init__(f"{source}: could not be read: {reason}")
+
+
+def _reason(exc: BaseException) -> str:
+    """``"zipfile.BadZipFile: File is not a zip file"``: an error's kind and message, on one line."""
+    kind = (
+        type(exc).__name__
+        if type(exc).__module__ == "builtins"
+        else f"{type(exc).__module__}.{type(exc).__name__}"
+    )
+    text = " ".join(str(exc).split())
+    return f"{kind}: {text}" if text else kind
 
 
 def _pack_hashes(hashes: Sequence[str]) -> np.ndarray:

@@ -16,7 +16,6 @@ from typing import Any
 
 import numpy as np
 
-from robocup97.atomic import atomic_write
 from robocup97.results import SIDES
 from robocup97.schedule import MatchSettings
 
@@ -74,8 +73,7 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
         record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
     else:
         if task.log_path is not None and getattr(result, "log", None) is not None:
-            # Atomic, like every results file: a killed run never leaves half a log.
-            atomic_write(task.log_path, result.log.save)
+            result.log.save(task.log_path)  # atomic: a killed run never leaves half a log
         record = _record(
             task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None
         )

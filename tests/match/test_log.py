@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from robocup97.field import ATTACKER, GOALIE
-from robocup97.match import MatchLog, play_match
+from robocup97.match import MatchLog, MatchLogError, play_match
 
+from ..files import damaged
 from .players import HOLO, SHORT, Faulty, Pusher
 
 
@@ -47,3 +48,42 @@ def test_a_broken_log_file_is_refused(tmp_path):
     bad.write_bytes(b"not a log")
     with pytest.raises(ValueError, match="not a robocup97 match log"):
         MatchLog.load(bad)
+
+
+@pytest.fixture(scope="module")
+def saved(tmp_path_factory):
+    """A 90-step log on disk and its bytes."""
+    holo = (GOALIE,) + (HOLO,) * 2 + (ATTACKER,) * 2
+    log = play_match(Pusher(), Pusher(holo), seed=9, rules=SHORT, noise="clean", record=True).log
+    path = log.save(tmp_path_factory.mktemp("saved") / "match.npz")
+    return log, path.read_bytes()
+
+
+def test_a_damaged_or_truncated_log_is_refused_naming_the_file(saved, tmp_path):
+    _, data = saved
+    for what, bad in damaged(data).items():
+        path = tmp_path / "bad.npz"
+        path.write_bytes(bad)
+        with pytest.raises(MatchLogError, match="could not be read") as caught:
+            MatchLog.load(path)
+        assert str(path) in str(caught.value) and "\n" not in str(caught.value), what
+    with pytest.raises(MatchLogError, match="No such file"):
+        MatchLog.load(tmp_path / "absent.npz")
+
+
+def test_a_log_whose_arrays_do_not_fit_its_configuration_is_refused(saved, tmp_path):
+    log, _ = saved
+    fields = {k: getattr(log, k) for k in log.__dataclass_fields__}
+    cases = {
+        "PWS action outside": {"pws_actions": log.pws_actions + 9},
+        "not finite": {"holonomic_actions": log.holonomic_actions * np.nan},
+        "hashes for 90 steps": {"hashes": log.hashes[:-1]},
+        "PWS actions of shape": {"pws_actions": log.pws_actions[:, :3]},
+        "holonomic actions of shape": {"holonomic_actions": log.holonomic_actions[:50]},
+        "do not match the line-ups": {"pws_agents": log.pws_agents[::-1]},
+        "configuration is damaged": {"config": {**log.config, "home": {"robots": []}}},
+    }
+    for message, change in cases.items():
+        path = MatchLog(**(fields | change)).save(tmp_path / "odd.npz")
+        with pytest.raises(MatchLogError, match=message):
+            MatchLog.load(path)
