@@ -109,7 +109,13 @@ class MatchSettings:
 
 @dataclass(frozen=True)
 class Fixture:
-    """One match of the schedule; ``index`` is its place in the schedule (0-based)."""
+    """One match of the schedule; ``index`` is its place in the schedule (0-based).
+
+    ``home``/``away`` are the team references a worker loads (a relative team file made
+    absolute); ``home_spec``/``away_spec`` the references as written in the schedule (the
+    same when not given), which the results tables show. The two teams must differ: a
+    team playing itself would count twice in the standings.
+    """
 
     index: int
     home: str
@@ -117,6 +123,15 @@ class Fixture:
     date: dt.date | None = None
     stage: str = ""
     played_1997: Played1997 | None = None
+    home_spec: str = ""
+    away_spec: str = ""
+
+    def __post_init__(self) -> None:
+        if self.home == self.away:
+            raise ValueError(f"fixture {self.index}: home and away are the same team {self.home!r}")
+        for side in ("home", "away"):
+            if not getattr(self, f"{side}_spec"):
+                object.__setattr__(self, f"{side}_spec", getattr(self, side))
 
 
 @dataclass(frozen=True)
@@ -142,8 +157,12 @@ class Schedule:
         return replace(self, settings=settings)
 
     def teams(self) -> tuple[str, ...]:
-        """Every team reference, in order of first appearance."""
+        """Every team reference (as loaded), in order of first appearance."""
         return tuple(dict.fromkeys(t for f in self.fixtures for t in (f.home, f.away)))
+
+    def specs(self) -> tuple[str, ...]:
+        """Every team reference as written in the schedule, in order of first appearance."""
+        return tuple(dict.fromkeys(t for f in self.fixtures for t in (f.home_spec, f.away_spec)))
 
 
 def _result(goals_for: int, goals_against: int) -> str:
@@ -374,12 +393,14 @@ class _TeamRefs:
         candidate = self.base_dir / where
         return f"{candidate.resolve()}:{attr}" if candidate.is_file() else ref
 
-    def __call__(self, raw: Mapping[str, Any], key: str, source: str, where: str) -> str:
-        ref = self.anchor(_string(raw, key, source, where, required=True))
+    def __call__(self, raw: Mapping[str, Any], key: str, source: str, where: str) -> tuple[str, str]:
+        """The reference to load and the reference as written."""
+        spec = _string(raw, key, source, where, required=True)
+        ref = self.anchor(spec)
         problem = self.check(ref)
         if problem is not None:
             raise ScheduleError(source, f"{where}.{key}", f"unknown team {ref!r}: {problem}")
-        return ref
+        return ref, spec
 
 
 def _date(value: Any, source: str, key: str) -> dt.date:
@@ -418,12 +439,19 @@ def _played(raw: Any, source: str, where: str) -> Played1997:
 
 def _fixture(raw: Mapping[str, Any], index: int, source: str, where: str, team: _TeamRefs) -> Fixture:
     _only_keys(raw, {"date", "stage", "home", "away", "played_1997"}, source, where)
-    home = team(raw, "home", source, where)
-    away = team(raw, "away", source, where)
-    # A team may meet itself (a mirror match): play_match builds two separate team objects.
+    home, home_spec = team(raw, "home", source, where)
+    away, away_spec = team(raw, "away", source, where)
+    if home == away:
+        raise ScheduleError(
+            source,
+            f"{where}.away",
+            f"the same team as home ({away_spec!r}); a fixture needs two different teams "
+            "(a team playing itself would count twice in the standings)",
+        )
     date = _date(raw["date"], source, f"{where}.date") if "date" in raw else None
     played = _played(raw["played_1997"], source, f"{where}.played_1997") if "played_1997" in raw else None
-    return Fixture(index, home, away, date, _string(raw, "stage", source, where), played)
+    stage = _string(raw, "stage", source, where)
+    return Fixture(index, home, away, date, stage, played, home_spec, away_spec)
 
 
 def _round_robin(raw: Mapping[str, Any], start: int, source: str, team: _TeamRefs) -> list[Fixture]:
@@ -436,7 +464,10 @@ def _round_robin(raw: Mapping[str, Any], start: int, source: str, team: _TeamRef
         )
     if len(set(names)) != len(names):
         raise ScheduleError(source, f"{where}.teams", f"a team is listed twice: {names!r}")
-    names = [team({"team": ref}, "team", source, f"{where}.teams[{k}]") for k, ref in enumerate(names)]
+    refs = [team({"team": ref}, "team", source, f"{where}.teams[{k}]") for k, ref in enumerate(names)]
+    loaded = [ref for ref, _ in refs]
+    if len(set(loaded)) != len(loaded):  # two spellings of one team file
+        raise ScheduleError(source, f"{where}.teams", f"two entries name the same team file: {names!r}")
     legs = _count(raw, "legs", source, where, 1)
     if legs not in (1, 2):
         raise ScheduleError(
@@ -444,7 +475,10 @@ def _round_robin(raw: Mapping[str, Any], start: int, source: str, team: _TeamRef
         )
     stage = _string(raw, "stage", source, where) or "round robin"
     date = _date(raw["date"], source, f"{where}.date") if "date" in raw else None
-    pairs = list(itertools.combinations(names, 2))
+    pairs = list(itertools.combinations(refs, 2))
     if legs == 2:
         pairs += [(b, a) for a, b in pairs]
-    return [Fixture(start + k, home, away, date, stage) for k, (home, away) in enumerate(pairs)]
+    return [
+        Fixture(start + k, home, away, date, stage, None, home_spec, away_spec)
+        for k, ((home, home_spec), (away, away_spec)) in enumerate(pairs)
+    ]

@@ -40,6 +40,7 @@ def same_tables(a, b) -> None:
 SHIPPED_TEAMS = importlib.util.find_spec("robocup97_teams.registry") is not None
 WANDERERS = f"{HERE / 'wanderers.py'}:Wanderers"
 CRASHER = f"{HERE / 'wanderers.py'}:Crasher"
+ROAMERS = f"{HERE / 'wanderers.py'}:Roamers"
 #: Two user team files in a 3 s league: a faulty fixture and a friendly one.
 USER_SCHEDULE = f"""
 [tournament]
@@ -54,5 +55,5 @@ away = "{CRASHER}"
 [[fixture]]
 stage = "friendly"
 home = "{WANDERERS}"
-away = "{WANDERERS}"
+away = "{ROAMERS}"
 """

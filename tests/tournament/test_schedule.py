@@ -89,6 +89,7 @@ def test_a_good_schedule_and_string_dates():
         ("[tournament\n", "TOML", "not valid TOML"),
         (GOOD.replace('name = "t"', ""), "tournament.name", "missing"),
         ('[tournament]\nname="t"\n[round_robin]\nteams = ["a"]\n', "round_robin.teams", "at least two"),
+        (GOOD.replace('"b"', '"a"'), "fixture[0].away", "the same team as home ('a')"),
         (
             '[tournament]\nname="t"\n[round_robin]\nteams = ["a", "b"]\nlegs = 3\n',
             "round_robin.legs",
@@ -142,3 +143,17 @@ def test_relative_team_files_are_found_beside_the_schedule(tmp_path, monkeypatch
     s = schedule.load(path, team_check=lambda r: seen.append(r))
     assert s.fixtures[0].home == f"{(tmp_path / 'league' / 'mine.py').resolve()}:MyTeam"
     assert s.fixtures[0].away == "b" and seen == [s.fixtures[0].home, "b"]
+    assert (s.fixtures[0].home_spec, s.fixtures[0].away_spec) == ("mine.py:MyTeam", "b")  # as written
+    assert s.specs() == ("mine.py:MyTeam", "b") and s.teams() == (s.fixtures[0].home, "b")
+    for same in ('"mine.py:MyTeam"', '"./mine.py:MyTeam"'):  # one file, spelt twice
+        path.write_text(GOOD.replace('"a"', '"mine.py:MyTeam"').replace('"b"', same))
+        with pytest.raises(ScheduleError, match=r"fixture\[0\]\.away: the same team as home"):
+            schedule.load(path, team_check=lambda r: None)
+    path.write_text('[tournament]\nname="t"\n[round_robin]\nteams = ["mine.py:MyTeam", "./mine.py:MyTeam"]\n')
+    with pytest.raises(ScheduleError, match=r"round_robin\.teams: two entries name the same team file"):
+        schedule.load(path, team_check=lambda r: None)
+
+
+def test_a_fixture_of_a_team_against_itself_cannot_be_built():
+    with pytest.raises(ValueError, match="home and away are the same team 'a'"):
+        schedule.Fixture(0, "a", "a")
