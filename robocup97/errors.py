@@ -14,3 +14,14 @@ class ActionError(ValueError):
     def __init__(self, agent: str, value: Any, expected: str) -> None:
         self.agent, self.value, self.expected = agent, value, expected
         super().__init__(f"action for robot {agent!r} is {value!r}; expected {expected}")
+
+
+def describe(exc: BaseException) -> str:
+    """An error's kind and message on one line, for a one-line message:
+    ``"PermissionError: Permission denied"``, ``"zipfile.BadZipFile: File is not a zip file"``."""
+    kind = type(exc).__name__
+    if type(exc).__module__ != "builtins":
+        kind = f"{type(exc).__module__}.{kind}"
+    text = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+    text = " ".join(str(text).split())
+    return f"{kind}: {text}" if text else kind

@@ -34,6 +34,36 @@ SIDES: tuple[str, ...] = ("home", "away")
 #: Which team forfeited: nobody, one side, or both (a match that could not be played at all).
 FORFEITS: tuple[str, ...] = ("none", "home", "away", "both")
 TEAM_SIZE = 5
+#: Version of the per-match record (:mod:`robocup97.tournament.task` writes it, the results
+#: folder keeps it); 2 added the team names and the references as written.
+RECORD_FORMAT = 2
+#: Keys every record has (what :func:`tables` reads; ``date``, ``stage``, ``error`` and
+#: ``cpu_time`` may be absent or null).
+RECORD_KEYS: tuple[str, ...] = (
+    "format",
+    "fixture",
+    "replay",
+    "seed",
+    "home",
+    "away",
+    "home_name",
+    "away_name",
+    "home_marks",
+    "away_marks",
+    "home_goals",
+    "away_goals",
+    "home_own_goals",
+    "away_own_goals",
+    "home_status",
+    "away_status",
+    "forfeit",
+    "home_dropout",
+    "away_dropout",
+    "steps",
+    "wall_time",
+    "events",
+    "robots",
+)
 AGENTS: tuple[str, ...] = tuple(f"{side}_{k}" for side in SIDES for k in range(TEAM_SIZE))
 
 #: Column -> (dtype, meaning) of the ``matches`` table. Categorical dtypes are filled in per run.
@@ -43,9 +73,15 @@ MATCH_COLUMNS: dict[str, tuple[str, str]] = {
     "seed": ("int64", "the match seed, from SeedSequence(root, spawn_key=(fixture, replay))"),
     "date": ("datetime64[ms]", "fixture date (NaT when the schedule gives none)"),
     "stage": ("category", "fixture stage (preliminary, final, ...)"),
-    "home": ("category", "home team reference as written in the schedule"),
-    "away": ("category", "away team reference"),
-    "home_name": ("category", "the home team's own name (e.g. Trackies)"),
+    "home": (
+        "category",
+        "home team reference as written in the schedule (short name, module:attr or file.py:attr)",
+    ),
+    "away": ("category", "away team reference as written in the schedule"),
+    "home_name": (
+        "category",
+        "the home team's own name (e.g. Trackies); home_name and away_name share one category set",
+    ),
     "away_name": ("category", "the away team's own name"),
     "home_marks": (
         "string",
@@ -78,7 +114,8 @@ EVENT_COLUMNS: dict[str, tuple[str, str]] = {
         "category",
         "home / away: the team the event is for (the team credited, for a goal); NA if none",
     ),
-    "team": ("category", "that team's reference; NA if none"),
+    "team": ("category", "that team's own name (as matches.home_name); NA if none"),
+    "team_spec": ("category", "that team's reference as written in the schedule; NA if none"),
     "robot": ("category", "agent name (home_0 .. away_4) of the robot involved: for a goal the last toucher"),
     "own_goal": ("bool", "a goal that the robot put into its own team's goal"),
 }
@@ -87,7 +124,8 @@ ROBOT_COLUMNS: dict[str, tuple[str, str]] = {
     "replay": ("int32", "replay index"),
     "robot": ("category", "agent name, home_0 .. away_4"),
     "side": ("category", "home / away"),
-    "team": ("category", "team reference"),
+    "team": ("category", "the robot's team's own name (as matches.home_name)"),
+    "team_spec": ("category", "its team's reference as written in the schedule"),
     "role": ("category", "attacker / goalie"),
     "distance": ("float64", "metres driven"),
     "touches": ("int32", "ball touches"),
@@ -117,10 +155,13 @@ def tables(
 ) -> dict[str, pd.DataFrame]:
     """Build the three tables from match records (any order; the rows come out sorted).
 
-    ``teams`` and ``stages`` fix the categories of the team and stage columns, so two runs
-    of one schedule give tables with identical dtypes even when a run saw fewer values.
+    ``teams`` (the references as written in the schedule) and ``stages`` fix the
+    categories of the reference and stage columns, so two runs of one schedule give
+    tables with identical dtypes even when a run saw fewer values. The team names (known
+    once the teams have played) share one category set, sorted.
     """
     recs = sorted(records, key=lambda r: (r["fixture"], r["replay"]))
+    names = sorted({r[f"{side}_name"] for r in recs for side in SIDES})
     m = {
         "fixture": np.array([r["fixture"] for r in recs], dtype="int32"),
         "replay": np.array([r["replay"] for r in recs], dtype="int32"),
@@ -135,10 +176,10 @@ def tables(
         "away_goals": np.array([r["away_goals"] for r in recs], dtype="int16"),
         "home_own_goals": np.array([r["home_own_goals"] for r in recs], dtype="int16"),
         "away_own_goals": np.array([r["away_own_goals"] for r in recs], dtype="int16"),
-        "home_name": pd.Categorical([r.get("home_name") or r["home"] for r in recs]),
-        "away_name": pd.Categorical([r.get("away_name") or r["away"] for r in recs]),
-        "home_marks": pd.array([",".join(r.get("home_marks", ())) for r in recs], dtype="string"),
-        "away_marks": pd.array([",".join(r.get("away_marks", ())) for r in recs], dtype="string"),
+        "home_name": _categorical((r["home_name"] for r in recs), names),
+        "away_name": _categorical((r["away_name"] for r in recs), names),
+        "home_marks": pd.array([",".join(r["home_marks"]) for r in recs], dtype="string"),
+        "away_marks": pd.array([",".join(r["away_marks"]) for r in recs], dtype="string"),
         "result": _categorical((result_of(r) for r in recs), RESULTS),
         "home_status": _categorical((r["home_status"] for r in recs), STATUSES),
         "away_status": _categorical((r["away_status"] for r in recs), STATUSES),
@@ -152,8 +193,11 @@ def tables(
     }
     matches = pd.DataFrame(m)[list(MATCH_COLUMNS)]
 
+    def of_side(r: Mapping[str, Any], side: Any, key: str) -> Any:
+        """The record's ``home``/``away`` (key "") or ``home_name``/``away_name`` (key "_name") of a side."""
+        return r[f"{side}{key}"] if side in SIDES else None
+
     ev_rows = [(r, e) for r in recs for e in r["events"]]
-    side_of = {r["fixture"]: (r["home"], r["away"]) for r in recs}
     events = pd.DataFrame(
         {
             "fixture": np.array([r["fixture"] for r, _ in ev_rows], dtype="int32"),
@@ -163,33 +207,31 @@ def tables(
             "minute": np.array([int(e["time"] // 60) + 1 for _, e in ev_rows], dtype="int16"),
             "kind": _categorical((e["kind"] for _, e in ev_rows), EVENT_KINDS),
             "side": _categorical((e.get("team") for _, e in ev_rows), SIDES),
-            "team": _categorical(
-                (
-                    side_of[r["fixture"]][SIDES.index(e["team"])] if e.get("team") in SIDES else None
-                    for r, e in ev_rows
-                ),
-                teams,
-            ),
+            "team": _categorical((of_side(r, e.get("team"), "_name") for r, e in ev_rows), names),
+            "team_spec": _categorical((of_side(r, e.get("team"), "") for r, e in ev_rows), teams),
             "robot": _categorical((e.get("robot") for _, e in ev_rows), AGENTS),
             "own_goal": np.array([bool(e.get("own_goal")) for _, e in ev_rows], dtype="bool"),
         }
     )
 
-    rb_rows = [(r, b) for r in recs for b in r["robots"]]
+    rb_rows = [(r, b, b["robot"].split("_")[0]) for r in recs for b in r["robots"]]
     robots = pd.DataFrame(
         {
-            "fixture": np.array([r["fixture"] for r, _ in rb_rows], dtype="int32"),
-            "replay": np.array([r["replay"] for r, _ in rb_rows], dtype="int32"),
-            "robot": _categorical((b["robot"] for _, b in rb_rows), AGENTS),
-            "side": _categorical((b["robot"].split("_")[0] for _, b in rb_rows), SIDES),
-            "team": _categorical((r[b["robot"].split("_")[0]] for r, b in rb_rows), teams),
-            "role": _categorical((b.get("role") for _, b in rb_rows), ("attacker", "goalie")),
-            "distance": np.array([b["distance"] for _, b in rb_rows], dtype="float64"),
-            "touches": np.array([b["touches"] for _, b in rb_rows], dtype="int32"),
-            "shots": np.array([b["shots"] for _, b in rb_rows], dtype="int32"),
-            "frames_corrupted": np.array([b.get("frames_corrupted", 0) for _, b in rb_rows], dtype="int32"),
+            "fixture": np.array([r["fixture"] for r, _, _ in rb_rows], dtype="int32"),
+            "replay": np.array([r["replay"] for r, _, _ in rb_rows], dtype="int32"),
+            "robot": _categorical((b["robot"] for _, b, _ in rb_rows), AGENTS),
+            "side": _categorical((side for _, _, side in rb_rows), SIDES),
+            "team": _categorical((of_side(r, side, "_name") for r, _, side in rb_rows), names),
+            "team_spec": _categorical((of_side(r, side, "") for r, _, side in rb_rows), teams),
+            "role": _categorical((b.get("role") for _, b, _ in rb_rows), ("attacker", "goalie")),
+            "distance": np.array([b["distance"] for _, b, _ in rb_rows], dtype="float64"),
+            "touches": np.array([b["touches"] for _, b, _ in rb_rows], dtype="int32"),
+            "shots": np.array([b["shots"] for _, b, _ in rb_rows], dtype="int32"),
+            "frames_corrupted": np.array(
+                [b.get("frames_corrupted", 0) for _, b, _ in rb_rows], dtype="int32"
+            ),
             "dropout": np.array(
-                [b.get("frames_corrupted", 0) / max(r["steps"], 1) for r, b in rb_rows], dtype="float64"
+                [b.get("frames_corrupted", 0) / max(r["steps"], 1) for r, b, _ in rb_rows], dtype="float64"
             ),
         }
     )

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pandas as pd
 import pytest
 
@@ -11,11 +14,16 @@ from robocup97.tournament.store import ResultsFolder
 
 def make_record(fixture, replay, **kw):
     rec = {
+        "format": 2,
         "fixture": fixture,
         "replay": replay,
         "seed": 7,
         "home": "a",
         "away": "b",
+        "home_name": "A",
+        "away_name": "B",
+        "home_marks": [],
+        "away_marks": ["truth"],
         "date": "1997-08-25",
         "stage": "final",
         "home_goals": 2,
@@ -66,7 +74,9 @@ def test_tables_are_typed_sorted_and_survive_parquet(tmp_path):
     assert list(m["home"].cat.categories) == ["a", "b", "c"]
     assert str(m["home_goals"].dtype) == "int16" and str(m["seed"].dtype) == "int64"
     assert e.loc[e["kind"] == "goal", "minute"].tolist() == [2, 2, 2]
-    assert e.loc[e["kind"] == "goal", "team"].tolist() == ["a"] * 3
+    assert e.loc[e["kind"] == "goal", "team"].tolist() == ["A"] * 3  # the team's own name
+    assert e.loc[e["kind"] == "goal", "team_spec"].tolist() == ["a"] * 3  # its reference as written
+    assert r["team"].tolist() == (["A"] * 5 + ["B"] * 5) * 3 and set(r["team_spec"]) == {"a", "b"}
     assert e["side"].isna().sum() == 3  # full time belongs to no team
     assert r["dropout"].iloc[0] == pytest.approx(0.1)
     assert len(r) == 30
@@ -100,3 +110,44 @@ def test_the_moved_store_names_are_importable_where_the_docs_name_them():
     assert atomic_write_text is atomic.atomic_write_text
     with pytest.raises(AttributeError, match="no attribute 'nothing'"):
         results.nothing  # noqa: B018
+
+
+def test_home_and_away_names_share_one_category_set():
+    t = results.tables(
+        [make_record(0, 0), make_record(1, 0, home="b", away="a", home_name="B", away_name="A")],
+        teams=("a", "b"),
+        stages=("final",),
+    )
+    m = t["matches"]
+    assert list(m["home_name"].cat.categories) == list(m["away_name"].cat.categories) == ["A", "B"]
+    assert list(t["robots"]["team"].cat.categories) == ["A", "B"]
+    assert (m["home_name"].iloc[1] == m["away_name"].iloc[0]) and (m["home_name"] != m["away_name"]).all()
+
+
+def test_own_goals_are_credited_to_the_side_they_count_for():
+    # One home goal that away_2 put into its own goal, one ordinary away goal.
+    events = [
+        {"step": 10, "time": 1.0, "kind": "goal", "team": "home", "robot": "away_2", "own_goal": True},
+        {"step": 20, "time": 2.0, "kind": "goal", "team": "away", "robot": "away_1", "own_goal": False},
+    ]
+    rec = make_record(0, 0, home_goals=1, away_goals=1, home_own_goals=1, away_own_goals=0, events=events)
+    m = results.tables([rec], teams=("a", "b"), stages=("final",))["matches"]
+    assert (m["home_own_goals"].iloc[0], m["away_own_goals"].iloc[0]) == (1, 0)
+    rec = make_record(0, 0, home_goals=0, away_goals=2, home_own_goals=0, away_own_goals=2, events=[])
+    m = results.tables([rec], teams=("a", "b"), stages=("final",))["matches"]
+    assert (m["home_own_goals"].iloc[0], m["away_own_goals"].iloc[0]) == (0, 2)
+
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "tournament.md"
+
+
+def _documented(table: str) -> dict[str, tuple[str, str]]:
+    """The column table under ``**table**`` in docs/tournament.md: column -> (dtype, meaning)."""
+    text = DOCS.read_text(encoding="utf-8").split(f"**{table}**", 1)[1]
+    rows = re.findall(r"^\| `(\w+)` \| ([\w\[\]]+) \| (.*) \|$", text.split("\n\n", 2)[1], flags=re.M)
+    return {name: (dtype, meaning) for name, dtype, meaning in rows}
+
+
+@pytest.mark.parametrize("table", list(results.TABLES))
+def test_the_docs_list_every_column_with_its_dtype_and_meaning(table):
+    assert _documented(table) == results.TABLES[table]

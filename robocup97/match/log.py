@@ -22,6 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robocup97.atomic import atomic_write
+from robocup97.errors import describe
 from robocup97.field import Drive, RobotSpec
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.world.drive import PWS_PRIMITIVES
@@ -160,7 +161,7 @@ class MatchLog:
             kwargs = self.env_kwargs()
             drives = [spec.drive for lineup in (kwargs["home"], kwargs["away"]) for spec in lineup.robots]
         except Exception as exc:  # a damaged config fails anywhere in building the dataclasses
-            raise MatchLogError(source, f"its configuration is damaged ({_reason(exc)})") from exc
+            raise MatchLogError(source, f"its configuration is damaged ({describe(exc)})") from exc
         agents = [f"{side}_{k}" for side in ("home", "away") for k in range(TEAM_SIZE)]
         pws = tuple(a for a, d in zip(agents, drives) if d is Drive.PWS)
         if (self.pws_agents, self.holonomic_agents) != (pws, tuple(a for a in agents if a not in pws)):
@@ -220,9 +221,9 @@ class MatchLog:
                 header = json.loads(str(data["header"]))
                 pws, holo, hashes = data["pws_actions"], data["holonomic_actions"], data["hashes"]
         except OSError as exc:
-            raise MatchLogError(source, _reason(exc)) from exc
+            raise MatchLogError(source, describe(exc)) from exc
         except Exception as exc:  # damage shows in zipfile, zlib, numpy or json, as any of their errors
-            raise MatchLogError(source, f"not a robocup97 match log ({_reason(exc)})") from exc
+            raise MatchLogError(source, f"not a robocup97 match log ({describe(exc)})") from exc
         if not isinstance(header, dict) or header.get("format") != LOG_FORMAT:
             found = header.get("format") if isinstance(header, dict) else None
             raise MatchLogError(source, f"log format {found!r}; this robocup97 reads format {LOG_FORMAT}")
@@ -238,7 +239,7 @@ class MatchLog:
                 hashes=_unpack_hashes(hashes),
             )
         except Exception as exc:
-            raise MatchLogError(source, f"its header is damaged ({_reason(exc)})") from exc
+            raise MatchLogError(source, f"its header is damaged ({describe(exc)})") from exc
         log.check(source)
         return log
 
@@ -249,17 +250,6 @@ class MatchLogError(ValueError):
     def __init__(self, source: str, reason: str) -> None:
         self.source, self.reason = source, reason
         super().__init__(f"{source}: could not be read: {reason}")
-
-
-def _reason(exc: BaseException) -> str:
-    """``"zipfile.BadZipFile: File is not a zip file"``: an error's kind and message, on one line."""
-    kind = (
-        type(exc).__name__
-        if type(exc).__module__ == "builtins"
-        else f"{type(exc).__module__}.{type(exc).__name__}"
-    )
-    text = " ".join(str(exc).split())
-    return f"{kind}: {text}" if text else kind
 
 
 def _pack_hashes(hashes: Sequence[str]) -> np.ndarray:

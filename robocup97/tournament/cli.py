@@ -3,22 +3,48 @@
 With no arguments it replays the Trackies' RoboCup-97 matches (``tournaments/robocup97.toml``,
 the paper's Table 1) once and prints the simulated scores beside the 1997 ones. ``--help``
 lists the options.
+
+Every failure is one line on stderr, ``error: ...`` naming the file or thing and what to
+do, and an exit status (:data:`EXIT_STATUSES`).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
 
-from robocup97 import results as res_mod
 from robocup97 import schedule as sched_mod
+from robocup97.errors import describe
 from robocup97.tournament.figure import plot
-from robocup97.tournament.runner import DEFAULT_SCHEDULE, run
+from robocup97.tournament.runner import (
+    DEFAULT_SCHEDULE,
+    SCHEDULER_TIMEOUT_S,
+    RunStopped,
+    SchedulerError,
+    run,
+)
+from robocup97.tournament.task import MatchTask
 from robocup97.tournament.views import FORMATS, POINTS_DRAW, POINTS_WIN, format_frame, summary_view
 
 #: Forfeits the command lists one by one (the rest are counted).
 MAX_FORFEIT_LINES = 10
+#: The command's exit statuses.
+EXIT_STATUSES = {
+    0: "the run is complete (its tables are printed, and saved with --out)",
+    1: "an internal error (a bug: the traceback says where; please report it)",
+    2: "bad input, nothing played or written: an option, the schedule, the results folder "
+    "(another run's or version's, in use, damaged, not writable), an unreachable --scheduler",
+    3: "the run stopped part-way (a worker process died, the disk filled, the cluster failed); "
+    "the finished matches are saved: run the same command again to play the rest",
+    130: "interrupted by Ctrl-C (SIGINT); the finished matches are saved: run it again to resume",
+    143: "stopped by SIGTERM; the same as 130",
+}
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -27,7 +53,9 @@ def _parser() -> argparse.ArgumentParser:
         description="Replay RoboCup-97 middle-size matches. With no arguments: the Trackies' five matches "
         "(the paper's Table 1) once, ten-minute 5-vs-5 matches, simulated scores beside the 1997 ones.",
         epilog=f"Shipped schedules: {', '.join(sched_mod.shipped())}. Results tables are described in "
-        "robocup97.results; docs/tournament.md has a pandas example.",
+        "robocup97.results; docs/tournament.md has a pandas example. Exit status: "
+        + "; ".join(f"{code} {meaning}" for code, meaning in EXIT_STATUSES.items())
+        + ".",
     )
     p.add_argument(
         "schedule",
@@ -50,6 +78,13 @@ def _parser() -> argparse.ArgumentParser:
         "--scheduler",
         metavar="ADDRESS",
         help="a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) to map the matches over",
+    )
+    p.add_argument(
+        "--scheduler-timeout",
+        type=float,
+        default=SCHEDULER_TIMEOUT_S,
+        metavar="S",
+        help="seconds to wait for the scheduler to answer (default: %(default)s)",
     )
     p.add_argument(
         "--out",
@@ -77,34 +112,49 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] | None = None) -> int:
+    """The command; ``play`` plays one match task (as :func:`run`'s ``play``; default the match room)."""
     args = _parser().parse_args(argv)
     argv_list = list(sys.argv if argv is None else ["python -m robocup97.tournament", *argv])
-    try:
-        res = run(
-            args.schedule,
-            replays=args.replays,
-            seed=args.seed,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            out=args.out,
-            vision=args.vision,
-            noise=args.noise,
-            match_seconds=args.match_seconds,
-            logs=args.logs,
-            progress=False if args.no_progress else None,
-            command=argv_list,
-        )
-    except (ValueError, res_mod.ResultsFolderError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        again = " (run the same command again to finish the rest)" if args.out else ""
+    if args.plot and not _writable_file(args.plot):
         print(
-            f"interrupted; finished matches are kept in {args.out}{again}" if args.out else "interrupted",
+            f"error: --plot {args.plot}: cannot write a file there (no such folder, or not writable)",
             file=sys.stderr,
         )
-        return 130
+        return 2
+    stopped_by = _StopSignals()
+    try:
+        with stopped_by:
+            res = run(
+                args.schedule,
+                replays=args.replays,
+                seed=args.seed,
+                workers=args.workers,
+                scheduler=args.scheduler,
+                scheduler_timeout=args.scheduler_timeout,
+                out=args.out,
+                vision=args.vision,
+                noise=args.noise,
+                match_seconds=args.match_seconds,
+                logs=args.logs,
+                progress=False if args.no_progress else None,
+                command=argv_list,
+                play=play,
+            )
+    except (ValueError, SchedulerError) as exc:  # ScheduleError, ResultsFolderError are ValueErrors
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except RunStopped as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        kept = (
+            f"; finished matches are saved in {args.out}: run the same command again to resume"
+            if args.out
+            else ""
+        )
+        print(f"interrupted{stopped_by.name}{kept}", file=sys.stderr)
+        return stopped_by.status
     s = res.schedule.settings
     if args.format == "text":
         print(
@@ -122,7 +172,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"\nstandings ({len(res.matches)} matches, {POINTS_WIN} points a win, {POINTS_DRAW} a draw)\n")
         print(format_frame(res.standings(), args.format))
     if args.plot:
-        plot(res, args.plot)
+        try:
+            plot(res, args.plot)
+        except OSError as exc:
+            print(f"error: --plot {args.plot}: {describe(exc)}; the results are complete", file=sys.stderr)
+            return 3
     forfeits = res.matches[res.matches["forfeit"] != "none"]
     if args.format == "text":
         for row in forfeits.head(MAX_FORFEIT_LINES).itertuples():
@@ -140,3 +194,31 @@ def main(argv: Sequence[str] | None = None) -> int:
             + (f"; results in {res.out}" if res.out else "")
         )
     return 0
+
+
+def _writable_file(path: str) -> bool:
+    """Whether a file can be created at ``path`` (its folder exists and is writable)."""
+    folder = Path(path).parent
+    return folder.is_dir() and os.access(folder, os.W_OK) and not Path(path).is_dir()
+
+
+class _StopSignals:
+    """While active, SIGTERM stops the run as Ctrl-C does (KeyboardInterrupt: the workers are
+    stopped and the folder left resumable), and records which signal it was."""
+
+    def __init__(self) -> None:
+        self.name, self.status = "", 130
+        self._previous = None
+
+    def _on_sigterm(self, signum: int, frame: object) -> None:
+        self.name, self.status = " by SIGTERM", 128 + signal.SIGTERM
+        raise KeyboardInterrupt
+
+    def __enter__(self) -> _StopSignals:
+        if threading.current_thread() is threading.main_thread():
+            self._previous = signal.signal(signal.SIGTERM, self._on_sigterm)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._previous is not None:
+            signal.signal(signal.SIGTERM, self._previous)

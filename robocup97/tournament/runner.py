@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+import signal
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ from tqdm import tqdm
 
 from robocup97 import results as res_mod
 from robocup97 import schedule as sched_mod
+from robocup97.errors import describe
 from robocup97.schedule import Schedule
 from robocup97.tournament import views
 from robocup97.tournament.store import IDENTITY_KEYS, ResultsFolder, make_manifest
@@ -33,6 +35,33 @@ from robocup97.tournament.task import MatchTask, match_seed, play_task
 
 #: The schedule run when none is named.
 DEFAULT_SCHEDULE = "robocup97"
+#: Seconds to wait for a Dask scheduler to answer before giving up (Dask's own default is 30).
+SCHEDULER_TIMEOUT_S = 10.0
+
+
+class SchedulerError(ConnectionError):
+    """The Dask scheduler could not be reached (nothing was played or written)."""
+
+
+class RunStopped(RuntimeError):
+    """The run stopped before its end: a worker process died, a result could not be written
+    (a full disk), or the Dask cluster failed. Every match finished before is kept in the
+    results folder, so the same command run again plays only the rest."""
+
+    def __init__(self, reason: str, saved: int = 0, total: int = 0, out: Path | None = None) -> None:
+        self.reason, self.saved, self.total, self.out = reason, saved, total, out
+        if out is None:
+            kept = f"{saved} of {total} matches were played, and without --out none is kept"
+        else:
+            kept = (
+                f"{saved} of {total} matches are saved in {out}: run the same command again to play the rest"
+            )
+        super().__init__(f"{reason}; {kept}")
+
+
+class _NotPlayed(Exception):
+    """Raised by an executor after its last finished record: some matches could not be played
+    (the message says why); the run turns it into :class:`RunStopped` with what was kept."""
 
 
 @dataclass
@@ -77,6 +106,7 @@ def run(
     seed: int = 0,
     workers: int = 1,
     scheduler: Any = None,
+    scheduler_timeout: float = SCHEDULER_TIMEOUT_S,
     out: str | Path | None = None,
     vision: str | None = None,
     noise: str | None = None,
@@ -92,12 +122,20 @@ def run(
     ``seed``: the root seed (int >= 0). ``workers``: local processes (1 plays in this
     process). ``scheduler``: a Dask distributed scheduler address (``"tcp://host:8786"``) or
     a ``distributed.Client``; the matches are mapped over its workers (which must have
-    robocup97 installed). ``out``: a results folder (written atomically; an existing folder
-    of the same run is resumed: only missing matches are played). ``vision``, ``noise``,
-    ``match_seconds``: override the schedule's settings. ``logs``: keep each match's log
-    under ``out/logs/`` for :mod:`robocup97.replay`. ``progress``: a progress bar on stderr
-    (``None``: only when stderr is a terminal). ``play``: the function playing one
-    :class:`MatchTask` (default :func:`play_match_default`; must be picklable for workers).
+    robocup97 installed); ``scheduler_timeout``: seconds to wait for it to answer.
+    ``out``: a results folder (written atomically; an existing folder of the same run is
+    resumed: only missing matches are played; see :mod:`robocup97.tournament.store`).
+    ``vision``, ``noise``, ``match_seconds``: override the schedule's settings. ``logs``:
+    keep each match's log under ``out/logs/`` for :mod:`robocup97.replay`. ``progress``: a
+    progress bar on stderr (``None``: only when stderr is a terminal). ``play``: the
+    function playing one :class:`MatchTask` (default :func:`play_match_default`; must be
+    picklable for workers).
+
+    Everything is checked before anything is written: bad arguments and schedules raise
+    ``ValueError``, an unusable results folder
+    :class:`~robocup97.tournament.store.ResultsFolderError`, an unreachable scheduler
+    :class:`SchedulerError`. A run that stops part-way raises :class:`RunStopped` (and
+    Ctrl-C ``KeyboardInterrupt``) with every finished match kept in ``out``.
     """
     sched = schedule if isinstance(schedule, Schedule) else sched_mod.load(schedule)
     sched = sched.with_settings(vision=vision, noise=noise, match_seconds=match_seconds)
@@ -106,6 +144,8 @@ def run(
     workers = _check_count("workers", workers, 1)
     if logs and out is None:
         raise ValueError("logs=True needs an out folder to keep the logs in")
+    if not (isinstance(scheduler_timeout, int | float) and scheduler_timeout > 0):
+        raise ValueError(f"scheduler_timeout must be a number of seconds > 0, got {scheduler_timeout!r}")
 
     folder = ResultsFolder(out) if out is not None else None
     tasks = [
@@ -118,43 +158,50 @@ def run(
             sched.settings,
             f.date.isoformat() if f.date else None,
             f.stage,
-            str(folder.root / "logs" / f"f{f.index:04d}-r{r:05d}.npz") if (folder and logs) else None,
+            str(folder.root / ResultsFolder.LOGS / f"f{f.index:04d}-r{r:05d}.npz")
+            if (folder and logs)
+            else None,
+            f.home_spec,
+            f.away_spec,
         )
         for r in range(replays)
         for f in sched.fixtures
     ]
     records: dict[tuple[int, int], dict[str, Any]] = {}
-    if folder is not None:
-        folder.open(make_manifest(sched, seed, replays, tasks, logs, command), IDENTITY_KEYS)
-        if logs:
-            (folder.root / "logs").mkdir(exist_ok=True)
-        records = folder.finished(tasks)
-    pending = [t for t in tasks if (t.fixture, t.replay) not in records]
-
-    start = time.perf_counter()
-    bar = tqdm(
-        total=len(tasks),
-        initial=len(records),
-        unit="match",
-        desc=Path(sched.source.removeprefix("shipped:")).stem,  # "robocup97", "my_league"
-        disable=(None if progress is None else not progress),
-        dynamic_ncols=True,
-    )
+    client = None
     try:
-        for rec in _execute(pending, play, workers, scheduler):
-            if folder is not None:
-                folder.save_record(rec)
-            records[(rec["fixture"], rec["replay"])] = rec
-            bar.update(1)
-    finally:
-        bar.close()
-    elapsed = time.perf_counter() - start
+        if folder is not None:
+            manifest = make_manifest(sched, seed, replays, tasks, logs, command)
+            records = folder.check(manifest, IDENTITY_KEYS, tasks)
+        pending = [t for t in tasks if (t.fixture, t.replay) not in records]
+        if scheduler is not None and pending:
+            client = _connect(scheduler, scheduler_timeout)
+        if folder is not None:
+            folder.start(manifest, logs=logs)
+        start = time.perf_counter()
+        _play(pending, records, folder, len(tasks), play, workers, client, progress, sched)
+        elapsed = time.perf_counter() - start
 
-    frames = res_mod.tables(
-        records.values(), teams=sched.teams(), stages=tuple(dict.fromkeys(f.stage for f in sched.fixtures))
-    )
-    if folder is not None:
-        folder.write_tables(frames)
+        frames = res_mod.tables(
+            records.values(),
+            teams=sched.specs(),
+            stages=tuple(dict.fromkeys(f.stage for f in sched.fixtures)),
+        )
+        if folder is not None:
+            try:
+                folder.write_tables(frames)
+            except OSError as exc:
+                raise RunStopped(
+                    f"the tables could not be written ({describe(exc)})",
+                    len(records),
+                    len(tasks),
+                    folder.root,
+                ) from exc
+    finally:
+        if client is not None and client is not scheduler:
+            client.close()
+        if folder is not None:
+            folder.close()
     return TournamentResult(
         sched,
         seed,
@@ -168,44 +215,144 @@ def run(
     )
 
 
+def _play(
+    pending: Sequence[MatchTask],
+    records: dict[tuple[int, int], dict[str, Any]],
+    folder: ResultsFolder | None,
+    total: int,
+    play: Callable[[MatchTask], Any] | None,
+    workers: int,
+    client: Any,
+    progress: bool | None,
+    sched: Schedule,
+) -> None:
+    """Play ``pending``, saving each record as it comes and adding it to ``records``."""
+    bar = tqdm(
+        total=total,
+        initial=len(records),
+        unit="match",
+        desc=Path(sched.source.removeprefix("shipped:")).stem,  # "robocup97", "my_league"
+        disable=(None if progress is None else not progress),
+        dynamic_ncols=True,
+    )
+    out = folder.root if folder is not None else None
+    try:
+        for rec in _execute(pending, play, workers, client):
+            if folder is not None:
+                try:
+                    folder.save_record(rec)
+                except OSError as exc:  # a full disk, a folder gone: stop, keeping what is saved
+                    path = folder.record_path(rec["fixture"], rec["replay"])
+                    raise RunStopped(
+                        f"could not write {path} ({describe(exc)})", len(records), total, out
+                    ) from exc
+            records[(rec["fixture"], rec["replay"])] = rec
+            bar.update(1)
+    except _NotPlayed as exc:
+        raise RunStopped(str(exc), len(records), total, out) from exc.__cause__
+    finally:
+        bar.close()
+
+
+def _connect(scheduler: Any, timeout: float) -> Any:
+    """A ``distributed.Client`` of ``scheduler`` (an address or a client); :class:`SchedulerError` if
+    it does not answer within ``timeout`` seconds."""
+    from distributed import Client
+
+    if isinstance(scheduler, Client):
+        return scheduler
+    try:
+        return Client(scheduler, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise SchedulerError(
+            f"could not reach the Dask scheduler {scheduler!r} within {timeout:g} s ({describe(exc)}); "
+            "check the address and that the scheduler runs (dask scheduler), or play without --scheduler"
+        ) from None
+
+
 def _execute(
-    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int, scheduler: Any
+    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int, client: Any
 ) -> Iterable[dict[str, Any]]:
     """Records of ``tasks`` as they finish: in this process, in a process pool, or on Dask."""
     if not tasks:
         return
-    if scheduler is not None:
-        yield from _execute_dask(tasks, play, scheduler)
+    if client is not None:
+        yield from _execute_dask(tasks, play, client)
     elif workers == 1:
         for t in tasks:
             yield play_task(t, play)
     else:
-        # spawn: a clean interpreter per worker (no inherited threads or locks from the parent).
-        ctx = multiprocessing.get_context("spawn")
-        with cf.ProcessPoolExecutor(max_workers=min(workers, len(tasks)), mp_context=ctx) as pool:
-            futures = [pool.submit(play_task, t, play) for t in tasks]
+        yield from _execute_pool(tasks, play, workers)
+
+
+def _ignore_sigint() -> None:
+    """Worker initializer: Ctrl-C at a terminal reaches every process of the group; the parent
+    alone handles it (it stops the workers), so no worker prints a traceback of its own."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _execute_pool(
+    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int
+) -> Iterable[dict[str, Any]]:
+    # spawn: a clean interpreter per worker (no inherited threads or locks from the parent).
+    ctx = multiprocessing.get_context("spawn")
+    pool = cf.ProcessPoolExecutor(
+        max_workers=min(workers, len(tasks)), mp_context=ctx, initializer=_ignore_sigint
+    )
+    futures = [pool.submit(play_task, t, play) for t in tasks]
+    broken = None
+    finished = False
+    try:
+        for fut in cf.as_completed(futures):
             try:
-                for fut in cf.as_completed(futures):
-                    yield fut.result()
-            finally:
-                for fut in futures:
-                    fut.cancel()
+                rec = fut.result()
+            except cf.process.BrokenProcessPool as exc:  # a worker died: keep collecting the finished
+                broken = exc
+                continue
+            yield rec
+        finished = True
+    finally:
+        if not finished:  # interrupted, or the caller stopped: abandon the matches being played
+            _stop_workers(pool)
+        pool.shutdown(wait=True, cancel_futures=True)
+    if broken is not None:
+        raise _NotPlayed(
+            "a worker process died while playing (killed, out of memory, or a crash in native code)"
+        ) from broken
+
+
+def _stop_workers(pool: cf.ProcessPoolExecutor) -> None:
+    """Terminate a process pool's workers now (a match in progress is played again on resume)."""
+    if hasattr(pool, "terminate_workers"):  # Python 3.14
+        pool.terminate_workers()
+        return
+    # Before 3.14 the executor offers no way to stop a running call; its process table is
+    # the only handle on the workers.
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
 
 
 def _execute_dask(
-    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, scheduler: Any
+    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, client: Any
 ) -> Iterable[dict[str, Any]]:
-    from distributed import Client, as_completed
+    from distributed import as_completed
 
-    own = not isinstance(scheduler, Client)
-    client = Client(scheduler, set_as_default=False) if own else scheduler
+    futures = client.map(play_task, list(tasks), play=play, pure=False)
+    task_of = {fut.key: task for fut, task in zip(futures, tasks)}
+    failed: list[tuple[MatchTask, BaseException]] = []
     try:
-        futures = client.map(play_task, list(tasks), play=play, pure=False)
-        try:
-            for fut in as_completed(futures, loop=client.loop):
-                yield fut.result()
-        finally:
-            client.cancel(futures)
+        for fut in as_completed(futures, loop=client.loop):
+            try:
+                rec = fut.result()
+            except Exception as exc:  # a task that killed its workers (KilledWorker), a lost cluster
+                failed.append((task_of[fut.key], exc))
+                continue
+            yield rec
     finally:
-        if own:
-            client.close()
+        client.cancel(futures)
+    if failed:
+        task, exc = failed[0]
+        raise _NotPlayed(
+            f"{len(failed)} match(es) failed on the Dask cluster, first fixture {task.fixture} "
+            f"replay {task.replay} ({describe(exc)})"
+        ) from exc

@@ -3,29 +3,59 @@
 A results folder holds ``manifest.json`` (what run it belongs to: schedule text, root
 seed, settings, every match's seed, versions, the command line), one JSON record per
 finished match under ``records/`` and, once the run is complete, each table as
-``<table>.csv`` and ``<table>.parquet``. Every file is written atomically
+``<table>.csv`` and ``<table>.parquet``; ``logs/`` with ``--logs``; and ``.lock``, held
+by the run that is writing the folder. Every file is written atomically
 (:mod:`robocup97.atomic`). Restarting with the same folder plays only the matches whose
-record is missing; a folder of another run (other schedule, seed or settings) is refused.
+record is missing.
+
+A run first checks everything it will rely on and only then writes
+(:meth:`ResultsFolder.check`, then :meth:`ResultsFolder.start`): a folder of another run
+(other schedule, seed or settings), of another robocup97 version, in use by another run,
+damaged, or not writable is refused with a :class:`ResultsFolderError` that names the file
+and says what to do, and the folder is left as it was.
 """
 
 from __future__ import annotations
 
+import contextlib
 import datetime as dt
+import errno
 import importlib.metadata
 import json
+import os
 import platform
+import re
+import socket
 import sys
+import tempfile
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from robocup97.atomic import TEMP_PREFIX, atomic_write, atomic_write_json
-from robocup97.results import TABLES
+from robocup97.errors import describe
+from robocup97.results import (
+    AGENTS,
+    EVENT_KINDS,
+    FORFEITS,
+    RECORD_FORMAT,
+    RECORD_KEYS,
+    RESULTS,
+    SIDES,
+    STATUSES,
+    TABLES,
+)
 from robocup97.schedule import Schedule
 from robocup97.tournament.task import MatchTask
+
+try:  # POSIX; elsewhere a folder is not locked against a second run
+    import fcntl
+except ImportError:  # pragma: no cover - Windows
+    fcntl = None  # type: ignore[assignment]
 
 #: Distributions whose versions go into the manifest.
 VERSIONED = (
@@ -44,6 +74,20 @@ VERSIONED = (
 )
 #: Manifest entries that must match for a run to resume into an existing results folder.
 IDENTITY_KEYS = ("schedule_text", "root_seed", "settings", "logs")
+#: Version of the folder's layout and manifest; a folder of another format is refused.
+#: 2: records of format 2 (team names and references as written), the lock file.
+MANIFEST_FORMAT = 2
+#: Categories that are the same in every run (the rest are the run's own: read back as seen).
+_FIXED_CATEGORIES = {
+    "result": RESULTS,
+    "home_status": STATUSES,
+    "away_status": STATUSES,
+    "forfeit": FORFEITS,
+    "kind": EVENT_KINDS,
+    "side": SIDES,
+    "robot": AGENTS,
+    "role": ("attacker", "goalie"),
+}
 
 
 def make_manifest(
@@ -62,7 +106,7 @@ def make_manifest(
         except importlib.metadata.PackageNotFoundError:
             versions[dist] = None
     return {
-        "format": 1,
+        "format": MANIFEST_FORMAT,
         "schedule": {"name": schedule.name, "source": schedule.source},
         "schedule_text": schedule.text,
         "root_seed": root_seed,
@@ -70,7 +114,13 @@ def make_manifest(
         "logs": logs,
         "replays": replays,
         "matches": [
-            {"fixture": t.fixture, "replay": t.replay, "seed": t.seed, "home": t.home, "away": t.away}
+            {
+                "fixture": t.fixture,
+                "replay": t.replay,
+                "seed": t.seed,
+                "home": t.home_spec,
+                "away": t.away_spec,
+            }
             for t in tasks
         ],
         "versions": versions,
@@ -80,72 +130,271 @@ def make_manifest(
 
 
 class ResultsFolderError(ValueError):
-    """A results folder that belongs to a different run (other schedule, seed or settings)."""
+    """A results folder this run cannot use, found before anything was written: another run's,
+    another version's, in use by another run, damaged or not writable. The message names the
+    file and says what to do."""
 
 
 class ResultsFolder:
-    """``--out DIR``: the manifest, one record per finished match, and the finished tables."""
+    """``--out DIR``: the manifest, one record per finished match, the finished tables, the lock.
+
+    Use: ``records = folder.check(manifest, IDENTITY_KEYS, tasks)`` (takes the lock and
+    validates, writing nothing), then ``folder.start(manifest)``, ``save_record`` per
+    match, ``write_tables``, and ``close()`` (or ``with folder:``). :meth:`open` is
+    check + start.
+    """
 
     MANIFEST = "manifest.json"
     RECORDS = "records"
+    LOGS = "logs"
+    LOCK = ".lock"
+    _RECORD_NAME = re.compile(r"f(\d+)-r(\d+)\.json")
 
     def __init__(self, root: str | Path) -> None:
         self.root = Path(root)
         self.records_dir = self.root / self.RECORDS
+        self._lock_fd: int | None = None
+        self._created = False  # this object made the folder (and removes it if it is refused)
+        self._started = False
+
+    def __enter__(self) -> ResultsFolder:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def record_path(self, fixture: int, replay: int) -> Path:
         return self.records_dir / f"f{fixture:04d}-r{replay:05d}.json"
 
-    def open(self, manifest: Mapping[str, Any], identity_keys: Sequence[str]) -> None:
-        """Create the folder, or check that its manifest is of the same run, and clear stale temp files.
+    # --- before writing ---------------------------------------------------------------------
 
-        ``identity_keys`` name the manifest entries that must match for a resume
-        (schedule text, root seed, settings...); others (command line, versions,
-        replays) are updated to this run's.
+    def check(
+        self, manifest: Mapping[str, Any], identity_keys: Sequence[str], tasks: Sequence[MatchTask] = ()
+    ) -> dict[tuple[int, int], dict[str, Any]]:
+        """Take the folder's lock and check that this run can use the folder, writing nothing.
+
+        Returns the records of those ``tasks`` the folder already holds (the resume), each
+        checked: readable, of this version, of this run's seed. ``identity_keys`` name the
+        manifest entries that must match (schedule text, root seed, settings...); others
+        (command line, versions, replays) are this run's to update. Raises
+        :class:`ResultsFolderError`; the folder is then as it was.
         """
-        self.records_dir.mkdir(parents=True, exist_ok=True)
-        for folder in (self.root, self.records_dir):
-            for stale in folder.glob(TEMP_PREFIX + "*"):
-                stale.unlink()  # left by a run killed mid-write; the real file (if any) is intact
-        path = self.root / self.MANIFEST
-        if path.exists():
-            old = json.loads(path.read_text(encoding="utf-8"))
-            for key in identity_keys:
-                if old.get(key) != manifest.get(key):
+        try:
+            self._lock()
+            self._check_manifest(manifest, identity_keys)
+            records = self._finished(tasks)
+            self._check_writable()
+        except BaseException:
+            self.close()
+            raise
+        return records
+
+    def _lock(self) -> None:
+        if self._lock_fd is not None:
+            return
+        if self.root.exists() and not self.root.is_dir():
+            raise ResultsFolderError(
+                f"{self.root}: not a folder; give --out a new folder or a results folder"
+            )
+        if self.root.is_dir():
+            self._check_is_results_folder()
+        else:
+            try:
+                self.root.mkdir(parents=True)
+            except OSError as exc:
+                raise ResultsFolderError(
+                    f"{self.root}: cannot create the results folder ({describe(exc)}); "
+                    "give --out a folder you can write"
+                ) from None
+            self._created = True
+        if fcntl is None:  # pragma: no cover - no advisory locks on this platform
+            return
+        lock = self.root / self.LOCK
+        while True:
+            try:
+                fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+            except OSError as exc:
+                raise ResultsFolderError(
+                    f"{self.root}: cannot write the results folder ({describe(exc)}); "
+                    "give --out a folder you can write"
+                ) from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError as exc:
+                os.close(fd)
+                if exc.errno in (errno.EAGAIN, errno.EACCES, errno.EWOULDBLOCK):
                     raise ResultsFolderError(
-                        f"{self.root}: this results folder holds another run ({key} differs: "
-                        f"{_short(old.get(key))} there, {_short(manifest.get(key))} now); "
-                        "use a new --out folder or the same schedule, seed and settings"
-                    )
-        atomic_write_json(path, manifest)
+                        f"{self.root}: in use by another run{_holder(lock)}; wait for it to finish "
+                        "(then run this command again to resume) or use another --out folder"
+                    ) from None
+                raise ResultsFolderError(
+                    f"{lock}: cannot lock the results folder ({describe(exc)})"
+                ) from None
+            try:  # the file locked must still be the folder's lock (not one removed meanwhile)
+                if os.fstat(fd).st_ino == os.stat(lock).st_ino:
+                    self._lock_fd = fd
+                    return
+            except FileNotFoundError:
+                pass
+            os.close(fd)
+
+    def _check_is_results_folder(self) -> None:
+        """Refuse to fill a folder of other files (a typo'd --out such as one's home folder)."""
+        if (self.root / self.MANIFEST).exists() or self.records_dir.is_dir():
+            return
+        ours = {self.RECORDS, self.LOGS, self.LOCK, self.MANIFEST} | {
+            f"{name}.{ext}" for name in TABLES for ext in ("csv", "parquet")
+        }
+        others = sorted(p.name for p in self.root.iterdir() if p.name not in ours)
+        if others:
+            shown = ", ".join(others[:3]) + (", ..." if len(others) > 3 else "")
+            raise ResultsFolderError(
+                f"{self.root}: not a results folder (no {self.MANIFEST}; it holds {shown}); "
+                "give --out a new or empty folder"
+            )
+
+    def _check_manifest(self, manifest: Mapping[str, Any], identity_keys: Sequence[str]) -> None:
+        path = self.root / self.MANIFEST
+        if not path.exists():
+            return  # a new folder, or one whose manifest was deleted: its records are checked one by one
+        what_to_do = (
+            "it says which run the folder holds: restore it, or delete it to let this command adopt "
+            "the folder (every record is then checked against this run's seeds), or use a new --out folder"
+        )
+        try:
+            old = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ResultsFolderError(f"{path}: cannot be read ({describe(exc)}); {what_to_do}") from None
+        if not isinstance(old, dict):
+            raise ResultsFolderError(f"{path}: not a manifest (a JSON object expected); {what_to_do}")
+        versions = old.get("versions")
+        made_by = versions.get("robocup97") if isinstance(versions, dict) else None
+        here = manifest.get("versions", {}).get("robocup97")
+        if old.get("format") != manifest.get("format") or made_by != here:
+            raise ResultsFolderError(
+                f"{self.root}: a results folder of robocup97 {made_by} (format {old.get('format')!r}); "
+                f"this is robocup97 {here} (format {manifest.get('format')!r}), whose matches may differ: "
+                "finish it with the robocup97 that made it, or use a new --out folder"
+            )
+        for key in identity_keys:
+            if old.get(key) != manifest.get(key):
+                raise ResultsFolderError(
+                    f"{self.root}: this results folder holds another run ({key} differs: "
+                    f"{_short(old.get(key))} there, {_short(manifest.get(key))} now); "
+                    "use a new --out folder or the same schedule, seed and settings"
+                )
+
+    def _finished(self, tasks: Sequence[MatchTask]) -> dict[tuple[int, int], dict[str, Any]]:
+        records = {}
+        seeds = {(t.fixture, t.replay): t.seed for t in tasks}
+        for key in sorted(self.done() & seeds.keys()):
+            rec = self.load_record(*key)
+            if rec["seed"] != seeds[key]:
+                raise ResultsFolderError(
+                    f"{self.record_path(*key)}: seed {rec['seed']!r} is not this run's "
+                    f"{seeds[key]}; the folder holds another run's matches (changed by hand or by another "
+                    "run): use a new --out folder"
+                )
+            records[key] = rec
+        return records
+
+    def _check_writable(self) -> None:
+        """Create and remove a file where the run will write (permissions, a read-only disk)."""
+        for folder in (self.root, self.records_dir):
+            if not folder.is_dir():
+                continue
+            try:
+                fd, name = tempfile.mkstemp(prefix=TEMP_PREFIX + "probe.", dir=folder)
+                os.close(fd)
+                os.unlink(name)
+            except OSError as exc:
+                raise ResultsFolderError(
+                    f"{folder}: cannot write the results folder ({describe(exc)}); "
+                    "give --out a folder you can write"
+                ) from None
+
+    # --- writing -------------------------------------------------------------------------------
+
+    def start(self, manifest: Mapping[str, Any], *, logs: bool = False) -> None:
+        """Begin writing (after :meth:`check`): clear a killed run's temporary files, make
+        ``records/`` (and ``logs/``), write the manifest and say in the lock who holds it."""
+        if self._lock_fd is None and fcntl is not None:
+            raise RuntimeError("ResultsFolder.start() before check()")
+        for folder in (self.root, self.records_dir, self.root / self.LOGS):
+            for stale in folder.glob(TEMP_PREFIX + "*") if folder.is_dir() else ():
+                stale.unlink()  # left by a run killed mid-write; the real file (if any) is intact
+        self.records_dir.mkdir(exist_ok=True)
+        if logs:
+            (self.root / self.LOGS).mkdir(exist_ok=True)
+        atomic_write_json(self.root / self.MANIFEST, manifest)
+        self._started = True
+        if self._lock_fd is not None:
+            holder = {
+                "pid": os.getpid(),
+                "host": socket.gethostname(),
+                "since": manifest.get("written"),
+                "command": " ".join(manifest.get("command", [])),
+            }
+            with contextlib.suppress(OSError):  # who holds the lock is a courtesy for the message
+                os.ftruncate(self._lock_fd, 0)
+                os.pwrite(self._lock_fd, json.dumps(holder).encode(), 0)
+
+    def open(
+        self, manifest: Mapping[str, Any], identity_keys: Sequence[str], tasks: Sequence[MatchTask] = ()
+    ) -> dict[tuple[int, int], dict[str, Any]]:
+        """:meth:`check` then :meth:`start`: the finished records of ``tasks``."""
+        records = self.check(manifest, identity_keys, tasks)
+        self.start(manifest, logs=bool(manifest.get("logs")))
+        return records
+
+    def close(self) -> None:
+        """Release the lock; a folder this object created and never started is removed again."""
+        if self._created and not self._started:
+            with contextlib.suppress(OSError):
+                (self.root / self.LOCK).unlink(missing_ok=True)
+                self.root.rmdir()
+            self._created = False
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)  # closing releases the flock
+            self._lock_fd = None
 
     def done(self) -> set[tuple[int, int]]:
-        """(fixture, replay) of every finished match."""
+        """(fixture, replay) of every finished match (every record file)."""
         out = set()
         for p in self.records_dir.glob("f*-r*.json"):
-            f, r = p.stem.split("-")
-            out.add((int(f[1:]), int(r[1:])))
+            match = self._RECORD_NAME.fullmatch(p.name)
+            if match:
+                out.add((int(match[1]), int(match[2])))
         return out
 
     def save_record(self, record: Mapping[str, Any]) -> None:
         atomic_write_json(self.record_path(record["fixture"], record["replay"]), record)
 
     def load_record(self, fixture: int, replay: int) -> dict[str, Any]:
-        return json.loads(self.record_path(fixture, replay).read_text(encoding="utf-8"))
-
-    def finished(self, tasks: Sequence[MatchTask]) -> dict[tuple[int, int], dict[str, Any]]:
-        """The records of those ``tasks`` the folder already holds (resume), each checked against its seed."""
-        records = {}
-        seeds = {(t.fixture, t.replay): t.seed for t in tasks}
-        for key in sorted(self.done() & seeds.keys()):
-            rec = self.load_record(*key)
-            if rec.get("seed") != seeds[key]:
-                raise ResultsFolderError(
-                    f"{self.record_path(*key)}: seed {rec.get('seed')!r} is not this run's "
-                    f"{seeds[key]}; the folder was changed by hand or by another run"
-                )
-            records[key] = rec
-        return records
+        """The record of one finished match; :class:`ResultsFolderError` naming the file if it is
+        damaged or of another version."""
+        path = self.record_path(fixture, replay)
+        replay_it = "delete it and run the same command again to play that match again"
+        try:
+            rec = json.loads(path.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise ResultsFolderError(
+                f"{path}: not a readable match record ({describe(exc)}); {replay_it}"
+            ) from None
+        if not isinstance(rec, dict):
+            raise ResultsFolderError(f"{path}: not a match record (a JSON object expected); {replay_it}")
+        if rec.get("format") != RECORD_FORMAT:
+            raise ResultsFolderError(
+                f"{path}: a match record of format {rec.get('format')!r}, from another robocup97 version "
+                f"(this one reads format {RECORD_FORMAT}); use a new --out folder"
+            )
+        missing = [k for k in RECORD_KEYS if k not in rec]
+        if missing or (rec["fixture"], rec["replay"]) != (fixture, replay):
+            problem = (
+                f"lacks {', '.join(missing)}" if missing else f"is of match {rec['fixture'], rec['replay']}"
+            )
+            raise ResultsFolderError(f"{path}: a damaged match record (it {problem}); {replay_it}")
+        return rec
 
     def write_tables(self, frames: Mapping[str, pd.DataFrame]) -> None:
         """Each table as CSV and Parquet (pyarrow), atomically."""
@@ -157,10 +406,49 @@ class ResultsFolder:
             )
 
 
-def read_tables(root: str | Path) -> dict[str, pd.DataFrame]:
-    """The tables of a finished results folder, from Parquet (dtypes kept)."""
+def read_tables(root: str | Path, fmt: str = "parquet") -> dict[str, pd.DataFrame]:
+    """The tables of a finished results folder with their documented dtypes.
+
+    ``fmt="parquet"`` (the default) reads them exactly as written. ``fmt="csv"`` reads the
+    CSV files: every column gets its documented dtype, text columns keep their empty
+    strings (a plain ``pd.read_csv`` reads an empty ``error`` or ``home_marks`` as NaN),
+    fixed category sets (statuses, results, event kinds...) are restored, and a run's
+    own categories (teams, stages) are the values present, sorted.
+    """
     root = Path(root)
-    return {name: pd.read_parquet(root / f"{name}.parquet", engine="pyarrow") for name in TABLES}
+    if fmt == "parquet":
+        return {name: pd.read_parquet(root / f"{name}.parquet", engine="pyarrow") for name in TABLES}
+    if fmt != "csv":
+        raise ValueError(f"fmt must be 'parquet' or 'csv', got {fmt!r}")
+    out = {}
+    for name, columns in TABLES.items():
+        raw = pd.read_csv(root / f"{name}.csv", dtype=str, keep_default_na=False)
+        frame = {}
+        for column, (dtype, _) in columns.items():
+            text = raw[column]
+            if dtype == "string":
+                frame[column] = text.astype("string")
+            elif dtype == "category":
+                values = text.where(text != "")
+                categories = _FIXED_CATEGORIES.get(column) or sorted(values.dropna().unique())
+                frame[column] = pd.Categorical(values, categories=list(categories))
+            elif dtype.startswith("datetime"):
+                frame[column] = pd.to_datetime(text.where(text != "")).astype(dtype)
+            elif dtype == "bool":
+                frame[column] = text.map({"True": True, "False": False}).astype(bool)
+            else:
+                frame[column] = text.replace("", np.nan).astype(dtype)
+        out[name] = pd.DataFrame(frame)
+    return out
+
+
+def _holder(lock: Path) -> str:
+    """`` (pid 123 on host, since ...: command)`` from the lock file, or nothing."""
+    try:
+        h = json.loads(lock.read_text(encoding="utf-8"))
+        return f" (pid {h['pid']} on {h['host']}, since {h['since']}: {h['command']})"
+    except (OSError, ValueError, KeyError, TypeError):
+        return ""
 
 
 def _short(value: Any) -> str:

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from robocup97.results import SIDES
+from robocup97.results import RECORD_FORMAT, SIDES
 from robocup97.schedule import MatchSettings
 
 
@@ -27,6 +27,7 @@ class MatchTask:
     fixture: int
     replay: int
     seed: int
+    #: The team references the worker loads (a relative team file made absolute).
     home: str
     away: str
     settings: MatchSettings
@@ -34,6 +35,9 @@ class MatchTask:
     stage: str = ""
     #: Where to write the match log (None: keep none).
     log_path: str | None = None
+    #: The references as written in the schedule, for the tables (empty: as ``home``/``away``).
+    home_spec: str = ""
+    away_spec: str = ""
 
 
 def match_seed(root_seed: int, fixture: int, replay: int) -> int:
@@ -113,17 +117,23 @@ def _robot_dict(stats: Mapping[str, Any]) -> dict[str, Any]:
 def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -> dict[str, Any]:
     """The JSON-able record of one match from a :class:`robocup97.match.MatchResult` (None: a crash)."""
     base = {
+        "format": RECORD_FORMAT,
         "fixture": task.fixture,
         "replay": task.replay,
         "seed": task.seed,
-        "home": task.home,
-        "away": task.away,
+        "home": task.home_spec or task.home,
+        "away": task.away_spec or task.away,
         "date": task.date,
         "stage": task.stage,
         "wall_time": float(wall_time),
     }
     if result is None:
         return base | {
+            # No team object was built to ask: the references stand for the names.
+            "home_name": base["home"],
+            "away_name": base["away"],
+            "home_marks": [],
+            "away_marks": [],
             "home_goals": 0,
             "away_goals": 0,
             "home_own_goals": 0,

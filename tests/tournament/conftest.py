@@ -57,3 +57,9 @@ stage = "friendly"
 home = "{WANDERERS}"
 away = "{ROAMERS}"
 """
+
+
+def snapshot(root) -> dict[str, bytes]:
+    """Every file under ``root`` (hidden ones included) and its bytes: to show a folder did not change."""
+    root = Path(root)
+    return {str(p.relative_to(root)): p.read_bytes() for p in sorted(root.rglob("*")) if p.is_file()}

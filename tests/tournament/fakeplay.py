@@ -75,3 +75,14 @@ def slow_fake_play(task):
     """Like :func:`fake_play` but slow enough for a run to be killed mid-way."""
     time.sleep(0.15)
     return fake_play(task)
+
+
+def dying_play(task):
+    """Like :func:`fake_play`, but the worker process playing fixture 1 of replay 1 dies (SIGKILL)."""
+    import os
+    import signal
+
+    if (task.fixture, task.replay) == (1, 1):
+        time.sleep(0.3)  # let the other worker finish a few matches first
+        os.kill(os.getpid(), signal.SIGKILL)
+    return fake_play(task)

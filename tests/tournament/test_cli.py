@@ -2,12 +2,17 @@
 
 from __future__ import annotations
 
+import os
+import signal
 import subprocess
 import sys
+import time
+from pathlib import Path
 
+import fakeplay
 import pandas as pd
 import pytest
-from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE
+from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
 from robocup97 import results
 
@@ -108,3 +113,136 @@ def test_league_summaries_and_figure_name_the_home_team(tmp_path, capsys):
     import matplotlib.image
 
     assert matplotlib.image.imread(png).shape[2] in (3, 4)
+
+
+AGAIN = "run the same command again to resume"
+INTERRUPTIBLE = """
+import sys
+sys.path.insert(0, {here!r})
+import fakeplay
+from robocup97.tournament import main
+args = [{schedule!r}, "--replays", "8", "--workers", "2", "--out", {out!r}, "--no-progress"]
+raise SystemExit(main(args, play=fakeplay.slow_fake_play))
+"""
+
+
+def _start_and_wait_for_records(tmp_path, count=3):
+    """A 16-match run in its own process group (as a terminal starts it), once ``count`` are saved."""
+    schedule, out = tmp_path / "user.toml", tmp_path / "out"
+    schedule.write_text(USER_SCHEDULE)
+    code = INTERRUPTIBLE.format(here=str(HERE), schedule=str(schedule), out=str(out))
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code], start_new_session=True, stderr=subprocess.PIPE, text=True
+    )
+    deadline = time.monotonic() + 120
+    while not (out / "records").is_dir() or len(list((out / "records").glob("f*.json"))) < count:
+        assert proc.poll() is None, f"the run ended early: {proc.stderr.read()}"
+        assert time.monotonic() < deadline, "the run made no progress"
+        time.sleep(0.05)
+    return proc, schedule, out
+
+
+def _no_process_left(group: int) -> bool:
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline:
+        try:
+            os.killpg(group, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _resumes_to_the_uninterrupted_tables(schedule, out, capsys):
+    from robocup97.tournament import main, run
+
+    saved = len(list((out / "records").glob("f*.json")))
+    assert not list(out.rglob(".tmp-*")) and 3 <= saved < 16
+    assert (
+        main([str(schedule), "--replays", "8", "--out", str(out), "--no-progress"], play=fakeplay.fake_play)
+        == 0
+    )
+    assert f"{16 - saved} match(es) played" in capsys.readouterr().out
+    same_tables(
+        run(str(schedule), replays=8, out=out, play=fakeplay.fake_play),
+        run(str(schedule), replays=8, play=fakeplay.fake_play),
+    )
+
+
+def test_ctrl_c_stops_the_workers_with_one_line_and_exit_130(tmp_path, capsys):
+    proc, schedule, out = _start_and_wait_for_records(tmp_path)
+    os.killpg(proc.pid, signal.SIGINT)  # a terminal's Ctrl-C reaches the whole group
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert err == f"interrupted; finished matches are saved in {out}: {AGAIN}\n"
+    assert _no_process_left(proc.pid)  # the workers were stopped, not left playing
+    _resumes_to_the_uninterrupted_tables(schedule, out, capsys)
+
+
+def test_a_second_run_on_a_folder_in_use_is_refused_and_sigterm_stops_the_first(tmp_path, capsys):
+    from robocup97.tournament import main
+
+    proc, schedule, out = _start_and_wait_for_records(tmp_path)
+    assert main([str(schedule), "--replays", "8", "--out", str(out)], play=fakeplay.fake_play) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"error: {out}: in use by another run (pid {proc.pid} on ") and err.count("\n") == 1
+    proc.terminate()  # SIGTERM to the run alone, as `kill PID` sends it
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143
+    assert err == f"interrupted by SIGTERM; finished matches are saved in {out}: {AGAIN}\n"
+    assert _no_process_left(proc.pid)
+    _resumes_to_the_uninterrupted_tables(schedule, out, capsys)
+
+
+def _one_error_line(err: str, starts: str) -> None:
+    assert err.startswith(f"error: {starts}") and err.count("\n") == 1 and "Traceback" not in err, err
+
+
+def test_an_unwritable_out_folder_and_an_unreachable_scheduler_exit_2_quickly(tmp_path):
+    path = tmp_path / "user.toml"
+    path.write_text(USER_SCHEDULE)
+    (tmp_path / "a_file").write_text("")
+    for out in (tmp_path / "a_file" / "out", Path("/proc/robocup97-results")):
+        if not out.parent.exists():
+            continue
+        proc = _cli(str(path), "--out", str(out))
+        assert proc.returncode == 2 and proc.stdout == ""
+        _one_error_line(proc.stderr, f"{out}: cannot create the results folder (")
+    start = time.monotonic()
+    out = tmp_path / "cluster"
+    proc = _cli(str(path), "--scheduler", "tcp://127.0.0.1:1", "--scheduler-timeout", "2", "--out", str(out))
+    assert proc.returncode == 2 and time.monotonic() - start < 30  # interpreter, schedule, then 2 s
+    _one_error_line(proc.stderr, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 2 s (")
+    assert not out.exists()  # nothing was written
+
+
+def test_a_full_disk_a_dead_worker_and_a_damaged_folder_are_one_line_each(tmp_path, capsys, monkeypatch):
+    from robocup97.tournament import main
+    from robocup97.tournament.store import ResultsFolder
+
+    path, out = tmp_path / "user.toml", tmp_path / "out"
+    path.write_text(USER_SCHEDULE)
+    args = [str(path), "--replays", "3", "--out", str(out), "--no-progress"]
+    real = ResultsFolder.save_record
+
+    def full_after_two(self, record):
+        if len(list(self.records_dir.glob("f*.json"))) >= 2:
+            raise OSError(28, "No space left on device")
+        real(self, record)
+
+    monkeypatch.setattr(ResultsFolder, "save_record", full_after_two)
+    assert main(args, play=fakeplay.fake_play) == 3
+    _one_error_line(capsys.readouterr().err, f"could not write {out}/records/")
+    monkeypatch.undo()
+    assert main([*args, "--workers", "2"], play=fakeplay.dying_play) == 3
+    captured = capsys.readouterr()
+    _one_error_line(captured.err, "a worker process died while playing")
+    assert captured.out == ""
+    record = next((out / "records").glob("f*.json"))
+    record.write_text(record.read_text()[:-20])
+    assert main(args, play=fakeplay.fake_play) == 2
+    _one_error_line(capsys.readouterr().err, f"{record}: not a readable match record (")
+    record.unlink()
+    assert main(args, play=fakeplay.fake_play) == 0
+    assert main([*args, "--plot", str(tmp_path / "no_such_folder" / "x.png")], play=fakeplay.fake_play) == 2
+    _one_error_line(capsys.readouterr().err, "--plot ")

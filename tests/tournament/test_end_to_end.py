@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
+import shutil
 import subprocess
 import sys
 
 import pytest
-from conftest import SHIPPED_TEAMS, USER_SCHEDULE, same_tables
+from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
 from robocup97 import replay, schedule
 from robocup97.tournament import run
@@ -58,3 +60,29 @@ def test_the_runners_logs_replay_hash_for_hash(tmp_path, user_schedule):
         [sys.executable, "-m", "robocup97.replay", str(logged)], capture_output=True, text=True
     )
     assert proc.returncode == 0 and "OK, 91 state hashes match" in proc.stdout
+
+
+def test_a_file_teams_name_and_its_reference_as_written_are_separate_columns(tmp_path, monkeypatch):
+    league = tmp_path / "league"
+    league.mkdir()
+    shutil.copy(HERE / "wanderers.py", league / "wanderers.py")
+    (league / "league.toml").write_text(
+        '[tournament]\nname = "t"\n[settings]\nmatch_seconds = 1.0\nnoise = "clean"\n'
+        '[[fixture]]\nhome = "wanderers.py:Wanderers"\naway = "wanderers.py:Roamers"\n'
+    )
+    monkeypatch.chdir(tmp_path)  # not the schedule's folder: the file is found beside the schedule
+    res = run("league/league.toml", seed=1, out="out")
+    m = res.matches
+    assert m[["home", "away"]].values.tolist() == [["wanderers.py:Wanderers", "wanderers.py:Roamers"]]
+    assert m[["home_name", "away_name"]].values.tolist() == [["Wanderers", "Roamers"]]
+    assert list(res.robots.groupby("team", observed=True).size().index) == ["Roamers", "Wanderers"]
+    assert set(res.robots["team_spec"]) == {"wanderers.py:Wanderers", "wanderers.py:Roamers"}
+    for frame, columns in (
+        (m, ("home", "away")),
+        (res.robots, ("team", "team_spec")),
+        (res.events, ("team",)),
+    ):
+        for column in columns:
+            assert not any(str(tmp_path) in str(v) for v in frame[column].dropna()), column
+    manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
+    assert manifest["matches"][0]["home"] == "wanderers.py:Wanderers"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import errno
 import os
 import signal
 import subprocess
@@ -13,7 +14,10 @@ import pytest
 from conftest import HERE, no_team_check, same_tables
 
 from robocup97 import results, schedule
+from robocup97.atomic import atomic_write
 from robocup97.tournament import run
+from robocup97.tournament.runner import RunStopped
+from robocup97.tournament.store import ResultsFolder
 
 
 def test_tables_identical_with_one_and_two_workers(short_schedule):
@@ -66,7 +70,10 @@ sys.path.insert(0, {here!r})
 import fakeplay
 from conftest import no_team_check
 from robocup97 import schedule
+from robocup97.atomic import atomic_write
 from robocup97.tournament import run
+from robocup97.tournament.runner import RunStopped
+from robocup97.tournament.store import ResultsFolder
 s = schedule.load("robocup97", team_check=no_team_check).with_settings(match_seconds=4.0)
 run(s, replays=4, seed=21, workers=2, out={out!r}, play=fakeplay.slow_fake_play)
 """
@@ -94,6 +101,9 @@ def test_resume_after_sigkill_finishes_only_what_is_missing(tmp_path, short_sche
     same_tables(resumed, uninterrupted)
     assert not resumed.matches.duplicated(["fixture", "replay"]).any()
     same_tables(resumed, type(resumed)(resumed.schedule, 21, 4, **results.read_tables(out)))
+    # The matches played on resume were saved, not only tabled: nothing is left to play.
+    assert len(list((out / "records").glob("f*.json"))) == 20
+    assert run(short_schedule, replays=4, seed=21, out=out, play=fakeplay.fake_play).played == 0
 
 
 def test_bad_arguments_are_refused(short_schedule):
@@ -102,3 +112,64 @@ def test_bad_arguments_are_refused(short_schedule):
             run(short_schedule, play=fakeplay.fake_play, **kw)
     with pytest.raises(ValueError, match="out folder"):
         run(short_schedule, logs=True, play=fakeplay.fake_play)
+
+
+def _saved(out) -> set[str]:
+    return {p.name for p in (out / "records").iterdir()}
+
+
+def _full_disk_after(count, monkeypatch):
+    """From the (count + 1)-th record on, writing a record fails as on a full disk, mid-write."""
+    written = []
+    real = ResultsFolder.save_record
+
+    def save_record(self, record):
+        if len(written) >= count:
+
+            def fill(tmp):
+                tmp.write_text('{"fixture": ')
+                raise OSError(errno.ENOSPC, "No space left on device")
+
+            atomic_write(self.record_path(record["fixture"], record["replay"]), fill)
+        written.append(record)
+        real(self, record)
+
+    monkeypatch.setattr(ResultsFolder, "save_record", save_record)
+
+
+def test_a_full_disk_stops_the_run_and_keeps_what_was_saved(tmp_path, short_schedule, monkeypatch):
+    _full_disk_after(3, monkeypatch)
+    with pytest.raises(RunStopped) as caught:
+        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    assert str(caught.value) == (
+        f"could not write {tmp_path}/records/f0003-r00000.json (OSError: No space left on device); "
+        f"3 of 10 matches are saved in {tmp_path}: run the same command again to play the rest"
+    )
+    assert _saved(tmp_path) == {"f0000-r00000.json", "f0001-r00000.json", "f0002-r00000.json"}  # no temp file
+    monkeypatch.undo()  # space freed
+    resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    assert resumed.played == 7
+    same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play))
+
+
+def test_tables_that_cannot_be_written_leave_every_record_saved(tmp_path, short_schedule, monkeypatch):
+    def no_space(self, frames):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(ResultsFolder, "write_tables", no_space)
+    with pytest.raises(RunStopped, match=r"the tables could not be written .*; 10 of 10 matches are saved"):
+        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    monkeypatch.undo()
+    again = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    assert again.played == 0 and results.read_tables(tmp_path)["matches"].shape[0] == 10
+
+
+def test_a_worker_that_dies_stops_the_run_and_keeps_what_was_saved(tmp_path, short_schedule):
+    with pytest.raises(RunStopped, match="a worker process died while playing") as caught:
+        run(short_schedule, replays=2, seed=5, workers=2, out=tmp_path, play=fakeplay.dying_play)
+    saved = _saved(tmp_path)
+    assert f"{len(saved)} of 10 matches are saved in {tmp_path}" in str(caught.value)
+    assert "f0001-r00001.json" not in saved and all(n.startswith("f") for n in saved)
+    resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    assert resumed.played == 10 - len(saved)
+    same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play))

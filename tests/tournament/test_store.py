@@ -3,13 +3,17 @@
 from __future__ import annotations
 
 import json
+import os
+import tempfile
+from pathlib import Path
 
 import fakeplay
 import numpy as np
 import pandas as pd
 import pytest
-from conftest import same_tables
+from conftest import same_tables, snapshot
 
+from robocup97 import results
 from robocup97.tournament import match_seed, run
 from robocup97.tournament.store import ResultsFolder, ResultsFolderError, read_tables
 from tests.test_results import make_record
@@ -32,6 +36,8 @@ def test_out_folder_tables_manifest_and_noop_resume(tmp_path, short_schedule):
     same_tables(res, again)
     more = run(short_schedule, replays=3, seed=9, out=tmp_path, play=fakeplay.fake_play)
     assert more.played == 5 and len(more.matches) == 15
+    assert len(list((tmp_path / "records").glob("f*.json"))) == 15  # the added replay was saved
+    assert run(short_schedule, replays=3, seed=9, out=tmp_path, play=fakeplay.fake_play).played == 0
     with pytest.raises(ResultsFolderError, match="root_seed"):
         run(short_schedule, replays=2, seed=10, out=tmp_path, play=fakeplay.fake_play)
 
@@ -46,3 +52,166 @@ def test_results_folder_refuses_another_runs_folder(tmp_path):
     assert not list(folder.records_dir.glob(".tmp-*"))
     with pytest.raises(ResultsFolderError, match="root_seed differs"):
         folder.open({"root_seed": 2, "schedule_text": "x"}, ("root_seed", "schedule_text"))
+
+
+def _run(schedule, out, **kw):
+    return run(schedule, **({"replays": 2, "seed": 9, "out": out, "play": fakeplay.fake_play} | kw))
+
+
+def test_a_corrupt_manifest_names_the_file_and_what_to_do(tmp_path, short_schedule):
+    _run(short_schedule, tmp_path)
+    manifest = tmp_path / "manifest.json"
+    manifest.write_text(manifest.read_text()[:100])  # truncated
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError) as caught:
+        _run(short_schedule, tmp_path)
+    message = str(caught.value)
+    assert (
+        message.startswith(f"{manifest}: cannot be read (json.decoder.JSONDecodeError: ")
+        and "\n" not in message
+    )
+    assert "restore it, or delete it" in message and "use a new --out folder" in message
+    assert snapshot(tmp_path) == before
+    manifest.unlink()  # what the message offers: the folder is adopted, its records checked
+    assert _run(short_schedule, tmp_path).played == 0
+
+
+@pytest.mark.parametrize(
+    ("damage", "says"),
+    [
+        (lambda text: text[: len(text) // 2], "not a readable match record (json.decoder.JSONDecodeError: "),
+        (lambda text: "[1, 2]", "not a match record (a JSON object expected)"),
+        (
+            lambda text: text.replace('"home_goals"', '"goals"'),
+            "a damaged match record (it lacks home_goals)",
+        ),
+        (
+            lambda text: text.replace('"format": 2', '"format": 1'),
+            "a match record of format 1, from another robocup97",
+        ),
+    ],
+)
+def test_a_damaged_record_names_the_file_and_what_to_do(tmp_path, short_schedule, damage, says):
+    done = _run(short_schedule, tmp_path)
+    record = tmp_path / "records" / "f0003-r00001.json"
+    record.write_text(damage(record.read_text()))
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError) as caught:
+        _run(short_schedule, tmp_path)
+    assert str(caught.value).startswith(f"{record}: {says}") and "\n" not in str(caught.value)
+    assert snapshot(tmp_path) == before
+    if "format 1" in says:
+        assert "use a new --out folder" in str(caught.value)
+        return
+    assert "delete it and run the same command again" in str(caught.value)
+    record.unlink()
+    again = _run(short_schedule, tmp_path)
+    assert again.played == 1
+    same_tables(again, done)
+
+
+def test_a_refused_run_changes_nothing_in_the_folder(tmp_path, short_schedule):
+    first = _run(short_schedule, tmp_path)
+    (tmp_path / "manifest.json").unlink()  # the case: then a rerun with another seed
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError, match="is not this run's"):
+        _run(short_schedule, tmp_path, seed=10)
+    assert snapshot(tmp_path) == before  # no manifest of seed 10 written
+    again = _run(short_schedule, tmp_path)  # the original command still owns its folder
+    assert again.played == 0 and json.loads((tmp_path / "manifest.json").read_text())["root_seed"] == 9
+    same_tables(again, first)
+    before = snapshot(tmp_path)
+    for kw in ({"seed": 10}, {"match_seconds": 5.0}, {"logs": True}):
+        with pytest.raises(ResultsFolderError, match="holds another run"):
+            _run(short_schedule, tmp_path, **kw)
+        assert snapshot(tmp_path) == before, kw
+
+
+@pytest.mark.parametrize(
+    ("change", "says"),
+    [
+        ({"format": 1}, "format 1"),
+        ({"versions": {"robocup97": "0.0.1"}}, "a results folder of robocup97 0.0.1"),
+    ],
+)
+def test_a_folder_of_another_version_is_refused(tmp_path, short_schedule, change, says):
+    _run(short_schedule, tmp_path)
+    manifest = tmp_path / "manifest.json"
+    manifest.write_text(json.dumps(json.loads(manifest.read_text()) | change))
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError, match=says) as caught:
+        _run(short_schedule, tmp_path)
+    assert "finish it with the robocup97 that made it, or use a new --out folder" in str(caught.value)
+    assert snapshot(tmp_path) == before
+
+
+def test_a_folder_of_other_files_is_not_filled(tmp_path, short_schedule):
+    (tmp_path / "notes.txt").write_text("my notes\n")
+    with pytest.raises(
+        ResultsFolderError, match=r"not a results folder \(no manifest.json; it holds notes.txt\)"
+    ):
+        _run(short_schedule, tmp_path)
+    assert snapshot(tmp_path) == {"notes.txt": b"my notes\n"}
+    with pytest.raises(ResultsFolderError, match="not a folder"):
+        _run(short_schedule, tmp_path / "notes.txt")
+
+
+def test_an_out_folder_that_cannot_be_written_is_refused_before_playing(
+    tmp_path, short_schedule, monkeypatch
+):
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ResultsFolderError, match="cannot create the results folder"):
+        _run(short_schedule, tmp_path / "file" / "out")
+    if Path("/proc/self").is_dir():  # a folder even root cannot create
+        with pytest.raises(ResultsFolderError, match="cannot create the results folder"):
+            _run(short_schedule, "/proc/robocup97-results")
+    out = tmp_path / "out"
+    out.mkdir()
+
+    def denied(*args, **kwargs):
+        raise PermissionError(13, "Permission denied")
+
+    played = []
+    monkeypatch.setattr(tempfile, "mkstemp", denied)  # the folder's write probe fails, as without rights
+    with pytest.raises(
+        ResultsFolderError, match=f"{out}: cannot write the results folder .*Permission denied"
+    ):
+        _run(short_schedule, out, play=lambda task: played.append(task))
+    assert played == [] and snapshot(out) == {".lock": b""}
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root writes in a read-only folder")
+def test_a_read_only_out_folder_is_refused(tmp_path, short_schedule):
+    out = tmp_path / "ro"
+    out.mkdir(mode=0o500)
+    with pytest.raises(ResultsFolderError, match="cannot write"):
+        _run(short_schedule, out)
+
+
+def test_a_folder_being_written_by_another_run_is_refused(tmp_path, short_schedule):
+    holder = ResultsFolder(tmp_path)
+    holder.open({"root_seed": 9}, ("root_seed",))  # another run, still writing
+    try:
+        with pytest.raises(ResultsFolderError, match=r"in use by another run \(pid") as caught:
+            _run(short_schedule, tmp_path)
+        assert f"pid {os.getpid()}" in str(caught.value) and "wait for it to finish" in str(caught.value)
+    finally:
+        holder.close()
+    (tmp_path / "manifest.json").unlink()
+    assert _run(short_schedule, tmp_path).played == 10  # once it is done, the folder is free
+
+
+def test_csv_tables_read_back_with_their_dtypes_and_empty_strings(tmp_path, short_schedule):
+    res = _run(short_schedule, tmp_path)
+    plain = pd.read_csv(tmp_path / "matches.csv")
+    assert plain["home_marks"].isna().all()  # what pandas alone does with an empty string
+    back = read_tables(tmp_path, "csv")
+    assert (back["matches"]["home_marks"] == "").all() and (back["matches"]["error"] == "").all()
+    for name, columns in results.TABLES.items():
+        assert {c: str(t) for c, t in back[name].dtypes.items()} == {c: d for c, (d, _) in columns.items()}
+        as_text = {c: "str" for c, (d, _) in columns.items() if d == "category"}
+        pd.testing.assert_frame_equal(
+            back[name].astype(as_text), getattr(res, name).astype(as_text), check_exact=False, rtol=1e-12
+        )
+    with pytest.raises(ValueError, match="fmt must be"):
+        read_tables(tmp_path, "xlsx")

@@ -1,0 +1,184 @@
+"""One match of a tournament: the task a worker is given, its seed, and the record it sends back.
+
+A :class:`MatchTask` is plain data (picklable for worker processes and Dask); a worker
+plays it with :func:`play_task` and returns a *record*, a JSON-able dict that
+:func:`robocup97.results.tables` turns into table rows and the results folder keeps
+(:mod:`robocup97.tournament.store`).
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from robocup97.results import RECORD_FORMAT, SIDES
+from robocup97.schedule import MatchSettings
+
+
+@dataclass(frozen=True)
+class MatchTask:
+    """Everything a worker needs to play one match (picklable; no live objects)."""
+
+    fixture: int
+    replay: int
+    seed: int
+    #: The team references the worker loads (a relative team file made absolute).
+    home: str
+    away: str
+    settings: MatchSettings
+    date: str | None = None
+    stage: str = ""
+    #: Where to write the match log (None: keep none).
+    log_path: str | None = None
+    #: The references as written in the schedule, for the tables (empty: as ``home``/``away``).
+    home_spec: str = ""
+    away_spec: str = ""
+
+
+def match_seed(root_seed: int, fixture: int, replay: int) -> int:
+    """The seed of one match: 63 bits drawn from ``SeedSequence(root_seed, spawn_key=(fixture, replay))``."""
+    state = np.random.SeedSequence(root_seed, spawn_key=(fixture, replay)).generate_state(1, dtype=np.uint64)
+    return int(state[0] >> np.uint64(1))  # fits a signed 64-bit column
+
+
+def play_match_default(task: MatchTask) -> Any:
+    """Play ``task`` with the match room's :func:`robocup97.match.play_match`."""
+    from robocup97.match import play_match
+    from robocup97.referee import MatchRules
+
+    s = task.settings
+    return play_match(
+        task.home,
+        task.away,
+        seed=task.seed,
+        rules=MatchRules(match_seconds=s.match_seconds, halves=s.halves),
+        noise=s.noise,
+        vision_path=s.vision,
+        record=task.log_path is not None,
+    )
+
+
+def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -> dict[str, Any]:
+    """Play one match and return its record (a JSON-able dict, see :mod:`robocup97.results`).
+
+    A fault the match room does not turn into a team status (for example a team that
+    cannot even be built) still gives a record: both teams ERROR, the match forfeited
+    by both, 0-0, with the traceback kept. The tournament goes on.
+    """
+    start, cpu_start = time.perf_counter(), time.process_time()
+    try:
+        result = (play or play_match_default)(task)
+    except Exception:
+        record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
+    else:
+        if task.log_path is not None and getattr(result, "log", None) is not None:
+            result.log.save(task.log_path)  # atomic: a killed run never leaves half a log
+        record = _record(
+            task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None
+        )
+    # CPU time of this process (all its threads): on a busy machine, what the match cost
+    # regardless of how long it waited for a core.
+    record["cpu_time"] = time.process_time() - cpu_start
+    return record
+
+
+def _value(x: Any) -> Any:
+    """An enum's value (EventKind, Status are str enums: ``str()`` would give ``EventKind.GOAL``)."""
+    return getattr(x, "value", x)
+
+
+def _event_dict(e: Any) -> dict[str, Any]:
+    return {
+        "step": int(e.step),
+        "time": float(e.time),
+        "kind": str(_value(e.kind)),
+        "team": None if e.team is None else str(_value(e.team)),
+        "robot": e.robot,
+        "own_goal": bool(e.own_goal),
+    }
+
+
+def _robot_dict(stats: Mapping[str, Any]) -> dict[str, Any]:
+    return {
+        "robot": str(stats["agent"]),
+        "role": str(_value(stats["role"])),
+        "distance": float(stats["distance"]),
+        "touches": int(stats["touches"]),
+        "shots": int(stats["shots"]),
+        "frames_corrupted": int(stats.get("frames_corrupted", 0)),
+    }
+
+
+def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -> dict[str, Any]:
+    """The JSON-able record of one match from a :class:`robocup97.match.MatchResult` (None: a crash)."""
+    base = {
+        "format": RECORD_FORMAT,
+        "fixture": task.fixture,
+        "replay": task.replay,
+        "seed": task.seed,
+        "home": task.home_spec or task.home,
+        "away": task.away_spec or task.away,
+        "date": task.date,
+        "stage": task.stage,
+        "wall_time": float(wall_time),
+    }
+    if result is None:
+        return base | {
+            # No team object was built to ask: the references stand for the names.
+            "home_name": base["home"],
+            "away_name": base["away"],
+            "home_marks": [],
+            "away_marks": [],
+            "home_goals": 0,
+            "away_goals": 0,
+            "home_own_goals": 0,
+            "away_own_goals": 0,
+            "home_status": "ERROR",
+            "away_status": "ERROR",
+            "forfeit": "both",
+            "error": crash,
+            "home_dropout": 0.0,
+            "away_dropout": 0.0,
+            "steps": 0,
+            "events": [],
+            "robots": [],
+        }
+    events = [_event_dict(e) for e in result.events]
+    robots = [_robot_dict(r) for r in result.robots]
+    steps = int(result.steps)
+    own = {
+        s: sum(1 for e in events if e["kind"] == "goal" and e["team"] == s and e["own_goal"]) for s in SIDES
+    }
+    dropout = {
+        s: float(np.mean([b["frames_corrupted"] for b in robots if b["robot"].startswith(f"{s}_")] or [0]))
+        / max(steps, 1)
+        for s in SIDES
+    }
+    marks = {s: [str(m) for m in getattr(result, f"{s}_marks", ())] for s in SIDES}
+    for s in SIDES:
+        if getattr(result, f"{s}_uses_truth", False) and "truth" not in marks[s]:
+            marks[s].append("truth")
+    return base | {
+        "home_name": str(result.home),
+        "away_name": str(result.away),
+        "home_marks": marks["home"],
+        "away_marks": marks["away"],
+        "home_goals": int(result.home_goals),
+        "away_goals": int(result.away_goals),
+        "home_own_goals": own["home"],
+        "away_own_goals": own["away"],
+        "home_status": str(_value(result.home_status)),
+        "away_status": str(_value(result.away_status)),
+        "forfeit": result.forfeit or "none",
+        "error": None if result.error is None else str(result.error),
+        "home_dropout": dropout["home"],
+        "away_dropout": dropout["away"],
+        "steps": steps,
+        "events": events,
+        "robots": robots,
+    }
