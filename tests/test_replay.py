@@ -49,8 +49,11 @@ def test_a_tampered_log_is_detected(logged, tmp_path):
     proc = subprocess.run(
         [sys.executable, "-m", "robocup97.replay", str(bad)], capture_output=True, text=True
     )
-    assert proc.returncode == 1 and "DIVERGED after step" in proc.stdout
-    assert replay.replay(bad).diverged_at >= 20
+    assert proc.returncode == 1 and f"{bad}: DIVERGED after step 20: " in proc.stdout
+    assert "(21 hashes matched before)" in proc.stdout  # the reset and steps 0-19
+    report = replay.replay(bad)
+    assert (report.diverged_at, report.checked) == (20, 21)  # the tampered step itself, no later
+    assert report.expected == log.hashes[21] and report.got != report.expected
     (tmp_path / "junk.npz").write_bytes(b"not a log")
     proc = subprocess.run(
         [sys.executable, "-m", "robocup97.replay", str(tmp_path / "junk.npz")], capture_output=True, text=True
