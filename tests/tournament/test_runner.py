@@ -173,3 +173,33 @@ def test_a_worker_that_dies_stops_the_run_and_keeps_what_was_saved(tmp_path, sho
     resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
     assert resumed.played == 10 - len(saved)
     same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play))
+
+
+def test_a_match_that_kills_its_dask_workers_stops_the_run_and_keeps_the_rest(tmp_path, short_schedule):
+    distributed = pytest.importorskip("distributed")
+    import dask
+
+    # Give up on a match at its worker's first death (Dask retries a match whose worker died 3
+    # times); a match queued on the same worker is lost with it.
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 0}),
+        distributed.LocalCluster(
+            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        ) as cluster,
+        pytest.raises(RunStopped, match=r"match\(es\) failed on the Dask cluster, first fixture") as caught,
+    ):
+        run(
+            short_schedule,
+            replays=2,
+            seed=5,
+            out=tmp_path,
+            scheduler=cluster.scheduler_address,
+            play=fakeplay.dying_play,
+        )
+    saved = _saved(tmp_path)
+    assert "KilledWorker" in str(caught.value) and "\n" not in str(caught.value)
+    assert f"{len(saved)} of 10 matches are saved in {tmp_path}" in str(caught.value)
+    assert "f0001-r00001.json" not in saved and len(saved) >= 5  # at most a few queued with it
+    resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    assert resumed.played == 10 - len(saved)
+    same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play))
