@@ -54,3 +54,10 @@ def atomic_write_text(path: str | Path, text: str) -> None:
 
 def atomic_write_json(path: str | Path, obj: Any) -> None:
     atomic_write_text(path, json.dumps(obj, indent=1, sort_keys=True) + "\n")
+
+
+def can_create(path: str | Path) -> bool:
+    """Whether a file can be created at ``path``: its folder exists and is writable (checked
+    before a long run, so that its output does not fail at the end)."""
+    path = Path(path)
+    return path.parent.is_dir() and os.access(path.parent, os.W_OK) and not path.is_dir()

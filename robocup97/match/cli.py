@@ -5,6 +5,8 @@ from __future__ import annotations
 import sys
 from collections.abc import Sequence
 
+from robocup97.atomic import can_create
+from robocup97.errors import describe
 from robocup97.match.play import play_match
 from robocup97.match.result import SIDES
 
@@ -17,7 +19,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     from robocup97.teams import TeamLoadError, available_teams
 
     parser = argparse.ArgumentParser(
-        prog="python -m robocup97.match", description="Play one robocup97 match."
+        prog="python -m robocup97.match",
+        description="Play one robocup97 match.",
+        epilog="Exit status: 0 the match was played (whatever its result, forfeits included); 2 bad input "
+        "(a team that cannot be loaded, an option, a --record file that cannot be written); 130 interrupted.",
     )
     parser.add_argument(
         "home", nargs="?", help="team reference: short name, module:attr or path/file.py:attr"
@@ -35,6 +40,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if not (args.home and args.away):
         parser.error("give HOME and AWAY team references (or --list)")
+    if args.record is not None and not can_create(args.record):
+        print(
+            f"error: --record {args.record}: cannot write a file there (no such folder, or not writable)",
+            file=sys.stderr,
+        )
+        return 2
     try:
         result = play_match(
             args.home,
@@ -48,6 +59,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (TeamLoadError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
     print(result.summary())
     for side in SIDES:
         marks = getattr(result, f"{side}_marks") + (("truth",) if result.uses_truth[side] else ())
@@ -60,6 +74,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if result.error:
         print(result.error, file=sys.stderr)
     if args.record:
-        result.log.save(args.record)
+        try:
+            result.log.save(args.record)
+        except OSError as exc:
+            print(f"error: --record {args.record}: {describe(exc)}", file=sys.stderr)
+            return 2
         print(f"log written to {args.record}")
     return 0

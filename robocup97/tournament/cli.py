@@ -11,15 +11,14 @@ do, and an exit status (:data:`EXIT_STATUSES`).
 from __future__ import annotations
 
 import argparse
-import os
 import signal
 import sys
 import threading
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any
 
 from robocup97 import schedule as sched_mod
+from robocup97.atomic import can_create
 from robocup97.errors import describe
 from robocup97.tournament.figure import plot
 from robocup97.tournament.runner import (
@@ -116,7 +115,7 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
     """The command; ``play`` plays one match task (as :func:`run`'s ``play``; default the match room)."""
     args = _parser().parse_args(argv)
     argv_list = list(sys.argv if argv is None else ["python -m robocup97.tournament", *argv])
-    if args.plot and not _writable_file(args.plot):
+    if args.plot and not can_create(args.plot):
         print(
             f"error: --plot {args.plot}: cannot write a file there (no such folder, or not writable)",
             file=sys.stderr,
@@ -194,12 +193,6 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
             + (f"; results in {res.out}" if res.out else "")
         )
     return 0
-
-
-def _writable_file(path: str) -> bool:
-    """Whether a file can be created at ``path`` (its folder exists and is writable)."""
-    folder = Path(path).parent
-    return folder.is_dir() and os.access(folder, os.W_OK) and not Path(path).is_dir()
 
 
 class _StopSignals:

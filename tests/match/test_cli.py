@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 from robocup97.match import MatchLog
 
 
@@ -46,3 +48,13 @@ def test_two_teams_invalid_on_the_same_step_both_forfeit(tmp_path, capsys):
     captured = capsys.readouterr()
     assert "Nine 0-0 Nine (forfeit: both; INVALID/INVALID)" in captured.out
     assert "'home_0' is 9" in captured.err and "'away_0' is 9" in captured.err
+
+
+def test_a_record_path_that_cannot_be_written_is_refused_before_playing(tmp_path, capsys):
+    from robocup97.match import main
+
+    started = time.perf_counter()
+    assert main(["spirit_of_bolivia", "usc_dreamteam", "--record", str(tmp_path / "nowhere" / "m.npz")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: --record ") and err.count("\n") == 1
+    assert time.perf_counter() - started < 10  # a ten-minute match was not played first
