@@ -154,7 +154,9 @@ class ResultsFolder:
         self.root = Path(root)
         self.records_dir = self.root / self.RECORDS
         self._lock_fd: int | None = None
-        self._created = False  # this object made the folder (and removes it if it is refused)
+        # What this object made (and removes again if the run is refused before it starts).
+        self._created = False  # the folder
+        self._made_lock = False  # the lock file
         self._started = False
 
     def __enter__(self) -> ResultsFolder:
@@ -212,7 +214,11 @@ class ResultsFolder:
         lock = self.root / self.LOCK
         while True:
             try:
-                fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o666)
+                try:
+                    fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o666)
+                    made = True
+                except FileExistsError:
+                    fd, made = os.open(lock, os.O_RDWR), False
             except OSError as exc:
                 raise ResultsFolderError(
                     f"{self.root}: cannot write the results folder ({describe(exc)}); "
@@ -232,7 +238,7 @@ class ResultsFolder:
                 ) from None
             try:  # the file locked must still be the folder's lock (not one removed meanwhile)
                 if os.fstat(fd).st_ino == os.stat(lock).st_ino:
-                    self._lock_fd = fd
+                    self._lock_fd, self._made_lock = fd, made
                     return
             except FileNotFoundError:
                 pass
@@ -348,12 +354,15 @@ class ResultsFolder:
         return records
 
     def close(self) -> None:
-        """Release the lock; a folder this object created and never started is removed again."""
-        if self._created and not self._started:
+        """Release the lock. If the run never started, what this object made (the lock file, the
+        folder) is removed again, so that a refused run leaves the folder as it was."""
+        if not self._started:
             with contextlib.suppress(OSError):
-                (self.root / self.LOCK).unlink(missing_ok=True)
-                self.root.rmdir()
-            self._created = False
+                if self._made_lock or self._created:
+                    (self.root / self.LOCK).unlink(missing_ok=True)  # while still holding it
+                if self._created:
+                    self.root.rmdir()
+        self._created = self._made_lock = False
         if self._lock_fd is not None:
             os.close(self._lock_fd)  # closing releases the flock
             self._lock_fd = None

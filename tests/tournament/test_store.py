@@ -136,6 +136,7 @@ def test_a_refused_run_changes_nothing_in_the_folder(tmp_path, short_schedule):
 )
 def test_a_folder_of_another_version_is_refused(tmp_path, short_schedule, change, says):
     _run(short_schedule, tmp_path)
+    (tmp_path / ".lock").unlink()  # older versions kept no lock: a refused run adds none
     manifest = tmp_path / "manifest.json"
     manifest.write_text(json.dumps(json.loads(manifest.read_text()) | change))
     before = snapshot(tmp_path)
@@ -177,7 +178,7 @@ def test_an_out_folder_that_cannot_be_written_is_refused_before_playing(
         ResultsFolderError, match=f"{out}: cannot write the results folder .*Permission denied"
     ):
         _run(short_schedule, out, play=lambda task: played.append(task))
-    assert played == [] and snapshot(out) == {".lock": b""}
+    assert played == [] and snapshot(out) == {}
 
 
 @pytest.mark.skipif(os.geteuid() == 0, reason="root writes in a read-only folder")
