@@ -31,7 +31,7 @@ from robocup97.errors import describe
 from robocup97.schedule import Schedule
 from robocup97.tournament import views
 from robocup97.tournament.store import IDENTITY_KEYS, ResultsFolder, make_manifest
-from robocup97.tournament.task import MatchTask, match_seed, play_task
+from robocup97.tournament.task import LogNotWritten, MatchTask, match_seed, play_task
 
 #: The schedule run when none is named.
 DEFAULT_SCHEDULE = "robocup97"
@@ -250,6 +250,8 @@ def _play(
             bar.update(1)
     except _NotPlayed as exc:
         raise RunStopped(str(exc), len(records), total, out) from exc.__cause__
+    except LogNotWritten as exc:
+        raise RunStopped(str(exc), len(records), total, out) from exc
     finally:
         bar.close()
 

@@ -16,8 +16,13 @@ from typing import Any
 
 import numpy as np
 
+from robocup97.errors import describe
 from robocup97.results import RECORD_FORMAT, SIDES
 from robocup97.schedule import MatchSettings
+
+
+class LogNotWritten(OSError):
+    """A match was played but its log could not be written (raised by :func:`play_task`)."""
 
 
 @dataclass(frozen=True)
@@ -77,7 +82,10 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
         record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
     else:
         if task.log_path is not None and getattr(result, "log", None) is not None:
-            result.log.save(task.log_path)  # atomic: a killed run never leaves half a log
+            try:
+                result.log.save(task.log_path)  # atomic: a killed run never leaves half a log
+            except OSError as exc:  # a full disk: the run stops (the match is played again on resume)
+                raise LogNotWritten(f"could not write {task.log_path} ({describe(exc)})") from None
         record = _record(
             task, result, getattr(result, "wall_time", None) or time.perf_counter() - start, None
         )

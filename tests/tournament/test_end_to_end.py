@@ -11,7 +11,9 @@ import pytest
 from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
 from robocup97 import replay, schedule
+from robocup97.match import MatchLog
 from robocup97.tournament import run
+from robocup97.tournament.runner import RunStopped
 
 
 @pytest.fixture(scope="module")
@@ -86,3 +88,25 @@ def test_a_file_teams_name_and_its_reference_as_written_are_separate_columns(tmp
             assert not any(str(tmp_path) in str(v) for v in frame[column].dropna()), column
     manifest = json.loads((tmp_path / "out" / "manifest.json").read_text())
     assert manifest["matches"][0]["home"] == "wanderers.py:Wanderers"
+
+
+def test_a_match_log_that_cannot_be_written_stops_the_run_and_resumes(tmp_path, user_schedule, monkeypatch):
+    saved = []
+    real = MatchLog.save
+
+    def save(log, path):
+        if saved:
+            raise OSError(28, "No space left on device")
+        saved.append(path)
+        return real(log, path)
+
+    monkeypatch.setattr(MatchLog, "save", save)
+    with pytest.raises(RunStopped) as caught:
+        run(user_schedule, seed=2, out=tmp_path, logs=True)
+    assert str(caught.value).startswith(
+        f"could not write {tmp_path}/logs/f0001-r00000.npz (OSError: No space"
+    )
+    assert "1 of 2 matches are saved" in str(caught.value)
+    monkeypatch.undo()
+    assert run(user_schedule, seed=2, out=tmp_path, logs=True).played == 1
+    assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == ["f0000-r00000.npz", "f0001-r00000.npz"]
