@@ -90,6 +90,7 @@ def test_a_corrupt_manifest_names_the_file_and_what_to_do(tmp_path, short_schedu
             "a match record of format 1, from another robocup97",
         ),
     ],
+    ids=["truncated", "not an object", "a key missing", "another version"],
 )
 def test_a_damaged_record_names_the_file_and_what_to_do(tmp_path, short_schedule, damage, says):
     done = _run(short_schedule, tmp_path)
