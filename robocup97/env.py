@@ -21,7 +21,7 @@ from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from robocup97.errors import ActionError
-from robocup97.field import STEP_SECONDS, WORLD, Drive, World
+from robocup97.field import STEP_SECONDS, WORLD, Drive, RobotSpec, World
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.observations import ObservationContext, ObservationMode, mode_class
 from robocup97.referee import TEAM_NAMES, Event, KickoffFormation, MatchRules, Referee
@@ -317,6 +317,14 @@ def _check_seed(seed: Any) -> int | None:
     return int(seed)
 
 
+def check_action(agent: str, spec: RobotSpec, action: Any) -> Any:
+    """``action`` of robot ``agent`` (body ``spec``) in the form the env's fast path takes (an
+    int primitive, or three floats), or an :class:`~robocup97.errors.ActionError`."""
+    if spec.drive is Drive.PWS:
+        return action if type(action) is int and 0 <= action < 9 else _primitive(action, agent)
+    return _holonomic(action, agent)
+
+
 def _primitive(action: Any, agent: str) -> int:
     """A PWS primitive id from an int, numpy int or 0-d integer array; else a clear error."""
     if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
@@ -348,12 +356,6 @@ def _holonomic(action: Any, agent: str) -> Sequence[float]:
     if value.shape != (3,) or not np.isfinite(value).all() or np.abs(value).max() > 1.0:
         raise ActionError(agent, action, expected)
     return value
-
-
-def check_action(drive: Drive, action: Any, agent: str) -> None:
-    """Raise :class:`ActionError` unless a robot with ``drive`` can take ``action``: the check of
-    :meth:`RoboCup97Env.step`, without stepping (the match room judges both teams with it)."""
-    (_primitive if drive is Drive.PWS else _holonomic)(action, agent)
 
 
 def parallel_env(**kwargs: Any) -> RoboCup97Env:

@@ -43,7 +43,7 @@ import numpy as np
 
 from robocup97.env import check_action
 from robocup97.errors import ActionError
-from robocup97.field import Drive
+from robocup97.field import RobotSpec
 from robocup97.lineup import TEAM_SIZE
 from robocup97.teams import Team
 
@@ -83,8 +83,8 @@ class Guard:
     #: perf_counter at the start of the running act, or None (read by the watchdog).
     running_since: float | None = None
     agents: tuple[str, ...] = field(default_factory=tuple)
-    #: Each robot's drive, in the order of ``agents`` (what its action must be).
-    drives: tuple[Drive, ...] = field(default_factory=tuple)
+    #: Each robot's body, in the order of ``agents`` (its drive says what its action must be).
+    specs: tuple[RobotSpec, ...] = field(default_factory=tuple)
 
     def fault(self, status: Status, message: str) -> None:
         if self.status is Status.OK:
@@ -97,9 +97,9 @@ class Guard:
         team; the match loop calls this for each team when a step cannot be played, so
         that both teams' faults of one step are found.
         """
-        for agent, drive in zip(self.agents, self.drives):
+        for agent, spec in zip(self.agents, self.specs):
             try:
-                check_action(drive, actions[agent], agent)
+                check_action(agent, spec, actions[agent])
             except ActionError as exc:
                 self.fault(Status.INVALID, f"{self.side} team {self.team.name!r}: {exc}")
                 return

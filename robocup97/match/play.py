@@ -167,7 +167,7 @@ def _play(
     guards = [Guard(side, team, step_budget_s, overage_s) for side, team in zip(SIDES, teams, strict=True)]
     for guard, lineup in zip(guards, lineups):
         guard.agents = tuple(f"{guard.side}_{k}" for k in range(TEAM_SIZE))
-        guard.drives = tuple(spec.drive for spec in lineup.robots)
+        guard.specs = lineup.robots
     all_agents = guards[0].agents + guards[1].agents
     specs = lineups[0].robots + lineups[1].robots
     total = int(rules.match_steps)
