@@ -37,7 +37,7 @@ import pandas as pd
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.learning.evaluate import Z95
+from robocup97.learning.evaluate import t95
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
 from robocup97.learning.qtable import QTable, make_meta
 from robocup97.learning.senses import (
@@ -561,7 +561,7 @@ def evaluate_against_keeper(
             )
             rates.append(scored.mean())
         rates = np.array(rates)
-        half = _t95(len(rates)) * rates.std(ddof=1) / math.sqrt(len(rates)) if len(rates) > 1 else math.nan
+        half = t95(len(rates)) * rates.std(ddof=1) / math.sqrt(len(rates)) if len(rates) > 1 else math.nan
         rows.append(
             {
                 "policy": name,
@@ -574,9 +574,3 @@ def evaluate_against_keeper(
             }
         )
     return pd.DataFrame(rows)
-
-
-def _t95(n: int) -> float:
-    """Two-sided 95 % Student t quantile for n - 1 degrees of freedom (normal beyond 30)."""
-    table = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
-    return table.get(n, 2.045 if n <= 30 else Z95)

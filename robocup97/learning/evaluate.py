@@ -39,6 +39,12 @@ from robocup97.learning.trainworld import train_params
 Z95 = 1.959963984540054
 
 
+def t95(n: int) -> float:
+    """Two-sided 95 % Student t quantile for the mean of ``n`` samples (n - 1 degrees of freedom)."""
+    table = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
+    return table.get(n, 2.045 if n <= 30 else Z95)
+
+
 def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     """Wilson score interval of a binomial proportion (well-behaved near 0 and 1)."""
     if n <= 0:

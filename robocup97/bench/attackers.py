@@ -1,0 +1,66 @@
+"""Attackers benchmark: do the learned Trackies attackers score in a full match?
+
+The Trackies (four learned attackers and their goalie) play ten-minute matches on a
+clean link against the Lone Keeper (one rule-based goalie, the other four robots
+standing still at their kick-off spots), one match per seed; the figure is the
+Trackies' goals a match, mean and 95 % t-interval over the seeds, beside the own goals
+and the goals against. This is an example command with a target (at least 3 goals a
+match on average over 10 seeds), not a speed benchmark and not a test.
+``python -m robocup97.bench attackers [--quick]``.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+from robocup97.learning.evaluate import t95
+from robocup97.match import play_match
+
+#: Seeds of the benchmark's matches (never used to train or calibrate anything).
+SEEDS = tuple(range(1000, 1010))
+TARGET_GOALS = 3.0
+
+
+def attacker_goals(seeds: tuple[int, ...] = SEEDS, match_seconds: float | None = None) -> list[dict]:
+    """One row per match: seed, Trackies goals (their own scoring), own goals for them, goals against."""
+    from robocup97.referee import MatchRules
+
+    rules = MatchRules() if match_seconds is None else MatchRules(match_seconds=match_seconds)
+    rows = []
+    for seed in seeds:
+        result = play_match("trackies", "lone_keeper", seed=seed, noise="clean", rules=rules)
+        goals = [e for e in result.events if e.kind == "goal"]
+        rows.append(
+            {
+                "seed": seed,
+                "scored": sum(e.team == "home" and not e.own_goal for e in goals),
+                "own_goals_for": sum(e.team == "home" and e.own_goal for e in goals),
+                "against": sum(e.team == "away" for e in goals),
+                "scorers": sorted({e.robot for e in goals if e.team == "home" and not e.own_goal}),
+                "wall_s": result.wall_time,
+            }
+        )
+    return rows
+
+
+def run(quick: bool = False) -> None:
+    seeds = SEEDS[:2] if quick else SEEDS
+    start = time.perf_counter()
+    rows = attacker_goals(seeds, match_seconds=120.0 if quick else None)
+    for row in rows:
+        print(
+            f"  seed {row['seed']}: Trackies scored {row['scored']} (own goals for {row['own_goals_for']}, "
+            f"against {row['against']}), scorers {', '.join(row['scorers']) or '-'}"
+        )
+    scored = [row["scored"] for row in rows]
+    mean = statistics.fmean(scored)
+    n = len(scored)
+    half = t95(n) * statistics.stdev(scored) / math.sqrt(n) if n > 1 else math.nan
+    minutes = (120.0 if quick else 600.0) / 60.0
+    print(
+        f"Trackies v Lone Keeper, clean link, {len(rows)} matches of {minutes:g} min: "
+        f"{mean:.2f} goals a match [95 % CI {mean - half:.2f}, {mean + half:.2f}] "
+        f"(target >= {TARGET_GOALS:g} a 10-min match); {time.perf_counter() - start:.0f} s"
+    )
