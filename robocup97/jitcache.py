@@ -17,14 +17,21 @@ from pathlib import Path
 _PACKAGE = Path(__file__).resolve().parent  # robocup97/
 
 
+#: The package's kernel rooms: their sources, subpackages included (the vision geometry
+#: is one), are what a kernel may inline from another file.
+KERNEL_ROOMS: tuple[str, ...] = ("learning", "vision", "world")
+
+
 def _dependency_hash(extra: Sequence[Path]) -> str:
     digest = hashlib.sha256()
-    files = [_PACKAGE / "field.py", _PACKAGE / "jitcache.py", *sorted((_PACKAGE / "learning").glob("*.py"))]
-    files += sorted((_PACKAGE / "vision").glob("*.py"))
-    files += sorted((_PACKAGE / "world").glob("*.py"))
+    files = [_PACKAGE / "field.py", _PACKAGE / "jitcache.py"]
+    for room in KERNEL_ROOMS:
+        files += sorted((_PACKAGE / room).rglob("*.py"))
     files += [Path(p) for p in extra]
     for path in files:
-        digest.update(path.name.encode())
+        # The path within the package (two rooms may both hold an ``__init__.py``).
+        name = path.relative_to(_PACKAGE) if path.is_relative_to(_PACKAGE) else path.name
+        digest.update(str(name).encode())
         digest.update(path.read_bytes())
     return digest.hexdigest()
 

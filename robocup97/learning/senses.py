@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.vision.states import (
     BALL_STATES,
     BALL_UNSEEN,
@@ -25,6 +26,9 @@ from robocup97.vision.states import (
     avoid_state,
     shooting_state,
 )
+
+# The kernels read the states' numbering.
+jitcache.guard(__file__)
 
 __all__ = [
     "BALL_STATES",
@@ -75,7 +79,7 @@ def state_fingerprint() -> str:
     recognised (its rows would mean different situations).
     """
     import hashlib
-    import inspect
+    from pathlib import Path
 
     import robocup97.field
     import robocup97.vision.camera
@@ -85,5 +89,8 @@ def state_fingerprint() -> str:
     digest = hashlib.sha256()
     modules = (robocup97.field, robocup97.vision.camera, robocup97.vision.geometry, robocup97.vision.states)
     for module in modules:
-        digest.update(inspect.getsource(module).encode())
+        source = Path(module.__file__)
+        # A package (the geometry) is every module in it.
+        for path in sorted(source.parent.glob("*.py")) if hasattr(module, "__path__") else [source]:
+            digest.update(path.read_bytes())
     return digest.hexdigest()[:16]

@@ -29,7 +29,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.vision import geometry as g
+
+# The link kernels read the geometry's blob layout.
+jitcache.guard(__file__)
 
 CLEAN_FRAME, BLACK_AND_WHITE, SNOW, REPEAT = range(4)
 FRAME_KINDS: tuple[str, ...] = ("clean", "black_and_white", "snow", "repeat")

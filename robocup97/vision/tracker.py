@@ -28,8 +28,12 @@ import cv2
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.vision import geometry as g
 from robocup97.vision.camera import OmniCamera, PerspectiveCamera
+
+# The tracker's kernels inline the geometry's (the mirror's pixel features).
+jitcache.guard(__file__)
 
 NONE_CLASS, BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, BLACK_CLASS = range(5)
 #: Regions that re-splitting two-colour labels may create per frame (beyond: ignored).

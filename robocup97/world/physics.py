@@ -20,8 +20,12 @@ import pymunk
 import pymunk.batch as batch
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.field import STEP_SECONDS, WORLD, FieldSpec, Plate, RobotSpec, World
 from robocup97.world.drive import DriveTable, target_velocity
+
+# The velocity kernel inlines the drive's target_velocity.
+jitcache.guard(__file__)
 
 BALL_TYPE, ROBOT_TYPE, WALL_TYPE = 1, 2, 3
 _NO_ROBOT = -1

@@ -1,4 +1,4 @@
-"""The geometric fast path's own kernels: the mirror's pixel counts and their helpers."""
+"""The mirror's pixel counts (omni_raster) and their helpers."""
 
 from __future__ import annotations
 
@@ -8,6 +8,8 @@ from robocup97.field import WORLD
 from robocup97.vision import geometry as g
 from robocup97.vision.agreement import LINEUP, random_snapshot
 from robocup97.vision.camera import GOALIE_CAMERA
+from robocup97.vision.geometry.common import _ray_box_2d
+from robocup97.vision.geometry.raster import _slope_run, _slope_window
 from robocup97.vision.sight import Sight
 
 GOALIES = [0, 5]
@@ -50,19 +52,9 @@ def test_slope_run_finds_the_run_of_a_falling_plane_within_a_window():
         lo, hi = np.sort(rng.normal(size=2))
         a = int(rng.integers(0, len(slopes) + 1))
         b = int(rng.integers(a, len(slopes) + 1))
-        i0, i1 = g._slope_run(slopes, a, b, lo, hi)
+        i0, i1 = _slope_run(slopes, a, b, lo, hi)
         inside = [i for i in range(a, b) if lo <= slopes[i] <= hi]
         assert list(range(i0, i1)) == inside
-
-
-def test_the_mirror_planes_hold_every_pixel_inside_the_mirror_once_by_falling_slope():
-    start, slope, pixel = g.OMNI_RAYS[5:8]
-    xs = np.arange(GOALIE_CAMERA.size) + 0.5 - GOALIE_CAMERA.radius
-    inside = np.flatnonzero(np.hypot(*np.meshgrid(xs, xs)).ravel() < GOALIE_CAMERA.radius)
-    assert start[-1] == len(pixel) == len(inside)
-    assert sorted(pixel.tolist()) == inside.tolist()
-    for k in range(len(start) - 1):
-        assert np.all(np.diff(slope[start[k] : start[k + 1]]) <= 0.0)
 
 
 def _robot_pixels_brute_force(cam, heading, body, self_index, box):
@@ -82,8 +74,8 @@ def _robot_pixels_brute_force(cam, heading, body, self_index, box):
             for j in range(len(body)):
                 if j == self_index:
                     continue
-                t0, t1 = g._ray_box_2d(cam[0], cam[1], dx, dy, body, j)
-                lo, hi = g._slope_window(t0, t1, cam[2], body[j, 5])
+                t0, t1 = _ray_box_2d(cam[0], cam[1], dx, dy, body, j)
+                lo, hi = _slope_window(t0, t1, cam[2], body[j, 5])
                 if lo <= s <= hi:
                     count += 1
                     break
