@@ -1,5 +1,7 @@
 """The PettingZoo contract, determinism over whole trajectories, and bad input."""
 
+import contextlib
+import io
 import math
 import warnings
 
@@ -12,6 +14,7 @@ import robocup97
 from robocup97 import ActionError, Lineup, robocup97_v0
 from robocup97.field import ATTACKER, Drive, RobotSpec
 from robocup97.referee import MatchRules
+from robocup97.world.drive import PWS_PRIMITIVES
 
 SHORT = MatchRules(match_seconds=10.0)
 
@@ -117,7 +120,16 @@ def test_bad_pws_action_names_robot_and_value(env, bad):
 def test_numpy_integer_actions_are_accepted(env):
     actions = {a: np.int64(8) for a in env.possible_agents}
     actions["home_1"] = np.array(2)
+    actions["away_2"] = np.uint8(6)
     env.step(actions)
+    commands = env._commands[:, :2]
+    assert np.array_equal(commands[1], PWS_PRIMITIVES[2]) and np.array_equal(commands[7], PWS_PRIMITIVES[6])
+    assert all(np.array_equal(commands[i], PWS_PRIMITIVES[8]) for i in (0, 2, 3, 4, 5, 6, 8, 9))
+    # The same match as with plain ints, step by step.
+    plain = robocup97.parallel_env(rules=env.rules)
+    plain.reset(seed=0)
+    plain.step({a: int(v) for a, v in actions.items()})
+    assert plain.state_hash() == env.state_hash()
 
 
 def test_missing_and_unknown_agents(env):
@@ -188,27 +200,46 @@ def test_step_after_full_time_is_refused():
         env.step(dict.fromkeys(env.possible_agents, 4))
 
 
-HASH_SCRIPT = """
-import numpy as np, robocup97
-env = robocup97.parallel_env(max_cycles=900)
-env.reset(seed=21)
+#: A mixed line-up with the 1997 link noise: four observation modes, each with its own
+#: noise stream, so any process-dependent order of the modes (``hash()``, set order)
+#: changes the observations.
+MATCH_SCRIPT = """
+import hashlib, numpy as np, robocup97
+from robocup97 import Lineup
+home = Lineup("mixed", observations=("pixels", "state", "blobs", "truth", "state"))
+away = Lineup("mixed", observations=("state", "pixels", "truth", "blobs", "pixels"))
+env = robocup97.parallel_env(home=home, away=away, noise="robocup97", max_cycles=300)
+observations, infos = env.reset(seed=21)
 rng = np.random.default_rng(5)
+digest, corrupted = hashlib.blake2b(digest_size=16), 0
 while env.agents:
-    env.step({a: int(rng.integers(0, 9)) for a in env.possible_agents})
-print(env.state_hash())
+    observations, rewards, _, _, infos = env.step({a: int(rng.integers(0, 9)) for a in env.possible_agents})
+    for agent in env.possible_agents:
+        digest.update(np.ascontiguousarray(observations[agent]).tobytes())
+        digest.update(repr((rewards[agent], infos[agent].get("frame_noise"))).encode())
+        corrupted += bool(infos[agent].get("frame_corrupted"))
+print(digest.hexdigest(), env.state_hash(), corrupted)
 """
 
 
-def test_same_seed_same_match_in_a_fresh_process():
-    """Bit-identical in another interpreter (fresh pymunk, numba cache, hash seed)."""
+def test_same_seed_same_observations_in_fresh_processes_whatever_their_hash_seed():
+    """Bit-identical observations in other interpreters (fresh pymunk, numba cache and a
+    different ``PYTHONHASHSEED`` each), for a mixed line-up with link noise on."""
     import os
     import subprocess
     import sys
 
-    local = {}
-    exec(HASH_SCRIPT.replace("print(env.state_hash())", "local['hash'] = env.state_hash()"), {"local": local})
-    environment = {**os.environ, "PYTHONHASHSEED": "12345"}
-    other = subprocess.run(
-        [sys.executable, "-c", HASH_SCRIPT], capture_output=True, text=True, check=True, env=environment
-    )
-    assert other.stdout.strip() == local["hash"]
+    outputs = []
+    for hash_seed in ("1", "2"):
+        environment = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        done = subprocess.run(
+            [sys.executable, "-c", MATCH_SCRIPT], capture_output=True, text=True, env=environment, timeout=600
+        )
+        assert done.returncode == 0, done.stderr
+        outputs.append(done.stdout.split())
+    local = io.StringIO()
+    with contextlib.redirect_stdout(local):
+        exec(MATCH_SCRIPT, {})
+    outputs.append(local.getvalue().split())
+    assert outputs[0] == outputs[1] == outputs[2]
+    assert int(outputs[0][2]) > 50  # the link did corrupt frames: the noise streams were used
