@@ -54,6 +54,32 @@ def test_own_goal_is_recorded_and_credited_to_the_other_side(env):
     assert env.score == {"home": 0, "away": 1}
 
 
+@pytest.mark.parametrize("first, last, own_goal", [("away_1", "home_2", True), ("home_2", "away_1", False)])
+def test_the_robot_whose_contact_came_last_is_credited(first, last, own_goal):
+    """Crediting through real contacts: two robots push the ball in turn, the second into
+    the blue goal (home's own in the first half); the goal is the second one's."""
+    env = robocup97.parallel_env(rules=MatchRules(match_seconds=60.0))
+    env.reset(seed=0)
+    p, index = env.physics, env.possible_agents.index
+    for i in range(10):  # everyone parked on the touch lines
+        p.place_robot(i, -3.0 + 0.6 * i, 2.0 if i % 2 else -2.0, 0.0)
+    p.place_robot(index(first), -0.9, 0.0, math.pi)  # facing the blue goal, behind the ball
+    p.place_ball(-1.3, 0.0)
+    for _ in range(20):
+        env.step(STOP | {first: 8})
+    assert p.last_touch == index(first)
+    p.place_robot(index(first), 3.0, 1.0, 0.0)  # out of the way; the ball at rest, further on
+    p.place_ball(-2.0, 0.0)
+    p.place_robot(index(last), -1.6, 0.0, math.pi)
+    events = []
+    for _ in range(150):
+        *_, infos = env.step(STOP | {last: 8})
+        events += [e for e in infos["home_0"]["events"] if e.kind is EventKind.GOAL]
+    assert len(events) == 1 and events[0].step == 99  # pushed in at the robot's speed
+    assert (events[0].team, events[0].robot, events[0].own_goal) == ("away", last, own_goal)
+    assert env.score == {"home": 0, "away": 1}
+
+
 def test_kickoff_formation_after_a_goal(env):
     clear_goal_mouths(env)
     events, _ = roll_ball(env, WORLD.field.half_length - 0.8, 0.0, 3.0, 0.0, touched_by=1)
@@ -98,12 +124,21 @@ def test_half_time_swaps_sides_and_full_time_ends(short_rules):
 
 
 def test_kickoff_is_seeded_and_injectable():
-    rng = lambda: np.random.default_rng(4)  # noqa: E731
     env = robocup97.parallel_env()
-    formation = StandardKickoff(jitter=0.0)
-    a = formation(0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, rng())
-    b = formation(0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, rng())
-    assert np.array_equal(a, b)
+    formation = StandardKickoff()  # the default jitter, 0.05 m and 0.1 rad
+
+    def poses(seed):
+        return formation(0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, np.random.default_rng(seed))
+
+    a, b, other = poses(4), poses(4), poses(5)
+    assert formation.jitter == 0.05 and np.array_equal(a, b) and not np.array_equal(a, other)
+    # Every pose lies within the jitter of its formation spot, and the jitter is really drawn.
+    spots = StandardKickoff(jitter=0.0)(
+        0, (Side.YELLOW, Side.BLUE), env.specs, env.team, WORLD, np.random.default_rng(0)
+    )
+    offset = np.abs(a - spots)
+    assert (offset[:, :2] <= 0.05).all() and (offset[:, 2] <= 0.1).all()
+    assert offset[:, :2].max() > 0.025 and offset[:, 2].max() > 0.05
     fixed = robocup97.parallel_env(kickoff=lambda *args: a)
     fixed.reset(seed=9)
     assert np.allclose(fixed.snapshot().robots[:, :2], a[:, :2])

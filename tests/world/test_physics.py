@@ -77,10 +77,38 @@ def test_holonomic_robot_strafes():
 
 def test_pushing_plate_moves_the_ball():
     p = lone_robot()
+    p.place_ball(0.4, -0.5)  # 0.05 m ahead of the plate
+    commands = np.zeros((10, 3))
+    commands[0, :2] = PWS_PRIMITIVES[8]
+    starts, first = np.zeros(10, dtype=np.int64), None
+    for step in range(1, 46):
+        p.step(commands)
+        starts += p.touches
+        first = first or (step if p.touches.any() else None)
+    # From rest at 6 m/s^2 of grip the gap closes in about 0.13 s, in the fifth step; the
+    # plate then keeps the ball: one contact, and the ball rolls on at the robot's speed.
+    assert first == 5 and starts.tolist() == [1] + [0] * 9 and p.last_touch == 0
+    assert p.ball[0] > 1.0 and abs(p.ball[1] + 0.5) < 1e-9
+    assert math.isclose(p.ball[2], ATTACKER.max_speed, rel_tol=0.01)
+
+
+def test_the_last_toucher_is_the_robot_whose_contact_began_last():
+    p = lone_robot()
     p.place_ball(0.4, -0.5)
-    drive(p, 8, 45)
-    assert p.ball[0] > 1.0
-    assert p.touches.sum() >= 0 and p.last_touch == 0
+    p.place_robot(5, 1.2, -0.5, math.pi)  # robot 5 faces robot 0 across the ball, standing still
+    commands = np.zeros((10, 3))
+    starts = []
+
+    def play(primitive, steps):
+        commands[0, :2] = PWS_PRIMITIVES[primitive]
+        for _ in range(steps):
+            p.step(commands)
+            starts.extend(int(i) for i in np.flatnonzero(p.touches))
+        return p.last_touch
+
+    assert play(8, 30) == 5 and starts == [0, 5]  # 0 pushes the ball into 5: 5 touched it last
+    assert play(0, 30) == 5  # 0 backs away; the ball rests against 5
+    assert play(8, 40) == 0 and starts[:3] == [0, 5, 0]  # 0 comes back and touches it again
 
 
 def test_walls_are_closed_and_goal_boxes_open():
