@@ -35,7 +35,9 @@ def test_a_held_primitive_stays_even_if_the_table_changes_underneath():
     assert robot.act(10) == 2
     values[10, 6] = 5.0  # a new best action, but the state has not changed
     assert robot.act(10) == 2
-    assert robot.act(11) != 2 or values[11].max() == 0
+    values[11, 7] = 0.5
+    assert robot.act(11) == 7  # a new state: its own best primitive
+    assert robot.act(12) == 0  # an all-zero row: the tie goes to the lowest primitive id
     assert robot.act(10) == 6  # re-entering the state decides afresh
 
 
