@@ -1,9 +1,12 @@
-"""How often the geometric fast path and the pixel path give the same discrete state.
+"""How often the geometric fast path and the pixel path give the same discrete state, and
+how close their blobs are.
 
 Random poses (ten robots and the ball placed uniformly on the field, bodies apart) are
 seen by every robot on both paths, with fresh tracker memory; the ball, goal and
 opponent substates are compared, and every disagreement is filed by its kind
-(``"ball size"``, ``"goal orientation"``, ``"ball seen/unseen"``, ...).
+(``"ball size"``, ``"goal orientation"``, ``"ball seen/unseen"``, ...). The blobs
+themselves are kept in pairs (geometric, pixels) by camera and object, for the values
+no state reads (a blob's area, its centre).
 """
 
 from __future__ import annotations
@@ -13,7 +16,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from robocup97.field import ATTACKER, GOALIE, WORLD, Side, World
+from robocup97.field import ATTACKER, GOALIE, WORLD, Role, Side, World
+from robocup97.vision import geometry as g
 from robocup97.vision import states as st
 from robocup97.vision.sight import Sight
 from robocup97.world.physics import inside_field
@@ -23,14 +27,33 @@ from robocup97.world.snapshot import Snapshot
 LINEUP = (GOALIE, ATTACKER, ATTACKER, ATTACKER, ATTACKER) * 2
 
 
+#: The objects whose blobs are paired, by their tracker slot.
+BLOB_OBJECTS: dict[str, int] = {
+    "ball": g.SLOT_BALL, "target goal": g.SLOT_TARGET, "own goal": g.SLOT_OWN, "largest robot": g.SLOT_ROBOTS,
+}  # fmt: skip
+
+
 @dataclass
 class Agreement:
-    """Counts of robot-poses compared and of disagreements by kind."""
+    """Counts of robot-poses compared and of disagreements by kind; the blobs both paths saw.
+
+    ``blobs[(camera, object)]`` (camera ``"wide lens"`` or ``"mirror"``, object a key of
+    :data:`BLOB_OBJECTS`) holds ``(geometric, pixels)`` blob pairs where both paths see the
+    object; ``seen_by_one`` counts those where only one does.
+    """
 
     compared: int = 0
     agreed: int = 0
     kinds: Counter = field(default_factory=Counter)
     examples: list = field(default_factory=list)
+    blobs: dict = field(default_factory=dict)
+    seen_by_one: Counter = field(default_factory=Counter)
+
+    def blob_field(self, camera: str, obj: str, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """One field of the paired blobs: (geometric values, pixel values)."""
+        pairs = np.array(self.blobs.get((camera, obj), []), dtype=np.float64).reshape(-1, 2, g.BLOB_SIZE)
+        column = g.BLOB_FIELDS.index(name)
+        return pairs[:, 0, column], pairs[:, 1, column]
 
     @property
     def rate(self) -> float:
@@ -87,7 +110,8 @@ def _kinds(a: np.ndarray, b: np.ndarray) -> list[str]:
 
 
 def compare_paths(poses: int, seed: int = 0, noise: str = "clean", world: World = WORLD) -> Agreement:
-    """See ``poses`` random poses with every robot on both paths; count agreement of the states."""
+    """See ``poses`` random poses with every robot on both paths; count agreement of the
+    states and pair the blobs."""
     rng = np.random.default_rng(seed)
     robots = list(range(len(LINEUP)))
     paths = {p: Sight(LINEUP, robots, world, noise, p) for p in ("geometric", "pixels")}
@@ -102,7 +126,15 @@ def compare_paths(poses: int, seed: int = 0, noise: str = "clean", world: World 
             sight.step(snap)
             rows[name] = sight.states.copy()
         a, b = rows["geometric"], rows["pixels"]
+        fast, pixels = paths["geometric"].blobs, paths["pixels"].blobs
         for k in robots:
+            camera = "mirror" if LINEUP[k].role is Role.GOALIE else "wide lens"
+            for obj, slot in BLOB_OBJECTS.items():
+                x, y = fast[k, slot], pixels[k, slot]
+                if x[g.SEEN] and y[g.SEEN]:
+                    result.blobs.setdefault((camera, obj), []).append((x.copy(), y.copy()))
+                elif x[g.SEEN] or y[g.SEEN]:
+                    result.seen_by_one[(camera, obj)] += 1
             result.compared += 1
             kinds = _kinds(a[k], b[k])
             if not kinds:
