@@ -7,7 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from robocup97.field import ATTACKER, GOALIE, Side
+from robocup97.field import ATTACKER, GOALIE, WORLD, Side
+from robocup97.vision import geometry as g
+from robocup97.vision import states as st
 from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA, OmniCamera, PerspectiveCamera
 from robocup97.vision.sight import Sight
 from robocup97.world.snapshot import Snapshot
@@ -96,3 +98,41 @@ def test_camera_settings_are_validated():
         PerspectiveCamera(hfov_deg=200.0)
     with pytest.raises(ValueError, match="size"):
         OmniCamera(size=4)
+
+
+#: Where the wide lens sits (docs/teams.md, the camera's docstring): 0.10 m ahead of the
+#: robot's centre, 0.30 m above the floor.
+LENS_AHEAD, LENS_HEIGHT = 0.10, 0.30
+
+
+def test_the_wide_lens_sits_ahead_of_the_centre_and_images_a_ball_where_a_pinhole_there_would():
+    assert (ATTACKER_CAMERA.forward_offset, ATTACKER.camera_height) == (LENS_AHEAD, LENS_HEIGHT)
+    # Robot 1 at (0, 0.5) heading +x; the ball 0.50 m ahead of its centre and 0.17 m to its left.
+    ahead, left, r = 0.50, 0.17, WORLD.ball.radius
+    snap = snapshot({1: (0.0, 0.5, 0.0)}, (ahead, 0.5 + left))
+    f, u0, vh = ATTACKER_CAMERA.focal, ATTACKER_CAMERA.centre_u, ATTACKER_CAMERA.horizon_v
+    forward = ahead - LENS_AHEAD  # from the lens
+    bearing = math.atan2(left, forward)
+    dh = math.hypot(forward, left)
+    spread = math.asin(r / dh)  # the ball's half-angle, seen from above
+    u_left, u_right = u0 - f * math.tan(bearing + spread), u0 - f * math.tan(bearing - spread)
+    # Rows: v = vh - f * tan(elevation) / cos(bearing), at the elevations of the rays that
+    # graze the ball's top and bottom.
+    elevation, half = math.atan2(r - LENS_HEIGHT, dh), math.asin(r / math.hypot(dh, LENS_HEIGHT - r))
+    v_top, v_bottom = (vh - f * math.tan(elevation + s * half) / math.cos(bearing) for s in (1, -1))
+    for path in ("geometric", "pixels"):
+        sight = Sight(SPECS, [1], snap.world, "clean", path)
+        sight.reset(np.random.default_rng(0))
+        sight.step(snap)
+        ball = sight.blobs[0, g.SLOT_BALL]
+        assert ball[g.SEEN] == 1.0, path
+        assert abs(ball[g.X0] - u_left) <= 1.0 and abs(ball[g.X1] - u_right) <= 1.0, (path, ball)
+        assert abs(ball[g.Y0] - v_top) <= 1.0 and abs(ball[g.Y1] - v_bottom) <= 1.0, (path, ball)
+        assert abs(ball[g.BEARING] - bearing) <= 0.03, path
+        # 23 degrees to the left, about 0.43 m away: the state is "ball left large".
+        assert sight.states[0, 1] == st.LEFT * 3 + st.LARGE, path
+    assert bearing > st.PERSP_CENTRE_HALF_ANGLE and 2 * spread > st.THRESHOLDS.ball_large
+    # The training world's camera (the states' own kernel) sits in the same place.
+    unseen = (st.BALL_UNSEEN, st.GOAL_UNSEEN)
+    state, ball_sub, _ = st.shooting_state(0.0, 0.5, 0.0, ahead, 0.5 + left, 1, *unseen)
+    assert ball_sub == st.LEFT * 3 + st.LARGE and state // st.GOAL_STATES == ball_sub
