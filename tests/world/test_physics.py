@@ -31,26 +31,33 @@ def drive(physics, primitive, steps):
         physics.step(commands)
 
 
+def run_up(seconds: float, speed: float = ATTACKER.max_speed) -> float:
+    """Distance (m) from rest in ``seconds`` at the grip's acceleration up to ``speed``."""
+    return speed * seconds - speed**2 / (2.0 * ATTACKER.grip)
+
+
 def test_forward_drives_along_heading_at_top_speed():
     p = lone_robot(heading=math.pi / 2)
     drive(p, 8, 60)  # two seconds
     x, y, _h, vx, vy, _ = p.robots[0]
-    assert abs(x) < 0.01 and y > -0.5 + 1.5
-    assert math.isclose(math.hypot(vx, vy), ATTACKER.max_speed, rel_tol=0.02)
+    assert abs(x) < 1e-9 and math.isclose(y, -0.5 + run_up(2.0), abs_tol=0.01)  # 1.73 m
+    assert math.isclose(math.hypot(vx, vy), ATTACKER.max_speed, rel_tol=1e-9)
 
 
 def test_spin_turns_on_the_spot():
     p = lone_robot()
     drive(p, 2, 15)  # left back, right forward: spin left
-    x, y, h = p.robots[0, :3]
-    assert math.hypot(x, y + 0.5) < 0.02
-    assert h > 1.0
+    x, y, h, *_, omega = p.robots[0]
+    assert math.hypot(x, y + 0.5) < 1e-9
+    # The tracks at +-0.9 m/s, 0.26 m apart: 6.92 rad/s, reached in about 0.1 s.
+    assert math.isclose(omega, 2 * ATTACKER.max_speed / ATTACKER.track, rel_tol=1e-9)
+    assert 0.5 * omega - 0.45 < h < 0.5 * omega  # half a second, less the run-up
 
 
 def test_reverse_backs_up():
     p = lone_robot()
     drive(p, 0, 30)
-    assert p.robots[0, 0] < -0.6
+    assert math.isclose(p.robots[0, 0], -run_up(1.0), abs_tol=0.01) and p.robots[0, 1] == -0.5
 
 
 def test_arc_does_not_slide_sideways():
@@ -72,7 +79,7 @@ def test_holonomic_robot_strafes():
     for _ in range(30):
         p.step(commands)
     x, y, h = p.robots[0, :3]
-    assert y > -0.5 + 0.6 and abs(x) < 0.02 and abs(h) < 0.02
+    assert math.isclose(y, -0.5 + run_up(1.0), abs_tol=0.01) and abs(x) < 1e-9 and abs(h) < 1e-9
 
 
 def test_pushing_plate_moves_the_ball():
