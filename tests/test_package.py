@@ -30,3 +30,15 @@ def test_pettingzoo_constructors():
     assert isinstance(robocup97_v0.env(), AECEnv)  # the AEC view, as pettingzoo's envs ship it
     assert robocup97_v0.raw_env is robocup97.RoboCup97Env
     assert isinstance(robocup97.env.env(), AECEnv)
+
+
+def test_every_subpackage_is_listed_for_setuptools():
+    # pyproject.toml names its packages one by one: a subpackage missing there is missing from
+    # a `pip install .` (an editable install would still find it).
+    import tomllib
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    listed = set(tomllib.loads((root / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    on_disk = {".".join(p.parent.relative_to(root).parts) for p in (root / "robocup97").rglob("__init__.py")}
+    assert on_disk - listed == set()
