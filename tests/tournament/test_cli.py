@@ -198,21 +198,28 @@ def _one_error_line(err: str, starts: str) -> None:
     assert err.startswith(f"error: {starts}") and err.count("\n") == 1 and "Traceback" not in err, err
 
 
-def test_an_unwritable_out_folder_and_an_unreachable_scheduler_exit_2_quickly(tmp_path):
+def test_an_unwritable_out_folder_and_an_unreachable_scheduler_exit_2_quickly(tmp_path, capsys):
+    from robocup97.tournament import main
+
     path = tmp_path / "user.toml"
     path.write_text(USER_SCHEDULE)
     (tmp_path / "a_file").write_text("")
     for out in (tmp_path / "a_file" / "out", Path("/proc/robocup97-results")):
         if not out.parent.exists():
             continue
-        proc = _cli(str(path), "--out", str(out))
-        assert proc.returncode == 2 and proc.stdout == ""
-        _one_error_line(proc.stderr, f"{out}: cannot create the results folder (")
+        assert main([str(path), "--out", str(out)], play=fakeplay.fake_play) == 2
+        captured = capsys.readouterr()
+        assert captured.out == ""
+        _one_error_line(captured.err, f"{out}: cannot create the results folder (")
     start = time.monotonic()
     out = tmp_path / "cluster"
-    proc = _cli(str(path), "--scheduler", "tcp://127.0.0.1:1", "--scheduler-timeout", "2", "--out", str(out))
-    assert proc.returncode == 2 and time.monotonic() - start < 30  # interpreter, schedule, then 2 s
-    _one_error_line(proc.stderr, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 2 s (")
+    args = [str(path), "--scheduler", "tcp://127.0.0.1:1", "--scheduler-timeout", "1", "--out", str(out)]
+    assert main(args, play=fakeplay.fake_play) == 2
+    assert time.monotonic() - start < 10  # the 1 s asked for, not Dask's 30 s and retries
+    err = capsys.readouterr().err
+    _one_error_line(err, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 1 s (")
+        capsys.readouterr().err, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 1 s ("
+    )
     assert not out.exists()  # nothing was written
 
 
