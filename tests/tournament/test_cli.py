@@ -218,8 +218,6 @@ def test_an_unwritable_out_folder_and_an_unreachable_scheduler_exit_2_quickly(tm
     assert time.monotonic() - start < 10  # the 1 s asked for, not Dask's 30 s and retries
     err = capsys.readouterr().err
     _one_error_line(err, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 1 s (")
-        capsys.readouterr().err, "could not reach the Dask scheduler 'tcp://127.0.0.1:1' within 1 s ("
-    )
     assert not out.exists()  # nothing was written
 
 
