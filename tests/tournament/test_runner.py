@@ -184,7 +184,7 @@ def test_a_match_that_kills_its_dask_workers_stops_the_run_and_keeps_the_rest(tm
     with (
         dask.config.set({"distributed.scheduler.allowed-failures": 0}),
         distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+            n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
         ) as cluster,
         pytest.raises(RunStopped, match=r"match\(es\) failed on the Dask cluster, first fixture") as caught,
     ):
