@@ -17,7 +17,7 @@ from robocup97.teams import load_team
 def main(path: str = "docs/match.png", seconds: float = 12.0, seed: int = 3) -> None:
     home, away = load_team("trackies"), load_team("usc_dreamteam")
     env = robocup97.parallel_env(
-        home=home.lineup(), away=away.lineup(), noise="robocup97", render_mode="rgb_array"
+        home=home.lineup(), away=away.lineup(), noise="robocup97", render_mode="rgb_array", info_mode="rich"
     )
     observations, infos = env.reset(seed=seed)
     home.reset(seed)

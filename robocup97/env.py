@@ -7,8 +7,10 @@ speaks the PettingZoo Parallel API.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
+import inspect
 import numbers
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -20,23 +22,28 @@ from numba import njit
 from pettingzoo import ParallelEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
+from robocup97.copying import ActionLog, Episode, Resimulated
 from robocup97.errors import ActionError
 from robocup97.field import STEP_SECONDS, WORLD, Drive, World
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.observations import ObservationContext, ObservationMode, mode_class
-from robocup97.referee import TEAM_NAMES, Event, KickoffFormation, MatchRules, Referee
-from robocup97.world.drive import PWS_PRIMITIVES, action_space
+from robocup97.referee import TEAM_NAMES, Event, EventKind, KickoffFormation, MatchRules, Referee
+from robocup97.world.drive import PWS_PRIMITIVE_NAMES, PWS_PRIMITIVES, action_space
 from robocup97.world.physics import Physics
 from robocup97.world.snapshot import Snapshot
 
 ENV_ID = "robocup97_v0"
+#: ``info_mode`` values: numbers only (stackable by tensor libraries), or with the rich objects.
+INFO_MODES = ("numeric", "rich")
+#: What the three numbers of a holonomic robot's action are (fractions of its maxima).
+HOLONOMIC_LABELS = ("forward", "leftward", "turn")
 
 
 def agent_name(side: int, number: int) -> str:
     return f"{TEAM_NAMES[side]}_{number}"
 
 
-class RoboCup97Env(ParallelEnv):
+class RoboCup97Env(Resimulated, ParallelEnv):
     """A RoboCup-97 middle-size match: five robots a side, ten minutes, the 1997 field.
 
     **Agents.** ``home_0`` ... ``home_4`` and ``away_0`` ... ``away_4``; robot ``k`` of a
@@ -44,15 +51,27 @@ class RoboCup97Env(ParallelEnv):
     goal in the first half (``MatchRules.home_defends``); sides swap at half-time.
 
     **Action space** (per robot, by its drive): PWS robots take ``Discrete(9)``, the
-    paper's nine primitives (each motor back/stop/forward, see
-    :mod:`robocup97.world.drive`); holonomic robots take ``Box(-1, 1, (3,))`` (forward,
-    leftward, turn, as fractions of their maxima). Anything else raises
-    :class:`~robocup97.errors.ActionError` naming the robot and the value.
+    paper's nine primitives, ``3 * left + right`` with each motor 0 back, 1 stop,
+    2 forward (0 both back, 4 stop, 8 both forward; see :mod:`robocup97.world.drive`);
+    holonomic robots take ``Box(-1, 1, (3,))`` (forward, leftward, turn, as fractions of
+    their maxima). Anything else raises :class:`~robocup97.errors.ActionError` naming the
+    robot and the value. Every space carries ``space.labels``, a name for each action.
 
-    **Observation space** (per robot, by the mode its line-up names): ``truth`` is a
-    ``Box`` of 48 floats in the robot's attacking frame (see
-    :data:`robocup97.observations.TRUTH_LAYOUT`); ``state``, ``blobs`` and ``pixels``
-    come from the robot's own camera (:mod:`robocup97.vision`).
+    **Observation space** (per robot, by the mode its line-up names; ``space.labels``
+    names every element, ``docs/rl.md`` tabulates them):
+
+    * ``truth``: ``Box`` of 48 float32 in the robot's attacking frame (+x toward the goal
+      it attacks): itself (x, y, cos, sin, vx, vy, omega), the ball (x, y, vx, vy), its
+      four teammates and five opponents by number (x, y, cos, sin each), the fraction of
+      the half played (:data:`robocup97.observations.TRUTH_LAYOUT`). Privileged.
+    * ``state``: ``MultiDiscrete([360, 12, 30, 12, 2])``: the paper's shooting state, then
+      the ball, goal and opponent substates and the occluded flag, from its own camera.
+    * ``blobs``: ``Box`` of 78 float32: the colour tracker's six slots (ball, target goal,
+      own goal, three robots) of 13 fields each (seen, centre, box, area, post heights,
+      bearing, elevation, span), image units divided by the image size.
+    * ``pixels``: ``Box(0, 255, (H, W, 3), uint8)``, the camera image after the link:
+      72 x 96 for an attacker's wide lens, 96 x 96 for a goalie's mirror (so a learner
+      batching pixels groups agents by role: :func:`robocup97.rl.role_group_map`).
 
     **Rewards.** Zero-sum goal rewards: +1 to every robot of the side credited with a
     goal (own goals count for the other side), -1 to every robot of the other side.
@@ -61,20 +80,35 @@ class RoboCup97Env(ParallelEnv):
     home kicking off, positions jittered from the seeded generator.
 
     **Episode end.** Every agent is truncated at full time (``rules.match_steps``, 18,000
-    steps of 1/30 s by default, or ``max_cycles`` if given). Nothing terminates early.
+    steps of 1/30 s by default, or ``max_cycles`` if given). With
+    ``MatchRules(first_goal_ends=True)`` every agent is terminated at the first goal.
 
-    **Infos.** ``step``, ``time`` (s), ``half``, ``score`` ({"home", "away"}), ``events``
-    (this step's :class:`~robocup97.referee.Event` s), plus the observation mode's keys
-    (vision modes add ``frame_corrupted``, ``frame_noise`` and ``corrupted_frames``).
+    **Infos** (one dict per agent, the same keys for every agent, numbers only, so a
+    tensor library can stack them): ``step``, ``time`` (s), ``half``, ``kickoff`` (a
+    kick-off this step), ``goals_for`` and ``goals_against`` (the agent's side's score
+    and the other's) and, when any robot sees through a camera, ``frame_corrupted``,
+    ``frame_kind`` (0 clean, 1 black and white, 2 snow, 3 repeat:
+    :data:`robocup97.vision.noise.FRAME_KINDS`) and ``corrupted_frames`` (since reset;
+    0 for ``truth`` robots). ``info_mode="rich"`` adds ``score`` ({"home", "away"}),
+    ``events`` (this step's :class:`~robocup97.referee.Event` s) and ``frame_noise`` (the
+    frame kind's name); :attr:`events` and :attr:`score` hold them in either mode.
+
+    **Copies.** ``pickle``, ``cloudpickle`` and ``copy.deepcopy`` work at any time and
+    the copy continues exactly as the original would: it is rebuilt from the
+    constructor's arguments and replays the episode's actions (:mod:`robocup97.copying`).
 
     **Arguments.** ``home``, ``away``: :class:`~robocup97.lineup.Lineup` (default: a
     goalie and four attackers, ``truth``); ``rules``: :class:`~robocup97.referee.MatchRules`;
-    ``noise``: transmission-noise profile name for the vision modes; ``observation_options``:
-    settings handed to the observation modes; ``world``: :class:`~robocup97.field.World`;
-    ``kickoff``: a kick-off formation strategy; ``render_mode``: ``"rgb_array"`` or
-    ``"human"``; ``max_cycles``: override the match length in steps.
+    ``noise``: transmission-noise profile name for the vision modes (``"clean"``,
+    ``"robocup97"``); ``observation_options``: settings handed to the observation modes
+    (``{"vision_path": "geometric" | "pixels"}``); ``world``:
+    :class:`~robocup97.field.World`; ``kickoff``: a kick-off formation strategy (it may
+    place the ball too); ``render_mode``: ``"rgb_array"`` or ``"human"``; ``max_cycles``:
+    override the match length in steps; ``info_mode``: ``"numeric"`` (default) or
+    ``"rich"``.
 
-    **Version history.** v0: first release.
+    **Version history.** v0: first release (numeric infos by default, ``first_goal_ends``,
+    copies by re-simulation and ``space.labels`` came within v0: the dynamics are unchanged).
     """
 
     metadata = {
@@ -95,7 +129,14 @@ class RoboCup97Env(ParallelEnv):
         kickoff: KickoffFormation | None = None,
         render_mode: str | None = None,
         max_cycles: int | None = None,
+        info_mode: str = "numeric",
     ) -> None:
+        # Kept for copies and pickles, which rebuild the env and replay its episode.
+        self._init_kwargs = {
+            "home": home, "away": away, "rules": rules, "noise": noise,
+            "observation_options": observation_options, "world": world, "kickoff": kickoff,
+            "render_mode": render_mode, "max_cycles": max_cycles, "info_mode": info_mode,
+        }  # fmt: skip
         self.lineups = (home or Lineup("home"), away or Lineup("away"))
         for side, lineup in zip(TEAM_NAMES, self.lineups):
             if not isinstance(lineup, Lineup):
@@ -109,6 +150,9 @@ class RoboCup97Env(ParallelEnv):
             raise ValueError(
                 f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}"
             )
+        if info_mode not in INFO_MODES:
+            raise ValueError(f"info_mode must be one of {INFO_MODES}, got {info_mode!r}")
+        self.info_mode = info_mode
         self.render_mode = render_mode
         self.world = world
         self.kickoff = kickoff
@@ -116,14 +160,26 @@ class RoboCup97Env(ParallelEnv):
         self.agents: list[str] = []
         self.specs = tuple(spec for lineup in self.lineups for spec in lineup.robots)
         self.team = np.repeat(np.arange(2), TEAM_SIZE)
+        self._teams = tuple(self.team.tolist())
         pws = [spec.drive is Drive.PWS for spec in self.specs]
         self._pws_agents = [(i, a) for i, a in enumerate(self.possible_agents) if pws[i]]
         self._holonomic_agents = [(i, a) for i, a in enumerate(self.possible_agents) if not pws[i]]
         self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
         self._holonomic_rows = np.array([i for i, _ in self._holonomic_agents], dtype=np.intp)
         self._primitives = np.zeros(len(self._pws_agents), dtype=np.intp)
-        self.action_spaces = {a: action_space(s) for a, s in zip(self.possible_agents, self.specs)}
-        context = ObservationContext(self.specs, self.team, world, noise, dict(observation_options or {}))
+        self.action_spaces = {a: _labelled_action_space(s) for a, s in zip(self.possible_agents, self.specs)}
+        self._log = ActionLog(
+            [a for _, a in self._pws_agents], [a for _, a in self._holonomic_agents], self.rules.match_steps
+        )
+        self._episode: Episode | None = None
+        context = ObservationContext(
+            self.specs,
+            self.team,
+            world,
+            noise,
+            dict(observation_options or {}),
+            rich_infos=info_mode == "rich",
+        )
         self.modes: list[ObservationMode] = []
         self._mode_of = [0] * len(self.specs)
         wanted = [mode for lineup in self.lineups for mode in lineup.observations]
@@ -135,6 +191,11 @@ class RoboCup97Env(ParallelEnv):
         self.observation_spaces = {
             a: self.modes[self._mode_of[i]].space(i) for i, a in enumerate(self.possible_agents)
         }
+        # Every agent's infos have the same keys: a mode's keys take their neutral values
+        # for the robots of other modes.
+        self._info_defaults: dict[str, Any] = {}
+        for mode in self.modes:
+            self._info_defaults.update(mode.info_defaults)
         self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.specs),), dtype=np.float64)
         self._commands = np.zeros((len(self.specs), 3))
         self._half_starts = self.rules.half_starts()
@@ -155,6 +216,9 @@ class RoboCup97Env(ParallelEnv):
     ) -> tuple[dict[str, Any], dict[str, dict]]:
         if seed is not None or self.np_random is None:
             self.np_random, _ = seeding.np_random(_check_seed(seed))
+        # What a copy needs to begin this episode again (the generator before it spawns).
+        self._episode = Episode(copy.deepcopy(self.np_random), copy.deepcopy(options))
+        self._log.steps = 0
         # Independent child streams: kick-offs and each observation mode (noise) draw
         # from their own, so adding a vision mode never changes the kick-off jitter.
         kickoff_rng, *mode_rngs = self.np_random.spawn(1 + len(self.modes))
@@ -185,10 +249,11 @@ class RoboCup97Env(ParallelEnv):
         diff = float(home_goals - away_goals)
         rewards = dict.fromkeys(self.possible_agents[:TEAM_SIZE], diff)
         rewards.update(dict.fromkeys(self.possible_agents[TEAM_SIZE:], -diff))
-        over = self._step >= self.rules.match_steps
-        terminations = dict.fromkeys(self.possible_agents, False)
+        ended = self.referee.ended  # a goal ended it (rules.first_goal_ends)
+        over = self._step >= self.rules.match_steps and not ended
+        terminations = dict.fromkeys(self.possible_agents, ended)
         truncations = dict.fromkeys(self.possible_agents, over)
-        if over:
+        if over or ended:
             self.agents = []
         if self.render_mode == "human":
             self.render()
@@ -211,11 +276,14 @@ class RoboCup97Env(ParallelEnv):
             if type(action) is not int or not 0 <= action < 9:
                 action = _primitive(action, agent)
             primitives[k] = action
-        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
+        log = self._log
         if self._holonomic_agents:  # all rows in one numpy assignment
-            self._commands[self._holonomic_rows] = [
-                _holonomic(actions[a], a) for _, a in self._holonomic_agents
-            ]
+            held = [_holonomic(actions[a], a) for _, a in self._holonomic_agents]
+            self._commands[self._holonomic_rows] = held
+            log.holonomic[log.steps] = self._commands[self._holonomic_rows]
+        # Every action is valid now: drive the PWS robots and log the step in one pass.
+        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands, log.primitives, log.steps)
+        log.steps += 1
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
         obs: list[Any] = [None] * len(self.specs)
@@ -224,16 +292,28 @@ class RoboCup97Env(ParallelEnv):
             values, infos = mode.observe(snapshot)
             for i, value, info in zip(mode.robots, values, infos):
                 obs[i], extra[i] = value, info
-        base = {
-            "step": self._step,
-            "time": snapshot.time,
-            "half": self.referee.half,
-            "score": {"home": self.referee.score[0], "away": self.referee.score[1]},
-            "events": tuple(events),
-        }
-        # One dict per agent (the score dict is shared within a step).
-        infos = {agent: base | entry for agent, entry in zip(self.possible_agents, extra)}
+        home_goals, away_goals = self.referee.score
+        kickoff = bool(events) and any(e.kind is EventKind.KICKOFF for e in events)
+        base = self._info_defaults | {
+            "step": self._step, "time": snapshot.time, "half": self.referee.half, "kickoff": kickoff,
+        }  # fmt: skip
+        if self.info_mode == "rich":  # the score dict is shared within a step
+            base |= {"score": {"home": home_goals, "away": away_goals}, "events": tuple(events)}
+        sides = (
+            base | {"goals_for": home_goals, "goals_against": away_goals},
+            base | {"goals_for": away_goals, "goals_against": home_goals},
+        )
+        # One dict per agent.
+        infos = {agent: sides[t] | entry for agent, t, entry in zip(self.possible_agents, self._teams, extra)}
         return dict(zip(self.possible_agents, obs)), infos
+
+    # --- copies (robocup97.copying) ---------------------------------------------------------
+
+    def _resim_base(self) -> RoboCup97Env:
+        return self
+
+    def _resim_step(self, log: ActionLog, step: int) -> None:
+        self.step(log.actions(step))
 
     # --- beyond PettingZoo -----------------------------------------------------------------
 
@@ -351,8 +431,21 @@ def _holonomic(action: Any, agent: str) -> Sequence[float]:
 
 
 def parallel_env(**kwargs: Any) -> RoboCup97Env:
-    """Build a :class:`RoboCup97Env` (PettingZoo Parallel API); see its docstring for arguments."""
     return RoboCup97Env(**kwargs)
+
+
+# help(robocup97.parallel_env) shows the whole card, as help() of the class does.
+parallel_env.__doc__ = (
+    "Build a :class:`RoboCup97Env` (PettingZoo Parallel API) from its keyword arguments.\n\n"
+    + inspect.cleandoc(RoboCup97Env.__doc__ or "")
+)
+
+
+def _labelled_action_space(spec: Any) -> spaces.Space:
+    """The robot's action space, with ``labels`` naming each action (or each number)."""
+    space = action_space(spec)
+    space.labels = PWS_PRIMITIVE_NAMES if spec.drive is Drive.PWS else HOLONOMIC_LABELS
+    return space
 
 
 def env(**kwargs: Any):
@@ -361,8 +454,10 @@ def env(**kwargs: Any):
 
 
 @njit(cache=True)
-def _pws_commands(primitives, rows, table, commands):
-    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings)."""
+def _pws_commands(primitives, rows, table, commands, log, step):
+    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings),
+    and the primitives into row ``step`` of the action log."""
     for k in range(rows.shape[0]):
         commands[rows[k], 0] = table[primitives[k], 0]
         commands[rows[k], 1] = table[primitives[k], 1]
+        log[step, k] = primitives[k]

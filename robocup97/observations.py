@@ -37,8 +37,9 @@ class ObservationContext:
 
     ``noise`` names the transmission-noise profile (see :mod:`robocup97.vision.noise`);
     ``options`` carries mode-specific settings passed to the env as
-    ``observation_options``. ``shared`` is the env's scratch space where modes keep
-    machinery they share (the vision modes' one camera pass a step).
+    ``observation_options``. ``rich_infos``: the env's ``info_mode`` is ``"rich"``, so a
+    mode may add non-numeric info entries (names). ``shared`` is the env's scratch space
+    where modes keep machinery they share (the vision modes' one camera pass a step).
     """
 
     specs: tuple[RobotSpec, ...]
@@ -46,6 +47,7 @@ class ObservationContext:
     world: World = WORLD
     noise: str = "clean"
     options: Mapping[str, Any] = field(default_factory=dict)
+    rich_infos: bool = False
     shared: dict[Any, Any] = field(default_factory=dict, compare=False, repr=False)
 
 
@@ -53,6 +55,9 @@ class ObservationMode(ABC):
     """Makes the observations of a fixed group of robots, one call per step."""
 
     name: ClassVar[str]
+    #: The numeric info keys the mode gives each of its robots, with the neutral value a
+    #: robot of another mode gets (every agent's infos have the same keys).
+    info_defaults: ClassVar[Mapping[str, Any]] = {}
 
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:
         self.context = context
@@ -67,7 +72,8 @@ class ObservationMode(ABC):
 
     @abstractmethod
     def observe(self, snapshot: Snapshot) -> tuple[list[Any], list[dict[str, Any]]]:
-        """Observations and info entries of :attr:`robots`, in that order."""
+        """Observations and info entries of :attr:`robots`, in that order (entries hold
+        numbers only, plus names when ``context.rich_infos``)."""
 
     def views(self) -> list[tuple[int, np.ndarray]]:
         """Optional (robot, RGB image) pairs of the last frames, for ``render()``."""
@@ -108,6 +114,13 @@ def available_modes() -> tuple[str, ...]:
     return tuple(sorted(set(_REGISTRY) | set(_LAZY)))
 
 
+def labelled(space: spaces.Space, labels: Sequence[str]) -> spaces.Space:
+    """``space`` with ``space.labels``: a name for every element of its observations
+    (flat vectors), or for each axis (images)."""
+    space.labels = tuple(labels)
+    return space
+
+
 # --- truth -------------------------------------------------------------------------------
 
 #: Layout of a ``truth`` observation, all in the robot's *attacking frame*: +x points at
@@ -120,6 +133,15 @@ TRUTH_LAYOUT: tuple[tuple[str, int], ...] = (
     ("fraction of the half played", 1),
 )
 TRUTH_SIZE = sum(n for _, n in TRUTH_LAYOUT)
+#: A name for each of the 48 numbers: ``teammate_j`` is the j-th of the other four robots
+#: of the team in number order, ``opponent_k`` the other team's robot ``k``.
+TRUTH_LABELS: tuple[str, ...] = (
+    tuple(f"self.{f}" for f in ("x", "y", "cos", "sin", "vx", "vy", "omega"))
+    + tuple(f"ball.{f}" for f in ("x", "y", "vx", "vy"))
+    + tuple(f"teammate_{j}.{f}" for j in range(4) for f in ("x", "y", "cos", "sin"))
+    + tuple(f"opponent_{k}.{f}" for k in range(5) for f in ("x", "y", "cos", "sin"))
+    + ("half_fraction",)
+)
 #: Bounds of the truth vector: positions (m), velocities (m/s, rad/s), unit vectors.
 _POSITION_BOUND, _SPEED_BOUND, _TURN_BOUND = 6.0, 10.0, 20.0
 
@@ -142,7 +164,7 @@ class TruthObservation(ObservationMode):
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:
         super().__init__(context, robots)
         self._low, self._high = self._bounds()
-        self._space = spaces.Box(self._low, self._high, dtype=np.float32)
+        self._space = labelled(spaces.Box(self._low, self._high, dtype=np.float32), TRUTH_LABELS)
         team = np.asarray(context.team)
         n = len(team)
         width = n * _ROBOT_FIELDS + 5  # robots, ball (4), half fraction

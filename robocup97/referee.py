@@ -9,7 +9,7 @@ kick-offs and restarts. Rules the 1997 sources leave open are settings of
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -68,6 +68,9 @@ class MatchRules:
     shot_speed: float = 0.5
     #: Random offset (m) of kick-off positions, so seeded replays differ (L).
     kickoff_jitter: float = 0.05
+    #: The first goal ends the match (sudden death), as the training scenarios'
+    #: episodes do (:mod:`robocup97.rl.scenarios`); off for a 1997 match.
+    first_goal_ends: bool = False
 
     def __post_init__(self) -> None:
         checks = {
@@ -104,9 +107,12 @@ class MatchRules:
         return (home_defends.other, home_defends)
 
 
-#: ``formation(kicking_team, attacks, specs, team, world, rng) -> poses (N, 3)``.
+#: ``formation(kicking_team, attacks, specs, team, world, rng) -> poses (N, 3)``, or
+#: ``(poses, ball)`` to place the ball too: ``ball`` is ``(x, y)`` or ``(x, y, vx, vy)``
+#: (m, m/s); a formation that returns poses alone puts the ball on the centre spot.
 KickoffFormation = Callable[
-    [int, tuple[Side, Side], tuple[RobotSpec, ...], np.ndarray, World, np.random.Generator], np.ndarray
+    [int, tuple[Side, Side], tuple[RobotSpec, ...], np.ndarray, World, np.random.Generator],
+    np.ndarray | tuple[np.ndarray, Sequence[float]],
 ]
 
 
@@ -184,6 +190,8 @@ class Referee:
 
     def reset_counters(self) -> None:
         self.score = [0, 0]
+        #: The match is over before full time (a goal under ``rules.first_goal_ends``).
+        self.ended = False
         self.half = 0
         self.events: list[Event] = []
         self.distance = np.zeros(len(self.specs))
@@ -206,13 +214,14 @@ class Referee:
         return event
 
     def _kickoff(self, physics: Physics, step: int, kicking_team: int) -> Event:
-        poses = self.formation(kicking_team, self.attacks, self.specs, self.team, self.world, self._rng)
+        placed = self.formation(kicking_team, self.attacks, self.specs, self.team, self.world, self._rng)
+        poses, ball = placed if isinstance(placed, tuple) else (placed, (0.0, 0.0))
         for i, (x, y, h) in enumerate(poses):
             physics.place_robot(i, float(x), float(y), float(h))
-        physics.place_ball(0.0, 0.0)
+        physics.place_ball(*(float(v) for v in ball))
         physics.last_touch = -1
         self._prev_xy[:] = physics.robots[:, :2]
-        self._anchor, self._anchor_step = (0.0, 0.0), step
+        self._anchor, self._anchor_step = (float(ball[0]), float(ball[1])), step
         return self._event(step, EventKind.KICKOFF, team=TEAM_NAMES[kicking_team])
 
     def judge(self, step: int, physics: Physics) -> tuple[list[Event], tuple[int, int]]:
@@ -231,12 +240,12 @@ class Referee:
             self._anchor, self._anchor_step = (bx, by), step
         elif step - self._anchor_step >= self._stuck_steps:
             events.append(self._restart(step, physics))
-        if step in self._half_times:
+        if step in self._half_times and not self.ended:
             self.half += 1
             events.append(self._event(step, EventKind.HALF_TIME))
             # The side that did not kick off the first half kicks off the next (L).
             events.append(self._kickoff(physics, step, self.half % 2))
-        if step >= self.rules.match_steps:
+        if step >= self.rules.match_steps and not self.ended:
             events.append(self._event(step, EventKind.FULL_TIME))
         return events, (goals[0], goals[1])
 
@@ -270,6 +279,9 @@ class Referee:
             robot=self.agents[toucher] if toucher >= 0 else None,
             own_goal=own_goal,
         )
+        if self.rules.first_goal_ends:
+            self.ended = True
+            return [event, self._event(step, EventKind.FULL_TIME)]
         return [event, self._kickoff(physics, step, 1 - credited)]  # the conceding side kicks off
 
     def _restart(self, step: int, physics: Physics) -> Event:

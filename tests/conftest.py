@@ -15,6 +15,6 @@ def short_rules() -> MatchRules:
 
 @pytest.fixture
 def env(short_rules):
-    e = robocup97.parallel_env(rules=short_rules)
+    e = robocup97.parallel_env(rules=short_rules, info_mode="rich")  # rich: tests read the events
     e.reset(seed=0)
     return e

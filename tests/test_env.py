@@ -10,7 +10,7 @@ from pettingzoo.utils import parallel_to_aec
 
 import robocup97
 from robocup97 import ActionError, Lineup, robocup97_v0
-from robocup97.field import ATTACKER, Drive, RobotSpec
+from robocup97.field import ATTACKER, GOALIE, WORLD, Drive, RobotSpec
 from robocup97.referee import MatchRules
 
 SHORT = MatchRules(match_seconds=10.0)
@@ -160,6 +160,66 @@ def test_infos_carry_score_clock_and_events(env):
     info = infos["away_1"]
     assert info["step"] == 1 and math.isclose(info["time"], 1 / 30)
     assert info["score"] == {"home": 0, "away": 0} and info["half"] == 0 and info["events"] == ()
+
+
+def test_default_infos_are_numbers_with_the_same_keys_for_every_agent():
+    """What a tensor library stacks: numbers only, one key set; the rich objects stay on the env."""
+    home = Lineup("h", (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
+    env = robocup97.parallel_env(rules=SHORT, home=home, noise="robocup97")
+    _, infos = env.reset(seed=4)
+    keys = {"step", "time", "half", "kickoff", "goals_for", "goals_against"}
+    keys |= {"frame_corrupted", "frame_kind", "corrupted_frames"}
+    assert infos["home_0"]["kickoff"] and all(info.keys() == keys for info in infos.values())
+    rng = np.random.default_rng(0)
+    kinds = set()
+    for _ in range(120):
+        *_, infos = env.step({a: int(rng.integers(9)) for a in env.agents})
+        for info in infos.values():
+            assert info.keys() == keys and not info["kickoff"]
+            assert all(isinstance(v, (bool, int, float)) for v in info.values())
+        kinds |= {infos[a]["frame_kind"] for a in env.possible_agents[:5]}
+        truth = infos["away_2"]  # a truth robot has no camera: neutral frame values
+        assert truth["frame_kind"] == 0 and truth["corrupted_frames"] == 0 and not truth["frame_corrupted"]
+    assert len(kinds) > 1  # the 1997 link corrupted some frames
+    assert env.score == {"home": 0, "away": 0} and env.events[0].kind == "kickoff"
+
+
+def test_goals_for_and_against_are_each_sides_own():
+    numeric = robocup97.parallel_env(rules=SHORT)
+    numeric.reset(seed=0)
+    numeric.physics.place_ball(WORLD.field.half_length - 0.3, 0.0, 3.0, 0.0)  # into the yellow goal
+    numeric.physics.place_robot(5, 0.0, -2.0, 0.0)  # the away goalie steps aside
+    for _ in range(30):
+        *_, infos = numeric.step(dict.fromkeys(numeric.possible_agents, 4))
+        if numeric.score["home"]:
+            break
+    assert numeric.score == {"home": 1, "away": 0}
+    assert (infos["home_3"]["goals_for"], infos["home_3"]["goals_against"]) == (1, 0)
+    assert (infos["away_3"]["goals_for"], infos["away_3"]["goals_against"]) == (0, 1)
+    assert infos["home_3"]["kickoff"]
+
+
+def test_info_mode_is_checked():
+    with pytest.raises(ValueError, match="info_mode"):
+        robocup97.parallel_env(info_mode="tensors")
+
+
+def test_spaces_name_their_elements():
+    home = Lineup("h", (GOALIE,) + (ATTACKER,) * 4, ("pixels", "state", "blobs", "truth", "truth"))
+    env = robocup97.parallel_env(home=home, away=Lineup("o", (RobotSpec(drive=Drive.HOLONOMIC),) * 5))
+    assert env.observation_space("home_1").labels[0] == "shooting_state"
+    assert len(env.observation_space("home_2").labels) == env.observation_space("home_2").shape[0] == 78
+    assert env.observation_space("home_2").labels[13] == "target_goal.seen"
+    truth = env.observation_space("home_3")
+    assert len(truth.labels) == truth.shape[0] == 48 and truth.labels[-1] == "half_fraction"
+    assert env.observation_space("home_0").shape == (96, 96, 3)  # the goalie's mirror
+    assert env.action_space("home_1").labels[4] == "left-stop/right-stop"
+    assert env.action_space("away_0").labels == ("forward", "leftward", "turn")
+
+
+def test_help_of_parallel_env_shows_the_card():
+    for heading in ("Agents", "Action space", "Observation space", "Infos", "Copies", "Arguments"):
+        assert f"**{heading}" in robocup97.parallel_env.__doc__
 
 
 def test_truth_observation_is_in_attacking_frame():

@@ -69,7 +69,7 @@ def test_kickoff_formation_after_a_goal(env):
 
 def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot():
     rules = MatchRules(match_seconds=60.0, stuck_seconds=2.0)
-    env = robocup97.parallel_env(rules=rules)
+    env = robocup97.parallel_env(rules=rules, info_mode="rich")
     env.reset(seed=3)
     env.physics.place_ball(1.9, 1.2)  # nearest neutral spot: (2.055, 1.14375)
     for i in range(10):  # park robots in their own half, away from the ball
@@ -85,7 +85,7 @@ def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot():
 
 
 def test_half_time_swaps_sides_and_full_time_ends(short_rules):
-    env = robocup97.parallel_env(rules=short_rules)
+    env = robocup97.parallel_env(rules=short_rules, info_mode="rich")
     env.reset(seed=1)
     assert env.snapshot().attacks == (Side.YELLOW, Side.BLUE)
     kinds = []

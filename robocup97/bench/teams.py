@@ -55,6 +55,7 @@ def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise:
         rules=rules,
         noise=noise,
         observation_options={"vision_path": "geometric"},
+        info_mode="rich",  # as play_match builds it
     )
     env.reset(seed=seed)
     for actions in plan:
@@ -65,7 +66,9 @@ def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise:
 def recorded_frames(name: str, opponent: str, steps: int, seed: int = 0) -> tuple[Team, list[tuple]]:
     """A fresh team and the (observations, infos) it saw in ``steps`` steps of a match."""
     team, other = load_team(name), load_team(opponent)
-    env = parallel_env(home=team.lineup(), away=other.lineup(), rules=MatchRules(), noise="robocup97")
+    env = parallel_env(
+        home=team.lineup(), away=other.lineup(), rules=MatchRules(), noise="robocup97", info_mode="rich"
+    )
     observations, infos = env.reset(seed=seed)
     team.reset(seed)
     other.reset(seed + 1)

@@ -16,8 +16,11 @@ goalies), over its video link with the env's ``noise`` profile:
 
 ``state`` and ``blobs`` take ``observation_options={"vision_path": "geometric" | "pixels"}``
 (default ``"geometric"``, the fast path; ``"pixels"`` renders and tracks real images).
-Every info entry carries ``frame_corrupted`` (bool), ``frame_noise`` (the frame's kind:
-clean, black_and_white, snow, repeat) and ``corrupted_frames`` (count since reset).
+Every info entry carries ``frame_corrupted`` (bool), ``frame_kind`` (the frame's kind as
+a number: 0 clean, 1 black_and_white, 2 snow, 3 repeat, see :data:`FRAME_KINDS`) and
+``corrupted_frames`` (count since reset); with the env's ``info_mode="rich"`` also
+``frame_noise``, the kind's name. ``space.labels`` names the elements of ``state`` and
+``blobs`` observations and the axes of ``pixels`` ones.
 """
 
 from __future__ import annotations
@@ -31,7 +34,7 @@ from gymnasium import spaces
 from numba import njit
 
 from robocup97.field import Role
-from robocup97.observations import ObservationContext, ObservationMode, register
+from robocup97.observations import ObservationContext, ObservationMode, labelled, register
 from robocup97.vision import geometry as g
 from robocup97.vision import noise as nz
 from robocup97.vision import states as st
@@ -109,8 +112,15 @@ class _SharedSight:
         return self.sight
 
 
-def _info_entry(kind: int, corrupted: int) -> dict[str, Any]:
-    return {"frame_corrupted": kind != 0, "frame_noise": FRAME_KINDS[kind], "corrupted_frames": corrupted}
+def _info_entry(kind: int, corrupted: int, rich: bool) -> dict[str, Any]:
+    entry = {"frame_corrupted": kind != 0, "frame_kind": kind, "corrupted_frames": corrupted}
+    if rich:
+        entry["frame_noise"] = FRAME_KINDS[kind]
+    return entry
+
+
+#: A camera frame's info keys with the values a robot without a camera (``truth``) gets.
+_NO_FRAME = _info_entry(0, 0, rich=False)
 
 
 class _VisionMode(ObservationMode):
@@ -118,6 +128,7 @@ class _VisionMode(ObservationMode):
 
     #: The mode reads only the states of its robots (not their blobs).
     states_only = False
+    info_defaults = _NO_FRAME
 
     def __init__(self, context: ObservationContext, robots: Sequence[int], path: str | None = None) -> None:
         super().__init__(context, robots)
@@ -137,7 +148,8 @@ class _VisionMode(ObservationMode):
         # A team's robots are usually consecutive rows: a slice is cheaper to take.
         consecutive = len(rows) > 0 and bool((np.diff(rows) == 1).all())
         self._take: slice | np.ndarray = slice(int(rows[0]), int(rows[-1]) + 1) if consecutive else rows
-        self._entries = [_info_entry(0, 0) for _ in self.robots]
+        self._rich = self.context.rich_infos
+        self._entries = [_info_entry(0, 0, self._rich) for _ in self.robots]
         self._clean_kinds, self._all_clean = [0] * len(self.robots), True
 
     def _see(self, snapshot: Snapshot) -> Sight:
@@ -153,7 +165,7 @@ class _VisionMode(ObservationMode):
         entries, counts = self._entries, sight.link.corrupted_frames
         for i, kind in enumerate(kinds):
             if kind or entries[i]["frame_corrupted"]:
-                entries[i] = _info_entry(kind, int(counts[self._rows[i]]))
+                entries[i] = _info_entry(kind, int(counts[self._rows[i]]), self._rich)
         self._all_clean = kinds == self._clean_kinds
         return entries
 
@@ -179,7 +191,7 @@ class StateObservation(_VisionMode):
 
     def __init__(self, context: ObservationContext, robots: Sequence[int]) -> None:
         super().__init__(context, robots)
-        self._space = spaces.MultiDiscrete(np.array(self.NVEC, dtype=np.int64))
+        self._space = labelled(spaces.MultiDiscrete(np.array(self.NVEC, dtype=np.int64)), st.STATE_FIELDS)
 
     def space(self, robot: int) -> spaces.Space:
         return self._space
@@ -198,6 +210,13 @@ _BLOB_BOUNDS = {
     "bearing": (-math.pi, math.pi), "elevation": (-math.pi / 2, math.pi / 2), "span": (0.0, 1.0),
 }  # fmt: skip
 BLOBS_SIZE = g.N_SLOTS * g.BLOB_SIZE
+#: A name for each of the 78 numbers: ``<slot>.<field>``, slots ball, target_goal, own_goal,
+#: robot_1..robot_3 (largest black region first), fields of ``geometry.BLOB_FIELDS``.
+BLOBS_LABELS: tuple[str, ...] = tuple(
+    f"{slot.replace(' ', '_')}.{f}" for slot in g.SLOTS for f in g.BLOB_FIELDS
+)
+#: The axes of a ``pixels`` observation.
+PIXELS_LABELS: tuple[str, ...] = ("row (top to bottom)", "column (left to right)", "channel (R, G, B)")
 
 
 @register
@@ -210,7 +229,7 @@ class BlobsObservation(_VisionMode):
         super().__init__(context, robots)
         low = np.array([_BLOB_BOUNDS[f][0] for f in g.BLOB_FIELDS] * g.N_SLOTS, dtype=np.float32)
         high = np.array([_BLOB_BOUNDS[f][1] for f in g.BLOB_FIELDS] * g.N_SLOTS, dtype=np.float32)
-        self._space = spaces.Box(low, high, dtype=np.float32)
+        self._space = labelled(spaces.Box(low, high, dtype=np.float32), BLOBS_LABELS)
         self._low, self._high = low, high
         # Divisors that normalise each field of each robot's camera.
         div = np.ones((len(self.robots), g.BLOB_SIZE))
@@ -249,7 +268,10 @@ class PixelsObservation(_VisionMode):
             False: (ATTACKER_CAMERA.height, ATTACKER_CAMERA.width, 3),
         }
         self._spaces = {
-            r: spaces.Box(0, 255, shape=shapes[context.specs[r].role is Role.GOALIE], dtype=np.uint8)
+            r: labelled(
+                spaces.Box(0, 255, shape=shapes[context.specs[r].role is Role.GOALIE], dtype=np.uint8),
+                PIXELS_LABELS,
+            )
             for r in self.robots
         }
 

@@ -21,7 +21,11 @@ def _rolled_shots(with_goalie: bool, seed: int = 0, noise: str = "clean") -> int
     """Goals conceded by the home (blue, -x) goal from SHOTS rolled balls."""
     team = Trackies()
     env = parallel_env(
-        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise=noise
+        home=team.lineup(),
+        away=team.lineup(),
+        rules=MatchRules(stuck_seconds=60),
+        noise=noise,
+        info_mode="rich",
     )
     rng = np.random.default_rng(seed)
     goal_x = -WORLD.field.half_length
@@ -71,7 +75,11 @@ def test_goalie_blocks_far_more_than_an_empty_goal(noise):
 def test_goalie_clears_a_ball_stopped_near_it():
     team = Trackies()
     env = parallel_env(
-        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+        home=team.lineup(),
+        away=team.lineup(),
+        rules=MatchRules(stuck_seconds=60),
+        noise="clean",
+        info_mode="rich",
     )
     goal_x = -WORLD.field.half_length
     cleared = 0
