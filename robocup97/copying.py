@@ -76,6 +76,8 @@ class Resimulated:
     """
 
     _init_kwargs: dict[str, Any]
+    #: Attributes set on the env from outside (say, Gymnasium's ``spec``) that a copy keeps.
+    _resim_keep: tuple[str, ...] = ()
 
     def _resim_base(self) -> Any:
         """The RoboCup97Env whose ``_episode`` and ``_log`` record this env's episode."""
@@ -87,27 +89,36 @@ class Resimulated:
 
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]:
         base = self._resim_base()
+        kept = {name: getattr(self, name) for name in self._resim_keep if hasattr(self, name)}
         if base._episode is None:
-            return rebuild, (type(self), self._init_kwargs, None, None, None)
-        return rebuild, (type(self), self._init_kwargs, base._episode, base._log, base.state_hash())
+            return rebuild, (type(self), self._init_kwargs, kept, None, None, None, base.np_random)
+        record = (base._episode, base._log, base.state_hash(), base.np_random)
+        return rebuild, (type(self), self._init_kwargs, kept, *record)
 
 
 def rebuild(
     cls: type,
     kwargs: dict[str, Any],
+    kept: dict[str, Any],
     episode: Episode | None,
     log: ActionLog | None,
     expected_hash: str | None,
+    generator: np.random.Generator | None,
 ) -> Any:
     """A new ``cls(**kwargs)`` brought to the recorded state by replaying its episode.
 
-    Raises ``RuntimeError`` if the replay does not end in the recorded state (something
-    in the env, or a team driven inside it, is not deterministic).
+    ``generator`` is the original's generator now: draws made from it since the reset (by
+    wrappers such as SuperSuit's frame skip) shape the next episodes, so the copy takes
+    it over after the replay. Raises ``RuntimeError`` if the replay does not end in the
+    recorded state (something in the env, or a team driven inside it, is not deterministic).
     """
     env = cls(**kwargs)
-    if episode is None:
-        return env
+    for name, value in kept.items():
+        setattr(env, name, value)
     base = env._resim_base()
+    if episode is None:
+        base.np_random = copy.deepcopy(generator)
+        return env
     base.np_random = copy.deepcopy(episode.generator)
     render_mode = base.render_mode
     base.render_mode = None  # a replay draws nothing
@@ -123,4 +134,5 @@ def rebuild(
             "the env or a team inside it is not deterministic (a team must rebuild all its match state "
             "in reset(seed) and draw only from generators seeded there)"
         )
+    base.np_random = copy.deepcopy(generator)
     return env

@@ -24,7 +24,7 @@ from pettingzoo.utils import parallel_to_aec, wrappers
 
 from robocup97.copying import ActionLog, Episode, Resimulated
 from robocup97.errors import ActionError
-from robocup97.field import STEP_SECONDS, WORLD, Drive, World
+from robocup97.field import STEP_SECONDS, WORLD, Drive, RobotSpec, World
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.observations import ObservationContext, ObservationMode, mode_class
 from robocup97.referee import TEAM_NAMES, Event, EventKind, KickoffFormation, MatchRules, Referee
@@ -35,6 +35,8 @@ from robocup97.world.snapshot import Snapshot
 ENV_ID = "robocup97_v0"
 #: ``info_mode`` values: numbers only (stackable by tensor libraries), or with the rich objects.
 INFO_MODES = ("numeric", "rich")
+#: The info keys only ``info_mode="rich"`` has (objects and names, not numbers).
+RICH_INFO_KEYS = frozenset({"score", "events", "frame_noise"})
 #: What the three numbers of a holonomic robot's action are (fractions of its maxima).
 HOLONOMIC_LABELS = ("forward", "leftward", "turn")
 
@@ -395,6 +397,14 @@ def _check_seed(seed: Any) -> int | None:
     if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
         raise ValueError(f"seed must be a whole number >= 0 or None, got {seed!r}")
     return int(seed)
+
+
+def check_action(agent: str, spec: RobotSpec, action: Any) -> Any:
+    """``action`` of robot ``agent`` (body ``spec``) in the form the env's fast path takes (an
+    int primitive, or three floats), or an :class:`~robocup97.errors.ActionError`."""
+    if spec.drive is Drive.PWS:
+        return action if type(action) is int and 0 <= action < 9 else _primitive(action, agent)
+    return _holonomic(action, agent)
 
 
 def _primitive(action: Any, agent: str) -> int:
