@@ -136,6 +136,8 @@ class Scenario:
     seconds: float = 600.0
     halves: int = 1
     first_goal_ends: bool = True
+    #: The referee's stuck-ball rule applies (off where the learner alone moves the ball).
+    stuck_restarts: bool = True
     lineup: Lineup = field(default_factory=lambda: Lineup("learner", (GOALIE,) + (ATTACKER,) * 4))
 
     def bench(self) -> tuple[str, ...]:
@@ -151,6 +153,7 @@ SCENARIOS: dict[str, Scenario] = {
             learners=("home_1",),
             start="lem",
             seconds=15.0,
+            stuck_restarts=False,
         ),
         Scenario(
             "shoot_keeper",
@@ -160,6 +163,7 @@ SCENARIOS: dict[str, Scenario] = {
             opponent_robots=("away_0",),
             start="lem",
             seconds=15.0,
+            stuck_restarts=False,
         ),
         Scenario(
             "small_sided",
@@ -207,7 +211,11 @@ def _parts(
             seconds=sc.seconds if seconds is None else seconds,
             first_goal_ends=sc.first_goal_ends if first_goal_ends is None else first_goal_ends,
         )
-    rules = MatchRules(match_seconds=sc.seconds, halves=sc.halves, first_goal_ends=sc.first_goal_ends)
+    # No stuck-ball restarts: the rule's wait is longer than the episode.
+    stuck = MatchRules.stuck_seconds if sc.stuck_restarts else sc.seconds + 1.0
+    rules = MatchRules(
+        match_seconds=sc.seconds, halves=sc.halves, first_goal_ends=sc.first_goal_ends, stuck_seconds=stuck
+    )
     home = Lineup(sc.lineup.name, sc.lineup.robots, ("truth",) * TEAM_SIZE)  # benched robots: cheapest
     everyone = HOME + AWAY
     kickoff: KickoffFormation | None = None
