@@ -37,14 +37,18 @@ from robocup97.world.drive import PWS_STOP
 
 #: Frames each chosen primitive is held (SuperSuit frame_skip_v0 in training; the same in play).
 HOLD = 4
-#: The truth vector's teammates-and-opponents entries (see robocup97.observations.TRUTH_LAYOUT).
-OTHERS = slice(11, 47)
+#: Which observation the shooter learns from: the colour tracker's blobs (egocentric, as the
+#: paper's robots saw), and the vector's three robot slots (robocup97.vision.observe.BLOBS_LABELS).
+OBSERVATION = "blobs"
+OTHERS = slice(3 * 13, 6 * 13)
+#: Shaping weights (robocup97.rl.shaping): per metre of ball progress and of approach, per touch.
+SHAPING = {"progress": 1.0, "approach": 1.0, "touch": 0.05}
 
 
 def make_env(shaped: bool = True):
     """The shoot scenario as a PettingZoo ParallelEnv (agent ``home_1``), optionally shaped."""
-    env = scenario_env("shoot", observation="truth")
-    return ShapedRewards(env) if shaped else env
+    env = scenario_env("shoot", observation=OBSERVATION)
+    return ShapedRewards(env, **SHAPING) if shaped else env
 
 
 def train(minutes: float, seed: int, out: Path):
@@ -86,8 +90,8 @@ def train(minutes: float, seed: int, out: Path):
     env = ss.concat_vec_envs_v1(env, 8, num_cpus=2, base_class="stable_baselines3")
     env = VecMonitor(env)
     model = PPO(
-        MlpPolicy, env, verbose=1, learning_rate=3e-4, n_steps=256, batch_size=256, n_epochs=5,
-        gamma=0.99, ent_coef=0.01, device="cpu",
+        MlpPolicy, env, verbose=1, learning_rate=3e-4, n_steps=256, batch_size=256, n_epochs=10,
+        gamma=0.99, ent_coef=0.003, device="cpu",
     )  # fmt: skip
     start = time.perf_counter()
     model.learn(total_timesteps=10**9, callback=WallClock(minutes * 60.0))
@@ -96,7 +100,8 @@ def train(minutes: float, seed: int, out: Path):
     out.mkdir(parents=True, exist_ok=True)
     model.save(out / "ppo_shoot.zip")
     print(
-        f"trained {model.num_timesteps:,} decisions ({model.num_timesteps * HOLD:,} env steps) in {seconds:.0f} s"
+        f"trained {model.num_timesteps:,} decisions ({model.num_timesteps * HOLD:,} env steps) "
+        f"in {seconds:.0f} s"
     )
     return model
 
@@ -136,7 +141,7 @@ def shooter_team(model, name: str = "PPO shooters") -> PolicyTeam:
             held["actions"], _ = model.predict(seen, deterministic=True)
         return [PWS_STOP] + [int(a) for a in held["actions"]]
 
-    lineup = Lineup(name, (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+    lineup = Lineup(name, (GOALIE,) + (ATTACKER,) * 4, (OBSERVATION,) * 5)
     return PolicyTeam(lineup, policy, reset)
 
 

@@ -35,7 +35,7 @@ def test_the_learner_drives_five_robots_against_a_shipped_team():
 
 def test_the_learner_may_play_away_and_the_team_plays_for_real():
     env = opponent_env("trackies", side="away", rules=MatchRules(match_seconds=60.0))
-    obs, infos = env.reset(seed=1)
+    _, infos = env.reset(seed=1)
     assert env.possible_agents == [f"away_{k}" for k in range(5)]
     assert set(infos["away_0"]) >= {"step", "goals_for", "team_fault"} and "events" not in infos["away_0"]
     start = env.env.state()[4:].reshape(10, 6)[:5, :2].copy()
@@ -157,7 +157,8 @@ def test_the_learners_bad_action_is_its_own_error_and_no_team_moves():
 
 def test_benched_robots_stand_far_off_and_nobody_sees_them():
     home = Lineup("eyes", (GOALIE,) + (ATTACKER,) * 4, ("blobs",) * 5)
-    env = DrivenEnv(home=home, away=TRUTH, learners=("home_0", "home_1"), bench=("home_2", "home_3", "home_4", *(f"away_{k}" for k in range(5))), rules=SHORT)  # fmt: skip
+    bench = ("home_2", "home_3", "home_4", *(f"away_{k}" for k in range(5)))
+    env = DrivenEnv(home=home, away=TRUTH, learners=("home_0", "home_1"), bench=bench, rules=SHORT)
     obs, _ = env.reset(seed=0)
     positions = env.env.state()[4:].reshape(10, 6)[:, :2]
     assert (positions[2:, 1] < -BENCH_DISTANCE).all()

@@ -72,7 +72,7 @@ def test_supersuit_vector_env_pickles_the_env_into_worker_processes():
         rng = np.random.default_rng(0)
         dones = 0
         for _ in range(200):
-            obs, rewards, done, infos = vec.step(rng.integers(0, 9, size=6))
+            obs, _, done, _ = vec.step(rng.integers(0, 9, size=6))
             dones += int(done.sum())
         assert dones >= 6  # 90-step episodes end and restart in the workers
     finally:

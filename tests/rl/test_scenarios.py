@@ -52,7 +52,7 @@ def test_a_start_is_turned_for_a_side_that_attacks_minus_x():
     specs = (ATTACKER,) * 10
     team = np.repeat(np.arange(2), 5)
     for attacks in ((Side.YELLOW, Side.BLUE), (Side.BLUE, Side.YELLOW)):
-        poses, ball = start(HOME, attacks, specs, team, WORLD, np.random.default_rng(1))
+        poses, _ = start(HOME, attacks, specs, team, WORLD, np.random.default_rng(1))
         goal_x = attacks[0].sign * WORLD.field.half_length
         # S1: the goal is near and ahead: the robot faces it
         to_goal = np.arctan2(-poses[0, 1], goal_x - poses[0, 0]) - poses[0, 2]

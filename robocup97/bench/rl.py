@@ -1,0 +1,116 @@
+"""Throughput for learners: agent-steps per second of the env alone and of SuperSuit's vector envs.
+
+Same run, same random actions, 5 v 5 with every robot in one observation mode (``truth``,
+then ``state`` on the geometric path), full-length matches (so resets are as rare as in
+a match): the env alone through the Parallel API; SuperSuit's recipe
+(``pettingzoo_env_to_vec_env_v1`` then ``concat_vec_envs_v1`` of two envs) in this
+process (``num_cpus=0``) and in two worker processes (``num_cpus=2``, each env pickled
+into its worker). An agent-step is one robot's step: a 5 v 5 env step is ten. Needs the
+``rl`` extra (``pip install -e ".[rl]"``) for the vector envs.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+import robocup97
+from robocup97 import Lineup
+from robocup97.field import ATTACKER, GOALIE
+
+ROBOTS = (GOALIE,) + (ATTACKER,) * 4
+AGENTS = 10
+VECTOR_ENVS = 2
+
+
+def make_env(mode: str) -> robocup97.RoboCup97Env:
+    lineup = Lineup(mode, ROBOTS, (mode,) * 5)
+    return robocup97.parallel_env(home=lineup, away=lineup, noise="robocup97")
+
+
+def env_alone(mode: str, steps: int, seed: int) -> float:
+    """Agent-steps/s of one env through the Parallel API."""
+    env = make_env(mode)
+    env.reset(seed=seed)
+    plan = np.random.default_rng(seed).integers(0, 9, size=(steps, AGENTS)).tolist()
+    agents = env.possible_agents
+    start = time.perf_counter()
+    for row in plan:
+        env.step(dict(zip(agents, row)))
+    return steps * AGENTS / (time.perf_counter() - start)
+
+
+def vector_env(mode: str, steps: int, seed: int, num_cpus: int) -> float:
+    """Agent-steps/s of SuperSuit's concatenated vector env of VECTOR_ENVS envs."""
+    import supersuit as ss
+
+    env = make_env(mode)
+    env.reset(seed=seed)
+    vec = ss.concat_vec_envs_v1(
+        ss.pettingzoo_env_to_vec_env_v1(env), VECTOR_ENVS, num_cpus=num_cpus, base_class="gymnasium"
+    )
+    try:
+        vec.reset(seed=seed)
+        plan = np.random.default_rng(seed).integers(0, 9, size=(steps, VECTOR_ENVS * AGENTS))
+        vec.step(plan[0])  # workers warm (numba caches loaded) before the clock starts
+        start = time.perf_counter()
+        for row in plan[1:]:
+            vec.step(row)
+        elapsed = time.perf_counter() - start
+    finally:
+        vec.close()
+    return (steps - 1) * VECTOR_ENVS * AGENTS / elapsed
+
+
+def copy_cost(mode: str, played: int, seed: int = 0) -> tuple[float, int, float, float]:
+    """(dumps s, bytes, loads s, seconds the original took to play those steps) ``played`` steps in."""
+    import pickle
+
+    env = make_env(mode)
+    env.reset(seed=seed)
+    plan = np.random.default_rng(seed).integers(0, 9, size=(played, AGENTS)).tolist()
+    agents = env.possible_agents
+    start = time.perf_counter()
+    for row in plan:
+        env.step(dict(zip(agents, row)))
+    playing = time.perf_counter() - start
+    start = time.perf_counter()
+    data = pickle.dumps(env)
+    dumps = time.perf_counter() - start
+    start = time.perf_counter()
+    pickle.loads(data)
+    loads = time.perf_counter() - start
+    return dumps, len(data), loads, playing
+
+
+def run(quick: bool = False) -> None:
+    steps = 600 if quick else 3000
+    repeats = 1 if quick else 3
+    try:
+        import supersuit
+    except ImportError:
+        supersuit = None
+    print(f"agent-steps/s, 5 v 5, random actions, 1997 link noise; medians of {repeats} of {steps} env steps")
+    for mode in ("truth", "state"):
+        env_alone(mode, 50, 0)  # compile and load kernels outside the clock
+        alone = statistics.median(env_alone(mode, steps, r) for r in range(repeats))
+        print(f"  {mode:<6} env alone (Parallel API)                 {alone:9.0f}")
+        if supersuit is None:
+            print("         (SuperSuit vector envs: pip install -e '.[rl]')")
+            continue
+        for cpus, label in ((0, "in this process"), (2, "2 worker processes")):
+            rate = statistics.median(vector_env(mode, steps, r, cpus) for r in range(repeats))
+            ratio = rate / alone
+            print(
+                f"  {mode:<6} SuperSuit {VECTOR_ENVS} envs, {label:<20} {rate:9.0f} {ratio:5.2f} x env alone"
+            )
+    print("copies (pickle round trip: the copy replays the episode so far)")
+    for mode in ("truth", "state"):
+        for played in (300, 600 if quick else 9000):
+            dumps, size, loads, playing = copy_cost(mode, played)
+            print(
+                f"  {mode:<6} after {played:5d} steps: dumps {dumps * 1e3:6.2f} ms, {size / 1e3:6.1f} kB; "
+                f"loads {loads:6.3f} s = {loads / playing:4.2f} x the time the original took to play them"
+            )
