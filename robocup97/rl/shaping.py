@@ -106,6 +106,7 @@ class ShapedRewards(BaseParallelWrapper):
     def __init__(
         self, env: Any, progress: float = PROGRESS, approach: float = APPROACH, touch: float = TOUCH
     ) -> None:
+        match_of(env)  # a clear error for anything else
         super().__init__(env)
         self.shaper = _Shaper(env, env.possible_agents, progress, approach, touch)
 

@@ -127,10 +127,10 @@ def test_a_slow_team_times_out_on_its_budget():
 
     env = opponent_env(_team(slow), rules=SHORT, step_budget_s=0.005, overage_s=0.05)
     env.reset(seed=0)
-    with pytest.raises(TeamFault, match="overage bank is spent") as info:
+    with pytest.raises(TeamFault, match="overage bank") as info:  # spent, or interrupted once it is
         for _ in range(20):
             env.step(dict.fromkeys(env.agents, 4))
-    assert info.value.status is Status.TIMEOUT
+    assert info.value.status is Status.TIMEOUT and "faulty" in info.value.message
 
 
 def test_the_learners_bad_action_is_its_own_error_and_no_team_moves():

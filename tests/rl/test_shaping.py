@@ -56,14 +56,16 @@ def test_progress_and_approach_telescope_to_the_distances_gained():
 
 def test_touches_are_paid_to_the_toucher():
     env = ShapedRewards(scenario_env("shoot", start_sets=(S1,)), progress=0.0, approach=0.0, touch=1.0)
-    touched = 0.0
+    paid = []
     for seed in range(6):
         env.reset(seed=seed)
+        bonus = 0.0
         while env.agents:
-            _, r, *_ = env.step({"home_1": 8})
-            touched += r["home_1"]
-    stats = env.env.env.robot_stats()["touches"]
-    assert touched >= 1 and stats[1] >= 1
+            *_, infos = env.step({"home_1": 8})
+            bonus += infos["home_1"]["shaping"]
+        assert bonus == env.env.env.robot_stats()["touches"][1]  # one per contact start
+        paid.append(bonus)
+    assert max(paid) >= 1
 
 
 def test_no_shaping_across_a_kickoff():
