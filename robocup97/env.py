@@ -294,18 +294,33 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             values, infos = mode.observe(snapshot)
             for i, value, info in zip(mode.robots, values, infos):
                 obs[i], extra[i] = value, info
-        home_goals, away_goals = self.referee.score
+        h, a = self.referee.score
         kickoff = bool(events) and any(e.kind is EventKind.KICKOFF for e in events)
-        base = self._info_defaults | {
-            "step": self._step, "time": snapshot.time, "half": self.referee.half, "kickoff": kickoff,
-        }  # fmt: skip
+        step, time, half, d = self._step, snapshot.time, self.referee.half, self._info_defaults
+        # Each side's base dict, written out: one dict each (the hot path of every step).
+        home = {
+            **d,
+            "step": step,
+            "time": time,
+            "half": half,
+            "kickoff": kickoff,
+            "goals_for": h,
+            "goals_against": a,
+        }
+        away = {
+            **d,
+            "step": step,
+            "time": time,
+            "half": half,
+            "kickoff": kickoff,
+            "goals_for": a,
+            "goals_against": h,
+        }
         if self.info_mode == "rich":  # the score dict is shared within a step
-            base |= {"score": {"home": home_goals, "away": away_goals}, "events": tuple(events)}
-        sides = (
-            base | {"goals_for": home_goals, "goals_against": away_goals},
-            base | {"goals_for": away_goals, "goals_against": home_goals},
-        )
+            rich = {"score": {"home": h, "away": a}, "events": tuple(events)}
+            home, away = home | rich, away | rich
         # One dict per agent.
+        sides = (home, away)
         infos = {agent: sides[t] | entry for agent, t, entry in zip(self.possible_agents, self._teams, extra)}
         return dict(zip(self.possible_agents, obs)), infos
 
