@@ -424,6 +424,8 @@ def check_action(agent: str, spec: RobotSpec, action: Any) -> Any:
 
 def _primitive(action: Any, agent: str) -> int:
     """A PWS primitive id from an int, numpy int or 0-d integer array; else a clear error."""
+    if type(action) is np.int64 and 0 <= action < 9:  # what vector envs hand on, from int64 arrays
+        return int(action)
     if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
         action = action.item()
     if isinstance(action, numbers.Integral) and not isinstance(action, bool) and 0 <= action < 9:

@@ -56,7 +56,8 @@ def test_torchrl_wrapper_checks_specs_and_rolls_out(mode):
     group = "home_attacker" if mode == "pixels" else "home"
     assert rollout.batch_size[0] == 60
     info = rollout.get(("next", group, "info"))
-    assert {"step", "goals_for", "frame_kind", "frame_corrupted"} <= set(info.keys())
+    expected = {"step", "goals_for"} | (set() if mode == "truth" else {"frame_kind", "frame_corrupted"})
+    assert expected <= set(info.keys())
     assert rollout.get(("next", group, "info", "step"))[-1].max().item() == 60
 
 
