@@ -33,7 +33,8 @@ class ActionLog:
 
     ``primitives[k, j]`` is the primitive of ``pws_agents[j]`` at step ``k``;
     ``holonomic[k, j]`` the (forward, leftward, turn) command of ``holonomic_agents[j]``.
-    The env writes row ``steps`` and then increments it; rows past ``steps`` are stale.
+    The env checks a step's actions into row ``steps`` and increments it once all are
+    valid; rows past ``steps`` are stale.
     """
 
     def __init__(self, pws_agents: Sequence[str], holonomic_agents: Sequence[str], capacity: int) -> None:

@@ -168,7 +168,6 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self._holonomic_agents = [(i, a) for i, a in enumerate(self.possible_agents) if not pws[i]]
         self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
         self._holonomic_rows = np.array([i for i, _ in self._holonomic_agents], dtype=np.intp)
-        self._primitives = np.zeros(len(self._pws_agents), dtype=np.intp)
         self.action_spaces = {a: _labelled_action_space(s) for a, s in zip(self.possible_agents, self.specs)}
         self._log = ActionLog(
             [a for _, a in self._pws_agents], [a for _, a in self._holonomic_agents], self.rules.match_steps
@@ -270,7 +269,10 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             if unknown:
                 raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
             raise ActionError(missing[0], None, "an action for every robot (missing)")
-        primitives = self._primitives
+        # The checked primitives go straight into this step's row of the action log (kept for
+        # copies); the row counts only once every action is valid.
+        log = self._log
+        primitives = log.primitives[log.steps]
         for k, (_, agent) in enumerate(self._pws_agents):
             action = actions[agent]
             # Plain ints take the fast path; numpy ints and 0-d integer arrays are checked
@@ -278,13 +280,11 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             if type(action) is not int or not 0 <= action < 9:
                 action = _primitive(action, agent)
             primitives[k] = action
-        log = self._log
         if self._holonomic_agents:  # all rows in one numpy assignment
             held = [_holonomic(actions[a], a) for _, a in self._holonomic_agents]
             self._commands[self._holonomic_rows] = held
             log.holonomic[log.steps] = self._commands[self._holonomic_rows]
-        # Every action is valid now: drive the PWS robots and log the step in one pass.
-        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands, log.primitives, log.steps)
+        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
         log.steps += 1
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
@@ -481,10 +481,8 @@ def env(**kwargs: Any):
 
 
 @njit(cache=True)
-def _pws_commands(primitives, rows, table, commands, log, step):
-    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings),
-    and the primitives into row ``step`` of the action log."""
+def _pws_commands(primitives, rows, table, commands):
+    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings)."""
     for k in range(rows.shape[0]):
         commands[rows[k], 0] = table[primitives[k], 0]
         commands[rows[k], 1] = table[primitives[k], 1]
-        log[step, k] = primitives[k]
