@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import ATTACKER, GOALIE, STEP_SECONDS
 from robocup97.lineup import Lineup
 from robocup97.rl import ShapedRewards, scenario_env
 from robocup97.teams import PolicyTeam
@@ -121,7 +121,7 @@ def evaluate(choose, episodes: int) -> tuple[int, float]:
                     break
         if terminations["home_1"] and rewards["home_1"] > 0:
             scored += 1
-            times.append(infos["home_1"]["time"])
+            times.append(infos["home_1"]["step"] * STEP_SECONDS)
     return scored, float(np.mean(times)) if times else float("nan")
 
 

@@ -36,7 +36,7 @@ ENV_ID = "robocup97_v0"
 #: ``info_mode`` values: numbers only (stackable by tensor libraries), or with the rich objects.
 INFO_MODES = ("numeric", "rich")
 #: The info keys only ``info_mode="rich"`` has (objects and names, not numbers).
-RICH_INFO_KEYS = frozenset({"score", "events", "frame_noise"})
+RICH_INFO_KEYS = frozenset({"time", "score", "events", "frame_noise"})
 #: What the three numbers of a holonomic robot's action are (fractions of its maxima).
 HOLONOMIC_LABELS = ("forward", "leftward", "turn")
 
@@ -86,14 +86,15 @@ class RoboCup97Env(Resimulated, ParallelEnv):
     ``MatchRules(first_goal_ends=True)`` every agent is terminated at the first goal.
 
     **Infos** (one dict per agent, the same keys for every agent, numbers only, so a
-    tensor library can stack them): ``step``, ``time`` (s), ``half``, ``kickoff`` (a
-    kick-off this step), ``goals_for`` and ``goals_against`` (the agent's side's score
-    and the other's) and, when any robot sees through a camera, ``frame_corrupted``,
+    tensor library can stack them): ``step`` (steps of 1/30 s since reset), ``half``,
+    ``kickoff`` (a kick-off this step), ``goals_for`` and ``goals_against`` (the agent's
+    side's score and the other's) and, when any robot sees through a camera, ``frame_corrupted``,
     ``frame_kind`` (0 clean, 1 black and white, 2 snow, 3 repeat:
     :data:`robocup97.vision.noise.FRAME_KINDS`) and ``corrupted_frames`` (since reset;
-    0 for ``truth`` robots). ``info_mode="rich"`` adds ``score`` ({"home", "away"}),
-    ``events`` (this step's :class:`~robocup97.referee.Event` s) and ``frame_noise`` (the
-    frame kind's name); :attr:`events` and :attr:`score` hold them in either mode.
+    0 for ``truth`` robots). ``info_mode="rich"`` adds ``time`` (s), ``score`` ({"home",
+    "away"}), ``events`` (this step's :class:`~robocup97.referee.Event` s) and
+    ``frame_noise`` (the frame kind's name); :attr:`events` and :attr:`score` hold them in
+    either mode.
 
     **Copies.** ``pickle``, ``cloudpickle`` and ``copy.deepcopy`` work at any time and
     the copy continues exactly as the original would: it is rebuilt from the
@@ -296,28 +297,13 @@ class RoboCup97Env(Resimulated, ParallelEnv):
                 obs[i], extra[i] = value, info
         h, a = self.referee.score
         kickoff = bool(events) and any(e.kind is EventKind.KICKOFF for e in events)
-        step, time, half, d = self._step, snapshot.time, self.referee.half, self._info_defaults
-        # Each side's base dict, written out: one dict each (the hot path of every step).
-        home = {
-            **d,
-            "step": step,
-            "time": time,
-            "half": half,
-            "kickoff": kickoff,
-            "goals_for": h,
-            "goals_against": a,
-        }
-        away = {
-            **d,
-            "step": step,
-            "time": time,
-            "half": half,
-            "kickoff": kickoff,
-            "goals_for": a,
-            "goals_against": h,
-        }
+        step, half, d = self._step, self.referee.half, self._info_defaults
+        # Each side's base dict, written out: one dict each (the hot path of every step). Five
+        # keys, so a truth agent's dict keeps CPython's smallest table (time = step / 30).
+        home = {**d, "step": step, "half": half, "kickoff": kickoff, "goals_for": h, "goals_against": a}
+        away = {**d, "step": step, "half": half, "kickoff": kickoff, "goals_for": a, "goals_against": h}
         if self.info_mode == "rich":  # the score dict is shared within a step
-            rich = {"score": {"home": h, "away": a}, "events": tuple(events)}
+            rich = {"time": snapshot.time, "score": {"home": h, "away": a}, "events": tuple(events)}
             home, away = home | rich, away | rich
         # One dict per agent.
         sides = (home, away)

@@ -167,7 +167,7 @@ def test_default_infos_are_numbers_with_the_same_keys_for_every_agent():
     home = Lineup("h", (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
     env = robocup97.parallel_env(rules=SHORT, home=home, noise="robocup97")
     _, infos = env.reset(seed=4)
-    keys = {"step", "time", "half", "kickoff", "goals_for", "goals_against"}
+    keys = {"step", "half", "kickoff", "goals_for", "goals_against"}
     keys |= {"frame_corrupted", "frame_kind", "corrupted_frames"}
     assert infos["home_0"]["kickoff"] and all(info.keys() == keys for info in infos.values())
     rng = np.random.default_rng(0)
