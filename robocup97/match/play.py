@@ -162,7 +162,12 @@ def _play(
     lineups = [t.lineup() for t in teams]
     options = {**(observation_options or {}), "vision_path": vision_path}
     env = parallel_env(  # rich infos: teams read the events (kick-offs) and the score
-        home=lineups[0], away=lineups[1], rules=rules, noise=noise, observation_options=options, info_mode="rich"
+        home=lineups[0],
+        away=lineups[1],
+        rules=rules,
+        noise=noise,
+        observation_options=options,
+        info_mode="rich",
     )
     guards = [Guard(side, team, step_budget_s, overage_s) for side, team in zip(SIDES, teams, strict=True)]
     for guard, lineup in zip(guards, lineups):
