@@ -32,6 +32,10 @@ NOT_RUN = {
     "python -m robocup97.tournament my_league.toml --scheduler tcp://HOST:8786 --out results/league": (
         "a placeholder scheduler address and the reader's own schedule"
     ),
+    "python -m pip install torch==2.13.0": "installs the optional RL libraries",
+    'python -m pip install -e ".[rl]"': "installs the optional RL libraries",
+    "python -m pytest tests/rl tests/test_copying.py": "part of the test suite itself",
+    "python examples/train_ppo.py": "ten minutes of PPO training with the optional RL extra (docs/rl.md)",
 }
 #: Appended to a tournament command (argparse keeps the last value): two-second matches,
 #: two replays, this process's worker count kept at one (the tests of the tournament try
@@ -62,7 +66,7 @@ def team_block() -> str:
 
 
 def test_the_readme_has_the_blocks_these_tests_run():
-    assert len(blocks("python")) == 4 and len(blocks("bash")) == 4
+    assert len(blocks("python")) == 5 and len(blocks("bash")) == 5
     assert set(NOT_RUN) <= set(commands())  # nothing skipped that the README no longer says
     assert {"bash", "python"} == set(re.findall(r"```(\w+)\n", README.read_text(encoding="utf-8")))
 
@@ -88,7 +92,7 @@ def test_every_python_block_runs_in_order(monkeypatch, tmp_path, capsys):
     monkeypatch.setattr(robocup97.tournament, "run", short_run)
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
-    env_block, lineup_block, team, tournament_block = blocks("python")
+    env_block, lineup_block, team, rl_block, tournament_block = blocks("python")
     exec(compile(env_block, str(README), "exec"), namespace)
     env = namespace["env"]
     assert env.agents == [] and sum(env.score.values()) == len([e for e in env.events if e.kind == "goal"])
@@ -102,6 +106,9 @@ def test_every_python_block_runs_in_order(monkeypatch, tmp_path, capsys):
 
     exec(compile(team, str(README), "exec"), namespace)
     assert namespace["Chasers"]().lineup().observations == ("blobs",) + ("state",) * 4
+
+    exec(compile(rl_block, str(README), "exec"), namespace)
+    assert list(namespace["observations"]) == ["home_1"] and namespace["env"].agents == ["home_1"]
 
     exec(compile(tournament_block, str(README), "exec"), namespace)
     res = namespace["res"]
