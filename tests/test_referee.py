@@ -58,7 +58,7 @@ def test_own_goal_is_recorded_and_credited_to_the_other_side(env):
 def test_the_robot_whose_contact_came_last_is_credited(first, last, own_goal):
     """Crediting through real contacts: two robots push the ball in turn, the second into
     the blue goal (home's own in the first half); the goal is the second one's."""
-    env = robocup97.parallel_env(rules=MatchRules(match_seconds=60.0))
+    env = robocup97.parallel_env(rules=MatchRules(match_seconds=60.0), info_mode="rich")
     env.reset(seed=0)
     p, index = env.physics, env.possible_agents.index
     for i in range(10):  # everyone parked on the touch lines

@@ -43,7 +43,9 @@ def table(title: str, nth: int = 0) -> list[list[str]]:
 
 def _env(mode: str, noise: str = "robocup97") -> robocup97.RoboCup97Env:
     home = Lineup("doc", LINEUP, (mode,) * 5)
-    return robocup97.parallel_env(home=home, noise=noise, max_cycles=50)
+    return robocup97.parallel_env(
+        home=home, noise=noise, max_cycles=50, info_mode="rich"
+    )  # what a match gives
 
 
 def test_the_team_class_table():

@@ -50,9 +50,11 @@ class Faulty(Pusher):
 
     name = "Faulty"
 
-    def __init__(self, how: str, at: int = 10, robots: tuple = (GOALIE,) + (ATTACKER,) * 4) -> None:
+    def __init__(
+        self, how: str, at: int = 10, robots: tuple = (GOALIE,) + (ATTACKER,) * 4, sleep_s: float = 0.03
+    ) -> None:
         super().__init__(robots)
-        self.how, self.at = how, at
+        self.how, self.at, self.sleep_s = how, at, sleep_s
 
     def reset(self, seed: int) -> None:
         if self.how == "reset":
@@ -67,7 +69,7 @@ class Faulty(Pusher):
         if how == "raise":
             raise ZeroDivisionError("the motor controller divided by zero")
         if how == "sleep":
-            time.sleep(0.03)
+            time.sleep(self.sleep_s)
             return actions
         if how == "hang":
             while True:

@@ -60,18 +60,19 @@ def test_invalid_holonomic_actions(how):
 
 
 def test_a_slow_team_times_out_when_its_overage_bank_is_spent():
+    # A budget wide enough that a loaded machine's ordinary steps stay inside it.
     result = play_match(
         Pusher(),
-        Faulty("sleep", at=5),
+        Faulty("sleep", at=5, sleep_s=0.15),
         seed=5,
         rules=SHORT,
         noise="clean",
-        step_budget_s=0.01,
-        overage_s=0.05,
+        step_budget_s=0.05,
+        overage_s=0.25,
     )
     assert result.away_status is Status.TIMEOUT and result.forfeit == "away"
     assert "budget" in result.error
-    # 20 ms over budget per slow step, a 50 ms bank: the third slow step spends it.
+    # 100 ms over budget per slow step, a 250 ms bank: the third slow step spends it.
     assert 5 + 1 <= result.steps <= 5 + 3
 
 
