@@ -214,6 +214,12 @@ class RobotSpec:
     #: Pushing plate: length along the side it sits on, and thickness (L).
     plate_length: float = 0.36
     plate_thickness: float = 0.02
+    #: Wings of a front plate (L): two pieces of ``plate_wing_length`` from the plate's
+    #: ends, opening outward by ``plate_wing_angle`` degrees from straight ahead. 0 is a
+    #: flat plate. A shallow funnel centres a ball it meets and holds it through part of
+    #: a turn; a flat plate loses it within a few frames of any turn.
+    plate_wing_length: float = 0.0
+    plate_wing_angle: float = 30.0
     #: Camera lens height above the carpet (L).
     camera_height: float = 0.30
 
@@ -221,6 +227,44 @@ class RobotSpec:
         for name in ("length", "width", "mass", "max_speed", "track", "grip"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"RobotSpec.{name} must be > 0, got {getattr(self, name)!r}")
+        if not (self.plate_wing_length >= 0 and 0 <= self.plate_wing_angle <= 90):
+            raise ValueError(
+                "RobotSpec: plate_wing_length must be >= 0 and plate_wing_angle in [0, 90] degrees, "
+                f"got {self.plate_wing_length!r} and {self.plate_wing_angle!r}"
+            )
+
+    def plate_pieces(self) -> list[list[tuple[float, float]]]:
+        """The plate as convex quadrilaterals in the robot frame (x ahead, y left),
+        ``plate_thickness`` thick: the plate itself, then its wings (front plate only)."""
+        hl, hw, t, half = self.length / 2.0, self.width / 2.0, self.plate_thickness, self.plate_length / 2.0
+        if self.plate is Plate.SIDE:
+            # The goalie's plate runs along its left flank, so it blocks while driving
+            # along the goal line.
+            return [[(-half, hw), (half, hw), (half, hw + t), (-half, hw + t)]]
+        if self.plate is not Plate.FRONT:
+            return []
+        pieces = [[(hl, -half), (hl + t, -half), (hl + t, half), (hl, half)]]
+        if self.plate_wing_length > 0:
+            a, w = math.radians(self.plate_wing_angle), self.plate_wing_length
+            for side in (-1.0, 1.0):
+                # From the plate's front corner outward and ahead; thickness on the outer side.
+                nx, ny = -math.sin(a), side * math.cos(a)
+                x0, y0 = hl + t, side * half
+                x1, y1 = x0 + w * math.cos(a), side * (half + w * math.sin(a))
+                pieces.append([(x0, y0), (x0 + nx * t, y0 + ny * t), (x1 + nx * t, y1 + ny * t), (x1, y1)])
+        return pieces
+
+    def plate_segments(self) -> list[tuple[float, float, float, float]]:
+        """The centre line (ax, ay, bx, by) of each of :meth:`plate_pieces`, in the robot frame."""
+        segments = []
+        for q in self.plate_pieces():
+            # The two short (thickness) edges' midpoints are the ends of the centre line.
+            first = math.dist(q[0], q[1]) <= math.dist(q[1], q[2])
+            (a0, a1), (b0, b1) = ((0, 1), (2, 3)) if first else ((1, 2), (3, 0))
+            ax, ay = (q[a0][0] + q[a1][0]) / 2, (q[a0][1] + q[a1][1]) / 2
+            bx, by = (q[b0][0] + q[b1][0]) / 2, (q[b0][1] + q[b1][1]) / 2
+            segments.append((ax, ay, bx, by))
+        return segments
 
     @property
     def radius(self) -> float:
@@ -228,8 +272,14 @@ class RobotSpec:
         return 0.5 * math.hypot(self.length, self.width)
 
 
+#: A generic RC car of the 1997 field: PWS, a wide-lens camera, a flat plate in front. The
+#: scripted teams' bodies start from it (L: nothing is known of their plates).
+CAR = RobotSpec()
 #: The Trackies attacker: Nikko "Black Beast", PWS, wide-lens camera, plate in front (H).
-ATTACKER = RobotSpec()
+#: Its plate is shaped like a shallow funnel, a 0.22 m plate with 0.10 m wings opening
+#: 30 degrees (L: the paper's learnt robot dribbled the ball; with a flat plate the ball
+#: leaves the plate within 5-8 frames of any turn, docs/learning.md, the body).
+ATTACKER = RobotSpec(plate_length=0.22, plate_wing_length=0.10, plate_wing_angle=30.0)
 #: The Trackies goalie: Kyosho "Blizzard", PWS, omnidirectional camera, plate on its side (H).
 GOALIE = RobotSpec(role=Role.GOALIE, plate=Plate.SIDE, camera_height=0.45)
 

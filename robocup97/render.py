@@ -13,7 +13,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from robocup97.field import Colour, Plate, Side
+from robocup97.field import Colour, Side
 from robocup97.world.physics import wall_segments
 from robocup97.world.snapshot import Snapshot
 
@@ -75,15 +75,10 @@ def draw_field(snapshot: Snapshot, score: dict[str, int] | None = None) -> np.nd
         cv2.fillConvexPoly(img, _to_pixels(snapshot, *world_xy.T).astype(np.int32), Colour.ROBOT.value, aa)
         marker = TEAM_MARKERS[int(snapshot.team[i])]
         cv2.circle(img, _pt(snapshot, x, y), int(0.07 * PIXELS_PER_METRE), marker, -1, aa)
-        # Plate: in front (attackers) or along the left flank (goalie), drawn grey.
-        if spec.plate is not Plate.NONE:
-            half = spec.plate_length / 2
-            if spec.plate is Plate.FRONT:
-                ends = [(spec.length / 2, -half), (spec.length / 2, half)]
-            else:
-                ends = [(-half, spec.width / 2), (half, spec.width / 2)]
-            pts = np.array(ends) @ np.array([[c, s], [-s, c]]) + (x, y)
-            cv2.line(img, _pt(snapshot, *pts[0]), _pt(snapshot, *pts[1]), (170, 170, 170), 3, aa)
+        # Plate: in front (attackers, with any wings) or along the left flank (goalie), grey.
+        for piece in spec.plate_pieces():
+            pts = np.array(piece) @ np.array([[c, s], [-s, c]]) + (x, y)
+            cv2.fillConvexPoly(img, _to_pixels(snapshot, *pts.T).astype(np.int32), (170, 170, 170), aa)
         tip = (x + c * spec.length * 0.6, y + s * spec.length * 0.6)
         cv2.line(img, _pt(snapshot, x, y), _pt(snapshot, *tip), marker, 2, aa)
     bx, by = snapshot.ball[:2]

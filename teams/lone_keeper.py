@@ -14,7 +14,7 @@ from __future__ import annotations
 from robocup97_teams._skills import eyes_for
 from robocup97_teams.trackies import GOALIE_RULES, GoalieRules, RuleGoalie
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import CAR, GOALIE
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
 from robocup97.world.drive import PWS_STOP
@@ -31,7 +31,7 @@ class LoneKeeper(Team):
         self.eyes = eyes_for("blobs", (GOALIE,))
 
     def lineup(self) -> Lineup:
-        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) * 5)
+        return Lineup(self.name, (GOALIE,) + (CAR,) * 4, ("blobs",) * 5)
 
     def reset(self, seed: int) -> None:
         self.goalie.restart()

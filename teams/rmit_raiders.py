@@ -38,13 +38,13 @@ from robocup97_teams._skills import (
     seen,
 )
 
-from robocup97.field import ATTACKER, STEP_SECONDS, Drive, Role, VisionLink
+from robocup97.field import CAR, STEP_SECONDS, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
 
 guard_jit_cache(__file__)
 
-#: An omnidirectional-drive robot with an on-board camera (body numbers as the attacker's, L).
-OMNI_ROBOT = dataclasses.replace(ATTACKER, drive=Drive.HOLONOMIC, vision=VisionLink.ONBOARD)
+#: An omnidirectional-drive robot with an on-board camera (body numbers as the generic car's, L).
+OMNI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.ONBOARD)
 OMNI_KEEPER = dataclasses.replace(OMNI_ROBOT, role=Role.GOALIE)
 #: The keeper follows the ball less and never predicts a shot (a simpler keeper than UTTORI's).
 RMIT_KEEPER = KeeperSettings(follow=0.5, predict_speed=math.inf, speed=0.7)

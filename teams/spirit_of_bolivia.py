@@ -29,13 +29,13 @@ from robocup97_teams._skills import (
     steer_pws,
 )
 
-from robocup97.field import ATTACKER, Role, VisionLink
+from robocup97.field import CAR, Role, VisionLink
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
 
 guard_jit_cache(__file__)
 
-ROBOT = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
+ROBOT = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
 
 

@@ -34,13 +34,13 @@ from robocup97_teams._skills import (
     striker,
 )
 
-from robocup97.field import ATTACKER, Role, VisionLink
+from robocup97.field import CAR, Role, VisionLink
 from robocup97.lineup import Lineup
 
 guard_jit_cache(__file__)
 
-#: A converted toy truck: PWS, camera and computer on board (body numbers as the attacker's, L).
-TRUCK = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
+#: A converted toy truck: PWS, camera and computer on board (body numbers as the generic car's, L).
+TRUCK = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
 #: The goalkeeper truck (starts on its goal line, like every goalie).
 KEEPER_TRUCK = dataclasses.replace(TRUCK, role=Role.GOALIE)
 

@@ -45,13 +45,13 @@ from robocup97_teams._skills import (
     to_world,
 )
 
-from robocup97.field import ATTACKER, Drive, Role, VisionLink
+from robocup97.field import CAR, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
 
 guard_jit_cache(__file__)
 
-#: An omnidirectional-drive robot watched over a radio video link (body numbers as the attacker's, L).
-UTTORI_ROBOT = dataclasses.replace(ATTACKER, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
+#: An omnidirectional-drive robot watched over a radio video link (body numbers as the generic car's, L).
+UTTORI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
 UTTORI_KEEPER = dataclasses.replace(UTTORI_ROBOT, role=Role.GOALIE)
 UTTORI_KEEPER_SETTINGS = KeeperSettings()
 

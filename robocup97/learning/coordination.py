@@ -38,7 +38,16 @@ from numba import njit
 
 from robocup97 import jitcache
 from robocup97.learning.evaluate import t95
-from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
+from robocup97.learning.qlearning import (
+    N_ACTIONS,
+    LearningSettings,
+    cut_trace,
+    greedy_action,
+    is_greedy,
+    new_trace,
+    q_lambda_update,
+    select_action,
+)
 from robocup97.learning.qtable import QTable, make_meta
 from robocup97.learning.senses import (
     BALL_STATES,
@@ -214,8 +223,9 @@ def start_vs_keeper(robot, ball, keeper, memory, skill, p, rng):
 
 
 @njit(cache=True)
-def _avoid_loop(q2, p, rng, steps, skill, penalty, alpha, gamma, epsilon, max_hold, episode_steps):
+def _avoid_loop(q2, p, rng, steps, skill, penalty, alpha, gamma, lam, epsilon, max_hold, episode_steps):
     robot, ball, keeper = np.zeros(6), np.zeros(4), np.zeros(6)
+    ts, ta, tw = new_trace()
     memory = np.zeros(5, dtype=np.int64)
     collisions = 0
     start_vs_keeper(robot, ball, keeper, memory, skill, p, rng)
@@ -228,7 +238,7 @@ def _avoid_loop(q2, p, rng, steps, skill, penalty, alpha, gamma, epsilon, max_ho
         clock += 1
         restart = False
         if touched:
-            q_update(q2, o, a, penalty, o, True, alpha, gamma)
+            q_lambda_update(q2, ts, ta, tw, o, a, penalty, o, True, alpha, gamma, lam)
             collisions += 1
             restart = True
         elif outcome != PLAYING:
@@ -237,13 +247,16 @@ def _avoid_loop(q2, p, rng, steps, skill, penalty, alpha, gamma, epsilon, max_ho
             observe_keeper(robot, ball, keeper, memory)
             o_next = memory[M_OPP]
             if o_next != o or hold >= max_hold:
-                q_update(q2, o, a, 0.0, o_next, False, alpha, gamma)
+                q_lambda_update(q2, ts, ta, tw, o, a, 0.0, o_next, False, alpha, gamma, lam)
                 stuck = a if o_next == o else -1
                 o = o_next
                 a = select_action(q2, o, epsilon, 0.0, rng, stuck)
+                if not is_greedy(q2, o, a):
+                    cut_trace(tw)
                 hold = 0
             restart = clock >= episode_steps
         if restart:
+            cut_trace(tw)
             start_vs_keeper(robot, ball, keeper, memory, skill, p, rng)
             o = memory[M_OPP]
             a = select_action(q2, o, epsilon, 0.0, rng, -1)
@@ -271,6 +284,7 @@ def train_avoid(
         float(penalty),
         settings.alpha,
         settings.gamma,
+        settings.trace_decay,
         settings.epsilon,
         settings.max_hold_steps,
         settings.episode_steps,
@@ -385,9 +399,10 @@ def is_new_substate(n_states: int = SHOOT_AVOID_STATES) -> np.ndarray:
 
 @njit(cache=True)
 def _shoot_avoid_loop(
-    q, is_new, p, rng, steps, skills, alpha, gamma, eps_normal, eps_new, max_hold, episode_steps
+    q, is_new, p, rng, steps, skills, alpha, gamma, lam, eps_normal, eps_new, max_hold, episode_steps
 ):
     robot, ball, keeper = np.zeros(6), np.zeros(4), np.zeros(6)
+    ts, ta, tw = new_trace()
     memory = np.zeros(5, dtype=np.int64)
     n_stages = skills.shape[0]
     stage_steps = max(steps // n_stages, 1)
@@ -407,20 +422,25 @@ def _shoot_avoid_loop(
         clock += 1
         restart = False
         if outcome != PLAYING:
-            q_update(q, c, a, 1.0 if outcome == GOAL_SCORED else 0.0, c, True, alpha, gamma)
+            q_lambda_update(
+                q, ts, ta, tw, c, a, 1.0 if outcome == GOAL_SCORED else 0.0, c, True, alpha, gamma, lam
+            )
             goals[stage] += outcome == GOAL_SCORED
             restart = True
         else:
             _, c_next, _ = observe_keeper(robot, ball, keeper, memory)
             if c_next != c or hold >= max_hold:
-                q_update(q, c, a, 0.0, c_next, c_next == c, alpha, gamma)
+                q_lambda_update(q, ts, ta, tw, c, a, 0.0, c_next, False, alpha, gamma, lam)
                 stuck = a if c_next == c else -1
                 c = c_next
                 a = select_action(q, c, eps_new if is_new[c] else eps_normal, 0.0, rng, stuck)
+                if not is_greedy(q, c, a):
+                    cut_trace(tw)
                 hold = 0
             restart = clock >= episode_steps
         if restart:
             episodes[stage] += 1
+            cut_trace(tw)
             _, c = start_vs_keeper(robot, ball, keeper, memory, skill, p, rng)
             a = select_action(q, c, eps_new if is_new[c] else eps_normal, 0.0, rng, -1)
             hold, clock = 0, 0
@@ -462,6 +482,7 @@ def train_shoot_avoid(
         skills,
         coordination.alpha,
         settings.gamma,
+        settings.trace_decay,
         coordination.epsilon_normal,
         coordination.epsilon_new,
         settings.max_hold_steps,

@@ -7,10 +7,19 @@ equation (2),
     Q(s, a) <- (1 - alpha) Q(s, a) + alpha (r + gamma max_a' Q(s', a')),
 
 happens once per *state change*, not once per 33 ms step, and gamma discounts per
-action. A primitive that never changes the state (stopping in front of a wall) would
-be held forever; :attr:`LearningSettings.max_hold_steps` ends such an action after a
-fixed time as a transition back into the same state, which is how it learns that
-stopping there is worth less than moving.
+action.
+
+With ``trace_decay`` (lambda) above 0 the same error also updates the pairs that led
+here, weighted by (gamma lambda)^k for the k-th decision back: Watkins's Q(lambda)
+(1989), which cuts the trace at every exploratory action so that what is learnt stays
+the value of the greedy policy. lambda = 0 is equation (2) exactly. Why we use it: with
+aliased states, one-step backups bootstrap off the best value of situations the robot
+cannot tell apart, and the greedy policy chases them (docs/learning.md measures it).
+
+A primitive that never changes the state (stopping in front of a wall) would be held
+forever; :attr:`LearningSettings.max_hold_steps` ends such an action after a fixed time
+as a transition back into the same state (discounted once, bootstrapped from that
+state), which is how it learns that staying there is worth less than moving.
 
 The kernels take the table and a ``numpy.random.Generator`` and are called from the
 numba training loops in :mod:`robocup97.learning.trainer`.
@@ -46,6 +55,8 @@ class LearningSettings:
     max_hold_steps: int = 90
     #: Longest training episode (steps; 450 = 15 s) before the robot is placed again.
     episode_steps: int = 450
+    #: lambda of Watkins's Q(lambda); 0 is the paper's one-step update, equation (2).
+    trace_decay: float = 0.9
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.gamma < 1.0:
@@ -58,6 +69,8 @@ class LearningSettings:
             raise ValueError(f"temperature must be >= 0, got {self.temperature!r}")
         if self.max_hold_steps < 1 or self.episode_steps < 1:
             raise ValueError("max_hold_steps and episode_steps must be >= 1")
+        if not 0.0 <= self.trace_decay <= 1.0:
+            raise ValueError(f"trace_decay must be in [0, 1], got {self.trace_decay!r}")
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -126,3 +139,71 @@ def q_update(
     change = alpha * (target - q[s, a])
     q[s, a] += change
     return abs(change)
+
+
+#: Longest eligibility trace kept, in decisions: with gamma * lambda <= 0.8 * 0.9 the
+#: weight of an older pair is below 1e-6.
+TRACE_LENGTH: int = 48
+
+
+@njit(cache=True)
+def new_trace() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """An empty eligibility trace: (states, actions, weights), newest first."""
+    return np.zeros(TRACE_LENGTH, np.int64), np.zeros(TRACE_LENGTH, np.int64), np.zeros(TRACE_LENGTH)
+
+
+@njit(cache=True)
+def q_lambda_update(
+    q: np.ndarray,
+    trace_states: np.ndarray,
+    trace_actions: np.ndarray,
+    trace_weights: np.ndarray,
+    s: int,
+    a: int,
+    reward: float,
+    s_next: int,
+    terminal: bool,
+    alpha: float,
+    gamma: float,
+    lam: float,
+) -> float:
+    """Watkins's Q(lambda) step (module docstring); returns the absolute change of Q(s, a).
+
+    ``(s, a)`` enters the trace with weight 1 (a replacing trace), every pair in it moves
+    by alpha * error * weight, then the weights decay by gamma * lambda. lambda = 0 is
+    :func:`q_update`. The caller empties the trace (:func:`cut_trace`) at the end of an
+    episode and when it takes an exploratory action.
+    """
+    if lam <= 0.0:
+        return q_update(q, s, a, reward, s_next, terminal, alpha, gamma)
+    target = reward
+    if not terminal:
+        target += gamma * q[s_next].max()
+    error = target - q[s, a]
+    n = trace_weights.shape[0]
+    for k in range(n):
+        if trace_weights[k] > 0.0 and trace_states[k] == s and trace_actions[k] == a:
+            trace_weights[k] = 0.0
+    for k in range(n - 1, 0, -1):
+        trace_states[k], trace_actions[k], trace_weights[k] = (
+            trace_states[k - 1], trace_actions[k - 1], trace_weights[k - 1]
+        )  # fmt: skip
+    trace_states[0], trace_actions[0], trace_weights[0] = s, a, 1.0
+    decay = gamma * lam
+    for k in range(n):
+        if trace_weights[k] > 0.0:
+            q[trace_states[k], trace_actions[k]] += alpha * error * trace_weights[k]
+            trace_weights[k] *= decay
+    return abs(alpha * error)
+
+
+@njit(cache=True)
+def cut_trace(trace_weights: np.ndarray) -> None:
+    """Empty a trace (episode end, or an exploratory action: Watkins's cut)."""
+    trace_weights[:] = 0.0
+
+
+@njit(cache=True)
+def is_greedy(q: np.ndarray, s: int, a: int) -> bool:
+    """True if ``a`` is one of the best actions of ``s`` (ties count as greedy)."""
+    return q[s, a] >= q[s].max()

@@ -27,7 +27,16 @@ from tqdm import tqdm
 from robocup97 import jitcache
 from robocup97.field import ATTACKER, WORLD, RobotSpec, World
 from robocup97.learning.lem import ANYWHERE, SET_NAMES, LemCriterion, delta_q_step, schedule, set_value
-from robocup97.learning.qlearning import N_ACTIONS, LearningSettings, greedy_action, q_update, select_action
+from robocup97.learning.qlearning import (
+    N_ACTIONS,
+    LearningSettings,
+    cut_trace,
+    greedy_action,
+    is_greedy,
+    new_trace,
+    q_lambda_update,
+    select_action,
+)
 from robocup97.learning.qtable import QTable, make_meta
 from robocup97.learning.senses import (
     BALL_UNSEEN,
@@ -97,14 +106,16 @@ C_PHASE, C_PHASE_START, C_COUNT, C_STATE, C_ACTION, C_HOLD, C_CLOCK, C_STEPS, C_
 N_CARRY = 9
 
 
-def new_carry(span: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Fresh loop state for :func:`train_loop`: ints, the criterion's history, robot, ball, vision memory."""
+def new_carry(span: int) -> tuple[np.ndarray, ...]:
+    """Fresh loop state for :func:`train_loop`: ints, the criterion's history, robot, ball,
+    vision memory and the eligibility trace (states, actions, weights)."""
     return (
         np.zeros(N_CARRY, dtype=np.int64),
         np.zeros(span),
         np.zeros(6),
         np.zeros(4),
         np.zeros(2, dtype=np.int64),
+        *new_trace(),
     )
 
 
@@ -118,6 +129,9 @@ def train_loop(
     robot: np.ndarray,
     ball: np.ndarray,
     memory: np.ndarray,
+    ts: np.ndarray,
+    ta: np.ndarray,
+    tw: np.ndarray,
     n_windows: int,
     window: int,
     phases: np.ndarray,
@@ -125,6 +139,7 @@ def train_loop(
     state_set: np.ndarray,
     alpha: float,
     gamma: float,
+    lam: float,
     epsilon: float,
     temperature: float,
     max_hold: int,
@@ -165,7 +180,8 @@ def train_loop(
             clock += 1
             restart = False
             if outcome != PLAYING:
-                d = q_update(q, s, a, 1.0 if outcome == GOAL_SCORED else 0.0, s, True, alpha, gamma)
+                reward = 1.0 if outcome == GOAL_SCORED else 0.0
+                d = q_lambda_update(q, ts, ta, tw, s, a, reward, s, True, alpha, gamma, lam)
                 if state_set[s] > 0:
                     change += d
                 if outcome == GOAL_SCORED:
@@ -174,17 +190,20 @@ def train_loop(
             else:
                 s_next = observe(robot, ball, memory)
                 if s_next != s or hold >= max_hold:
-                    # A primitive that never changed the state led nowhere: no bootstrap.
-                    d = q_update(q, s, a, 0.0, s_next, s_next == s, alpha, gamma)
+                    # A held-out primitive is a transition back into the same state.
+                    d = q_lambda_update(q, ts, ta, tw, s, a, 0.0, s_next, False, alpha, gamma, lam)
                     if state_set[s] > 0:
                         change += d
                     stuck = a if s_next == s else -1
                     s = s_next
                     a = select_action(q, s, epsilon, temperature, rng, stuck)
+                    if not is_greedy(q, s, a):
+                        cut_trace(tw)  # Watkins: an exploratory action ends the trace
                     hold = 0
                 restart = clock >= episode_steps
             if restart:
                 episodes[w] += 1
+                cut_trace(tw)
                 s = start_episode(robot, ball, memory, phases[phase], p, rng)
                 a = select_action(q, s, epsilon, temperature, rng)
                 hold = 0
@@ -205,6 +224,7 @@ def train_loop(
                 phase_start = done
                 count = 0
                 # The next episode starts from the new set.
+                cut_trace(tw)
                 s = start_episode(robot, ball, memory, phases[phase], p, rng)
                 a = select_action(q, s, epsilon, temperature, rng)
                 hold = 0
@@ -324,7 +344,7 @@ def train_shooting(
         parts.append(
             train_loop(
                 q, params, rng, *carry, todo, window, phases, switches, state_set,
-                settings.alpha, settings.gamma, settings.epsilon, settings.temperature,
+                settings.alpha, settings.gamma, settings.trace_decay, settings.epsilon, settings.temperature,
                 settings.max_hold_steps, settings.episode_steps,
                 criterion.tolerance, criterion.min_steps,
             )

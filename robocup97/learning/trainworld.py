@@ -16,7 +16,7 @@ from the shared definitions:
 What is approximate, and why it is good enough for learning to shoot:
 
 * the robot's box is a capsule (two discs of the robot's half-width, spanning its
-  length) plus the plate as a thin segment in front, not pymunk's polygon;
+  length) plus the plate's pieces as thin segments, not pymunk's polygons;
 * the robot follows the drive's target velocity with the same grip limits as pymunk's
   pivot and gear joints (linear acceleration <= grip, angular <= grip*track*m/I) but
   without a constraint solver;
@@ -75,9 +75,10 @@ class TrainParams(NamedTuple):
     robot_track: float
     robot_grip: float
     robot_turn_grip: float
-    plate_x: float
-    plate_half_length: float
     plate_half_thickness: float
+    #: The plate's pieces ``(K, 4)`` as centre lines in the robot frame: ax, ay, bx, by
+    #: (:meth:`robocup97.field.RobotSpec.plate_segments`).
+    plate: np.ndarray
     #: Wall faces ``(K, 4)``: ax, ay, bx, by.
     walls: np.ndarray
     #: ``(9, 2)`` left/right motor commands of the primitives.
@@ -113,9 +114,8 @@ def train_params(robot: RobotSpec = ATTACKER, world: World = WORLD) -> TrainPara
         robot_track=robot.track,
         robot_grip=robot.grip,
         robot_turn_grip=robot.mass * robot.grip * robot.track / moment,
-        plate_x=robot.length / 2.0 + robot.plate_thickness / 2.0,
-        plate_half_length=robot.plate_length / 2.0,
         plate_half_thickness=robot.plate_thickness / 2.0,
+        plate=np.array(robot.plate_segments(), dtype=np.float64).reshape(-1, 4),
         walls=np.array([(a[0], a[1], b[0], b[1]) for a, b in wall_segments(field)], dtype=np.float64),
         primitives=np.ascontiguousarray(PWS_PRIMITIVES, dtype=np.float64),
     )
@@ -188,18 +188,19 @@ def _ball_robot(robot, ball, p):
     bx, by = robot[0] + p.robot_core * c, robot[1] + p.robot_core * s
     qx, qy = _closest_on_segment(ball[0], ball[1], ax, ay, bx, by)
     reach = rb + p.robot_half_width
-    # Plate segment across the nose.
-    fx, fy = robot[0] + p.plate_x * c, robot[1] + p.plate_x * s
-    ux, uy = -s * p.plate_half_length, c * p.plate_half_length
-    wx, wy = _closest_on_segment(ball[0], ball[1], fx - ux, fy - uy, fx + ux, fy + uy)
     d1 = math.hypot(ball[0] - qx, ball[1] - qy) - reach
-    d2 = math.hypot(ball[0] - wx, ball[1] - wy) - (rb + p.plate_half_thickness)
-    if d1 >= 0.0 and d2 >= 0.0:
+    # The plate's pieces (thin segments): the deepest contact of all wins.
+    plate, thick = p.plate, rb + p.plate_half_thickness
+    for k in range(plate.shape[0]):
+        ax, ay = robot[0] + plate[k, 0] * c - plate[k, 1] * s, robot[1] + plate[k, 0] * s + plate[k, 1] * c
+        bx, by = robot[0] + plate[k, 2] * c - plate[k, 3] * s, robot[1] + plate[k, 2] * s + plate[k, 3] * c
+        wx, wy = _closest_on_segment(ball[0], ball[1], ax, ay, bx, by)
+        d2 = math.hypot(ball[0] - wx, ball[1] - wy) - thick
+        if d2 < d1:
+            qx, qy, d1, reach = wx, wy, d2, thick
+    if d1 >= 0.0:
         return False
-    if d2 < d1:
-        qx, qy, depth, reach = wx, wy, -d2, rb + p.plate_half_thickness
-    else:
-        depth = -d1
+    depth = -d1
     dx, dy = ball[0] - qx, ball[1] - qy
     dist = math.hypot(dx, dy)
     if dist < 1e-12:

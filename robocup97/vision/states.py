@@ -63,13 +63,16 @@ FROM_LEFT, FRONTAL, FROM_RIGHT = 0, 1, 2
 class StateThresholds:
     """Where one class ends and the next begins (all L, see the module docstring).
 
-    Sizes are angular heights in radians (about object size / distance): the ball
-    (0.21 m) is *large* within about 0.7 m and *medium* within about 2.1 m, the goal
-    (0.5 m high) within 1.4 m / 3.6 m, a robot (0.3 m) within 1 m / 2.5 m.
+    Sizes are angular heights in radians (about object size / distance). For the
+    default wide lens the ball (0.21 m) is *large* when it lies within about 0.5 m of
+    the robot's centre, i.e. at the plate or within 15 cm of it (1.0 rad touching it,
+    0.62 at 0.5 m: "large" is "mine to push or turn with", which the shooting policy
+    needs to know), and *medium* within about 1.2 m; the goal (0.5 m high) within
+    1.4 m / 3.6 m, a robot (0.3 m) within 1 m / 2.5 m.
     """
 
-    ball_medium: float = 0.10
-    ball_large: float = 0.30
+    ball_medium: float = 0.20
+    ball_large: float = 0.60
     goal_medium: float = 0.14
     goal_large: float = 0.35
     robot_medium: float = 0.12
@@ -81,6 +84,14 @@ class StateThresholds:
     orientation_min_size: float = 0.15
     #: Half-width of the centre sector of the mirror camera (radians).
     omni_centre_half_angle: float = math.radians(30.0)
+    #: Hysteresis: a seen object keeps last frame's class until it is this far past the
+    #: boundary (size: a fraction of the boundary; bearing: radians; orientation: log
+    #: ratio). Pixel quantisation and the robot's own small motions otherwise flip a
+    #: blob on a boundary back and forth, and each flip is a state change that ends an
+    #: action (held primitives) and costs a discount step (docs/learning.md, the states).
+    size_hysteresis: float = 0.3
+    bearing_hysteresis: float = 0.1
+    orientation_hysteresis: float = 0.2
 
 
 THRESHOLDS = StateThresholds()
@@ -93,6 +104,7 @@ _GM, _GL = THRESHOLDS.goal_medium, THRESHOLDS.goal_large
 _RM, _RL = THRESHOLDS.robot_medium, THRESHOLDS.robot_large
 _ORIENT = THRESHOLDS.orientation_log_ratio
 _ORIENT_MIN = THRESHOLDS.orientation_min_size
+_HS, _HB, _HO = THRESHOLDS.size_hysteresis, THRESHOLDS.bearing_hysteresis, THRESHOLDS.orientation_hysteresis
 # Body numbers of the default attacker (from robocup97.field), as numba constants.
 ATTACKER_CAMERA_HEIGHT: float = ATTACKER.camera_height
 ATTACKER_LENGTH: float = ATTACKER.length
@@ -103,18 +115,36 @@ ATTACKER_WIDTH: float = ATTACKER.width
 
 
 @njit(cache=True)
-def position_class(bearing, centre_half_angle):
-    """0 left, 1 centre, 2 right, from the bearing (CCW positive, so left is positive)."""
-    if bearing > centre_half_angle:
+def position_class(bearing, centre_half_angle, held=-1, margin=0.0):
+    """0 left, 1 centre, 2 right, from the bearing (CCW positive, so left is positive).
+
+    ``held`` is the class of the previous frame (-1: none); its range is widened by
+    ``margin`` radians, so a blob sitting on a boundary does not flip the state frame by frame.
+    """
+    c = centre_half_angle
+    left_from = c - margin if held == LEFT else c + margin * (held == CENTRE)
+    right_from = c - margin if held == RIGHT else c + margin * (held == CENTRE)
+    if bearing > left_from:
         return LEFT
-    if bearing < -centre_half_angle:
+    if bearing < -right_from:
         return RIGHT
     return CENTRE
 
 
 @njit(cache=True)
-def size_class(size, medium_from, large_from):
-    """0 small (far), 1 medium, 2 large (near), from an angular size in radians."""
+def size_class(size, medium_from, large_from, held=-1, margin=0.0):
+    """0 small (far), 1 medium, 2 large (near), from an angular size in radians.
+
+    ``held`` (the previous frame's class, -1: none) keeps its range widened by the
+    relative ``margin`` (0.3: a boundary moves by 30 % of its size).
+    """
+    if held == SMALL:
+        medium_from *= 1.0 + margin
+    elif held == MEDIUM:
+        medium_from *= 1.0 - margin
+        large_from *= 1.0 + margin
+    elif held == LARGE:
+        large_from *= 1.0 - margin
     if size >= large_from:
         return LARGE
     if size >= medium_from:
@@ -123,14 +153,17 @@ def size_class(size, medium_from, large_from):
 
 
 @njit(cache=True)
-def orientation_class(left_h, right_h, log_ratio):
-    """0 seen-from-left (left post taller), 1 frontal, 2 seen-from-right."""
+def orientation_class(left_h, right_h, log_ratio, held=-1, margin=0.0):
+    """0 seen-from-left (left post taller), 1 frontal, 2 seen-from-right (``held``, ``margin``: as
+    :func:`position_class`, on the log ratio of the post heights)."""
     if left_h <= 0.0 or right_h <= 0.0:
         return FROM_LEFT if left_h > right_h else (FROM_RIGHT if right_h > left_h else FRONTAL)
     q = math.log(left_h / right_h)
-    if q > log_ratio:
+    from_left = log_ratio - margin if held == FROM_LEFT else log_ratio + margin * (held == FRONTAL)
+    from_right = log_ratio - margin if held == FROM_RIGHT else log_ratio + margin * (held == FRONTAL)
+    if q > from_left:
         return FROM_LEFT
-    if q < -log_ratio:
+    if q < -from_right:
         return FROM_RIGHT
     return FRONTAL
 
@@ -155,10 +188,18 @@ def lost_substate(prev_sub, n_seen, unseen):
 
 
 @njit(cache=True)
+def _held(prev_sub, n_seen, stride):
+    """The class a seen substate held in the previous frame (``prev_sub // stride % 3``), or -1."""
+    return (prev_sub // stride) % 3 if 0 <= prev_sub < n_seen else -1
+
+
+@njit(cache=True)
 def ball_substate(seen, bearing, size, prev_sub, centre_half_angle, medium_from, large_from):
     """Ball substate 0..11 from the ball blob's bearing and angular size (see module doc)."""
     if seen:
-        return position_class(bearing, centre_half_angle) * 3 + size_class(size, medium_from, large_from)
+        return position_class(bearing, centre_half_angle, _held(prev_sub, 9, 3), _HB) * 3 + size_class(
+            size, medium_from, large_from, _held(prev_sub, 9, 1), _HS
+        )
     return lost_substate(prev_sub, 9, BALL_UNSEEN)
 
 
@@ -168,10 +209,13 @@ def goal_substate(
 ):
     """Goal substate 0..29 from the goal blob (bearing, angular height, post heights)."""
     if seen:
-        orient = orientation_class(left_h, right_h, log_ratio) if size >= _ORIENT_MIN else FRONTAL
+        if size >= _ORIENT_MIN:
+            orient = orientation_class(left_h, right_h, log_ratio, _held(prev_sub, 27, 1), _HO)
+        else:
+            orient = FRONTAL
         return (
-            position_class(bearing, centre_half_angle) * 9
-            + size_class(size, medium_from, large_from) * 3
+            position_class(bearing, centre_half_angle, _held(prev_sub, 27, 9), _HB) * 9
+            + size_class(size, medium_from, large_from, _held(prev_sub, 27, 3), _HS) * 3
             + orient
         )
     return lost_substate(prev_sub, 27, GOAL_UNSEEN)
@@ -180,9 +224,7 @@ def goal_substate(
 @njit(cache=True)
 def opponent_substate(seen, bearing, size, prev_sub, centre_half_angle, medium_from, large_from):
     """Opponent substate 0..11 (like the ball's) from the largest black blob."""
-    if seen:
-        return position_class(bearing, centre_half_angle) * 3 + size_class(size, medium_from, large_from)
-    return lost_substate(prev_sub, 9, OPP_UNSEEN)
+    return ball_substate(seen, bearing, size, prev_sub, centre_half_angle, medium_from, large_from)
 
 
 @njit(cache=True)

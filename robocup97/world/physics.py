@@ -21,7 +21,7 @@ import pymunk.batch as batch
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.field import STEP_SECONDS, WORLD, FieldSpec, Plate, RobotSpec, World
+from robocup97.field import STEP_SECONDS, WORLD, FieldSpec, RobotSpec, World
 from robocup97.world.drive import DriveTable, target_velocity
 
 # The velocity kernel inlines the drive's target_velocity.
@@ -126,17 +126,9 @@ class Physics:
         return body
 
     def _build_robot(self, index: int, spec: RobotSpec) -> None:
-        hl, hw = spec.length / 2.0, spec.width / 2.0
         body = pymunk.Body(spec.mass, pymunk.moment_for_box(spec.mass, (spec.length, spec.width)))
         hull = pymunk.Poly.create_box(body, (spec.length, spec.width))
-        shapes = [hull]
-        t, half = spec.plate_thickness, spec.plate_length / 2.0
-        if spec.plate is Plate.FRONT:
-            shapes.append(pymunk.Poly(body, [(hl, -half), (hl + t, -half), (hl + t, half), (hl, half)]))
-        elif spec.plate is Plate.SIDE:
-            # The goalie's plate runs along its left flank, so it blocks while driving
-            # along the goal line.
-            shapes.append(pymunk.Poly(body, [(-half, hw), (half, hw), (half, hw + t), (-half, hw + t)]))
+        shapes = [hull] + [pymunk.Poly(body, piece) for piece in spec.plate_pieces()]
         for shape in shapes:
             shape.elasticity, shape.friction, shape.collision_type = 0.2, 0.7, ROBOT_TYPE
             shape.robot_index = index

@@ -107,8 +107,8 @@ LENS_AHEAD, LENS_HEIGHT = 0.10, 0.30
 
 def test_the_wide_lens_sits_ahead_of_the_centre_and_images_a_ball_where_a_pinhole_there_would():
     assert (ATTACKER_CAMERA.forward_offset, ATTACKER.camera_height) == (LENS_AHEAD, LENS_HEIGHT)
-    # Robot 1 at (0, 0.5) heading +x; the ball 0.50 m ahead of its centre and 0.17 m to its left.
-    ahead, left, r = 0.50, 0.17, WORLD.ball.radius
+    # Robot 1 at (0, 0.5) heading +x; the ball 0.60 m ahead of its centre and 0.20 m to its left.
+    ahead, left, r = 0.60, 0.20, WORLD.ball.radius
     snap = snapshot({1: (0.0, 0.5, 0.0)}, (ahead, 0.5 + left))
     f, u0, vh = ATTACKER_CAMERA.focal, ATTACKER_CAMERA.centre_u, ATTACKER_CAMERA.horizon_v
     forward = ahead - LENS_AHEAD  # from the lens
@@ -129,10 +129,12 @@ def test_the_wide_lens_sits_ahead_of_the_centre_and_images_a_ball_where_a_pinhol
         assert abs(ball[g.X0] - u_left) <= 1.0 and abs(ball[g.X1] - u_right) <= 1.0, (path, ball)
         assert abs(ball[g.Y0] - v_top) <= 1.0 and abs(ball[g.Y1] - v_bottom) <= 1.0, (path, ball)
         assert abs(ball[g.BEARING] - bearing) <= 0.03, path
-        # 23 degrees to the left, about 0.43 m away: the state is "ball left large".
-        assert sight.states[0, 1] == st.LEFT * 3 + st.LARGE, path
-    assert bearing > st.PERSP_CENTRE_HALF_ANGLE and 2 * spread > st.THRESHOLDS.ball_large
+        # 22 degrees to the left, 0.54 m from the lens: "ball left medium" ("large" is a ball
+        # at the plate, docs/teams.md).
+        assert sight.states[0, 1] == st.LEFT * 3 + st.MEDIUM, path
+    assert bearing > st.PERSP_CENTRE_HALF_ANGLE
+    assert st.THRESHOLDS.ball_medium < 2 * spread < st.THRESHOLDS.ball_large
     # The training world's camera (the states' own kernel) sits in the same place.
     unseen = (st.BALL_UNSEEN, st.GOAL_UNSEEN)
     state, ball_sub, _ = st.shooting_state(0.0, 0.5, 0.0, ahead, 0.5 + left, 1, *unseen)
-    assert ball_sub == st.LEFT * 3 + st.LARGE and state // st.GOAL_STATES == ball_sub
+    assert ball_sub == st.LEFT * 3 + st.MEDIUM and state // st.GOAL_STATES == ball_sub

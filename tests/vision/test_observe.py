@@ -133,6 +133,7 @@ def test_state_mode_skips_the_own_goal_no_state_reads_and_keeps_every_state():
     sight = env.modes[0].sight
     full = Sight(sight.specs, sight.robots.tolist(), sight.world, "clean")  # every blob
     full.reset(np.random.default_rng(0))
+    full.step(sight.snapshot)  # the kick-off frame: states hold (hysteresis) from it on
     home = [k for k, r in enumerate(sight.robots) if r in sight.states_only]
     assert sight.states_only == frozenset(range(5)) and len(home) == 5
     rng = np.random.default_rng(5)

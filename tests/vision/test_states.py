@@ -19,8 +19,39 @@ def test_ball_dead_ahead_and_near_is_centre_large():
 
 
 def test_ball_sizes_shrink_with_distance():
-    sizes = [shoot(0.0, 0.0, 0.0, d, 0.0)[1] % 3 for d in (0.5, 1.5, 3.0)]
+    sizes = [shoot(0.0, 0.0, 0.0, d, 0.0)[1] % 3 for d in (0.45, 0.8, 3.0)]
     assert sizes == [st.LARGE, st.MEDIUM, st.SMALL]
+
+
+def test_classes_hold_across_a_boundary_until_the_margin_is_crossed():
+    large, medium = st.THRESHOLDS.ball_large, st.THRESHOLDS.ball_medium
+    # Without history a size just under the boundary is medium; a held "large" stays large
+    # until the size falls 30 % under the boundary.
+    assert st.size_class(0.95 * large, medium, large) == st.MEDIUM
+    assert st.size_class(0.95 * large, medium, large, st.LARGE, 0.3) == st.LARGE
+    assert st.size_class(0.65 * large, medium, large, st.LARGE, 0.3) == st.MEDIUM
+    assert st.size_class(1.05 * large, medium, large, st.MEDIUM, 0.3) == st.MEDIUM
+    c = st.PERSP_CENTRE_HALF_ANGLE
+    assert st.position_class(c + 0.05, c) == st.LEFT
+    assert st.position_class(c + 0.05, c, st.CENTRE, 0.1) == st.CENTRE
+    assert st.position_class(c - 0.05, c, st.LEFT, 0.1) == st.LEFT
+    assert st.position_class(-(c - 0.05), c, st.RIGHT, 0.1) == st.RIGHT
+    log_ratio = st.THRESHOLDS.orientation_log_ratio
+    near = math.exp(log_ratio * 0.9)  # the left post a little less taller than the boundary
+    assert st.orientation_class(near, 1.0, log_ratio) == st.FRONTAL
+    assert st.orientation_class(near, 1.0, log_ratio, st.FROM_LEFT, 0.2) == st.FROM_LEFT
+
+
+def test_a_ball_on_a_boundary_keeps_its_state_from_frame_to_frame():
+    # The ball sits where the size boundary falls: it flips with no history, holds with it.
+    unseen = (st.BALL_UNSEEN, st.GOAL_UNSEEN)
+    sizes = {cm: shoot(0.0, 0.0, 0.0, cm / 100, 0.0, 1, *unseen)[1] % 3 for cm in range(30, 100)}
+    d = min(cm for cm, size in sizes.items() if size != st.LARGE) / 100
+    assert 0.4 < d < 0.6  # "large" is a ball at the plate, about half a metre from the centre
+    _, near, _ = shoot(0.0, 0.0, 0.0, d - 0.02, 0.0, 1, *unseen)
+    _, held, _ = shoot(0.0, 0.0, 0.0, d + 0.02, 0.0, 1, near, st.GOAL_UNSEEN)
+    _, fresh, _ = shoot(0.0, 0.0, 0.0, d + 0.02, 0.0, 1, *unseen)
+    assert near % 3 == held % 3 == st.LARGE and fresh % 3 == st.MEDIUM
 
 
 def test_ball_left_and_right_of_the_view():

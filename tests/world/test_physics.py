@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robocup97.field import ATTACKER, GOALIE, WORLD, Drive, RobotSpec
+from robocup97.field import ATTACKER, CAR, GOALIE, WORLD, Drive, RobotSpec
 from robocup97.world.drive import PWS_PRIMITIVES
 from robocup97.world.physics import Physics, inside_field, wall_segments
 
@@ -97,6 +97,32 @@ def test_pushing_plate_moves_the_ball():
     assert first == 5 and starts.tolist() == [1] + [0] * 9 and p.last_touch == 0
     assert p.ball[0] > 1.0 and abs(p.ball[1] + 0.5) < 1e-9
     assert math.isclose(p.ball[2], ATTACKER.max_speed, rel_tol=0.01)
+
+
+def frames_dribbled(spec, primitive, offset, frames=90):
+    """Frames a ball resting on ``spec``'s plate (``offset`` m off its axis) stays there while
+    the robot drives ``primitive``: within 0.12 m ahead of the plate and 0.25 m of its axis."""
+    p = lone_robot(spec)
+    front = spec.length / 2 + spec.plate_thickness + WORLD.ball.radius
+    p.place_ball(front, -0.5 + offset)
+    for kept in range(frames):
+        drive(p, primitive, 1)
+        x, y, h = p.robots[0][:3]
+        dx, dy = p.ball[0] - x, p.ball[1] - y
+        ahead, left = dx * math.cos(h) + dy * math.sin(h), -dx * math.sin(h) + dy * math.cos(h)
+        if ahead > front + 0.12 or abs(left) > 0.25:
+            return kept
+    return frames
+
+
+def test_a_straight_drive_dribbles_the_ball_and_the_wings_hold_it_longer_in_a_turn():
+    offsets = (0.0, 0.03, 0.06)
+    for spec in (CAR, ATTACKER):
+        assert [frames_dribbled(spec, 8, o) for o in offsets] == [90] * 3  # 3 s straight ahead
+    # Arcing (left-fwd/right-stop) the ball rolls off a flat plate in about 6 frames; the
+    # attacker's wings keep it about half as long again (docs/learning.md, "the body").
+    flat, winged = ([frames_dribbled(spec, 7, o, 30) for o in offsets] for spec in (CAR, ATTACKER))
+    assert sum(winged) >= sum(flat) + 6, (flat, winged)
 
 
 def test_the_last_toucher_is_the_robot_whose_contact_began_last():
