@@ -11,7 +11,8 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c).
 * ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
   the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
-* ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seed.
+* ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
+  shooter: the best of ``SHIPPED_CANDIDATES`` learners on validation starts).
 """
 
 from __future__ import annotations
@@ -29,6 +30,9 @@ from robocup97.learning.qlearning import LearningSettings
 #: Where the shipped tables live (beside the Trackies team) and the seed they are made with.
 SHIPPED_DIR = Path(__file__).resolve().parent.parent / "teams" / "data"
 SHIPPED_SEED = 1997
+#: The shipped shooter is the best of this many learners (seeds SHIPPED_SEED on) on the
+#: validation starts (robocup97.learning.evaluate.train_selected).
+SHIPPED_CANDIDATES = 5
 SHIPPED_SHOOT_STEPS = 6_000_000
 SHIPPED_SHOOT_AVOID_STEPS = 15_000_000
 
@@ -150,21 +154,24 @@ def _keeper_table(frame) -> str:
 
 def cmd_ship(args: argparse.Namespace) -> int:
     from robocup97.learning.coordination import train_shoot_avoid
+    from robocup97.learning.evaluate import train_selected
     from robocup97.learning.qtable import save_table
-    from robocup97.learning.trainer import train_shooting
 
     out = Path(args.out)
-    run = train_shooting(
-        SHIPPED_SHOOT_STEPS,
-        SHIPPED_SEED,
-        "lem",
-        LearningSettings(),
-        progress=not args.quiet,
-        label="trackies_shoot",
+    seeds = tuple(range(SHIPPED_SEED, SHIPPED_SEED + SHIPPED_CANDIDATES))
+    run = train_selected(
+        SHIPPED_SHOOT_STEPS, seeds, "lem", LearningSettings(), progress=not args.quiet, label="trackies_shoot"
     )
     save_table(run.table, out / "trackies_shoot.npz")
     run.curve.to_csv(out / "trackies_shoot_curve.csv", index=False, float_format="%.6g")
-    summary = {"trackies_shoot": {"steps": run.table.meta["steps"], "switches": run.switches}}
+    summary = {
+        "trackies_shoot": {
+            "steps": run.table.meta["steps"],
+            "seed": run.table.meta["seed"],
+            "switches": run.switches,
+            "validation": run.table.meta["selection"]["candidates"],
+        }
+    }
     if not args.shoot_only:
         coordination = train_shoot_avoid(run.table, SHIPPED_SHOOT_AVOID_STEPS, SHIPPED_SEED)
         # trackies_avoid.npz is the combined shoot-and-avoid table the Trackies team plays

@@ -6,6 +6,12 @@ the greedy held-primitive policy, from start states drawn exactly as in training
 success rate with a 95 % Wilson interval and the mean time-to-goal of the successful
 episodes with a 95 % normal interval (seconds of match time).
 
+:func:`train_selected` trains several learners from different seeds and keeps the one
+that scores most from a *validation* draw of starts (start seeds :data:`VALIDATION_SEED`
+on), never from the starts the evaluation reports (seed 0 on by default): one learner's
+result varies a lot with its seed (docs/learning.md), and a robot team would field the
+robot whose training went well, as the Trackies did.
+
 Baselines: the *random* policy (a uniformly random primitive at every state change,
 held like the learned ones) and a *same-steps no-LEM* table (trained from the same seed
 for the same number of steps, starting anywhere). :func:`gamma_study` trains one table
@@ -29,6 +35,7 @@ from robocup97.learning.trainer import (
     DEFAULT_SETTINGS,
     GREEDY,
     RANDOM,
+    TrainingRun,
     check_seed,
     run_episodes,
     train_shooting,
@@ -130,12 +137,60 @@ def evaluate_shooting(
     return pd.DataFrame(rows)
 
 
+#: First start seed of the validation draw :func:`train_selected` chooses by (the evaluation
+#: reports from seed 0 on, so the two draws never share a start).
+VALIDATION_SEED: int = 100
+
+
+def validation_success(table: QTable, episodes: int, settings: LearningSettings = DEFAULT_SETTINGS) -> float:
+    """Mean success over S1, S2, S3 from the validation starts (``episodes`` per set)."""
+    sets = enumerate((S1, S2, S3))
+    rates = [play(table, c, episodes, VALIDATION_SEED + k, settings)[0].mean() for k, c in sets]
+    return float(np.mean(rates))
+
+
+def train_selected(
+    steps: int,
+    seeds: tuple[int, ...],
+    schedule: str = "lem",
+    settings: LearningSettings = DEFAULT_SETTINGS,
+    episodes: int = 200,
+    progress: bool = False,
+    label: str = "",
+) -> TrainingRun:
+    """Train one learner per seed and keep the best on the validation starts.
+
+    The kept table's ``meta["selection"]`` records every candidate's seed and validation
+    success, so the choice can be checked and repeated (:func:`no_lem_baseline` repeats it).
+    """
+    if not seeds:
+        raise ValueError("train_selected needs at least one seed")
+    best, scores = None, {}
+    for seed in seeds:
+        name = f"{label} seed {seed}".strip()
+        run = train_shooting(steps, seed, schedule, settings, progress=progress, label=name)
+        scores[int(seed)] = round(validation_success(run.table, episodes, settings), 4)
+        if best is None or scores[int(seed)] > scores[int(best.table.meta["seed"])]:
+            best = run
+    best.table.meta["selection"] = {
+        "candidates": scores,
+        "validation_seed": VALIDATION_SEED,
+        "episodes_per_set": episodes,
+    }
+    return best
+
+
 def no_lem_baseline(table: QTable, progress: bool = False) -> QTable:
-    """A no-LEM table trained with the same seed, steps and settings as ``table``."""
+    """A no-LEM table made as ``table`` was: same steps and settings, and the same seed, or,
+    for a selected table, the best of the same candidate seeds on the same validation."""
     meta = table.meta
     settings = LearningSettings(**meta["settings"]) if "settings" in meta else DEFAULT_SETTINGS
-    run = train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress)
-    return run.table
+    selection = meta.get("selection")
+    if selection:
+        seeds = tuple(int(s) for s in selection["candidates"])
+        episodes = int(selection["episodes_per_set"])
+        return train_selected(int(meta["steps"]), seeds, "none", settings, episodes, progress).table
+    return train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress).table
 
 
 def gamma_study(

@@ -57,6 +57,12 @@ class LearningSettings:
     episode_steps: int = 450
     #: lambda of Watkins's Q(lambda); 0 is the paper's one-step update, equation (2).
     trace_decay: float = 0.9
+    #: End a training episode as a goal as soon as the ball rolls, untouched, straight
+    #: into the goal (:func:`robocup97.learning.trainworld.shot_decided`), not when it
+    #: crosses: states alias a ball rolling in with a ball at rest, and the frames in
+    #: between would credit whatever the robot did after its shot (docs/learning.md).
+    #: Evaluation always waits for the ball to enter.
+    decided_shots: bool = True
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.gamma < 1.0:

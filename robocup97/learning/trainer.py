@@ -53,6 +53,7 @@ from robocup97.learning.trainworld import (
     PLAYING,
     TrainParams,
     place_uniform,
+    shot_decided,
     train_params,
     world_step,
 )
@@ -146,6 +147,7 @@ def train_loop(
     episode_steps: int,
     tolerance: float,
     min_steps: int,
+    decided: bool,
 ):
     """Q-learning for ``n_windows * window`` more steps; updates ``q`` and the carry in place.
 
@@ -176,6 +178,8 @@ def train_loop(
     for w in range(n_windows):
         for _ in range(window):
             outcome = world_step(robot, ball, a, TARGET_SIGN, p)
+            if decided and outcome == PLAYING and shot_decided(robot, ball, TARGET_SIGN, p):
+                outcome = GOAL_SCORED
             hold += 1
             clock += 1
             restart = False
@@ -346,7 +350,7 @@ def train_shooting(
                 q, params, rng, *carry, todo, window, phases, switches, state_set,
                 settings.alpha, settings.gamma, settings.trace_decay, settings.epsilon, settings.temperature,
                 settings.max_hold_steps, settings.episode_steps,
-                criterion.tolerance, criterion.min_steps,
+                criterion.tolerance, criterion.min_steps, settings.decided_shots,
             )
         )  # fmt: skip
         done += todo

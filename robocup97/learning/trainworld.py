@@ -335,6 +335,35 @@ def world_step(
 
 
 @njit(cache=True)
+def shot_decided(robot: np.ndarray, ball: np.ndarray, target_sign: float, p: TrainParams) -> bool:
+    """True when the ball rolls, untouched, straight into the goal at ``target_sign``.
+
+    The ball moves towards that goal line, away from the robot and clear of its reach,
+    and its free roll (speed decaying by ``ball_decay`` a step until it comes to rest, no
+    bounce counted) reaches
+    the line inside the mouth (a ball radius in from each post). The outcome is then
+    settled; the learner's remaining frames until the ball crosses would only credit
+    whatever it happens to do meanwhile (the trainer's ``decided_shots``).
+    """
+    vx, vy = ball[2], ball[3]
+    if vx * target_sign <= 0.0:
+        return False
+    dx, dy = ball[0] - robot[0], ball[1] - robot[1]
+    reach = p.robot_core + p.robot_half_width + 2.0 * p.plate_half_thickness + p.ball_radius
+    if dx * vx + dy * vy <= 0.0 or math.hypot(dx, dy) < reach + 0.1:
+        return False
+    to_line = target_sign * p.half_length - ball[0]
+    t_line = to_line / vx  # seconds at the present speed
+    y_line = ball[1] + vy * t_line
+    if abs(y_line) > p.goal_half_width - p.ball_radius:
+        return False
+    # Geometric series of the per-step decay, less the tail lost when the ball comes to rest.
+    step = p.dt * p.substeps
+    roll = (math.hypot(vx, vy) - p.ball_rest_speed) * step * p.ball_decay / (1.0 - p.ball_decay)
+    return roll > math.hypot(to_line, vy * t_line)
+
+
+@njit(cache=True)
 def world_step_keeper(
     robot: np.ndarray,
     ball: np.ndarray,
