@@ -22,6 +22,8 @@ microsecond or two a frame.
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from collections.abc import Collection, Sequence
 
@@ -155,15 +157,83 @@ def _goal_persp(blob, f, u0, width, offset, north_is_left, out, col):
     out[col + 6] = 1.0
 
 
+#: The hand calibration of a mirror's own-goal bearing (:func:`mirror_table`): the goalie
+#: stood at distances ``MIRROR_U`` (m) from its goal line and positions ``MIRROR_Y`` (m)
+#: along it (L: the grid a team would have measured in an afternoon).
+MIRROR_U = np.arange(0.10, 1.61, 0.10)
+MIRROR_Y = np.arange(-1.40, 1.401, 0.10)
+
+
+def mirror_table(mirror: OmniCamera, camera_height: float) -> np.ndarray:
+    """Where a mirror sees its own goal's blob centre from known spots: ``table[i, j]`` is the
+    field-frame bearing (rad) of the blob centre seen from ``MIRROR_U[i]`` m in front of the
+    goal line at ``MIRROR_Y[j]`` along it.
+
+    The blob centre is not the goal's centre: the nearer half of the mouth looks larger in
+    the mirror, so the centre leans towards the nearer post (measured: read as the goal's
+    centre, it put a goalie 0.3 m from a post 0.1 m from the middle). A 1997 team would
+    stand its goalie on a grid of marked spots and write the bearings down; here the same
+    camera model the match uses does it, once per mirror and camera height.
+    """
+    from robocup97.field import GOALIE, Side
+    from robocup97.vision.sight import Sight
+    from robocup97.world.snapshot import Snapshot
+
+    spec = dataclasses.replace(GOALIE, camera_height=camera_height)
+    sight = Sight((spec,), [0], WORLD, "clean", "geometric", mirror=mirror)
+    sight.reset(np.random.default_rng(0))
+    heading = -math.pi / 2.0
+    table = np.full((len(MIRROR_U), len(MIRROR_Y)), np.nan)
+    for i, u in enumerate(MIRROR_U.tolist()):
+        for j, y in enumerate(MIRROR_Y.tolist()):
+            robots = np.array([[-_HALF_LENGTH + u, y, heading, 0.0, 0.0, 0.0]])
+            snap = Snapshot(0, 0.0, np.array([_HALF_LENGTH - 1.0, 0.0, 0.0, 0.0]), robots,
+                            np.zeros(1, np.int64), (spec,), (Side.YELLOW, Side.BLUE), 0.0, WORLD)  # fmt: skip
+            sight.step(snap)
+            blob = sight.blobs[0, SLOT_OWN]
+            if blob[SEEN] > 0.5:
+                table[i, j] = math.atan2(math.sin(blob[BEARING] + heading), math.cos(blob[BEARING] + heading))
+    return table
+
+
 @njit(cache=True)
-def _mirror_pose(target, own, ppr, cz):
+def _along_line(u, phi, table):
+    """Position along the goal line of a mirror ``u`` m in front of it that sees its own goal's
+    blob centre at field bearing ``phi``, from its calibration ``table`` (NaN outside it)."""
+    nu, ny = table.shape
+    du = MIRROR_U[1] - MIRROR_U[0]
+    fu = min(max((u - MIRROR_U[0]) / du, 0.0), nu - 1.0)
+    i = min(int(fu), nu - 2)
+    w = fu - i
+    # The bearing seen along the line at this distance; it falls as the position rises
+    # (the goal swings from behind-left to behind-right), so the crossing is unique.
+    # Interpolating two bearings either side of +-pi needs them unwrapped: work with each
+    # one's difference from phi, wrapped to [-pi, pi).
+    prev_y, prev_d = math.nan, math.nan
+    for j in range(ny):
+        d = (1.0 - w) * _wrapped(table[i, j] - phi) + w * _wrapped(table[i + 1, j] - phi)
+        if prev_d == prev_d and d == d and prev_d * d <= 0.0 and abs(prev_d - d) < 1.0:
+            t = prev_d / (prev_d - d) if prev_d != d else 0.0
+            return prev_y + t * (MIRROR_Y[j] - prev_y)
+        prev_y, prev_d = MIRROR_Y[j], d
+    return math.nan
+
+
+@njit(cache=True)
+def _wrapped(a):
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+@njit(cache=True)
+def _mirror_pose(target, own, ppr, cz, table):
     """The goalie's pose (x, y, heading) in its attacking frame from its mirror's goal blobs.
 
     Its distance ``u`` from its goal line comes from the own goal's largest radial extent
     (the nearest strip of the mouth, a 0.5 m tall plane); its heading from the bearing of
     the far goal, whose centre is 8 m away and so small in the mirror that its blob centre
-    is its centre; its position along the line from the own goal's bearing. A few fixed-
-    point rounds settle the three together. Returns ``(nan, nan, nan)`` without both goals.
+    is its centre; its position along the line from the own goal's bearing, read off the
+    mirror's calibration ``table`` (:func:`mirror_table`). A few fixed-point rounds settle
+    the three together. Returns ``(nan, nan, nan)`` without both goals, or off the table.
     """
     if own[SEEN] < 0.5 or target[SEEN] < 0.5:
         return _NAN, _NAN, _NAN
@@ -174,11 +244,9 @@ def _mirror_pose(target, own, ppr, cz):
     u, y, h = d_near, 0.0, 0.0
     for _ in range(4):
         h = math.atan2(-y, 2.0 * _HALF_LENGTH - u) - target[BEARING]
-        phi = h + own[BEARING]
-        c = math.cos(phi)
-        # Direction to the own goal: (-u, -y) ~ (cos phi, sin phi), so y = u tan(phi);
-        # it must point backwards (cos phi < 0).
-        y = u * math.sin(phi) / c if c < -1e-3 else y
+        y = _along_line(u, h + own[BEARING], table)
+        if y != y:
+            return _NAN, _NAN, _NAN
         off = abs(y) - half
         u = math.sqrt(max(d_near * d_near - off * off, 0.0)) if off > 0.0 else d_near
     return -_HALF_LENGTH + u, y, math.atan2(math.sin(h), math.cos(h))
@@ -216,10 +284,11 @@ CAMERA_FIELDS = C_GOALS + 2
 
 
 @njit(cache=True)
-def blob_points(blobs, cameras, out):
+def blob_points(blobs, cameras, mirrors, out):
     """Robot-frame points (metres) of every robot's blobs: ``blobs`` (n, 6, 13) -> ``out`` (n, 18).
 
-    ``cameras[k]`` describes robot k's camera (columns :data:`C_OMNI` etc.). A goal its
+    ``cameras[k]`` describes robot k's camera (columns :data:`C_OMNI` etc.), ``mirrors[k]``
+    is its mirror's calibration (:func:`mirror_table`; unread for a wide lens). A goal its
     brain does not read is left unseen: working out a goal's mouth is most of the cost.
     Columns of ``out``: see :data:`BALL_X` etc.
     """
@@ -252,7 +321,7 @@ def blob_points(blobs, cameras, out):
         if is_omni:
             both_seen = not (blobs[k, SLOT_OWN, SEEN] < 0.5 or blobs[k, SLOT_TARGET, SEEN] < 0.5)
             if (wants_target or wants_own) and both_seen:
-                x, y, h = _mirror_pose(blobs[k, SLOT_TARGET], blobs[k, SLOT_OWN], ppr, cz)
+                x, y, h = _mirror_pose(blobs[k, SLOT_TARGET], blobs[k, SLOT_OWN], ppr, cz, mirrors[k])
                 if x == x:
                     _goals_from_pose(x, y, h, o)
         else:
@@ -294,7 +363,7 @@ def _unscale(flat, start, k, cameras, blobs):
 
 
 @njit(cache=True)
-def observed_points(flat, cameras, blobs, out):
+def observed_points(flat, cameras, mirrors, blobs, out):
     """:func:`blob_points` of a team's concatenated ``blobs`` observations; False (and
     nothing computed) unless ``flat`` holds exactly one observation per robot."""
     n, per = blobs.shape[0], blobs.shape[1] * blobs.shape[2]
@@ -302,12 +371,12 @@ def observed_points(flat, cameras, blobs, out):
         return False
     for k in range(n):
         _unscale(flat, k * per, k, cameras, blobs)
-    blob_points(blobs, cameras, out)
+    blob_points(blobs, cameras, mirrors, out)
     return True
 
 
 @njit(cache=True)
-def observed_points5(o0, o1, o2, o3, o4, cameras, blobs, out):
+def observed_points5(o0, o1, o2, o3, o4, cameras, mirrors, blobs, out):
     """:func:`observed_points` of five robots' observations as they come: a team's usual
     call, without joining them into one array first (that costs more than the kernel)."""
     per = blobs.shape[1] * blobs.shape[2]
@@ -325,8 +394,16 @@ def observed_points5(o0, o1, o2, o3, o4, cameras, blobs, out):
     _unscale(o2, 0, 2, cameras, blobs)
     _unscale(o3, 0, 3, cameras, blobs)
     _unscale(o4, 0, 4, cameras, blobs)
-    blob_points(blobs, cameras, out)
+    blob_points(blobs, cameras, mirrors, out)
     return True
+
+
+@functools.lru_cache(maxsize=8)
+def _mirror_table(mirror: OmniCamera, camera_height: float) -> np.ndarray:
+    """:func:`mirror_table`, made once per process for each mirror and height (read-only)."""
+    table = mirror_table(mirror, camera_height)
+    table.flags.writeable = False
+    return table
 
 
 def camera_rows(
@@ -380,6 +457,14 @@ class BlobEyes(Eyes):
         self.cam_z = np.array(camera_height, dtype=np.float64)
         goals = [(TARGET, OWN)] * len(self.omni) if goals is None else goals
         self._cameras = camera_rows(self.omni, self.cam_z, perspective, mirror, goals)
+        blank_table = np.full((len(MIRROR_U), len(MIRROR_Y)), np.nan)
+        self._mirrors = np.stack(
+            [
+                _mirror_table(mirror, float(z)) if o and len(g) else blank_table
+                for o, z, g in zip(self.omni, self.cam_z, goals)
+            ]
+            or [blank_table]
+        )
         self._blobs = np.zeros((len(self.omni), N_SLOTS, BLOB_SIZE))
         self._out = np.zeros((len(self.omni), POINTS))
         self._five = len(self.omni) == 5
@@ -393,10 +478,10 @@ class BlobEyes(Eyes):
         """The robots' points rows (see :data:`robocup97_teams._skills.BALL_X`), in one
         compiled call; the array is the eyes' own, rewritten by the next call."""
         if self._five and len(observations) == 5:
-            ok = observed_points5(*observations, self._cameras, self._blobs, self._out)
+            ok = observed_points5(*observations, self._cameras, self._mirrors, self._blobs, self._out)
         else:
             flat = observations[0] if len(observations) == 1 else np.concatenate(observations)
-            ok = observed_points(flat, self._cameras, self._blobs, self._out)
+            ok = observed_points(flat, self._cameras, self._mirrors, self._blobs, self._out)
         if not ok:
             raise ValueError(
                 f"BlobEyes: expected {len(self.omni)} blobs observations of {N_SLOTS * BLOB_SIZE} floats"

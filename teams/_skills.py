@@ -318,6 +318,18 @@ def attack_point(p, offset, tolerance):
 
 
 @njit(cache=True)
+def clearing_point(ball, distance):
+    """Where a keeper drives to clear a ball (attacking frame): ``distance`` beyond it on the
+    line from the centre of its own goal through the ball. Coming from the goal side, it
+    pushes the ball away from the goal."""
+    dx, dy = ball[0] + HALF_LENGTH, ball[1]
+    d = hypot(dx, dy)
+    if d == 0.0:
+        d = 1.0
+    return ball[0] + dx / d * distance, ball[1] + dy / d * distance
+
+
+@njit(cache=True)
 def toward(p, speed):
     """A holonomic (forward, leftward) at ``speed`` towards a robot-frame point."""
     d = distance(p)
@@ -670,30 +682,173 @@ STRIKER, KEEPER = 1, 2
 class Striker(Brain):
     """A PWS forward: drive behind the ball and push it at the goal when the goal is in
     view, else straight at the ball; with no ball in view, spin the way it was lost
-    (the paper's ball-lost-into-left/right states do the same for the learned attackers)."""
+    (the paper's ball-lost-into-left/right states do the same for the learned attackers).
+
+    What keeps it out of trouble (ours, L; the least a robot that pushes balls needs):
+
+    * it never drives at a ball with its own goal in view beyond it: it goes round the
+      ball (:func:`round_the_ball`) to the point ``offset`` m on the own-goal side of it,
+      passing ``wide`` m to the side, and keeps turning that way for up to
+      ``detour_frames`` frames after its own goal has left the view;
+    * within ``close`` m of the ball it pushes whenever the goal lies within
+      ``push_cone`` of the ball's direction (turning away to get behind a ball that close
+      loses the goal from view, and the robot dithers), and backs off otherwise;
+    * a ball that vanishes under the lens while close and nearly straight ahead is still
+      there: it drives on for up to ``blind_frames`` frames;
+    * when its view has not changed for ``stall_frames`` frames while it drives (jammed
+      against a robot or a wall, or pinning the ball), it backs off for ``backoff_frames``.
+    """
 
     kind = STRIKER
-    goals = (TARGET,)
-    fields = (("aim_cone", np.float64), ("offset", np.float64), ("line_up", np.float64), ("side", np.float64))
+    goals = (TARGET, OWN)
+    fields = (
+        ("aim_cone", np.float64),
+        ("offset", np.float64),
+        ("line_up", np.float64),
+        ("wide", np.float64),
+        ("detour_frames", np.int64),
+        ("close", np.float64),
+        ("push_cone", np.float64),
+        ("blind_frames", np.int64),
+        ("stall_frames", np.int64),
+        ("backoff_frames", np.int64),
+        ("side", np.float64),
+        ("detour", np.int64),
+        ("detour_action", np.int64),
+        ("blind", np.int64),
+        ("still", np.int64),
+        ("backing", np.int64),
+        ("last_view", np.float64, (4,)),
+    )
 
-    def __init__(self, aim_cone: float = 0.35, offset: float = 0.35, line_up: float = 0.35) -> None:
-        self.aim_cone, self.offset, self.line_up = aim_cone, offset, line_up
+    def __init__(
+        self,
+        aim_cone: float = 0.35,
+        offset: float = 0.35,
+        line_up: float = 0.35,
+        wide: float = 0.45,
+        detour_frames: int = 20,
+        close: float = 0.6,
+        push_cone: float = 0.8,
+        blind_frames: int = 10,
+        stall_frames: int = 45,
+        backoff_frames: int = 15,
+    ) -> None:
+        self.settings = {
+            "aim_cone": aim_cone, "offset": offset, "line_up": line_up, "wide": wide,
+            "detour_frames": detour_frames, "close": close, "push_cone": push_cone,
+            "blind_frames": blind_frames, "stall_frames": stall_frames, "backoff_frames": backoff_frames,
+        }  # fmt: skip
 
     def reset(self, row: np.void, rng: np.random.Generator) -> None:
         super().reset(row, rng)
-        row["aim_cone"], row["offset"], row["line_up"] = self.aim_cone, self.offset, self.line_up
+        for name, value in self.settings.items():
+            row[name] = value
         row["side"] = 1.0  # which way the ball went out of view: search left first
+        row["last_view"] = np.nan
+
+
+@njit(cache=True)
+def _same_view(r, p):
+    """Whether what robot ``r`` sees (ball and both goal centres) is as in its last frame (to
+    a centimetre: pixel-quantised blobs of a still scene repeat exactly); remembers it."""
+    same = True
+    for j, col in enumerate((BALL_X, BALL_X + 1, TARGET, OWN)):
+        a, b = p[col], r.last_view[j]
+        if not ((a != a and b != b) or abs(a - b) < 0.01):
+            same = False
+        r.last_view[j] = a
+    return same
+
+
+@njit(cache=True)
+def _stalled(r, p, action):
+    """Count the frames robot ``r``'s view has stood still while it drove (``action``, a PWS
+    primitive, not the stop); True when that reaches its ``stall_frames``."""
+    if _same_view(r, p) and action != _PRIMITIVE[1, 1]:
+        r.still += 1
+    else:
+        r.still = 0
+    if r.still >= r.stall_frames:
+        r.still = 0
+        return True
+    return False
+
+
+@njit(cache=True)
+def round_the_ball(ball, own, offset, wide):
+    """Where a robot that sees the ball and, beyond it, its own goal should drive (robot
+    frame): to the point ``offset`` m on the own-goal side of the ball, by way of a point
+    ``wide`` m beside that when the robot is not yet on that side; True when it is already
+    goal-side (then driving at the ball pushes it away from the goal)."""
+    ux, uy = own[0] - ball[0], own[1] - ball[1]
+    d = hypot(ux, uy)
+    if d == 0.0:
+        d = 1.0
+    ux, uy = ux / d, uy / d
+    # The robot (at the origin) relative to the ball, along and across the ball-to-goal line.
+    along, across = -ball[0] * ux - ball[1] * uy, ball[0] * uy - ball[1] * ux
+    if along > 0.5 * offset and abs(across) < 0.5 * wide:
+        return ball, True
+    side = 1.0 if across >= 0.0 else -1.0
+    spread = wide if along < 0.5 * offset else 0.0
+    return (ball[0] + ux * offset - uy * side * spread, ball[1] + uy * offset + ux * side * spread), False
+
+
+@njit(cache=True)
+def own_goal_beyond(p):
+    """Whether points row ``p`` shows the ball and, further away, the robot's own goal
+    within 60 degrees of it: driving at the ball would push it goalwards."""
+    if not (seen(p, BALL_X) and seen(p, OWN)):
+        return False
+    ball, own = (p[BALL_X], p[BALL_X + 1]), (p[OWN], p[OWN + 1])
+    return distance(own) > distance(ball) and abs(wrap(bearing(own) - bearing(ball))) < 1.05
 
 
 @njit(cache=True)
 def striker(r, p):
     """:class:`Striker` ``r``'s primitive for points row ``p``."""
+    if r.backing > 0:
+        r.backing -= 1
+        _same_view(r, p)
+        return pws_primitive(-1.0, 0.0)
+    action = _striker_action(r, p)
+    if _stalled(r, p, action):
+        r.backing = r.backoff_frames
+    return action
+
+
+@njit(cache=True)
+def _striker_action(r, p):
     if seen(p, BALL_X):
-        r.side = 1.0 if p[BALL_X + 1] >= 0 else -1.0
-    target = attack_point(p, r.offset, r.line_up)
-    if target[0] != target[0]:
+        ball = (p[BALL_X], p[BALL_X + 1])
+        r.side = 1.0 if ball[1] >= 0 else -1.0
+        near = distance(ball) < r.close
+        r.blind = r.blind_frames if near and abs(bearing(ball)) < r.aim_cone else 0
+    elif r.blind > 0:
+        r.blind -= 1  # under the lens, right in front: still there
+        return pws_primitive(1.0, 0.0)
+    if own_goal_beyond(p) and not seen(p, TARGET):
+        target, _ = round_the_ball((p[BALL_X], p[BALL_X + 1]), (p[OWN], p[OWN + 1]), r.offset, r.wide)
+        forward, turn = steer_pws(target, r.aim_cone)
+        r.detour, r.detour_action = r.detour_frames, pws_primitive(forward, turn)
+        return r.detour_action
+    if r.detour > 0 and not seen(p, TARGET):
+        # Going round the ball; its own goal just left the view: carry on turning away.
+        r.detour -= 1
+        return r.detour_action
+    r.detour = 0
+    if not seen(p, BALL_X):
         return pws_primitive(0.0, r.side)
-    forward, turn = steer_pws(target, r.aim_cone)
+    ball = (p[BALL_X], p[BALL_X + 1])
+    if seen(p, TARGET) and distance(ball) < r.close:
+        goal = (p[TARGET], p[TARGET + 1])
+        if abs(wrap(bearing((goal[0] - ball[0], goal[1] - ball[1])) - bearing(ball))) < r.push_cone:
+            forward, turn = steer_pws(ball, r.aim_cone)
+            return pws_primitive(forward, turn)
+        r.backing = r.backoff_frames  # too close to get behind it: make room first
+        return pws_primitive(-1.0, 0.0)
+    forward, turn = steer_pws(attack_point(p, r.offset, r.line_up), r.aim_cone)
     return pws_primitive(forward, turn)
 
 
@@ -707,8 +862,13 @@ class KeeperSettings:
     follow: float = 0.6
     #: Predict where a ball coming at the goal faster than this (m/s) will cross the line.
     predict_speed: float = 0.3
-    #: Clear a ball within this distance of itself.
+    #: Clear a ball within this distance of itself ...
     clear_radius: float = 0.5
+    #: ... that is at least this much further from the goal line than the keeper (a ball
+    #: beside or behind it would be pushed goalwards), driving through it towards the
+    #: :func:`clearing_point` this far beyond it.
+    clear_ahead: float = 0.1
+    clear_through: float = 0.3
     #: Position gain (fraction of top speed per metre of error) and top speed fraction.
     gain: float = 3.0
     speed: float = 1.0
@@ -720,9 +880,10 @@ KEEPER_SETTINGS = KeeperSettings()
 class HolonomicKeeper(Brain):
     """A keeper on an omnidirectional drive: it faces the field and strafes along a line
     ``line_offset`` in front of its goal, following the ball's lateral position (or the
-    predicted crossing point of a ball coming at the goal), and drives at a ball that
-    comes within ``clear_radius``. Its pose comes from odometry with goal fixes;
-    without one it turns on the spot to find a goal."""
+    predicted crossing point of a ball coming at the goal), and clears a ball that comes
+    within ``clear_radius`` in front of it, driving through it away from the goal (see
+    :class:`KeeperSettings`). Its pose comes from odometry with goal fixes; without one
+    it turns on the spot to find a goal."""
 
     kind = KEEPER
     fields = (
@@ -753,8 +914,8 @@ def holonomic_keeper(r, p):
     if seen(p, BALL_X):
         ball = (p[BALL_X], p[BALL_X + 1])
         bx, by = to_world(pose, ball)
-        if distance(ball) < r.clear_radius and bx > x - 0.1:
-            forward, leftward = toward(ball, r.speed)
+        if distance(ball) < r.clear_radius and bx > x + r.clear_ahead:
+            forward, leftward = toward(to_robot(pose, clearing_point((bx, by), r.clear_through)), r.speed)
             return holonomic(forward, leftward, clip(2.0 * bearing(ball)))
         target_y = r.follow * by
         if r.has_last_ball:

@@ -38,6 +38,7 @@ from robocup97_teams._skills import (
     seen,
 )
 
+from robocup97.calibration import default
 from robocup97.field import ATTACKER, STEP_SECONDS, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
 
@@ -142,18 +143,20 @@ class RmitRaiders(BrainTeam):
 
     Strength settings: ``speed`` (fraction of top speed), ``confusion`` (wander episodes
     per robot per minute), ``confusion_seconds``, ``keeper`` (:class:`KeeperSettings`),
-    ``think_every``.
+    ``think_every``. The defaults of ``speed`` and ``confusion`` are the shipped
+    calibration's (:mod:`robocup97.calibration`).
     """
 
     name = "RMIT Raiders"
+    positions = ("keeper", "swarmer", "swarmer", "swarmer", "swarmer")
     colours = ((0, 51, 153), (230, 0, 0))
     holonomic = True
     kernel = staticmethod(_think)
 
     def __init__(
         self,
-        speed: float = 0.9,
-        confusion: float = 2.0,
+        speed: float = default("rmit_raiders.speed"),
+        confusion: float = default("rmit_raiders.confusion"),
         confusion_seconds: float = 2.0,
         keeper: KeeperSettings = RMIT_KEEPER,
         think_every: int = 1,

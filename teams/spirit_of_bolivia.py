@@ -5,8 +5,10 @@ built on minimal reactive control: a few simple behaviours, little state. It bea
 Trackies 1-0 in an exhibition match.
 
 Ours (assumptions): PWS trucks with an on-board wide-lens camera, like USC's (the
-goalkeeper, like every goalie here, looks through a mirror); the three
-reflexes below, with no memory at all from one frame to the next.
+goalkeeper, like every goalie here, looks through a mirror); the four
+reflexes below, with no memory at all from one frame to the next. The first (do not
+push towards your own goal) is the least any ball-pushing team had: without it these
+robots put most of their goals into their own net.
 """
 
 from __future__ import annotations
@@ -18,17 +20,20 @@ import numpy as np
 from numba import njit
 from robocup97_teams._skills import (
     BALL_X,
+    OWN,
     ROBOT_X,
     Brain,
     BrainTeam,
     check_setting,
     guard_jit_cache,
+    own_goal_beyond,
     pws_actions,
     pws_primitive,
     seen,
     steer_pws,
 )
 
+from robocup97.calibration import default
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
@@ -37,18 +42,23 @@ guard_jit_cache(__file__)
 
 ROBOT = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
+#: The turn of the swerve away from a ball with the robot's own goal beyond it (L): 0.5
+#: pivots on one track (the other stopped), so the robot edges forward away from the ball.
+SWERVE = 0.5
 
 
 class Reflexes(Brain):
-    """Three reflexes, first match wins, nothing remembered:
+    """Four reflexes, first match wins, nothing remembered:
 
-    1. a ball in view (nearer than ``reach`` m) -> drive at it;
-    2. a robot close ahead (``bump`` m, within 30 degrees) -> back away turning;
-    3. otherwise -> spin on the spot (always the same way).
+    1. the ball in view with its own goal beyond it -> pivot away from the ball on one
+       track, never at it;
+    2. a ball in view (nearer than ``reach`` m) -> drive at it;
+    3. a robot close ahead (``bump`` m, within 30 degrees) -> back away turning;
+    4. otherwise -> spin on the spot (always the same way).
     """
 
     kind = 4
-    goals = ()  # it never looks at a goal
+    goals = (OWN,)  # it looks only at its own goal, and only to keep the ball away from it
     fields = (("reach2", np.float64), ("aim_cone", np.float64), ("bump", np.float64))
 
     def __init__(self, reach: float, aim_cone: float, bump: float = 0.45) -> None:
@@ -64,6 +74,8 @@ def reflexes(r, p):
     """:class:`Reflexes` ``r``'s primitive for points row ``p``."""
     ball = seen(p, BALL_X)
     bx, by = p[BALL_X], p[BALL_X + 1]
+    if ball and bx * bx + by * by < r.reach2 and own_goal_beyond(p):
+        return pws_primitive(1.0, -SWERVE if by >= 0 else SWERVE)  # pivot away from the ball
     if ball and bx * bx + by * by < r.reach2:
         forward, turn = steer_pws((bx, by), r.aim_cone)
         return pws_primitive(forward, turn)
@@ -91,14 +103,22 @@ def _think(points, rows, think, actions):
 class SpiritOfBolivia(BrainTeam):
     """Five copies of :class:`Reflexes`; robot 0 only chases balls within ``keeper_reach``.
 
-    Strength settings: ``keeper_reach`` (m), ``aim_cone`` (rad), ``think_every``.
+    Strength settings: ``keeper_reach`` (m), ``aim_cone`` (rad), ``think_every``. The
+    defaults of ``aim_cone`` and ``think_every`` are the shipped calibration's
+    (:mod:`robocup97.calibration`).
     """
 
     name = "The Spirit of Bolivia"
+    positions = ("keeper", "forward", "forward", "forward", "forward")
     colours = ((0, 122, 51), (255, 215, 0))
     kernel = staticmethod(_think)
 
-    def __init__(self, keeper_reach: float = 1.0, aim_cone: float = 0.5, think_every: int = 1) -> None:
+    def __init__(
+        self,
+        keeper_reach: float = 1.0,
+        aim_cone: float = default("spirit_of_bolivia.aim_cone"),
+        think_every: int = default("spirit_of_bolivia.think_every"),
+    ) -> None:
         check_setting(self.name, "keeper_reach", keeper_reach, 0.0, 10.0)
         check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)
         self.keeper_reach, self.aim_cone = keeper_reach, aim_cone

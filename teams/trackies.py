@@ -33,6 +33,7 @@ from robocup97_teams._skills import (
     Brain,
     advance_pws,
     brain_dtype,
+    clearing_point,
     clip,
     complete,
     eyes_for,
@@ -85,11 +86,20 @@ class GoalieRules:
     shot_speed: float = 0.3
     #: A ball slower than this (m/s) ...
     stopped_speed: float = 0.08
-    #: ... within this distance of the goalie is cleared.
+    #: ... within this distance of the goalie ...
     clear_radius: float = 0.7
+    #: ... and at least this much further from the goal line than the goalie is cleared
+    #: (a ball level with it or behind it can only be driven goalwards).
+    clear_ahead: float = 0.2
+    #: A clearance drives through the ball at a point this far beyond it, on the line from
+    #: the goal's centre through the ball (so the push sends the ball away from the goal).
+    clear_through: float = 0.4
     #: A clearance ends when the ball is this far from the goal line, or after
     clear_distance: float = 1.2
     clear_steps: int = 60
+    #: It never turns on the spot with a ball this close (m, centre to centre) that is not
+    #: in front of it: the corners of a turning car sweep the ball along the goal line.
+    sweep_radius: float = 0.45
     #: Steps it keeps its last action when it cannot see its own goal.
     blind_hold: int = 5
     #: Further than this from its line (or beyond a post), it drives straight back.
@@ -112,13 +122,22 @@ class RuleGoalie(Brain):
     1. **Blind.** If its own goal is not in view (a corrupted frame), it keeps its last
        action for up to ``blind_hold`` frames, then stops.
     2. **Clear.** If the ball has stopped (slower than ``stopped_speed``) within
-       ``clear_radius`` of it and in front of the goal line, it turns to the ball and
-       drives through it, until the ball is ``clear_distance`` out or ``clear_steps``
-       have passed; then it returns to its line.
+       ``clear_radius`` of it and at least ``clear_ahead`` further out from the goal line
+       than itself, it drives through the ball towards a point ``clear_through`` beyond
+       it on the line from the goal's centre (approaching from the goal side, the push
+       sends the ball away from the goal), until the ball is ``clear_distance`` out or
+       ``clear_steps`` have passed; then it returns to its line. A ball level with it or
+       behind it is left alone: any push would send it goalwards.
     3. **Return.** Further than ``return_distance`` from its line or beyond a post, it
-       turns to the nearest point of its line within the mouth and drives there.
+       turns to the nearest point of its line within the mouth and drives there; a ball
+       in its path nearer the goal than itself is passed wide on the side the goalie is
+       on, not driven into the goal.
     4. **Realign.** Its heading must run along the goal line with the side plate facing
        the field; if it is off by more than ``realign``, it turns on the spot.
+
+    It never turns on the spot while a ball that is not in front of it lies within
+    ``sweep_radius`` (it stops instead): a turning car's corners sweep a ball beside it
+    along the goal line and in.
     5. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
        goal line) to the point between the ball and the goal centre; when the ball comes
        at the goal faster than ``shot_speed`` it goes to where the ball will cross the
@@ -197,29 +216,36 @@ def rule_goalie(r, p):
     ball = to_world(pose, (p[BALL_X], p[BALL_X + 1])) if has_ball else (math.nan, math.nan)
     _track(r, has_ball, ball)
     line_x = -HALF_LENGTH + r.line_offset
+    # A ball beside or behind it, close enough for a turning car's corners to sweep it.
+    sweepable = has_ball and ball[0] < x + r.clear_ahead and hypot(ball[0] - x, ball[1] - y) < r.sweep_radius
     if has_ball:
         speed = hypot(r.vx, r.vy)
         near = hypot(ball[0] - x, ball[1] - y) < r.clear_radius
-        if r.clearing == 0 and speed < r.stopped_speed and near and ball[0] > -HALF_LENGTH:
+        ahead = ball[0] > x + r.clear_ahead
+        if r.clearing == 0 and speed < r.stopped_speed and near and ahead:
             r.clearing = r.clear_steps
         if r.clearing > 0:
             r.clearing -= 1
-            if ball[0] > -HALF_LENGTH + r.clear_distance:
-                r.clearing = 0
+            if ball[0] > -HALF_LENGTH + r.clear_distance or ball[0] < x:
+                r.clearing = 0  # cleared, or it got past the goalie: back to the line
             else:
-                forward, turn = steer_pws(to_robot(pose, ball), CLEAR_CONE)
-                return pws_primitive(forward, turn)
+                through = clearing_point(ball, r.clear_through)
+                forward, turn = steer_pws(to_robot(pose, through), CLEAR_CONE)
+                return _no_sweep(pws_primitive(forward, turn), forward, sweepable)
     else:
         r.clearing = 0
     # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
     home_y = clip(y, -HALF_GOAL, HALF_GOAL)
     if abs(x - line_x) > r.return_distance or abs(y - home_y) > r.return_distance:
-        forward, turn = steer_pws(to_robot(pose, (line_x, home_y)), RETURN_CONE)
-        return pws_primitive(forward, turn)
+        goal = (line_x, home_y)
+        if has_ball:
+            goal = _round_ball(pose, goal, ball)
+        forward, turn = steer_pws(to_robot(pose, goal), RETURN_CONE)
+        return _no_sweep(pws_primitive(forward, turn), forward, sweepable)
     # Along the line with the plate (left flank) to the field: heading -90 degrees.
     error = wrap(heading + math.pi / 2.0)
     if abs(error) > r.realign:
-        return pws_primitive(0.0, -1.0 if error > 0 else 1.0)
+        return _no_sweep(pws_primitive(0.0, -1.0 if error > 0 else 1.0), 0.0, sweepable)
     target_y = _target_y(r, has_ball, ball, line_x)
     dy = target_y - y
     # Facing -y, driving forward moves towards -y.
@@ -230,7 +256,37 @@ def rule_goalie(r, p):
     turn = clip(2.0 * wrap(wanted - heading))
     if forward == 0.0:
         turn = 0.0 if abs(error) < r.realign / 2 else turn
-    return pws_primitive(forward, turn * 0.6)
+    return _no_sweep(pws_primitive(forward, turn * 0.6), forward, sweepable)
+
+
+@njit(cache=True)
+def _no_sweep(action, forward, sweepable):
+    """``action``, unless it turns on the spot beside a ball it could sweep goalwards: then stop."""
+    return PWS_STOP if sweepable and forward == 0.0 else action
+
+
+#: Width (m) of the corridor along the goalie's way back in which a ball counts as in its
+#: path, and how far to the side of such a ball it passes.
+RETURN_CORRIDOR, RETURN_WIDE = 0.35, 0.5
+
+
+@njit(cache=True)
+def _round_ball(pose, goal, ball):
+    """Where to drive on the way back to ``goal`` (a point of the line): the point itself, or,
+    when the ball lies in the way and nearer the goal line than the goalie, a point beside
+    the ball on the goalie's side of it."""
+    x, y = pose[0], pose[1]
+    dx, dy = goal[0] - x, goal[1] - y
+    length = hypot(dx, dy)
+    if length == 0.0 or ball[0] > x:
+        return goal
+    ux, uy = dx / length, dy / length
+    bx, by = ball[0] - x, ball[1] - y
+    along, across = bx * ux + by * uy, -bx * uy + by * ux
+    if along <= 0.0 or along >= length + 0.2 or abs(across) >= RETURN_CORRIDOR:
+        return goal
+    side = -1.0 if across >= 0.0 else 1.0  # pass on the side away from the ball
+    return ball[0] - uy * side * RETURN_WIDE, ball[1] + ux * side * RETURN_WIDE
 
 
 @njit(cache=True)
@@ -378,6 +434,8 @@ class Trackies(Team):
     """
 
     name = "Trackies"
+    #: What each robot plays (robots 0-4), for analyses such as :mod:`robocup97.forensics`.
+    positions = ("goalie", "attacker", "attacker", "attacker", "attacker")
     colours = ((255, 255, 255), (200, 0, 0))
 
     def __init__(

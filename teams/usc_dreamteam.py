@@ -34,6 +34,7 @@ from robocup97_teams._skills import (
     striker,
 )
 
+from robocup97.calibration import default
 from robocup97.field import ATTACKER, Role, VisionLink
 from robocup97.lineup import Lineup
 
@@ -118,10 +119,12 @@ class UscDreamteam(BrainTeam):
 
     Strength settings: ``keeper`` and ``defender`` (:class:`GuardSettings`), the
     forwards' ``aim_cone`` (rad: how straight they must face their target before
-    driving) and ``think_every`` (frames per decision).
+    driving) and ``think_every`` (frames per decision). The defaults of ``aim_cone`` and
+    ``think_every`` are the shipped calibration's (:mod:`robocup97.calibration`).
     """
 
     name = "USC Dreamteam"
+    positions = ("keeper", "defender", "forward", "forward", "forward")
     colours = ((153, 0, 0), (255, 204, 0))
     kernel = staticmethod(_think)
 
@@ -129,8 +132,8 @@ class UscDreamteam(BrainTeam):
         self,
         keeper: GuardSettings = GuardSettings(reach=0.8, burst=25),
         defender: GuardSettings = GuardSettings(reach=1.6, burst=45),
-        aim_cone: float = 0.35,
-        think_every: int = 1,
+        aim_cone: float = default("usc_dreamteam.aim_cone"),
+        think_every: int = default("usc_dreamteam.think_every"),
     ) -> None:
         check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)
         self.keeper, self.defender, self.aim_cone = keeper, defender, aim_cone

@@ -45,6 +45,7 @@ from robocup97_teams._skills import (
     to_world,
 )
 
+from robocup97.calibration import default
 from robocup97.field import ATTACKER, Drive, Role, VisionLink
 from robocup97.lineup import Lineup
 
@@ -152,17 +153,20 @@ class UttoriUnited(BrainTeam):
 
     Strength settings: ``speed`` (fraction of top speed), ``zone_radius`` (m, how far a
     defender leaves its spot), ``keeper`` (:class:`KeeperSettings`), ``think_every``.
+    The defaults of ``speed`` and ``zone_radius`` are the shipped calibration's
+    (:mod:`robocup97.calibration`).
     """
 
     name = "UTTORI United"
+    positions = ("keeper", "defender", "defender", "attacker", "attacker")
     colours = ((255, 140, 0), (0, 0, 128))
     holonomic = True
     kernel = staticmethod(_think)
 
     def __init__(
         self,
-        speed: float = 0.8,
-        zone_radius: float = 1.3,
+        speed: float = default("uttori_united.speed"),
+        zone_radius: float = default("uttori_united.zone_radius"),
         keeper: KeeperSettings = UTTORI_KEEPER_SETTINGS,
         think_every: int = 1,
     ) -> None:

@@ -92,20 +92,44 @@ class NoiseProfile:
     description: str = ""
 
 
-#: The shipped profiles. ``robocup97`` (all L, to be calibrated against Table 1):
-#: "so often" read as a bad spell every few seconds: p_bad = 0.01 per frame (a mean good
-#: run of 100 frames, 3.3 s), bursts of 1 / 0.1 = 10 frames (0.33 s), so 1/11 = 9.1 % of
-#: the frames are bad; "became black and white" is the commonest failure (60 %), snow
-#: 30 %, lost frames 10 %. The hall's 1000-2000 lux (FACTS 4) is a 2:1 spread: depth 0.5.
+def robocup97_profile(settings: dict[str, float] | None = None) -> NoiseProfile:
+    """The ``robocup97`` profile (all L): its link's share of bad frames and spell length are
+    knobs of the calibration (:mod:`robocup97.calibration`: the shipped calibrated values,
+    with ``settings`` on top). Their priors read "so often" as a bad spell every few
+    seconds: p_bad = 0.01 per frame (a mean good run of 100 frames, 3.3 s), bursts of
+    1 / 0.1 = 10 frames (0.33 s), so 1/11 = 9.1 % of the frames are bad. "Became black and
+    white" is the commonest failure (60 %), snow 30 %, lost frames 10 %. The hall's
+    1000-2000 lux (FACTS 4) is a 2:1 spread: depth 0.5.
+    """
+    from robocup97 import calibration
+
+    link = calibration.noise_settings(calibration.values(settings))
+    share = link["p_bad"] / (link["p_bad"] + link["p_good"])
+    return NoiseProfile(
+        "robocup97",
+        LinkNoise(black_and_white=0.6, snow=0.3, repeat=0.1, snow_density=0.15, **link),
+        Lighting(depth=0.5),
+        description=f"RoboCup-97 hall: bursty UHF link ({100 * share:.1f} % bad frames, mostly black "
+        "and white), uneven light",
+    )
+
+
+#: The shipped profiles by name: ``clean`` and ``robocup97`` (:func:`robocup97_profile`).
 PROFILES: dict[str, NoiseProfile] = {
     "clean": NoiseProfile("clean", description="perfect link, even lighting"),
-    "robocup97": NoiseProfile(
-        "robocup97",
-        LinkNoise(p_bad=0.01, p_good=0.10, black_and_white=0.6, snow=0.3, repeat=0.1, snow_density=0.15),
-        Lighting(depth=0.5),
-        description="RoboCup-97 hall: bursty UHF link (9 % bad frames, mostly black and white), uneven light",
-    ),
+    "robocup97": robocup97_profile(),
 }
+
+
+def register(p: NoiseProfile) -> str:
+    """Make profile ``p`` known by its name in this process (for example a calibration
+    trial's variant of ``robocup97``); the shipped names cannot be replaced."""
+    if not isinstance(p, NoiseProfile):
+        raise ValueError(f"register: expected a NoiseProfile, got {p!r}")
+    if p.name in ("clean", "robocup97") and PROFILES[p.name] != p:
+        raise ValueError(f"register: the shipped profile {p.name!r} cannot be replaced")
+    PROFILES[p.name] = p
+    return p.name
 
 
 def profile(name: str | NoiseProfile) -> NoiseProfile:

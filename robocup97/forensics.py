@@ -1,0 +1,509 @@
+"""Why goals happen: every touch, goal and stuck-ball restart of logged matches, explained.
+
+A match log (:class:`robocup97.match.MatchLog`, kept by ``python -m robocup97.tournament
+--out DIR --logs``) holds every action, so the match can be re-simulated without its
+teams (:func:`trace`: the robots' observation modes are switched to ``truth``, which
+draws no random numbers and changes nothing physical; every state hash is checked).
+From the trace come three tables, one row per
+
+* **touch** (:data:`TOUCH_COLUMNS`): a robot starting to touch the ball, with where it
+  happened in the toucher's attacking frame, how the robot came at the ball and where
+  the ball went;
+* **goal** (:data:`GOAL_COLUMNS`): the scorer's (last toucher's) last touch, how long
+  before the goal, and its *cause*;
+* **restart** (:data:`RESTART_COLUMNS`): where the referee found the ball stuck and who
+  was pinning it.
+
+A goal's cause is, first match wins:
+
+* ``deflection`` (own goals only): the ball was already heading into the toucher's own
+  goal (faster than :data:`HEADING_SPEED`) just before the touch, and another robot had
+  touched it last: the toucher only deflected somebody else's shot;
+* ``scramble``: at the touch at least :data:`SCRAMBLE_CROWD` other robots were within
+  :data:`CROWD_RADIUS` of the ball, within :data:`SCRAMBLE_DISTANCE` of the goal: a
+  goal-mouth scramble, real 1997 football;
+* ``open``: anything else; for an own goal, the toucher drove the ball into its own
+  goal in open play, which no real team did on purpose.
+
+``python -m robocup97.forensics DIR`` prints own goals per team, position and cause
+per match, how the touches went and where the ball got stuck. All frames are plain
+pandas; :func:`analyse` returns them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import math
+import multiprocessing
+import sys
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from robocup97.field import STEP_SECONDS, WORLD
+from robocup97.match import MatchLog
+
+_FIELD = WORLD.field
+HALF_LENGTH, HALF_WIDTH, HALF_GOAL = _FIELD.half_length, _FIELD.half_width, _FIELD.goal_width / 2.0
+
+#: Robots (centres) nearer the ball than this (m) are in the crowd round it.
+CROWD_RADIUS = 0.6
+#: A goal from a touch with at least this many other robots in the crowd, ...
+SCRAMBLE_CROWD = 2
+#: ... with the ball at most this far (m) from the goal's centre, came from a scramble.
+SCRAMBLE_DISTANCE = 1.5
+#: A ball faster than this (m/s) whose path crosses a goal line inside the mouth heads into that goal.
+HEADING_SPEED = 0.3
+#: Where the ball went after a touch: its velocity this many steps after the touch began
+#: (0.17 s: long enough for the push to show, short enough that little else happened).
+AFTER_STEPS = 5
+#: Zones of the field by distance from the team's own goal line (m): the toucher's point of view.
+ZONES = ("own goal area", "own half", "opponents' half", "opponents' goal area")
+#: Depth (m) of a goal area for :data:`ZONES` (the 1997 penalty area is 0.675 m deep; 1 m
+#: takes in the robots that stand on its edge).
+GOAL_AREA = 1.0
+#: A stuck ball within this distance (m) of two walls is in a corner, of one wall at a wall.
+WALL_MARGIN = 0.4
+
+TOUCH_COLUMNS = {
+    "step": "control step at which the contact began",
+    "robot": "agent name of the toucher (home_0 .. away_4)",
+    "side": "home / away",
+    "team": "the toucher's team name",
+    "number": "robot number in its line-up (0-4)",
+    "position": "the team's name for the robot's position (Team.positions) or its role",
+    "ball_x": "ball x at the touch in the toucher's attacking frame (m; its own goal at -4.11)",
+    "ball_y": "ball y at the touch, attacking frame (m)",
+    "zone": "field zone of the ball from the toucher's point of view (ZONES)",
+    "own_goal_distance": "distance from the ball to the centre of the toucher's own goal (m)",
+    "approach": "angle (deg) between the robot-to-ball direction and the ball-to-own-goal "
+    "direction: 0 = pushing straight at its own goal, 180 = straight away from it",
+    "crowd": "other robots (either team) within CROWD_RADIUS of the ball",
+    "previous": "agent name of the robot whose touch came before this one (empty if none)",
+    "before_own": "the ball was heading into the toucher's own goal just before the touch",
+    "after_own": "AFTER_STEPS later the ball was heading into the toucher's own goal",
+    "after_target": "AFTER_STEPS later the ball was heading into the goal the toucher attacks",
+    "after_vx": "ball velocity x, attacking frame, AFTER_STEPS later (m/s; < 0 towards its own goal)",
+}
+GOAL_COLUMNS = {
+    "step": "control step of the goal",
+    "minute": "match minute (1 for the first 60 s)",
+    "credited": "home / away: the side credited",
+    "own_goal": "the last toucher put the ball into its own goal",
+    "robot": "agent name of the last toucher (empty if nobody touched the ball)",
+    "team": "the last toucher's team name",
+    "position": "the last toucher's position",
+    "touch_step": "step at which the last toucher's last contact began",
+    "seconds": "seconds from that contact to the goal",
+    "cause": "deflection / scramble / open (module docstring)",
+    "zone": "zone of the touch, toucher's point of view",
+    "approach": "as in the touch table",
+    "crowd": "as in the touch table",
+}
+RESTART_COLUMNS = {
+    "step": "control step of the stuck-ball restart",
+    "ball_x": "where the ball was stuck (world frame, m)",
+    "ball_y": "",
+    "place": "corner / wall / goal mouth / open",
+    "home_near": "home robots within CROWD_RADIUS of the stuck ball",
+    "away_near": "away robots within CROWD_RADIUS of the stuck ball",
+}
+
+
+@dataclass
+class Trace:
+    """One re-simulated match: the world after the reset (row 0) and after every step."""
+
+    log: MatchLog
+    #: (steps + 1, 4): ball x, y, vx, vy (world frame).
+    ball: np.ndarray
+    #: (steps + 1, N, 6): robots x, y, heading, vx, vy, omega.
+    robots: np.ndarray
+    #: (steps + 1, N): contacts with the ball that began in that step.
+    touches: np.ndarray
+    #: (steps + 1, 2): the sign of the goal each team attacks (+1 yellow at +x, -1 blue).
+    attack_sign: np.ndarray
+    events: list[Any]
+    agents: tuple[str, ...]
+    teams: tuple[str, str]
+    roles: tuple[str, ...]
+
+
+def _truth(lineup: Any) -> Any:
+    return replace(lineup, observations=("truth",) * len(lineup.observations))
+
+
+def trace(log: MatchLog) -> Trace:
+    """Re-simulate ``log`` (observations as ``truth``: nothing physical changes) and record it.
+
+    Raises ValueError naming the step if a state hash differs from the log's.
+    """
+    kwargs = log.env_kwargs()
+    env = log.make_env(home=_truth(kwargs["home"]), away=_truth(kwargs["away"]))
+    try:
+        env.reset(seed=log.seed)
+        n = log.steps
+        specs = env.specs
+        ball = np.empty((n + 1, 4))
+        robots = np.empty((n + 1, len(specs), 6))
+        touches = np.zeros((n + 1, len(specs)), dtype=np.int16)
+        attack_sign = np.empty((n + 1, 2), dtype=np.int8)
+
+        def keep(k: int) -> None:
+            snap = env.snapshot()
+            ball[k], robots[k] = snap.ball, snap.robots
+            attack_sign[k] = [side.sign for side in snap.attacks]
+
+        keep(0)
+        if env.state_hash() != log.hashes[0]:
+            raise ValueError(f"{log.config.get('home_team')} v {log.config.get('away_team')}: "
+                             "the re-simulated reset differs from the log")  # fmt: skip
+        previous = env.robot_stats()["touches"]
+        for k in range(n):
+            env.step(log.actions(k))
+            keep(k + 1)
+            now = env.robot_stats()["touches"]
+            touches[k + 1] = now - previous
+            previous = now
+            if env.state_hash() != log.hashes[k + 1]:
+                raise ValueError(f"the re-simulated match differs from its log after step {k}")
+        events = env.events
+        agents = tuple(env.possible_agents)
+    finally:
+        env.close()
+    return Trace(
+        log, ball, robots, touches, attack_sign, events, agents,
+        (log.config["home_team"], log.config["away_team"]), tuple(s.role.value for s in specs),
+    )  # fmt: skip
+
+
+def _heads_into(x: float, y: float, vx: float, vy: float, goal_x: float) -> bool:
+    """Whether a ball at (x, y) moving at (vx, vy) crosses the line x = goal_x inside the mouth."""
+    if math.hypot(vx, vy) < HEADING_SPEED or (goal_x - x) * vx <= 0:
+        return False
+    return abs(y + vy * (goal_x - x) / vx) < HALF_GOAL
+
+
+def _zone(own_line_distance: float) -> str:
+    if own_line_distance < GOAL_AREA:
+        return ZONES[0]
+    if own_line_distance < HALF_LENGTH:
+        return ZONES[1]
+    return ZONES[2] if own_line_distance < 2 * HALF_LENGTH - GOAL_AREA else ZONES[3]
+
+
+def _angle(ax: float, ay: float, bx: float, by: float) -> float:
+    """Angle (deg) between vectors a and b (NaN if either is zero)."""
+    na, nb = math.hypot(ax, ay), math.hypot(bx, by)
+    if na == 0 or nb == 0:
+        return math.nan
+    c = max(-1.0, min(1.0, (ax * bx + ay * by) / (na * nb)))
+    return math.degrees(math.acos(c))
+
+
+def touches_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> pd.DataFrame:
+    """The touch table of a trace (:data:`TOUCH_COLUMNS`); ``positions[team name]`` names
+    each robot's position (default: its role)."""
+    rows = []
+    n_steps = t.ball.shape[0] - 1
+    team_size = len(t.agents) // 2
+    previous = ""
+    for k, i in zip(*np.nonzero(t.touches), strict=True):  # in step order
+        side = int(i) // team_size
+        number = int(i) % team_size
+        s = int(t.attack_sign[k, side])
+        bx, by = s * t.ball[k, 0], s * t.ball[k, 1]
+        rx, ry = s * t.robots[k, i, 0], s * t.robots[k, i, 1]
+        before = t.ball[max(k - 1, 0)]
+        after = t.ball[min(k + AFTER_STEPS, n_steps)]
+        pb = (s * before[0], s * before[1], s * before[2], s * before[3])
+        pa = (s * after[0], s * after[1], s * after[2], s * after[3])
+        near = np.hypot(t.robots[k, :, 0] - t.ball[k, 0], t.robots[k, :, 1] - t.ball[k, 1]) < CROWD_RADIUS
+        team = t.teams[side]
+        names = (positions or {}).get(team)
+        rows.append(
+            {
+                "step": int(k),
+                "robot": t.agents[i],
+                "side": ("home", "away")[side],
+                "team": team,
+                "number": number,
+                "position": names[number] if names else t.roles[i],
+                "ball_x": bx,
+                "ball_y": by,
+                "zone": _zone(bx + HALF_LENGTH),
+                "own_goal_distance": math.hypot(bx + HALF_LENGTH, by),
+                "approach": _angle(bx - rx, by - ry, -HALF_LENGTH - bx, -by),
+                "crowd": int(near.sum() - near[i]),
+                "previous": previous,
+                "before_own": _heads_into(*pb, -HALF_LENGTH),
+                "after_own": _heads_into(*pa, -HALF_LENGTH),
+                "after_target": _heads_into(*pa, HALF_LENGTH),
+                "after_vx": pa[2],
+            }
+        )
+        previous = t.agents[i]
+    return pd.DataFrame(rows, columns=list(TOUCH_COLUMNS))
+
+
+def goals_of(t: Trace, touches: pd.DataFrame) -> pd.DataFrame:
+    """The goal table of a trace (:data:`GOAL_COLUMNS`) from its touch table."""
+    rows = []
+    for e in t.events:
+        if str(getattr(e.kind, "value", e.kind)) != "goal":
+            continue
+        row: dict[str, Any] = {
+            "step": int(e.step),
+            "minute": int(e.time // 60) + 1,
+            "credited": str(e.team),
+            "own_goal": bool(e.own_goal),
+            "robot": e.robot or "",
+        }
+        mine = (
+            touches[(touches["robot"] == e.robot) & (touches["step"] <= e.step)] if e.robot else touches[:0]
+        )
+        if len(mine):
+            last = mine.iloc[-1]
+            goal_is_own = bool(e.own_goal)
+            # The goal the ball went into, from the toucher's point of view.
+            if goal_is_own:
+                deflected = bool(last["before_own"]) and last["previous"] != e.robot
+                distance = float(last["own_goal_distance"])
+            else:
+                deflected = False  # a deflection into the opponents' goal is still a goal for
+                distance = math.hypot(HALF_LENGTH - last["ball_x"], last["ball_y"])
+            if deflected:
+                cause = "deflection"
+            elif last["crowd"] >= SCRAMBLE_CROWD and distance <= SCRAMBLE_DISTANCE:
+                cause = "scramble"
+            else:
+                cause = "open"
+            row |= {
+                "team": last["team"],
+                "position": last["position"],
+                "touch_step": int(last["step"]),
+                "seconds": (e.step - int(last["step"])) * STEP_SECONDS,
+                "cause": cause,
+                "zone": last["zone"],
+                "approach": float(last["approach"]),
+                "crowd": int(last["crowd"]),
+            }
+        rows.append(row)
+    return pd.DataFrame(rows, columns=list(GOAL_COLUMNS))
+
+
+def _place(x: float, y: float) -> str:
+    near_end = HALF_LENGTH - abs(x) < WALL_MARGIN
+    near_side = HALF_WIDTH - abs(y) < WALL_MARGIN
+    if abs(x) > HALF_LENGTH - GOAL_AREA / 2 and abs(y) < HALF_GOAL + 0.2:
+        return "goal mouth"
+    if near_end and near_side:
+        return "corner"
+    if near_end or near_side:
+        return "wall"
+    return "open"
+
+
+def restarts_of(t: Trace) -> pd.DataFrame:
+    """The restart table of a trace (:data:`RESTART_COLUMNS`): the ball the step before each restart."""
+    rows = []
+    team_size = len(t.agents) // 2
+    for e in t.events:
+        if str(getattr(e.kind, "value", e.kind)) != "stuck_restart":
+            continue
+        k = max(int(e.step) - 1, 0)
+        bx, by = t.ball[k, 0], t.ball[k, 1]
+        near = np.hypot(t.robots[k, :, 0] - bx, t.robots[k, :, 1] - by) < CROWD_RADIUS
+        rows.append(
+            {
+                "step": int(e.step),
+                "ball_x": bx,
+                "ball_y": by,
+                "place": _place(bx, by),
+                "home_near": int(near[:team_size].sum()),
+                "away_near": int(near[team_size:].sum()),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(RESTART_COLUMNS))
+
+
+@dataclass
+class Forensics:
+    """The three tables over many matches (each row also has ``fixture`` and ``replay``) and
+    the matches they came from (``match``: fixture, replay, home, away team names)."""
+
+    matches: pd.DataFrame
+    touches: pd.DataFrame
+    goals: pd.DataFrame
+    restarts: pd.DataFrame
+
+    def per_match(self, team_column: str = "team") -> pd.Series:
+        """Matches played per team name."""
+        return pd.concat([self.matches["home"], self.matches["away"]]).value_counts().rename("matches")
+
+    def own_goals(self) -> pd.DataFrame:
+        """Own goals per match played, by team, position and cause (columns: causes and all)."""
+        own = self.goals.loc[self.goals["own_goal"].astype(bool)]
+        causes = ["deflection", "scramble", "open"]
+        table = (
+            own.groupby(["team", "position", "cause"]).size().unstack("cause", fill_value=0)
+            if len(own)
+            else pd.DataFrame(index=pd.MultiIndex.from_tuples([], names=["team", "position"]))
+        )
+        table = table.reindex(columns=causes, fill_value=0)
+        table["all"] = table.sum(axis=1)
+        games = self.per_match()
+        return table.div(games.reindex(table.index.get_level_values("team")).to_numpy(), axis=0).round(3)
+
+    def goal_causes(self) -> pd.DataFrame:
+        """All goals by cause and own goal or not, as counts and per match."""
+        t = self.goals.groupby(["own_goal", "cause"]).size().rename("goals").to_frame()
+        t["per match"] = (t["goals"] / len(self.matches)).round(3)
+        return t
+
+    def touch_summary(self) -> pd.DataFrame:
+        """Per team and position: touches per match, and the shares of touches that sent the
+        ball towards its own goal (``own %``, ``away from own goal`` not counted) or at the
+        opponents' (``target %``), and whose robot came at the ball from the wrong side
+        (``wrong side %``: approach angle under 60 degrees, i.e. pushing towards its own goal)."""
+        t = self.touches
+        g = t.assign(wrong=t["approach"] < 60.0).groupby(["team", "position"])
+        games = self.per_match()
+        out = pd.DataFrame(
+            {
+                "touches/match": g.size(),
+                "own %": 100 * g["after_own"].mean(),
+                "target %": 100 * g["after_target"].mean(),
+                "wrong side %": 100 * g["wrong"].mean(),
+            }
+        )
+        out["touches/match"] = (
+            out["touches/match"] / games.reindex(out.index.get_level_values("team")).to_numpy()
+        )
+        return out.round(2)
+
+    def restart_summary(self) -> pd.DataFrame:
+        """Stuck-ball restarts per match, by place."""
+        t = self.restarts.groupby("place").size().rename("restarts").to_frame()
+        t["per match"] = (t["restarts"] / len(self.matches)).round(2)
+        t["mean robots near"] = (
+            self.restarts.assign(n=self.restarts["home_near"] + self.restarts["away_near"])
+            .groupby("place")["n"]
+            .mean()
+            .round(2)
+        )
+        return t
+
+    def report(self) -> str:
+        """The printed report of ``python -m robocup97.forensics``."""
+        parts = [
+            f"{len(self.matches)} matches, {len(self.goals)} goals "
+            f"({int(self.goals['own_goal'].sum())} own goals), {len(self.restarts)} stuck-ball restarts",
+            "\nown goals per match played, by team, position and cause:",
+            self.own_goals().to_string(),
+            "\nall goals by cause:",
+            self.goal_causes().to_string(),
+            "\ntouches by team and position:",
+            self.touch_summary().to_string(),
+            "\nstuck-ball restarts by place:",
+            self.restart_summary().to_string(),
+        ]
+        return "\n".join(parts)
+
+
+def shipped_positions() -> dict[str, tuple[str, ...]]:
+    """Team name -> the ``positions`` of robots 0-4 of every shipped team that names them
+    (a class attribute: no team is built)."""
+    import importlib
+
+    from robocup97.teams import shipped_teams
+
+    out = {}
+    for reference in shipped_teams().values():
+        module, attr = reference.split(":")
+        cls = getattr(importlib.import_module(module), attr)
+        if getattr(cls, "positions", None):
+            out[cls.name] = tuple(cls.positions)
+    return out
+
+
+def analyse_log(path: str | Path, positions: dict[str, Sequence[str]] | None = None) -> dict[str, Any]:
+    """The three tables of one logged match, and its teams."""
+    log = MatchLog.load(path)
+    t = trace(log)
+    touches = touches_of(t, positions if positions is not None else shipped_positions())
+    return {
+        "home": t.teams[0],
+        "away": t.teams[1],
+        "touches": touches,
+        "goals": goals_of(t, touches),
+        "restarts": restarts_of(t),
+    }
+
+
+def _key(path: Path) -> tuple[int, int]:
+    """(fixture, replay) of a tournament log file name ``fFFFF-rRRRRR.npz``."""
+    f, r = path.stem.split("-")
+    return int(f[1:]), int(r[1:])
+
+
+def analyse(paths: str | Path | Iterable[str | Path], workers: int = 1) -> Forensics:
+    """:class:`Forensics` of every log under a results folder (``DIR/logs/*.npz``) or of the given
+    log files (named ``fFFFF-rRRRRR.npz`` as the tournament writes them, else numbered in order)."""
+    if isinstance(paths, str | Path) and Path(paths).is_dir():
+        root = Path(paths)
+        files = sorted((root / "logs" if (root / "logs").is_dir() else root).glob("*.npz"))
+        if not files:
+            raise ValueError(
+                f"{str(root)!r}: no match logs (*.npz); run the tournament with --out DIR --logs"
+            )
+    else:
+        files = [Path(p) for p in ([paths] if isinstance(paths, str | Path) else paths)]
+    keys = []
+    for n, f in enumerate(files):
+        try:
+            keys.append(_key(f))
+        except ValueError:
+            keys.append((0, n))
+    if workers > 1:
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            parts = list(pool.map(analyse_log, files))
+    else:
+        parts = [analyse_log(f) for f in files]
+    frames: dict[str, list[pd.DataFrame]] = {"touches": [], "goals": [], "restarts": []}
+    matches = []
+    for (fixture, replay), part in zip(keys, parts, strict=True):
+        matches.append({"fixture": fixture, "replay": replay, "home": part["home"], "away": part["away"]})
+        for name, rows in frames.items():
+            rows.append(part[name].assign(fixture=fixture, replay=replay))
+    return Forensics(pd.DataFrame(matches), *(pd.concat(frames[n], ignore_index=True) for n in frames))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m robocup97.forensics", description=__doc__.split("\n")[0])
+    parser.add_argument("folder", help="a results folder written with --out DIR --logs (or a folder of logs)")
+    parser.add_argument("--workers", type=int, default=1, help="processes re-simulating the logs")
+    parser.add_argument("--csv", metavar="DIR", help="also write touches.csv, goals.csv, restarts.csv here")
+    args = parser.parse_args(argv)
+    try:
+        f = analyse(args.folder, workers=args.workers)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f.report())
+    if args.csv:
+        out = Path(args.csv)
+        out.mkdir(parents=True, exist_ok=True)
+        for name in ("matches", "touches", "goals", "restarts"):
+            getattr(f, name).to_csv(out / f"{name}.csv", index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,110 @@
+"""Forensics: re-simulated logs, touches, goals and their causes, restarts."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robocup97 import forensics as fx
+from robocup97.field import WORLD
+from robocup97.match import play_match
+from robocup97.referee import Event, EventKind, MatchRules
+
+HL = WORLD.field.half_length
+
+
+@pytest.fixture(scope="module")
+def logged(tmp_path_factory):
+    """A short recorded match and its log file, named as the tournament names logs."""
+    result = play_match("trackies", "rmit_raiders", seed=3, rules=MatchRules(match_seconds=40), record=True)
+    path = tmp_path_factory.mktemp("logs") / "f0002-r00001.npz"
+    result.log.save(path)
+    return result, path
+
+
+def test_a_trace_re_simulates_the_match_and_counts_its_touches(logged):
+    result, path = logged
+    from robocup97.match import MatchLog
+
+    t = fx.trace(MatchLog.load(path))
+    assert t.touches.shape == (result.steps + 1, 10)
+    assert t.touches.sum(axis=0).tolist() == [r["touches"] for r in result.robots]
+    touches = fx.touches_of(t, fx.shipped_positions())
+    assert len(touches) == sum(r["touches"] for r in result.robots)
+    assert set(touches["position"]) <= {"goalie", "attacker", "keeper", "swarmer"}
+    assert touches["ball_x"].abs().max() <= HL + 0.5 and touches["crowd"].min() >= 0
+
+
+def test_a_tampered_log_is_refused(logged):
+    from dataclasses import replace
+
+    from robocup97.match import MatchLog
+
+    log = MatchLog.load(logged[1])
+    actions = log.pws_actions.copy()
+    actions[50:] = 0  # everybody reverses from step 50 on
+    with pytest.raises(ValueError, match="differs from its log after step"):
+        fx.trace(replace(log, pws_actions=actions))
+
+
+def test_analyse_keys_rows_by_fixture_and_replay(logged):
+    result, path = logged
+    f = fx.analyse(path.parent)
+    assert f.matches.to_dict("records") == [
+        {"fixture": 2, "replay": 1, "home": "Trackies", "away": "RMIT Raiders"}
+    ]
+    assert len(f.goals) == result.home_goals + result.away_goals
+    assert "own goals per match" in f.report()
+    with pytest.raises(ValueError, match="no match logs"):
+        fx.analyse(path.parent.parent)
+
+
+def test_heading_into_a_goal():
+    assert fx._heads_into(-3.0, 0.0, -1.0, 0.0, -HL)
+    assert not fx._heads_into(-3.0, 0.0, 1.0, 0.0, -HL)  # going the other way
+    assert not fx._heads_into(-3.0, 0.0, -1.0, 1.0, -HL)  # wide of the post
+    assert not fx._heads_into(-3.0, 0.0, -0.1, 0.0, -HL)  # too slow
+
+
+def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
+    """A 20-step trace: robot home_1 touches the ball at step 5 and it rolls into the home
+    goal (at -x in the first half) at step 15; the home side attacks +x."""
+    n = 20
+    ball = np.zeros((n + 1, 4))
+    ball[:5] = ball_before
+    ball[5:] = (-3.6, 0.0, -2.0, 0.0)  # after the touch: at the home goal
+    robots = np.zeros((n + 1, 10, 6))
+    robots[:, :, 0] = np.linspace(2.0, 3.0, 10)  # everybody far away ...
+    robots[:, :, 1] = 1.5
+    robots[:, 1, :2] = toucher_xy
+    for j, xy in enumerate(others_xy):
+        robots[:, 5 + j, :2] = xy
+    touches = np.zeros((n + 1, 10), dtype=np.int16)
+    touches[5, 1] = 1
+    signs = np.tile(np.array([1, -1], dtype=np.int8), (n + 1, 1))
+    goal = Event(15, 0.5, EventKind.GOAL, team="away", robot="home_1", own_goal=True)
+    agents = tuple(f"{s}_{k}" for s in ("home", "away") for k in range(5))
+    return fx.Trace(
+        None, ball, robots, touches, signs, [goal], agents, ("Home", "Away"), ("goalie",) + ("attacker",) * 9
+    )
+
+
+@pytest.mark.parametrize(
+    ("ball_before", "toucher", "others", "cause"),
+    [
+        # Standing upfield of a resting ball and driving at it: an open own goal.
+        ((-2.5, 0.0, 0.0, 0.0), (-2.2, 0.0), [], "open"),
+        # The ball already rolling into the goal when the robot got a touch to it.
+        ((-2.5, 0.0, -1.5, 0.0), (-2.7, 0.3), [], "deflection"),
+        # Three robots round a ball in front of the goal.
+        ((-3.4, 0.2, 0.0, 0.0), (-3.1, 0.2), [(-3.6, 0.5), (-3.5, -0.1)], "scramble"),
+    ],
+)
+def test_goal_causes(ball_before, toucher, others, cause):
+    t = _synthetic(ball_before, toucher, others)
+    touches = fx.touches_of(t)
+    goals = fx.goals_of(t, touches)
+    assert goals["cause"].tolist() == [cause]
+    assert goals["own_goal"].tolist() == [True] and goals["position"].tolist() == ["attacker"]
+    if cause == "open":
+        assert touches["approach"].iloc[0] < 10  # pushing straight at its own goal
