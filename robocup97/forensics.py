@@ -4,7 +4,7 @@ A match log (:class:`robocup97.match.MatchLog`, kept by ``python -m robocup97.to
 --out DIR --logs``) holds every action, so the match can be re-simulated without its
 teams (:func:`trace`: the robots' observation modes are switched to ``truth``, which
 draws no random numbers and changes nothing physical; every state hash is checked).
-From the trace come three tables, one row per
+From the trace come four tables, one row per
 
 * **touch** (:data:`TOUCH_COLUMNS`): a robot starting to touch the ball, with where it
   happened in the toucher's attacking frame, how the robot came at the ball and where
@@ -12,18 +12,25 @@ From the trace come three tables, one row per
 * **goal** (:data:`GOAL_COLUMNS`): the scorer's (last toucher's) last touch, how long
   before the goal, and its *cause*;
 * **restart** (:data:`RESTART_COLUMNS`): where the referee found the ball stuck and who
-  was pinning it.
+  was pinning it;
+* **robot** (:func:`presence_of`): where on the field it spent the match, how far it drove.
 
 A goal's cause is, first match wins:
 
 * ``deflection`` (own goals only): the ball was already heading into the toucher's own
   goal (faster than :data:`HEADING_SPEED`) just before the touch, and another robot had
   touched it last: the toucher only deflected somebody else's shot;
+* ``goal line``: the touch came with the ball on the goal line, within
+  :data:`GOAL_LINE_DEPTH` of it in front of the mouth: whatever touches a ball there
+  can knock it in;
 * ``scramble``: at the touch at least :data:`SCRAMBLE_CROWD` other robots were within
   :data:`CROWD_RADIUS` of the ball, within :data:`SCRAMBLE_DISTANCE` of the goal: a
   goal-mouth scramble, real 1997 football;
 * ``open``: anything else; for an own goal, the toucher drove the ball into its own
   goal in open play, which no real team did on purpose.
+
+The last touch is the toucher's last contact that began before the goal's step (the
+state recorded for the goal's step is the kick-off that follows it).
 
 ``python -m robocup97.forensics DIR`` prints own goals per team, position and cause
 per match, how the touches went and where the ball got stuck. All frames are plain
@@ -51,12 +58,16 @@ from robocup97.match import MatchLog
 _FIELD = WORLD.field
 HALF_LENGTH, HALF_WIDTH, HALF_GOAL = _FIELD.half_length, _FIELD.half_width, _FIELD.goal_width / 2.0
 
+#: The causes of a goal, in the order they are tried.
+CAUSES = ("deflection", "goal line", "scramble", "open")
 #: Robots (centres) nearer the ball than this (m) are in the crowd round it.
 CROWD_RADIUS = 0.6
 #: A goal from a touch with at least this many other robots in the crowd, ...
 SCRAMBLE_CROWD = 2
 #: ... with the ball at most this far (m) from the goal's centre, came from a scramble.
 SCRAMBLE_DISTANCE = 1.5
+#: A ball this near the goal line (m, centre to line) in front of the mouth is on the goal line.
+GOAL_LINE_DEPTH = 0.25
 #: A ball faster than this (m/s) whose path crosses a goal line inside the mouth heads into that goal.
 HEADING_SPEED = 0.3
 #: Where the ball went after a touch: its velocity this many steps after the touch began
@@ -100,7 +111,7 @@ GOAL_COLUMNS = {
     "position": "the last toucher's position",
     "touch_step": "step at which the last toucher's last contact began",
     "seconds": "seconds from that contact to the goal",
-    "cause": "deflection / scramble / open (module docstring)",
+    "cause": "deflection / goal line / scramble / open (module docstring)",
     "zone": "zone of the touch, toucher's point of view",
     "approach": "as in the touch table",
     "crowd": "as in the touch table",
@@ -264,21 +275,22 @@ def goals_of(t: Trace, touches: pd.DataFrame) -> pd.DataFrame:
             "own_goal": bool(e.own_goal),
             "robot": e.robot or "",
         }
-        mine = (
-            touches[(touches["robot"] == e.robot) & (touches["step"] <= e.step)] if e.robot else touches[:0]
-        )
+        mine = touches[(touches["robot"] == e.robot) & (touches["step"] < e.step)] if e.robot else touches[:0]
         if len(mine):
             last = mine.iloc[-1]
             goal_is_own = bool(e.own_goal)
             # The goal the ball went into, from the toucher's point of view.
             if goal_is_own:
                 deflected = bool(last["before_own"]) and last["previous"] != e.robot
-                distance = float(last["own_goal_distance"])
+                line = last["ball_x"] + HALF_LENGTH
             else:
                 deflected = False  # a deflection into the opponents' goal is still a goal for
-                distance = math.hypot(HALF_LENGTH - last["ball_x"], last["ball_y"])
+                line = HALF_LENGTH - last["ball_x"]
+            distance = math.hypot(line, last["ball_y"])
             if deflected:
                 cause = "deflection"
+            elif line < GOAL_LINE_DEPTH and abs(last["ball_y"]) < HALF_GOAL + WORLD.ball.radius:
+                cause = "goal line"
             elif last["crowd"] >= SCRAMBLE_CROWD and distance <= SCRAMBLE_DISTANCE:
                 cause = "scramble"
             else:
@@ -332,15 +344,61 @@ def restarts_of(t: Trace) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=list(RESTART_COLUMNS))
 
 
+#: Displacements longer than this in one step (m) are the referee re-placing a robot, not driving.
+_TELEPORT = 0.2
+
+
+def presence_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> pd.DataFrame:
+    """Where each robot spent the match (:data:`PRESENCE_COLUMNS`): the share of steps in each
+    zone of :data:`ZONES` (by its own distance from its own goal line), its mean distance
+    from that line and the metres it drove."""
+    rows = []
+    team_size = len(t.agents) // 2
+    for i, agent in enumerate(t.agents):
+        side = i // team_size
+        s = t.attack_sign[:, side].astype(float)
+        line = s * t.robots[:, i, 0] + HALF_LENGTH  # distance from its own goal line
+        cuts = np.array([GOAL_AREA, HALF_LENGTH, 2 * HALF_LENGTH - GOAL_AREA])
+        zone = np.searchsorted(cuts, line, side="right")
+        steps = np.hypot(np.diff(t.robots[:, i, 0]), np.diff(t.robots[:, i, 1]))
+        names = (positions or {}).get(t.teams[side])
+        rows.append(
+            {
+                "robot": agent,
+                "side": ("home", "away")[side],
+                "team": t.teams[side],
+                "number": i % team_size,
+                "position": names[i % team_size] if names else t.roles[i],
+                **{f"{z} %": 100.0 * float((zone == k).mean()) for k, z in enumerate(ZONES)},
+                "line distance": float(line.mean()),
+                "distance": float(steps[steps < _TELEPORT].sum()),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(PRESENCE_COLUMNS))
+
+
+PRESENCE_COLUMNS = {
+    "robot": "agent name",
+    "side": "home / away",
+    "team": "team name",
+    "number": "robot number in its line-up",
+    "position": "the team's name for the robot's position",
+    **{f"{z} %": f"share of the match's steps the robot spent in the {z} (ZONES)" for z in ZONES},
+    "line distance": "mean distance of the robot from its own goal line (m)",
+    "distance": "metres driven (re-placements by the referee left out)",
+}
+
+
 @dataclass
 class Forensics:
-    """The three tables over many matches (each row also has ``fixture`` and ``replay``) and
-    the matches they came from (``match``: fixture, replay, home, away team names)."""
+    """The tables over many matches (each row also has ``fixture`` and ``replay``) and the
+    matches they came from (``matches``: fixture, replay, home, away team names)."""
 
     matches: pd.DataFrame
     touches: pd.DataFrame
     goals: pd.DataFrame
     restarts: pd.DataFrame
+    presence: pd.DataFrame
 
     def per_match(self, team_column: str = "team") -> pd.Series:
         """Matches played per team name."""
@@ -349,7 +407,7 @@ class Forensics:
     def own_goals(self) -> pd.DataFrame:
         """Own goals per match played, by team, position and cause (columns: causes and all)."""
         own = self.goals.loc[self.goals["own_goal"].astype(bool)]
-        causes = ["deflection", "scramble", "open"]
+        causes = list(CAUSES)
         table = (
             own.groupby(["team", "position", "cause"]).size().unstack("cause", fill_value=0)
             if len(own)
@@ -387,6 +445,14 @@ class Forensics:
         )
         return out.round(2)
 
+    def style(self) -> pd.DataFrame:
+        """Per team and position, the means per robot and match: touches, metres driven, the
+        share of the match spent in each zone and the mean distance from its own goal line."""
+        touches = self.touches.groupby(["fixture", "replay", "robot"]).size().rename("touches")
+        p = self.presence.join(touches, on=["fixture", "replay", "robot"]).fillna({"touches": 0})
+        columns = ["touches", "distance", *(f"{z} %" for z in ZONES), "line distance"]
+        return p.groupby(["team", "position"])[columns].mean().round(2)
+
     def restart_summary(self) -> pd.DataFrame:
         """Stuck-ball restarts per match, by place."""
         t = self.restarts.groupby("place").size().rename("restarts").to_frame()
@@ -410,6 +476,8 @@ class Forensics:
             self.goal_causes().to_string(),
             "\ntouches by team and position:",
             self.touch_summary().to_string(),
+            "\nstyle (per robot and match): touches, metres driven, where it spent the match:",
+            self.style().to_string(),
             "\nstuck-ball restarts by place:",
             self.restart_summary().to_string(),
         ]
@@ -433,16 +501,18 @@ def shipped_positions() -> dict[str, tuple[str, ...]]:
 
 
 def analyse_log(path: str | Path, positions: dict[str, Sequence[str]] | None = None) -> dict[str, Any]:
-    """The three tables of one logged match, and its teams."""
+    """The tables of one logged match, and its teams."""
     log = MatchLog.load(path)
     t = trace(log)
-    touches = touches_of(t, positions if positions is not None else shipped_positions())
+    names = positions if positions is not None else shipped_positions()
+    touches = touches_of(t, names)
     return {
         "home": t.teams[0],
         "away": t.teams[1],
         "touches": touches,
         "goals": goals_of(t, touches),
         "restarts": restarts_of(t),
+        "presence": presence_of(t, names),
     }
 
 
@@ -476,7 +546,7 @@ def analyse(paths: str | Path | Iterable[str | Path], workers: int = 1) -> Foren
             parts = list(pool.map(analyse_log, files))
     else:
         parts = [analyse_log(f) for f in files]
-    frames: dict[str, list[pd.DataFrame]] = {"touches": [], "goals": [], "restarts": []}
+    frames: dict[str, list[pd.DataFrame]] = {"touches": [], "goals": [], "restarts": [], "presence": []}
     matches = []
     for (fixture, replay), part in zip(keys, parts, strict=True):
         matches.append({"fixture": fixture, "replay": replay, "home": part["home"], "away": part["away"]})
@@ -500,7 +570,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.csv:
         out = Path(args.csv)
         out.mkdir(parents=True, exist_ok=True)
-        for name in ("matches", "touches", "goals", "restarts"):
+        for name in ("matches", "touches", "goals", "restarts", "presence"):
             getattr(f, name).to_csv(out / f"{name}.csv", index=False)
     return 0
 

@@ -696,7 +696,8 @@ class Striker(Brain):
     * a ball that vanishes under the lens while close and nearly straight ahead is still
       there: it drives on for up to ``blind_frames`` frames;
     * when its view has not changed for ``stall_frames`` frames while it drives (jammed
-      against a robot or a wall, or pinning the ball), it backs off for ``backoff_frames``.
+      against a robot or a wall, or pinning the ball), it backs off for ``backoff_frames``,
+      swinging its nose away from the ball so that it comes back at another angle.
     """
 
     kind = STRIKER
@@ -811,7 +812,10 @@ def striker(r, p):
     if r.backing > 0:
         r.backing -= 1
         _same_view(r, p)
-        return pws_primitive(-1.0, 0.0)
+        # Back off swinging its nose away from where it last saw the ball, so that the next
+        # approach comes from another angle (a ball pinned in a corner stays pinned if
+        # pushed the same way again).
+        return pws_primitive(-1.0, -0.5 * r.side)
     action = _striker_action(r, p)
     if _stalled(r, p, action):
         r.backing = r.backoff_frames

@@ -55,6 +55,11 @@ def test_analyse_keys_rows_by_fixture_and_replay(logged):
     ]
     assert len(f.goals) == result.home_goals + result.away_goals
     assert "own goals per match" in f.report()
+    p = f.presence
+    assert len(p) == 10 and np.allclose(p.filter(like=" %").sum(axis=1), 100.0)
+    goalie = p[p["robot"] == "home_0"].iloc[0]
+    assert goalie["own goal area %"] > 80 and goalie["line distance"] < 1.0  # the Trackies goalie keeps its goal
+    assert (p["distance"] > 0).all() and (p["distance"] < 40 * 0.9 + 1).all()  # no faster than top speed
     with pytest.raises(ValueError, match="no match logs"):
         fx.analyse(path.parent.parent)
 
@@ -71,8 +76,8 @@ def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
     goal (at -x in the first half) at step 15; the home side attacks +x."""
     n = 20
     ball = np.zeros((n + 1, 4))
-    ball[:5] = ball_before
-    ball[5:] = (-3.6, 0.0, -2.0, 0.0)  # after the touch: at the home goal
+    ball[:6] = ball_before
+    ball[6:] = (-3.6, 0.0, -2.0, 0.0)  # after the touch: rolling into the home goal
     robots = np.zeros((n + 1, 10, 6))
     robots[:, :, 0] = np.linspace(2.0, 3.0, 10)  # everybody far away ...
     robots[:, :, 1] = 1.5
@@ -96,6 +101,8 @@ def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
         ((-2.5, 0.0, 0.0, 0.0), (-2.2, 0.0), [], "open"),
         # The ball already rolling into the goal when the robot got a touch to it.
         ((-2.5, 0.0, -1.5, 0.0), (-2.7, 0.3), [], "deflection"),
+        # A ball on the goal line, touched by a robot beside it.
+        ((-3.95, 0.3, 0.0, 0.0), (-3.9, 0.7), [], "goal line"),
         # Three robots round a ball in front of the goal.
         ((-3.4, 0.2, 0.0, 0.0), (-3.1, 0.2), [(-3.6, 0.5), (-3.5, -0.1)], "scramble"),
     ],

@@ -1,0 +1,518 @@
+"""``python -m robocup97.fidelity``: how well the calibrated release replays RoboCup-97, on unseen seeds.
+
+It measures, with the shipped calibration (:mod:`robocup97.calibration`), on a root seed
+other than the calibration's:
+
+1. **Table 1 targets** over ``--replays`` (>= 200 for the record) replays: per fixture
+   P(1997 result) >= 20 %, the 1997 goal difference inside the simulated central 90 %,
+   P(1997 score) >= 5 %; over a Table 1 (five matches) own goals 15-45 % of all goals,
+   the Trackies' own goals for 1-4 and all goals 4-11.
+2. **The paper's cause** (never fitted): the same replays with a clean link give the
+   Trackies at least 1.5 times as many goals for, with a 95 % paired bootstrap interval
+   of the ratio above 1.
+3. **The rest of 1997** (never fitted): the shipped round robin (``--round-robin-replays``,
+   >= 100 for the record): RMIT Raiders win at most 20 % of their matches, USC Dreamteam
+   lose at most 25 % of theirs (95 % bootstrap intervals over replays).
+4. **Styles**: ``--style-replays`` replays of Table 1 are logged and re-simulated
+   (:mod:`robocup97.forensics`): touches, metres driven and where on the field each
+   position spends its time, checked against what each team's docstring says it does
+   (:data:`STYLE_CHECKS`).
+
+With ``--before`` the Table 1 replays are also played with every knob at its prior (the
+hand-set values before calibration) for the before/after figures. ``--docs DIR`` draws
+one figure per fixture into ``DIR/fidelity/`` and rewrites the generated part of
+``DIR/fidelity.md`` (between its ``fidelity:begin``/``fidelity:end`` markers).
+Everything is seeded: the same command gives the same numbers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from robocup97 import calibration
+
+#: The root seed of the report (the calibration fits with :data:`robocup97.calibrate.FIT_SEED`).
+REPORT_SEED = 1997
+#: Bootstrap resamples of every interval.
+RESAMPLES = 2000
+#: Figures' score grid: 0 .. MAX_GOALS goals a side (more are drawn in the last row/column).
+MAX_GOALS = 5
+#: The markers of the generated part of docs/fidelity.md.
+BEGIN, END = "<!-- fidelity:begin -->", "<!-- fidelity:end -->"
+
+
+# --- checks ---------------------------------------------------------------------------------
+
+
+@dataclass
+class Check:
+    """One measured target: what, the value, its interval (if any), the target, passed."""
+
+    name: str
+    value: float
+    target: str
+    passed: bool
+    low: float = math.nan
+    high: float = math.nan
+    fmt: str = "{:.2f}"
+
+    def row(self) -> dict[str, str]:
+        interval = (
+            "" if math.isnan(self.low) else f" [{self.fmt.format(self.low)}, {self.fmt.format(self.high)}]"
+        )
+        return {
+            "check": self.name,
+            "measured": self.fmt.format(self.value) + interval,
+            "target": self.target,
+            "met": "yes" if self.passed else "**no**",
+        }
+
+
+def _rng(seed: int, stream: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(2**31 + stream,)))
+
+
+def _bootstrap(values: np.ndarray, statistic: Callable[[np.ndarray], float], rng: np.random.Generator):
+    """95 % percentile-bootstrap interval of ``statistic`` over the rows of ``values``."""
+    n = len(values)
+    stats = np.array([statistic(values[rng.integers(0, n, n)]) for _ in range(RESAMPLES)])
+    stats = stats[np.isfinite(stats)]
+    lo, hi = np.quantile(stats, [0.025, 0.975]) if len(stats) else (math.nan, math.nan)
+    return float(lo), float(hi)
+
+
+def fixture_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
+    """Section 1's per-fixture and aggregate checks of a Table 1 run, and a per-fixture table."""
+    checks, rows = [], []
+    m = res.matches
+    for f in res.schedule.fixtures:
+        p = f.played_1997
+        if p is None:
+            continue
+        fm = m[m["fixture"] == f.index]
+        gf, ga = fm["home_goals"].to_numpy(int), fm["away_goals"].to_numpy(int)
+        gd = gf - ga
+        actual = p.home_goals - p.away_goals
+        result = np.where(gd > 0, "W", np.where(gd < 0, "L", "D"))
+        p_result = float((result == p.result).mean())
+        p_score = float(((gf == p.home_goals) & (ga == p.away_goals)).mean())
+        lo, hi = np.quantile(gd, [0.05, 0.95])
+        name = f"{f.away} ({p.score})"
+        checks += [
+            Check(f"{name}: P(1997 result)", 100 * p_result, ">= 20 %", p_result >= 0.20, fmt="{:.0f} %"),
+            Check(
+                f"{name}: 1997 goal difference {actual:+d} in the central 90 %",
+                actual,
+                f"[{lo:+.0f}, {hi:+.0f}]",
+                lo <= actual <= hi,
+                fmt="{:+.0f}",
+            ),
+            Check(f"{name}: P(1997 score)", 100 * p_score, ">= 5 %", p_score >= 0.05, fmt="{:.0f} %"),
+        ]
+        rows.append(
+            {
+                "fixture": f"{f.date:%d %b} {f.stage}" if f.date else f.stage,
+                "opponent": str(fm["away_name"].iloc[0]) if len(fm) else f.away,
+                "1997": p.score,
+                "W/D/L %": "/".join(f"{100 * float((result == r).mean()):.0f}" for r in "WDL"),
+                "goals for": f"{gf.mean():.2f}",
+                "against": f"{ga.mean():.2f}",
+                "P(1997 result) %": f"{100 * p_result:.0f}",
+                "P(1997 score) %": f"{100 * p_score:.0f}",
+                "GD central 90 %": f"[{lo:+.0f}, {hi:+.0f}]",
+            }
+        )
+    # Aggregates of a Table 1 (five matches): per replay, then the mean over replays.
+    per = m.groupby("replay").agg(
+        goals=("home_goals", "sum"),
+        against=("away_goals", "sum"),
+        own_for=("home_own_goals", "sum"),
+        own_against=("away_own_goals", "sum"),
+    )
+    goals = (per["goals"] + per["against"]).to_numpy(float)
+    own = (per["own_for"] + per["own_against"]).to_numpy(float)
+    share = own.sum() / goals.sum() if goals.sum() else math.nan
+    rng = _rng(res.root_seed, 1)
+    both = np.stack([own, goals], axis=1)
+    s_lo, s_hi = _bootstrap(both, lambda v: v[:, 0].sum() / v[:, 1].sum() if v[:, 1].sum() else math.nan, rng)
+    own_for = per["own_for"].to_numpy(float)
+    o_lo, o_hi = _bootstrap(own_for, np.mean, rng)
+    g_lo, g_hi = _bootstrap(goals, np.mean, rng)
+    checks += [
+        Check(
+            "own goals, share of all goals",
+            100 * share,
+            "15-45 %",
+            0.15 <= share <= 0.45,
+            100 * s_lo,
+            100 * s_hi,
+            "{:.0f} %",
+        ),
+        Check(
+            "the Trackies' own goals for, per five matches",
+            own_for.mean(),
+            "1-4",
+            1.0 <= own_for.mean() <= 4.0,
+            o_lo,
+            o_hi,
+        ),
+        Check("all goals, per five matches", goals.mean(), "4-11", 4.0 <= goals.mean() <= 11.0, g_lo, g_hi),
+    ]
+    return checks, pd.DataFrame(rows)
+
+
+def clean_check(noisy: Any, clean: Any) -> Check:
+    """Section 2: the Trackies' goals for with a clean link over a noisy one, paired by replay."""
+    a = noisy.matches.groupby("replay")["home_goals"].sum()
+    b = clean.matches.groupby("replay")["home_goals"].sum().reindex(a.index)
+    pairs = np.stack([a.to_numpy(float), b.to_numpy(float)], axis=1)
+
+    def ratio(v: np.ndarray) -> float:
+        return v[:, 1].sum() / v[:, 0].sum() if v[:, 0].sum() else math.nan
+
+    value = ratio(pairs)
+    lo, hi = _bootstrap(pairs, ratio, _rng(noisy.root_seed, 2))
+    return Check(
+        "the paper's cause: Trackies' goals for, clean link / 1997 link",
+        value,
+        ">= 1.5, interval above 1",
+        value >= 1.5 and lo > 1.0,
+        lo,
+        hi,
+        "{:.2f}",
+    )
+
+
+def league_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
+    """Section 3: RMIT's win share and USC's loss share over a round robin, by replay."""
+    m = res.matches
+    rows = []
+    for side in ("home", "away"):
+        won = np.where(side == "home", m["result"] == "W", m["result"] == "L")
+        lost = np.where(side == "home", m["result"] == "L", m["result"] == "W")
+        rows.append(
+            pd.DataFrame(
+                {"team": m[f"{side}_name"].astype(str), "replay": m["replay"], "won": won, "lost": lost}
+            )
+        )
+    per_team = pd.concat(rows, ignore_index=True)
+    checks = []
+    rng = _rng(res.root_seed, 3)
+    for team, what, limit in (("RMIT Raiders", "won", 0.20), ("USC Dreamteam", "lost", 0.25)):
+        t = per_team[per_team["team"] == team]
+        if t.empty:
+            continue
+        by_replay = t.groupby("replay")[what].agg(["sum", "size"]).to_numpy(float)
+        share = by_replay[:, 0].sum() / by_replay[:, 1].sum()
+        lo, hi = _bootstrap(by_replay, lambda v: v[:, 0].sum() / v[:, 1].sum(), rng)
+        checks.append(
+            Check(
+                f"{team}: share of their matches {what}",
+                100 * share,
+                f"<= {100 * limit:.0f} %",
+                share <= limit,
+                100 * lo,
+                100 * hi,
+                "{:.0f} %",
+            )
+        )
+    return checks, res.standings()
+
+
+#: What each team's docstring says it does, as checks on :meth:`Forensics.style` (team,
+#: position, column, low, high): the goalkeepers keep their goal area, the defenders their
+#: half, the forwards play the ball.
+STYLE_CHECKS: tuple[tuple[str, str, str, float, float], ...] = (
+    ("Trackies", "goalie", "own goal area %", 80.0, 100.0),
+    ("Trackies", "attacker", "touches", 10.0, math.inf),
+    ("USC Dreamteam", "keeper", "own goal area %", 60.0, 100.0),
+    ("USC Dreamteam", "forward", "touches", 30.0, math.inf),
+    ("RMIT Raiders", "keeper", "own goal area %", 60.0, 100.0),
+    ("RMIT Raiders", "swarmer", "touches", 30.0, math.inf),
+    ("UTTORI United", "keeper", "own goal area %", 60.0, 100.0),
+    ("UTTORI United", "defender", "opponents' half %", 0.0, 25.0),
+    ("UTTORI United", "attacker", "touches", 30.0, math.inf),
+    ("The Spirit of Bolivia", "forward", "touches", 30.0, math.inf),
+)
+
+
+def style_checks(style: pd.DataFrame) -> list[Check]:
+    """:data:`STYLE_CHECKS` on a :meth:`robocup97.forensics.Forensics.style` table."""
+    out = []
+    for team, position, column, lo, hi in STYLE_CHECKS:
+        if (team, position) not in style.index:
+            continue
+        v = float(style.loc[(team, position), column])
+        target = f">= {lo:g}" if math.isinf(hi) else f"<= {hi:g}" if lo <= 0 else f"{lo:g}-{hi:g}"
+        out.append(Check(f"{team} {position}: {column} per robot and match", v, target, lo <= v <= hi))
+    return out
+
+
+# --- figures -----------------------------------------------------------------------------------
+
+
+def score_grid(matches: pd.DataFrame, fixture: int) -> np.ndarray:
+    """P(home goals, away goals) of a fixture on a (MAX_GOALS + 1)^2 grid (more goals in the last cell)."""
+    m = matches[matches["fixture"] == fixture]
+    grid = np.zeros((MAX_GOALS + 1, MAX_GOALS + 1))
+    for h, a in zip(
+        m["home_goals"].clip(upper=MAX_GOALS), m["away_goals"].clip(upper=MAX_GOALS), strict=True
+    ):
+        grid[int(h), int(a)] += 1
+    return grid / max(len(m), 1)
+
+
+def draw_fixture(path: Path, title: str, score: tuple[int, int], grids: Mapping[str, np.ndarray]) -> Path:
+    """One fixture's figure: a panel per run (``before``, ``after``) of its simulated score
+    distribution (home goals down, away goals across), the 1997 score outlined."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    fig, axes = plt.subplots(1, len(grids), figsize=(3.2 * len(grids) + 0.6, 3.3), squeeze=False)
+    top = max(float(g.max()) for g in grids.values()) or 1.0
+    for ax, (name, grid) in zip(axes[0], grids.items(), strict=True):
+        im = ax.imshow(grid, cmap="Blues", vmin=0.0, vmax=top, origin="upper")
+        for (h, a), p in np.ndenumerate(grid):
+            if p >= 0.005:
+                ax.text(
+                    a,
+                    h,
+                    f"{100 * p:.0f}",
+                    ha="center",
+                    va="center",
+                    fontsize=7,
+                    color="white" if p > 0.6 * top else "black",
+                )
+        h, a = min(score[0], MAX_GOALS), min(score[1], MAX_GOALS)
+        ax.add_patch(Rectangle((a - 0.5, h - 0.5), 1, 1, fill=False, edgecolor="crimson", linewidth=2.5))
+        labels = [str(k) for k in range(MAX_GOALS)] + [f"{MAX_GOALS}+"]
+        ax.set_xticks(range(MAX_GOALS + 1), labels)
+        ax.set_yticks(range(MAX_GOALS + 1), labels)
+        ax.set_xlabel("opponent's goals")
+        ax.set_ylabel("Trackies' goals")
+        ax.set_title(f"{name}: P(1997 score) {100 * grid[h, a]:.0f} %", fontsize=9)
+    fig.colorbar(im, ax=axes[0].tolist(), shrink=0.8, label="share of replays")
+    fig.suptitle(f"{title} (1997: {score[0]}-{score[1]}, outlined)", fontsize=10)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+# --- the report --------------------------------------------------------------------------------
+
+
+@dataclass
+class Report:
+    """Everything the command measured."""
+
+    seed: int
+    replays: int
+    checks: dict[str, list[Check]] = field(default_factory=dict)
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    figures: list[Path] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def markdown(self) -> str:
+        from robocup97.tournament import format_frame
+
+        parts = [f"Root seed {self.seed}; " + "; ".join(self.notes) + "."]
+        for section, checks in self.checks.items():
+            if not checks:
+                continue
+            parts.append(f"\n**{section}**\n")
+            parts.append(format_frame(pd.DataFrame([c.row() for c in checks]), "markdown"))
+        for name, table in self.tables.items():
+            parts.append(f"\n**{name}**\n")
+            shown = table if isinstance(table.index, pd.RangeIndex) else table.reset_index()
+            parts.append(format_frame(shown, "markdown"))
+        return "\n".join(parts) + "\n"
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "seed": self.seed,
+            "replays": self.replays,
+            "notes": self.notes,
+            "checks": {s: [c.__dict__ for c in cs] for s, cs in self.checks.items()},
+        }
+
+
+def measure(
+    replays: int = 200,
+    seed: int = REPORT_SEED,
+    round_robin_replays: int = 100,
+    style_replays: int = 2,
+    before: bool = False,
+    workers: int = 1,
+    scheduler: Any = None,
+    out: str | Path | None = None,
+    match_seconds: float | None = None,
+    docs: str | Path | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> Report:
+    """Run the report (module docstring); ``out``: a folder for the runs' results (resumable)."""
+    from robocup97 import forensics
+    from robocup97.calibrate import SettingsPlay
+    from robocup97.tournament import run
+
+    say = progress or (lambda text: None)
+    fitted = calibration.read(calibration.data_path()) if calibration.data_path().is_file() else {}
+    fit_seed = fitted.get("fit", {}).get("seed")
+    if fit_seed is not None and int(fit_seed) == seed:
+        raise ValueError(f"seed {seed} is the calibration's own root seed; report with another one")
+    root = Path(out) if out else None
+    common = {"workers": workers, "scheduler": scheduler, "match_seconds": match_seconds}
+
+    def folder(name: str) -> Path | None:
+        return None if root is None else root / name
+
+    report = Report(seed, replays)
+    report.notes.append(
+        f"{replays} replays of Table 1"
+        + (f" of {match_seconds:g} s matches" if match_seconds else "")
+        + (
+            f"; calibration fitted with root seed {fit_seed}"
+            if fit_seed is not None
+            else "; no calibration file"
+        )
+    )
+    say(f"Table 1, {replays} replays")
+    after = run("robocup97", replays=replays, seed=seed, out=folder("table1"), **common)
+    checks, table = fixture_checks(after)
+    report.checks["Table 1 (section 3 targets)"] = checks
+    report.tables["Table 1, calibrated"] = table
+    runs = {"after": after}
+    if before:
+        say("Table 1 with every knob at its prior")
+        runs = {
+            "before": run(
+                "robocup97",
+                replays=replays,
+                seed=seed,
+                out=folder("table1-priors"),
+                play=SettingsPlay.of(calibration.priors()),
+                **common,
+            ),
+            **runs,
+        }
+        report.tables["Table 1, knobs at their priors"] = fixture_checks(runs["before"])[1]
+    say("Table 1 with a clean link")
+    clean = run("robocup97", replays=replays, seed=seed, out=folder("table1-clean"), noise="clean", **common)
+    report.checks["Checks the calibration never saw"] = [clean_check(after, clean)]
+    if round_robin_replays:
+        say(f"round robin, {round_robin_replays} replays")
+        league = run(
+            "round_robin", replays=round_robin_replays, seed=seed, out=folder("round-robin"), **common
+        )
+        checks, standings = league_checks(league)
+        report.checks["Checks the calibration never saw"] += checks
+        report.tables[f"Round robin standings ({round_robin_replays} replays)"] = standings
+        report.notes.append(f"{round_robin_replays} replays of the round robin")
+    if style_replays:
+        say(f"styles: {style_replays} logged replays of Table 1")
+        import tempfile
+
+        logs = folder("style") or Path(tempfile.mkdtemp(prefix="robocup97-fidelity-"))
+        run("robocup97", replays=style_replays, seed=seed, out=logs, logs=True, **common)
+        style = forensics.analyse(logs, workers=workers).style()
+        report.checks["Styles"] = style_checks(style)
+        report.tables[f"Styles ({style_replays} replays of Table 1, per robot and match)"] = style
+        report.notes.append(f"styles from {style_replays} logged replays")
+    if docs is not None:
+        report.figures = draw_figures(runs, Path(docs) / "fidelity")
+    return report
+
+
+def draw_figures(runs: Mapping[str, Any], folder: Path) -> list[Path]:
+    """One figure per Table 1 fixture, a panel per run."""
+    first = next(iter(runs.values()))
+    paths = []
+    for f in first.schedule.fixtures:
+        if f.played_1997 is None:
+            continue
+        grids = {name: score_grid(r.matches, f.index) for name, r in runs.items()}
+        m = first.matches[first.matches["fixture"] == f.index]
+        opponent = str(m["away_name"].iloc[0]) if len(m) else f.away
+        date = f"{f.date:%d %B} " if f.date else ""
+        title = f"{date}{f.stage}: Trackies v {opponent}"
+        score = (f.played_1997.home_goals, f.played_1997.away_goals)
+        paths.append(draw_fixture(folder / f"fixture-{f.index}.png", title, score, grids))
+    return paths
+
+
+def update_doc(doc: Path, report: Report) -> None:
+    """Rewrite the generated part of ``doc`` (between :data:`BEGIN` and :data:`END`)."""
+    from robocup97.results import atomic_write_text
+
+    text = doc.read_text(encoding="utf-8") if doc.is_file() else f"{BEGIN}\n{END}\n"
+    if BEGIN not in text or END not in text:
+        raise ValueError(f"{str(doc)!r}: no {BEGIN} ... {END} block to rewrite")
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    figures = "\n".join(f"![{p.stem}]({p.relative_to(doc.parent).as_posix()})" for p in report.figures)
+    body = report.markdown() + ("\n" + figures + "\n" if figures else "")
+    atomic_write_text(doc, head + BEGIN + "\n" + body + END + tail)
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="python -m robocup97.fidelity", description=__doc__.split("\n")[0])
+    p.add_argument("--replays", type=int, default=200, help="replays of Table 1 (default 200)")
+    p.add_argument("--seed", type=int, default=REPORT_SEED, help=f"root seed (default {REPORT_SEED})")
+    p.add_argument(
+        "--round-robin-replays", type=int, default=100, help="replays of the round robin (0: skip)"
+    )
+    p.add_argument(
+        "--style-replays", type=int, default=2, help="logged replays for the style checks (0: skip)"
+    )
+    p.add_argument("--before", action="store_true", help="also play Table 1 with the knobs at their priors")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--scheduler", help="a Dask scheduler address instead of local workers")
+    p.add_argument("--out", help="folder for the runs' results (resumable)")
+    p.add_argument("--match-seconds", type=float, help="shorter matches, for trying the command out")
+    p.add_argument("--docs", help="draw the figures into DOCS/fidelity/ and rewrite DOCS/fidelity.md's block")
+    p.add_argument("--json", help="also write the checks as JSON here")
+    return p
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    try:
+        report = measure(
+            replays=args.replays,
+            seed=args.seed,
+            round_robin_replays=args.round_robin_replays,
+            style_replays=args.style_replays,
+            before=args.before,
+            workers=args.workers,
+            scheduler=args.scheduler,
+            out=args.out,
+            match_seconds=args.match_seconds,
+            docs=args.docs,
+            progress=lambda text: print(text, file=sys.stderr, flush=True),
+        )
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(report.markdown())
+    if args.docs:
+        update_doc(Path(args.docs) / "fidelity.md", report)
+    if args.json:
+        Path(args.json).write_text(json.dumps(report.as_dict(), indent=2) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
