@@ -7,8 +7,8 @@ seeded replays of Table 1 (:func:`loss`):
 
 * the **negative log-likelihood of the five 1997 scores** under the simulated score
   distribution of each fixture, each probability smoothed towards a Poisson fit of the
-  same replays (``(count + KAPPA * poisson) / (replays + KAPPA)``: a score never seen in
-  a few replays is unlikely, not impossible), plus
+  same replays (:func:`score_probability`: ``(count + KAPPA * poisson) / (replays +
+  KAPPA)``, so a score never seen in a few replays is unlikely, not impossible), plus
 * **penalties for the aggregate targets** of a Table 1 (five matches): own goals 15-45 %
   of all goals, the Trackies' own goals for (opponents' own goals) 1-4, all goals 4-11.
   A value outside its band costs ``PENALTY * (distance / band width) ** 2``.
@@ -155,9 +155,11 @@ def _poisson(k: int, lam: float) -> float:
 def score_probability(home: int, away: int, scores: np.ndarray) -> float:
     """P(home-away) from simulated scores ``(n, 2)``: the share of replays with that score,
     smoothed towards the product of two Poisson fits of the same replays (pseudo-count
-    :data:`KAPPA`), so that a score the replays happened not to show keeps a little weight."""
+    :data:`KAPPA`), so that a score the replays happened not to show keeps a little weight.
+    Each Poisson rate is the posterior mean under a Gamma(1/2, 1) prior,
+    ``(goals + 1/2) / (replays + 1)``: never zero, and the sample mean once replays are many."""
     n = len(scores)
-    lam = np.maximum(scores.mean(axis=0), 0.05) if n else np.array([1.0, 1.0])
+    lam = (scores.sum(axis=0) + 0.5) / (n + 1.0)
     prior = _poisson(home, float(lam[0])) * _poisson(away, float(lam[1]))
     count = int(((scores[:, 0] == home) & (scores[:, 1] == away)).sum()) if n else 0
     return (count + KAPPA * prior) / (n + KAPPA)
@@ -263,6 +265,7 @@ class Evaluator:
         client: Any = None,
         match_seconds: float | None = None,
         schedule: str | Path | Schedule = SCHEDULE,
+        play: Callable[[Mapping[str, float]], Any] | None = None,
     ) -> None:
         from robocup97 import schedule as sched_mod
 
@@ -271,6 +274,8 @@ class Evaluator:
         self.schedule = full
         self.distinct, self.stands_for = distinct(full)
         self.root, self.seed, self.client = root, seed, client
+        #: Builds the picklable match player of some settings (default :meth:`SettingsPlay.of`).
+        self.play = play or SettingsPlay.of
         self.matches_played = 0
 
     def __call__(self, name: str, settings: Mapping[str, float], replays: int) -> tuple[Loss, pd.DataFrame]:
@@ -289,7 +294,7 @@ class Evaluator:
             seed=self.seed,
             scheduler=self.client,
             out=folder,
-            play=SettingsPlay.of(settings),
+            play=self.play(settings),
             command=["robocup97.calibrate", name],
         )
         self.matches_played += res.played
@@ -487,6 +492,7 @@ def _client(workers: int, scheduler: str | None) -> Any:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    started = time.perf_counter()
     args = _parser().parse_args(argv)
     for name in ("trials", "replays", "rungs", "finalists", "final_replays", "workers"):
         if getattr(args, name) < 1:
@@ -535,13 +541,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     found.finalists.to_csv(out / "finalists.csv", index=False)
     data = Path(args.data) if args.data else calibration.data_path()
     write_json(data, calibration_file(found, fit))
+    total = time.perf_counter() - started
     write_json(
         out / "timing.json",
-        {"seconds": round(found.seconds, 1), "matches_played": found.matches_played, "workers": args.workers},
+        {
+            "seconds": round(total, 1),
+            "search_seconds": round(found.seconds, 1),
+            "matches_played": found.matches_played,
+            "workers": args.workers,
+        },
     )
     print(
         f"calibration written to {data}: loss {found.loss.total:.3f} (priors {found.prior_loss.total:.3f}) "
-        f"over {found.loss.replays} replays; {found.matches_played} matches in {found.seconds:.0f} s; "
+        f"over {found.loss.replays} replays; {found.matches_played} matches, {total:.0f} s in all; "
         f"history in {out}"
     )
     return 0

@@ -58,7 +58,9 @@ def test_analyse_keys_rows_by_fixture_and_replay(logged):
     p = f.presence
     assert len(p) == 10 and np.allclose(p.filter(like=" %").sum(axis=1), 100.0)
     goalie = p[p["robot"] == "home_0"].iloc[0]
-    assert goalie["own goal area %"] > 80 and goalie["line distance"] < 1.0  # the Trackies goalie keeps its goal
+    assert (
+        goalie["own goal area %"] > 80 and goalie["line distance"] < 1.0
+    )  # the Trackies goalie keeps its goal
     assert (p["distance"] > 0).all() and (p["distance"] < 40 * 0.9 + 1).all()  # no faster than top speed
     with pytest.raises(ValueError, match="no match logs"):
         fx.analyse(path.parent.parent)
