@@ -750,7 +750,7 @@ class Striker(Brain):
 
 
 @njit(cache=True)
-def _same_view(r, p):
+def same_view(r, p):
     """Whether what robot ``r`` sees (ball and both goal centres) is as in its last frame (to
     a centimetre: pixel-quantised blobs of a still scene repeat exactly); remembers it."""
     same = True
@@ -763,10 +763,11 @@ def _same_view(r, p):
 
 
 @njit(cache=True)
-def _stalled(r, p, action):
-    """Count the frames robot ``r``'s view has stood still while it drove (``action``, a PWS
-    primitive, not the stop); True when that reaches its ``stall_frames``."""
-    if _same_view(r, p) and action != _PRIMITIVE[1, 1]:
+def stalled(r, p, moving):
+    """Count the frames robot ``r``'s view (``p``) has stood still while it drove (``moving``:
+    it sent a command other than stop); True when that reaches its ``stall_frames``. The
+    record needs the fields ``last_view`` (4 floats), ``still`` and ``stall_frames``."""
+    if same_view(r, p) and moving:
         r.still += 1
     else:
         r.still = 0
@@ -811,13 +812,13 @@ def striker(r, p):
     """:class:`Striker` ``r``'s primitive for points row ``p``."""
     if r.backing > 0:
         r.backing -= 1
-        _same_view(r, p)
+        same_view(r, p)
         # Back off swinging its nose away from where it last saw the ball, so that the next
         # approach comes from another angle (a ball pinned in a corner stays pinned if
         # pushed the same way again).
         return pws_primitive(-1.0, -0.5 * r.side)
     action = _striker_action(r, p)
-    if _stalled(r, p, action):
+    if stalled(r, p, action != _PRIMITIVE[1, 1]):
         r.backing = r.backoff_frames
     return action
 

@@ -40,7 +40,9 @@ from robocup97_teams._skills import (
     holonomic_turn_begins,
     holonomic_turn_ends,
     hypot,
+    same_view,
     seen,
+    stalled,
     to_robot,
     to_world,
 )
@@ -57,6 +59,9 @@ UTTORI_KEEPER = dataclasses.replace(UTTORI_ROBOT, role=Role.GOALIE)
 UTTORI_KEEPER_SETTINGS = KeeperSettings()
 
 ORBITER = 6
+#: A stalled orbiter (its view unchanged this many frames while it moves: 1.5 s) backs off
+#: for BACKOFF_FRAMES (0.5 s) (L).
+STALL_FRAMES, BACKOFF_FRAMES = 45, 15
 
 
 class Orbiter(Brain):
@@ -64,7 +69,8 @@ class Orbiter(Brain):
     ball on the goal line through it, facing the ball, then push through at ``speed``.
 
     With a ``zone`` ((x, y) in the attacking frame, radius m) it engages only a ball
-    inside the zone and otherwise returns to the zone's centre, facing the ball.
+    inside the zone and otherwise returns to the zone's centre, facing the ball. A stalled
+    orbiter backs off (:func:`orbiter`).
     """
 
     kind = ORBITER
@@ -75,6 +81,11 @@ class Orbiter(Brain):
         ("zone_x", np.float64),
         ("zone_y", np.float64),
         ("zone_r", np.float64),
+        ("stall_frames", np.int64),
+        ("backoff_frames", np.int64),
+        ("still", np.int64),
+        ("backing", np.int64),
+        ("last_view", np.float64, (4,)),
     )
 
     def __init__(
@@ -89,6 +100,8 @@ class Orbiter(Brain):
     def reset(self, row: np.void, rng: np.random.Generator) -> None:
         super().reset(row, rng)
         row["speed"], row["offset"] = self.speed, self.offset
+        row["stall_frames"], row["backoff_frames"] = STALL_FRAMES, BACKOFF_FRAMES
+        row["last_view"] = np.nan
         if self.zone is not None:
             row["has_zone"] = True
             row["zone_x"], row["zone_y"], row["zone_r"] = self.zone
@@ -106,7 +119,21 @@ def _move(r, target, face):
 
 @njit(cache=True)
 def orbiter(r, p):
-    """:class:`Orbiter` ``r``'s command for points row ``p`` (after its odometry fix)."""
+    """:class:`Orbiter` ``r``'s command for points row ``p`` (after its odometry fix): its
+    orbit, unless it is stalled (its view unchanged for ``stall_frames`` while it moves, as
+    when two robots' corners lock as one turns): then it backs straight off."""
+    if r.backing > 0:
+        r.backing -= 1
+        same_view(r, p)
+        return holonomic(-r.speed, 0.0, 0.0)
+    action = _orbit(r, p)
+    if stalled(r, p, abs(action[0]) + abs(action[1]) + abs(action[2]) > 0.0):
+        r.backing = r.backoff_frames
+    return action
+
+
+@njit(cache=True)
+def _orbit(r, p):
     pose = (r.x, r.y, r.heading)
     if not seen(p, BALL_X):
         if r.has_pose and r.has_zone:
