@@ -97,8 +97,9 @@ class GoalieRules:
     #: A clearance ends when the ball is this far from the goal line, or after
     clear_distance: float = 1.2
     clear_steps: int = 60
-    #: It never turns on the spot with a ball this close (m, centre to centre) that is not
-    #: in front of it: the corners of a turning car sweep the ball along the goal line.
+    #: It neither turns on the spot nor drives towards a ball this close (m, centre to
+    #: centre) that is not in front of it: a turning car's corners, or its end, knock the
+    #: ball along the goal line and in.
     sweep_radius: float = 0.45
     #: Steps it keeps its last action when it cannot see its own goal.
     blind_hold: int = 5
@@ -135,14 +136,15 @@ class RuleGoalie(Brain):
     4. **Realign.** Its heading must run along the goal line with the side plate facing
        the field; if it is off by more than ``realign``, it turns on the spot.
 
-    It never turns on the spot while a ball that is not in front of it lies within
-    ``sweep_radius`` (it stops instead): a turning car's corners sweep a ball beside it
-    along the goal line and in.
+    While a ball that is not in front of it lies within ``sweep_radius`` it neither turns on
+    the spot nor drives towards the ball (it stops instead): a turning car's corners, or
+    its end, knock a ball beside it along the goal line and in.
     5. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
        goal line) to the point between the ball and the goal centre; when the ball comes
        at the goal faster than ``shot_speed`` it goes to where the ball will cross the
-       line instead. Either target is kept within the goal mouth. It steers back onto
-       the line as it moves and stops within ``deadband`` of the target.
+       line instead; a ball behind its line (between it and the goal line) and close by
+       makes it hold where it is. Either target is kept within the goal mouth. It steers
+       back onto the line as it moves and stops within ``deadband`` of the target.
 
     The rules are compiled (:func:`rule_goalie`); its record lives in :attr:`rows`.
     """
@@ -231,7 +233,7 @@ def rule_goalie(r, p):
             else:
                 through = clearing_point(ball, r.clear_through)
                 forward, turn = steer_pws(to_robot(pose, through), CLEAR_CONE)
-                return _no_sweep(pws_primitive(forward, turn), forward, sweepable)
+                return _keep_off(pws_primitive(forward, turn), forward, pose, ball, sweepable)
     else:
         r.clearing = 0
     # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
@@ -241,11 +243,11 @@ def rule_goalie(r, p):
         if has_ball:
             goal = _round_ball(pose, goal, ball)
         forward, turn = steer_pws(to_robot(pose, goal), RETURN_CONE)
-        return _no_sweep(pws_primitive(forward, turn), forward, sweepable)
+        return _keep_off(pws_primitive(forward, turn), forward, pose, ball, sweepable)
     # Along the line with the plate (left flank) to the field: heading -90 degrees.
     error = wrap(heading + math.pi / 2.0)
     if abs(error) > r.realign:
-        return _no_sweep(pws_primitive(0.0, -1.0 if error > 0 else 1.0), 0.0, sweepable)
+        return _keep_off(pws_primitive(0.0, -1.0 if error > 0 else 1.0), 0.0, pose, ball, sweepable)
     target_y = _target_y(r, has_ball, ball, line_x)
     dy = target_y - y
     # Facing -y, driving forward moves towards -y.
@@ -256,25 +258,36 @@ def rule_goalie(r, p):
     turn = clip(2.0 * wrap(wanted - heading))
     if forward == 0.0:
         turn = 0.0 if abs(error) < r.realign / 2 else turn
-    return _no_sweep(pws_primitive(forward, turn * 0.6), forward, sweepable)
+    return _keep_off(pws_primitive(forward, turn * 0.6), forward, pose, ball, sweepable)
 
 
 @njit(cache=True)
-def _no_sweep(action, forward, sweepable):
-    """``action``, unless it turns on the spot beside a ball it could sweep goalwards: then stop."""
-    return PWS_STOP if sweepable and forward == 0.0 else action
+def _keep_off(action, forward, pose, ball, sweepable):
+    """``action``, unless the ball is beside or behind the goalie and close (``sweepable``)
+    and the action would turn it on the spot or drive its body towards the ball: then stop.
+    Any touch from there can only knock the ball goalwards."""
+    if not sweepable:
+        return action
+    if forward == 0.0:
+        return PWS_STOP
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    towards = (ball[0] - pose[0]) * c + (ball[1] - pose[1]) * s
+    return PWS_STOP if towards * forward > 0.0 else action
 
 
 #: Width (m) of the corridor along the goalie's way back in which a ball counts as in its
 #: path, and how far to the side of such a ball it passes.
 RETURN_CORRIDOR, RETURN_WIDE = 0.35, 0.5
+#: A ball behind the goalie's line (between it and the goal line) nearer than this along
+#: the line (m) makes it hold its position instead of driving into the ball.
+BEHIND_HOLD = 0.6
 
 
 @njit(cache=True)
 def _round_ball(pose, goal, ball):
     """Where to drive on the way back to ``goal`` (a point of the line): the point itself, or,
     when the ball lies in the way and nearer the goal line than the goalie, a point beside
-    the ball on the goalie's side of it."""
+    the ball on its field side."""
     x, y = pose[0], pose[1]
     dx, dy = goal[0] - x, goal[1] - y
     length = hypot(dx, dy)
@@ -285,8 +298,9 @@ def _round_ball(pose, goal, ball):
     along, across = bx * ux + by * uy, -bx * uy + by * ux
     if along <= 0.0 or along >= length + 0.2 or abs(across) >= RETURN_CORRIDOR:
         return goal
-    side = -1.0 if across >= 0.0 else 1.0  # pass on the side away from the ball
-    return ball[0] - uy * side * RETURN_WIDE, ball[1] + ux * side * RETURN_WIDE
+    # Pass on the field side of the ball: never between it and the goal line.
+    nx, ny = (-uy, ux) if -uy >= 0.0 else (uy, -ux)
+    return ball[0] + nx * RETURN_WIDE, ball[1] + ny * RETURN_WIDE
 
 
 @njit(cache=True)
@@ -307,6 +321,10 @@ def _target_y(r, has_ball, ball, line_x):
     if not has_ball:
         return 0.0
     bx, by = ball
+    if bx < line_x and abs(by - r.y) < BEHIND_HOLD:
+        # A ball between its line and the goal line, close by: driving along the line into
+        # it could only knock it in. Hold the line where it is.
+        return clip(r.y, -HALF_GOAL, HALF_GOAL)
     vx, vy = r.vx, r.vy
     if vx < -r.shot_speed and bx > line_x:
         target = by + vy * (line_x - bx) / vx

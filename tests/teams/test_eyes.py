@@ -83,6 +83,7 @@ def test_a_goal_gives_a_rough_pose(mirror):
     assert len(errors) >= 25
     dx, dy, dh = np.median(errors, axis=0)
     # Pixel-quantised blobs make a fix rough; odometry blends many of them. The mirror's
-    # position along the goal line rests on the own goal's blob centre, which leans towards
-    # the nearer post: measured median about 0.4 m (the goalie's tests show it suffices).
-    assert dx < 0.3 and dy < (0.5 if mirror else 0.35) and dh < 0.2, (dx, dy, dh)
+    # position along the goal line is read off its hand calibration (the own goal's blob
+    # centre leans towards the nearer post; read as the centre it was 0.23 m off in median):
+    # measured median 0.007 m.
+    assert dx < 0.3 and dy < (0.1 if mirror else 0.35) and dh < 0.2, (dx, dy, dh)

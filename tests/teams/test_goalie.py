@@ -89,3 +89,38 @@ def test_goalie_clears_a_ball_stopped_near_it():
             observations, _, _, _, infos = env.step(actions)
         cleared += env.physics.ball[0] > goal_x + 1.2 and env.score["away"] == 0
     assert cleared >= 3
+
+
+def test_goalie_does_not_knock_a_ball_near_it_into_its_own_goal():
+    """40 seeded scenes: the goalie near its line (0.2-0.5 m out, anywhere across the mouth
+    and a little beyond, heading within 40 degrees of along the line), a ball at rest
+    within 0.6 m of it between 0.12 and 0.7 m from the goal line; five seconds of play with
+    nobody else near. Measured: 0 own goals (the goalie before its keep-off rules: 6 of 40)."""
+    team = Trackies()
+    env = parallel_env(
+        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+    )
+    goal_x = -WORLD.field.half_length
+    rng = np.random.default_rng(0)
+    conceded = 0
+    for k in range(40):
+        observations, infos = env.reset(seed=k)
+        team.reset(k)
+        physics = env.physics
+        for i in range(1, 10):
+            physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+        gx, gy = goal_x + rng.uniform(0.2, 0.5), rng.uniform(-0.9, 0.9)
+        gh = -math.pi / 2 + rng.uniform(-0.7, 0.7)
+        while True:
+            bx, by = goal_x + rng.uniform(0.12, 0.7), gy + rng.uniform(-0.6, 0.6)
+            if math.hypot(bx - gx, by - gy) > 0.36 and abs(by) < 1.2:
+                break
+        physics.place_robot(0, gx, gy, gh)
+        physics.place_ball(bx, by)
+        for _ in range(150):
+            actions = dict.fromkeys(env.agents, 4)
+            home = [f"home_{j}" for j in range(5)]
+            actions["home_0"] = team.act([observations[a] for a in home], [infos[a] for a in home])[0]
+            observations, _, _, _, infos = env.step(actions)
+        conceded += env.score["away"]
+    assert conceded <= 1, f"the goalie put {conceded} of 40 balls near it into its own goal"
