@@ -234,9 +234,14 @@ def loss(matches: pd.DataFrame, schedule: Schedule, stands_for: Sequence[int]) -
 # --- evaluating settings ---------------------------------------------------------------------
 
 
+#: Modules of the package that play no part in a match (left out of :func:`fingerprint`).
+NOT_IN_PLAY = ("calibrate.py", "fidelity.py", "forensics.py", "bench")
+
+
 def fingerprint() -> str:
     """A digest of the code and data that make a match (the package, the shipped teams and
-    their tables), so a results folder is never resumed across changes."""
+    their tables; not the analysis and reporting modules :data:`NOT_IN_PLAY`), so a
+    results folder is never resumed across changes to play."""
     import robocup97_teams
 
     import robocup97
@@ -244,6 +249,8 @@ def fingerprint() -> str:
     digest = hashlib.sha256()
     for root in (Path(robocup97.__file__).parent, Path(robocup97_teams.__file__).parent):
         for path in sorted(root.rglob("*")):
+            if path.relative_to(root).parts[0] in NOT_IN_PLAY:
+                continue
             if path.is_file() and path.suffix in (".py", ".npz", ".toml") and "__pycache__" not in path.parts:
                 digest.update(path.relative_to(root).as_posix().encode())
                 digest.update(path.read_bytes())

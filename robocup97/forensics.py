@@ -555,18 +555,57 @@ def analyse(paths: str | Path | Iterable[str | Path], workers: int = 1) -> Foren
     return Forensics(pd.DataFrame(matches), *(pd.concat(frames[n], ignore_index=True) for n in frames))
 
 
+def totals(f: Forensics) -> dict[str, float]:
+    """Per match: goals, own goals, own goals from open play, stuck-ball restarts."""
+    n = max(len(f.matches), 1)
+    own = f.goals.loc[f.goals["own_goal"].astype(bool)]
+    return {
+        "matches": len(f.matches),
+        "goals/match": len(f.goals) / n,
+        "own goals/match": len(own) / n,
+        "open own goals/match": float((own["cause"] == "open").sum()) / n,
+        "restarts/match": len(f.restarts) / n,
+    }
+
+
+def compare(before: Forensics, after: Forensics) -> pd.DataFrame:
+    """Own goals per match played, all and from open play, by team and position, side by
+    side for two versions of the same matches (same seeds), with the totals per match."""
+    columns = {}
+    for name, f in (("before", before), ("after", after)):
+        own = f.own_goals()
+        columns[f"own goals {name}"] = own["all"]
+        columns[f"open {name}"] = own["open"]
+    table = pd.DataFrame(columns).fillna(0.0)
+    t = {name: totals(f) for name, f in (("before", before), ("after", after))}
+    for label, key in (("own goals per match", "own goals/match"), ("goals per match", "goals/match"),
+                       ("restarts per match", "restarts/match")):  # fmt: skip
+        row = {f"own goals {n}": t[n][key] for n in t} | {f"open {n}": np.nan for n in t}
+        if key == "own goals/match":
+            row |= {f"open {n}": t[n]["open own goals/match"] for n in t}
+        table.loc[("all matches", label), :] = pd.Series(row)
+    return table.round(3)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m robocup97.forensics", description=__doc__.split("\n")[0])
     parser.add_argument("folder", help="a results folder written with --out DIR --logs (or a folder of logs)")
     parser.add_argument("--workers", type=int, default=1, help="processes re-simulating the logs")
     parser.add_argument("--csv", metavar="DIR", help="also write touches.csv, goals.csv, restarts.csv here")
+    parser.add_argument(
+        "--before", metavar="DIR", help="a results folder of the same matches by other teams: compare with it"
+    )
     args = parser.parse_args(argv)
     try:
         f = analyse(args.folder, workers=args.workers)
+        earlier = analyse(args.before, workers=args.workers) if args.before else None
     except ValueError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     print(f.report())
+    if earlier is not None:
+        print(f"\nown goals per match played, {args.before} (before) and {args.folder} (after):")
+        print(compare(earlier, f).to_string())
     if args.csv:
         out = Path(args.csv)
         out.mkdir(parents=True, exist_ok=True)

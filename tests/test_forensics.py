@@ -117,3 +117,16 @@ def test_goal_causes(ball_before, toucher, others, cause):
     assert goals["own_goal"].tolist() == [True] and goals["position"].tolist() == ["attacker"]
     if cause == "open":
         assert touches["approach"].iloc[0] < 10  # pushing straight at its own goal
+
+
+def test_compare_puts_two_versions_of_the_same_matches_side_by_side(logged):
+    f = fx.analyse(logged[1].parent)
+    table = fx.compare(f, f)
+    assert (
+        table.filter(like="before").fillna(-1).to_numpy() == table.filter(like="after").fillna(-1).to_numpy()
+    ).all()
+    totals = fx.totals(f)
+    assert table.loc[("all matches", "restarts per match"), "own goals after"] == pytest.approx(
+        totals["restarts/match"], abs=1e-3
+    )
+    assert totals["matches"] == 1 and totals["goals/match"] == len(f.goals)
