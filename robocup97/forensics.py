@@ -29,8 +29,11 @@ A goal's cause is, first match wins:
 * ``open``: anything else; for an own goal, the toucher drove the ball into its own
   goal in open play, which no real team did on purpose.
 
-The last touch is the toucher's last contact that began before the goal's step (the
-state recorded for the goal's step is the kick-off that follows it).
+Each is judged at the start of the scorer's last *possession* (:func:`possession`: its
+last contact that began before the goal's step, and the contacts before it that followed
+each other within a second with nobody else touching the ball), so a robot that dribbles
+the ball from midfield into its own goal scores an ``open`` own goal, not a ``goal
+line`` one. (The state recorded for the goal's step is the kick-off that follows it.)
 
 ``python -m robocup97.forensics DIR`` prints own goals per team, position and cause
 per match, how the touches went and where the ball got stuck. All frames are plain
@@ -66,9 +69,13 @@ CROWD_RADIUS = 0.6
 SCRAMBLE_CROWD = 2
 #: ... with the ball at most this far (m) from the goal's centre, came from a scramble.
 SCRAMBLE_DISTANCE = 1.5
+#: Touches by one robot at most this many steps apart (1 s), with nobody else's between, are
+#: one possession (:func:`possession`).
+POSSESSION_GAP = 30
 #: A ball this near the goal line (m, centre to line) in front of the mouth is on the goal line.
 GOAL_LINE_DEPTH = 0.25
-#: A ball faster than this (m/s) whose path crosses a goal line inside the mouth heads into that goal.
+#: A ball faster than this (m/s) that rolls far enough to cross a goal line inside the mouth
+#: heads into that goal.
 HEADING_SPEED = 0.3
 #: Where the ball went after a touch: its velocity this many steps after the touch began
 #: (0.17 s: long enough for the push to show, short enough that little else happened).
@@ -109,10 +116,10 @@ GOAL_COLUMNS = {
     "robot": "agent name of the last toucher (empty if nobody touched the ball)",
     "team": "the last toucher's team name",
     "position": "the last toucher's position",
-    "touch_step": "step at which the last toucher's last contact began",
-    "seconds": "seconds from that contact to the goal",
+    "touch_step": "step at which the last toucher's last possession began (:func:`possession`)",
+    "seconds": "seconds from the start of that possession to the goal",
     "cause": "deflection / goal line / scramble / open (module docstring)",
-    "zone": "zone of the touch, toucher's point of view",
+    "zone": "zone where that possession began, toucher's point of view",
     "approach": "as in the touch table",
     "crowd": "as in the touch table",
 }
@@ -194,10 +201,14 @@ def trace(log: MatchLog) -> Trace:
 
 
 def _heads_into(x: float, y: float, vx: float, vy: float, goal_x: float) -> bool:
-    """Whether a ball at (x, y) moving at (vx, vy) crosses the line x = goal_x inside the mouth."""
-    if math.hypot(vx, vy) < HEADING_SPEED or (goal_x - x) * vx <= 0:
+    """Whether a ball at (x, y) rolling at (vx, vy) reaches the line x = goal_x inside the
+    mouth: on its way there, and fast enough to roll that far on the carpet (a ball at
+    speed v rolls v / rolling_decay metres before it stops)."""
+    speed = math.hypot(vx, vy)
+    if speed < HEADING_SPEED or (goal_x - x) * vx <= 0:
         return False
-    return abs(y + vy * (goal_x - x) / vx) < HALF_GOAL
+    path = abs(goal_x - x) / abs(vx) * speed
+    return abs(y + vy * (goal_x - x) / vx) < HALF_GOAL and speed / WORLD.ball.rolling_decay >= path
 
 
 def _zone(own_line_distance: float) -> str:
@@ -264,8 +275,26 @@ def touches_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> p
 
 def goals_of(t: Trace, touches: pd.DataFrame) -> pd.DataFrame:
     """The goal table of a trace (:data:`GOAL_COLUMNS`) from its touch table."""
+    return goal_table(t.events, touches)
+
+
+def possession(mine: pd.DataFrame) -> pd.Series:
+    """The first touch of a robot's last possession, from its touches (in step order): its
+    last touch and those before it, each within :data:`POSSESSION_GAP` steps of the next
+    with nobody else touching the ball in between. A robot that dribbles the ball into a
+    goal started the goal where it took the ball, not where its last contact began."""
+    k = len(mine) - 1
+    steps, previous, robot = mine["step"].to_numpy(), mine["previous"].to_numpy(), mine["robot"].iloc[-1]
+    while k > 0 and previous[k] == robot and steps[k] - steps[k - 1] <= POSSESSION_GAP:
+        k -= 1
+    return mine.iloc[k]
+
+
+def goal_table(events: Iterable[Any], touches: pd.DataFrame) -> pd.DataFrame:
+    """:data:`GOAL_COLUMNS` for the goal events among ``events`` (kind, step, time, team,
+    robot, own_goal) from the match's touch table."""
     rows = []
-    for e in t.events:
+    for e in events:
         if str(getattr(e.kind, "value", e.kind)) != "goal":
             continue
         row: dict[str, Any] = {
@@ -277,33 +306,33 @@ def goals_of(t: Trace, touches: pd.DataFrame) -> pd.DataFrame:
         }
         mine = touches[(touches["robot"] == e.robot) & (touches["step"] < e.step)] if e.robot else touches[:0]
         if len(mine):
-            last = mine.iloc[-1]
+            first = possession(mine)
             goal_is_own = bool(e.own_goal)
             # The goal the ball went into, from the toucher's point of view.
             if goal_is_own:
-                deflected = bool(last["before_own"]) and last["previous"] != e.robot
-                line = last["ball_x"] + HALF_LENGTH
+                deflected = bool(first["before_own"]) and first["previous"] != e.robot
+                line = first["ball_x"] + HALF_LENGTH
             else:
                 deflected = False  # a deflection into the opponents' goal is still a goal for
-                line = HALF_LENGTH - last["ball_x"]
-            distance = math.hypot(line, last["ball_y"])
+                line = HALF_LENGTH - first["ball_x"]
+            distance = math.hypot(line, first["ball_y"])
             if deflected:
                 cause = "deflection"
-            elif line < GOAL_LINE_DEPTH and abs(last["ball_y"]) < HALF_GOAL + WORLD.ball.radius:
+            elif line < GOAL_LINE_DEPTH and abs(first["ball_y"]) < HALF_GOAL + WORLD.ball.radius:
                 cause = "goal line"
-            elif last["crowd"] >= SCRAMBLE_CROWD and distance <= SCRAMBLE_DISTANCE:
+            elif first["crowd"] >= SCRAMBLE_CROWD and distance <= SCRAMBLE_DISTANCE:
                 cause = "scramble"
             else:
                 cause = "open"
             row |= {
-                "team": last["team"],
-                "position": last["position"],
-                "touch_step": int(last["step"]),
-                "seconds": (e.step - int(last["step"])) * STEP_SECONDS,
+                "team": first["team"],
+                "position": first["position"],
+                "touch_step": int(first["step"]),
+                "seconds": (e.step - int(first["step"])) * STEP_SECONDS,
                 "cause": cause,
-                "zone": last["zone"],
-                "approach": float(last["approach"]),
-                "crowd": int(last["crowd"]),
+                "zone": first["zone"],
+                "approach": float(first["approach"]),
+                "crowd": int(first["crowd"]),
             }
         rows.append(row)
     return pd.DataFrame(rows, columns=list(GOAL_COLUMNS))
@@ -604,6 +633,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     print(f.report())
     if earlier is not None:
+        print(f"\nbefore ({args.before}): own goals per match played, by team, position and cause:")
+        print(earlier.own_goals().to_string())
         print(f"\nown goals per match played, {args.before} (before) and {args.folder} (after):")
         print(compare(earlier, f).to_string())
     if args.csv:

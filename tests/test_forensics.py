@@ -71,6 +71,7 @@ def test_heading_into_a_goal():
     assert not fx._heads_into(-3.0, 0.0, 1.0, 0.0, -HL)  # going the other way
     assert not fx._heads_into(-3.0, 0.0, -1.0, 1.0, -HL)  # wide of the post
     assert not fx._heads_into(-3.0, 0.0, -0.1, 0.0, -HL)  # too slow
+    assert not fx._heads_into(-1.0, 0.0, -1.0, 0.0, -HL)  # stops on the carpet 2 m short of the line
 
 
 def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
