@@ -19,9 +19,11 @@ other than the calibration's:
    (:data:`STYLE_CHECKS`).
 
 With ``--before`` the Table 1 replays are also played with every knob at its prior (the
-hand-set values before calibration) for the before/after figures. ``--docs DIR`` draws
+hand-set values before calibration) for the before/after figures; ``--before-from DIR``
+draws a Table 1 results folder beside them (an earlier release's, say). ``--docs DIR`` draws
 one figure per fixture into ``DIR/fidelity/`` and rewrites the generated part of
-``DIR/fidelity.md`` (between its ``fidelity:begin``/``fidelity:end`` markers).
+``DIR/fidelity.md`` (between its ``fidelity:begin``/``fidelity:end`` markers); ``--plot
+PNG`` draws the calibrated Table 1 summary (as ``python -m robocup97.tournament --plot``).
 Everything is seeded: the same command gives the same numbers.
 """
 
@@ -356,11 +358,13 @@ def measure(
     round_robin_replays: int = 100,
     style_replays: int = 2,
     before: bool = False,
+    before_from: str | Path | None = None,
     workers: int = 1,
     scheduler: Any = None,
     out: str | Path | None = None,
     match_seconds: float | None = None,
     docs: str | Path | None = None,
+    plot: str | Path | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Report:
     """Run the report (module docstring); ``out``: a folder for the runs' results (resumable)."""
@@ -394,6 +398,10 @@ def measure(
     checks, table = fixture_checks(after)
     report.checks["Table 1 (section 3 targets)"] = checks
     report.tables["Table 1, calibrated"] = table
+    if plot is not None:
+        from robocup97.tournament import plot as plot_summary
+
+        plot_summary(after, plot)
     runs = {"after": after}
     if before:
         say("Table 1 with every knob at its prior")
@@ -409,6 +417,15 @@ def measure(
             **runs,
         }
         report.tables["Table 1, knobs at their priors"] = fixture_checks(runs["before"])[1]
+    if before_from is not None:
+        from types import SimpleNamespace
+
+        from robocup97.results import read_tables
+
+        earlier = read_tables(before_from)["matches"]
+        label = f"before ({Path(before_from).name})"
+        runs = {label: SimpleNamespace(matches=earlier), **runs}
+        report.notes.append(f"'{label}': the Table 1 results folder {before_from}")
     say("Table 1 with a clean link")
     clean = run("robocup97", replays=replays, seed=seed, out=folder("table1-clean"), noise="clean", **common)
     report.checks["Checks the calibration never saw"] = [clean_check(after, clean)]
@@ -437,14 +454,14 @@ def measure(
 
 
 def draw_figures(runs: Mapping[str, Any], folder: Path) -> list[Path]:
-    """One figure per Table 1 fixture, a panel per run."""
-    first = next(iter(runs.values()))
+    """One figure per Table 1 fixture, a panel per run (``runs["after"]`` names the fixtures)."""
+    after = runs["after"]
     paths = []
-    for f in first.schedule.fixtures:
+    for f in after.schedule.fixtures:
         if f.played_1997 is None:
             continue
         grids = {name: score_grid(r.matches, f.index) for name, r in runs.items()}
-        m = first.matches[first.matches["fixture"] == f.index]
+        m = after.matches[after.matches["fixture"] == f.index]
         opponent = str(m["away_name"].iloc[0]) if len(m) else f.away
         date = f"{f.date:%d %B} " if f.date else ""
         title = f"{date}{f.stage}: Trackies v {opponent}"
@@ -478,12 +495,16 @@ def _parser() -> argparse.ArgumentParser:
         "--style-replays", type=int, default=2, help="logged replays for the style checks (0: skip)"
     )
     p.add_argument("--before", action="store_true", help="also play Table 1 with the knobs at their priors")
+    p.add_argument(
+        "--before-from", metavar="DIR", help="also draw this Table 1 results folder (an earlier release, say)"
+    )
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
     p.add_argument("--scheduler", help="a Dask scheduler address instead of local workers")
     p.add_argument("--out", help="folder for the runs' results (resumable)")
     p.add_argument("--match-seconds", type=float, help="shorter matches, for trying the command out")
     p.add_argument("--docs", help="draw the figures into DOCS/fidelity/ and rewrite DOCS/fidelity.md's block")
     p.add_argument("--json", help="also write the checks as JSON here")
+    p.add_argument("--plot", help="also draw the calibrated Table 1 summary (the tournament's --plot) here")
     return p
 
 
@@ -496,11 +517,13 @@ def main(argv: Sequence[str] | None = None) -> int:
             round_robin_replays=args.round_robin_replays,
             style_replays=args.style_replays,
             before=args.before,
+            before_from=args.before_from,
             workers=args.workers,
             scheduler=args.scheduler,
             out=args.out,
             match_seconds=args.match_seconds,
             docs=args.docs,
+            plot=args.plot,
             progress=lambda text: print(text, file=sys.stderr, flush=True),
         )
     except ValueError as exc:
