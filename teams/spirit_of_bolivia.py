@@ -34,13 +34,13 @@ from robocup97_teams._skills import (
 )
 
 from robocup97.calibration import default
-from robocup97.field import ATTACKER, Role, VisionLink
+from robocup97.field import CAR, Role, VisionLink
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
 
 guard_jit_cache(__file__)
 
-ROBOT = dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD)
+ROBOT = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
 #: The turn of the swerve away from a ball with the robot's own goal beyond it (L): 0.5
 #: pivots on one track (the other stopped), so the robot edges forward away from the ball.

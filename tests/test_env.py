@@ -1,5 +1,7 @@
 """The PettingZoo contract, determinism over whole trajectories, and bad input."""
 
+import contextlib
+import io
 import math
 import warnings
 
@@ -10,8 +12,9 @@ from pettingzoo.utils import parallel_to_aec
 
 import robocup97
 from robocup97 import ActionError, Lineup, robocup97_v0
-from robocup97.field import ATTACKER, Drive, RobotSpec
+from robocup97.field import ATTACKER, GOALIE, WORLD, Drive, RobotSpec
 from robocup97.referee import MatchRules
+from robocup97.world.drive import PWS_PRIMITIVES
 
 SHORT = MatchRules(match_seconds=10.0)
 
@@ -117,7 +120,16 @@ def test_bad_pws_action_names_robot_and_value(env, bad):
 def test_numpy_integer_actions_are_accepted(env):
     actions = {a: np.int64(8) for a in env.possible_agents}
     actions["home_1"] = np.array(2)
+    actions["away_2"] = np.uint8(6)
     env.step(actions)
+    commands = env._commands[:, :2]
+    assert np.array_equal(commands[1], PWS_PRIMITIVES[2]) and np.array_equal(commands[7], PWS_PRIMITIVES[6])
+    assert all(np.array_equal(commands[i], PWS_PRIMITIVES[8]) for i in (0, 2, 3, 4, 5, 6, 8, 9))
+    # The same match as with plain ints, step by step.
+    plain = robocup97.parallel_env(rules=env.rules)
+    plain.reset(seed=0)
+    plain.step({a: int(v) for a, v in actions.items()})
+    assert plain.state_hash() == env.state_hash()
 
 
 def test_missing_and_unknown_agents(env):
@@ -162,6 +174,66 @@ def test_infos_carry_score_clock_and_events(env):
     assert info["score"] == {"home": 0, "away": 0} and info["half"] == 0 and info["events"] == ()
 
 
+def test_default_infos_are_numbers_with_the_same_keys_for_every_agent():
+    """What a tensor library stacks: numbers only, one key set; the rich objects stay on the env."""
+    home = Lineup("h", (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
+    env = robocup97.parallel_env(rules=SHORT, home=home, noise="robocup97")
+    _, infos = env.reset(seed=4)
+    keys = {"step", "half", "kickoff", "goals_for", "goals_against"}
+    keys |= {"frame_corrupted", "frame_kind", "corrupted_frames"}
+    assert infos["home_0"]["kickoff"] and all(info.keys() == keys for info in infos.values())
+    rng = np.random.default_rng(0)
+    kinds = set()
+    for _ in range(120):
+        *_, infos = env.step({a: int(rng.integers(9)) for a in env.agents})
+        for info in infos.values():
+            assert info.keys() == keys and not info["kickoff"]
+            assert all(isinstance(v, (bool, int, float)) for v in info.values())
+        kinds |= {infos[a]["frame_kind"] for a in env.possible_agents[:5]}
+        truth = infos["away_2"]  # a truth robot has no camera: neutral frame values
+        assert truth["frame_kind"] == 0 and truth["corrupted_frames"] == 0 and not truth["frame_corrupted"]
+    assert len(kinds) > 1  # the 1997 link corrupted some frames
+    assert env.score == {"home": 0, "away": 0} and env.events[0].kind == "kickoff"
+
+
+def test_goals_for_and_against_are_each_sides_own():
+    numeric = robocup97.parallel_env(rules=SHORT)
+    numeric.reset(seed=0)
+    numeric.physics.place_ball(WORLD.field.half_length - 0.3, 0.0, 3.0, 0.0)  # into the yellow goal
+    numeric.physics.place_robot(5, 0.0, -2.0, 0.0)  # the away goalie steps aside
+    for _ in range(30):
+        *_, infos = numeric.step(dict.fromkeys(numeric.possible_agents, 4))
+        if numeric.score["home"]:
+            break
+    assert numeric.score == {"home": 1, "away": 0}
+    assert (infos["home_3"]["goals_for"], infos["home_3"]["goals_against"]) == (1, 0)
+    assert (infos["away_3"]["goals_for"], infos["away_3"]["goals_against"]) == (0, 1)
+    assert infos["home_3"]["kickoff"]
+
+
+def test_info_mode_is_checked():
+    with pytest.raises(ValueError, match="info_mode"):
+        robocup97.parallel_env(info_mode="tensors")
+
+
+def test_spaces_name_their_elements():
+    home = Lineup("h", (GOALIE,) + (ATTACKER,) * 4, ("pixels", "state", "blobs", "truth", "truth"))
+    env = robocup97.parallel_env(home=home, away=Lineup("o", (RobotSpec(drive=Drive.HOLONOMIC),) * 5))
+    assert env.observation_space("home_1").labels[0] == "shooting_state"
+    assert len(env.observation_space("home_2").labels) == env.observation_space("home_2").shape[0] == 78
+    assert env.observation_space("home_2").labels[13] == "target_goal.seen"
+    truth = env.observation_space("home_3")
+    assert len(truth.labels) == truth.shape[0] == 48 and truth.labels[-1] == "half_fraction"
+    assert env.observation_space("home_0").shape == (96, 96, 3)  # the goalie's mirror
+    assert env.action_space("home_1").labels[4] == "left-stop/right-stop"
+    assert env.action_space("away_0").labels == ("forward", "leftward", "turn")
+
+
+def test_help_of_parallel_env_shows_the_card():
+    for heading in ("Agents", "Action space", "Observation space", "Infos", "Copies", "Arguments"):
+        assert f"**{heading}" in robocup97.parallel_env.__doc__
+
+
 def test_truth_observation_is_in_attacking_frame():
     env = robocup97.parallel_env(
         rules=SHORT, home=Lineup("a", (ATTACKER,) * 5), away=Lineup("b", (ATTACKER,) * 5)
@@ -188,27 +260,46 @@ def test_step_after_full_time_is_refused():
         env.step(dict.fromkeys(env.possible_agents, 4))
 
 
-HASH_SCRIPT = """
-import numpy as np, robocup97
-env = robocup97.parallel_env(max_cycles=900)
-env.reset(seed=21)
+#: A mixed line-up with the 1997 link noise: four observation modes, each with its own
+#: noise stream, so any process-dependent order of the modes (``hash()``, set order)
+#: changes the observations.
+MATCH_SCRIPT = """
+import hashlib, numpy as np, robocup97
+from robocup97 import Lineup
+home = Lineup("mixed", observations=("pixels", "state", "blobs", "truth", "state"))
+away = Lineup("mixed", observations=("state", "pixels", "truth", "blobs", "pixels"))
+env = robocup97.parallel_env(home=home, away=away, noise="robocup97", max_cycles=300)
+observations, infos = env.reset(seed=21)
 rng = np.random.default_rng(5)
+digest, corrupted = hashlib.blake2b(digest_size=16), 0
 while env.agents:
-    env.step({a: int(rng.integers(0, 9)) for a in env.possible_agents})
-print(env.state_hash())
+    observations, rewards, _, _, infos = env.step({a: int(rng.integers(0, 9)) for a in env.possible_agents})
+    for agent in env.possible_agents:
+        digest.update(np.ascontiguousarray(observations[agent]).tobytes())
+        digest.update(repr((rewards[agent], infos[agent].get("frame_noise"))).encode())
+        corrupted += bool(infos[agent].get("frame_corrupted"))
+print(digest.hexdigest(), env.state_hash(), corrupted)
 """
 
 
-def test_same_seed_same_match_in_a_fresh_process():
-    """Bit-identical in another interpreter (fresh pymunk, numba cache, hash seed)."""
+def test_same_seed_same_observations_in_fresh_processes_whatever_their_hash_seed():
+    """Bit-identical observations in other interpreters (fresh pymunk, numba cache and a
+    different ``PYTHONHASHSEED`` each), for a mixed line-up with link noise on."""
     import os
     import subprocess
     import sys
 
-    local = {}
-    exec(HASH_SCRIPT.replace("print(env.state_hash())", "local['hash'] = env.state_hash()"), {"local": local})
-    environment = {**os.environ, "PYTHONHASHSEED": "12345"}
-    other = subprocess.run(
-        [sys.executable, "-c", HASH_SCRIPT], capture_output=True, text=True, check=True, env=environment
-    )
-    assert other.stdout.strip() == local["hash"]
+    outputs = []
+    for hash_seed in ("1", "2"):
+        environment = {**os.environ, "PYTHONHASHSEED": hash_seed}
+        done = subprocess.run(
+            [sys.executable, "-c", MATCH_SCRIPT], capture_output=True, text=True, env=environment, timeout=600
+        )
+        assert done.returncode == 0, done.stderr
+        outputs.append(done.stdout.split())
+    local = io.StringIO()
+    with contextlib.redirect_stdout(local):
+        exec(MATCH_SCRIPT, {})
+    outputs.append(local.getvalue().split())
+    assert outputs[0] == outputs[1] == outputs[2]
+    assert int(outputs[0][2]) > 50  # the link did corrupt frames: the noise streams were used

@@ -22,8 +22,10 @@ SHORT = MatchRules(match_seconds=4.0)
 NAMES = tuple(SHIPPED)
 
 
-def test_the_1997_field_is_registered():
-    assert set(NAMES) == {"trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia"}
+def test_the_1997_field_and_the_training_opponent_are_registered():
+    assert set(NAMES) == {
+        "trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia", "lone_keeper",
+    }  # fmt: skip
     assert shipped_teams() == SHIPPED
 
 
@@ -79,8 +81,9 @@ def test_plays_every_other_team(home, away):
         result = play_match(h, a, seed=7, rules=SHORT, noise="robocup97")
         assert result.home_status is Status.OK and result.away_status is Status.OK, result.error
         assert result.steps == SHORT.match_steps
-        assert sum(r["distance"] for r in result.robots[:5]) > 0.5
-        assert sum(r["distance"] for r in result.robots[5:]) > 0.5
+        for name, robots in ((h, result.robots[:5]), (a, result.robots[5:])):
+            if name != "lone_keeper":  # its robots stand still by design (tests/teams/test_lone_keeper.py)
+                assert sum(r["distance"] for r in robots) > 0.5
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -93,7 +96,8 @@ def test_same_seed_same_match(name):
     assert (a.log.pws_actions == b.log.pws_actions).all()
 
 
-@pytest.mark.parametrize("name", [n for n in NAMES if n != "trackies"])
+# The scripted 1997 teams (BrainTeam) take think_every; the Trackies and the Lone Keeper do not.
+@pytest.mark.parametrize("name", [n for n in NAMES if n not in ("trackies", "lone_keeper")])
 def test_think_every_holds_each_decision(name):
     rules = MatchRules(match_seconds=2.0)
     result = play_match(load_team(name, think_every=3), "spirit_of_bolivia", seed=2, rules=rules, record=True)

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from robocup97.field import ATTACKER, GOALIE, WORLD, Drive, RobotSpec
+from robocup97.field import ATTACKER, CAR, GOALIE, WORLD, Drive, RobotSpec
 from robocup97.world.drive import PWS_PRIMITIVES
 from robocup97.world.physics import Physics, inside_field, wall_segments
 
@@ -31,26 +31,33 @@ def drive(physics, primitive, steps):
         physics.step(commands)
 
 
+def run_up(seconds: float, speed: float = ATTACKER.max_speed) -> float:
+    """Distance (m) from rest in ``seconds`` at the grip's acceleration up to ``speed``."""
+    return speed * seconds - speed**2 / (2.0 * ATTACKER.grip)
+
+
 def test_forward_drives_along_heading_at_top_speed():
     p = lone_robot(heading=math.pi / 2)
     drive(p, 8, 60)  # two seconds
     x, y, _h, vx, vy, _ = p.robots[0]
-    assert abs(x) < 0.01 and y > -0.5 + 1.5
-    assert math.isclose(math.hypot(vx, vy), ATTACKER.max_speed, rel_tol=0.02)
+    assert abs(x) < 1e-9 and math.isclose(y, -0.5 + run_up(2.0), abs_tol=0.01)  # 1.73 m
+    assert math.isclose(math.hypot(vx, vy), ATTACKER.max_speed, rel_tol=1e-9)
 
 
 def test_spin_turns_on_the_spot():
     p = lone_robot()
     drive(p, 2, 15)  # left back, right forward: spin left
-    x, y, h = p.robots[0, :3]
-    assert math.hypot(x, y + 0.5) < 0.02
-    assert h > 1.0
+    x, y, h, *_, omega = p.robots[0]
+    assert math.hypot(x, y + 0.5) < 1e-9
+    # The tracks at +-0.9 m/s, 0.26 m apart: 6.92 rad/s, reached in about 0.1 s.
+    assert math.isclose(omega, 2 * ATTACKER.max_speed / ATTACKER.track, rel_tol=1e-9)
+    assert 0.5 * omega - 0.45 < h < 0.5 * omega  # half a second, less the run-up
 
 
 def test_reverse_backs_up():
     p = lone_robot()
     drive(p, 0, 30)
-    assert p.robots[0, 0] < -0.6
+    assert math.isclose(p.robots[0, 0], -run_up(1.0), abs_tol=0.01) and p.robots[0, 1] == -0.5
 
 
 def test_arc_does_not_slide_sideways():
@@ -72,15 +79,69 @@ def test_holonomic_robot_strafes():
     for _ in range(30):
         p.step(commands)
     x, y, h = p.robots[0, :3]
-    assert y > -0.5 + 0.6 and abs(x) < 0.02 and abs(h) < 0.02
+    assert math.isclose(y, -0.5 + run_up(1.0), abs_tol=0.01) and abs(x) < 1e-9 and abs(h) < 1e-9
 
 
 def test_pushing_plate_moves_the_ball():
     p = lone_robot()
+    p.place_ball(0.4, -0.5)  # 0.05 m ahead of the plate
+    commands = np.zeros((10, 3))
+    commands[0, :2] = PWS_PRIMITIVES[8]
+    starts, first = np.zeros(10, dtype=np.int64), None
+    for step in range(1, 46):
+        p.step(commands)
+        starts += p.touches
+        first = first or (step if p.touches.any() else None)
+    # From rest at 6 m/s^2 of grip the gap closes in about 0.13 s, in the fifth step; the
+    # plate then keeps the ball: one contact, and the ball rolls on at the robot's speed.
+    assert first == 5 and starts.tolist() == [1] + [0] * 9 and p.last_touch == 0
+    assert p.ball[0] > 1.0 and abs(p.ball[1] + 0.5) < 1e-9
+    assert math.isclose(p.ball[2], ATTACKER.max_speed, rel_tol=0.01)
+
+
+def frames_dribbled(spec, primitive, offset, frames=90):
+    """Frames a ball resting on ``spec``'s plate (``offset`` m off its axis) stays there while
+    the robot drives ``primitive``: within 0.12 m ahead of the plate and 0.25 m of its axis."""
+    p = lone_robot(spec)
+    front = spec.length / 2 + spec.plate_thickness + WORLD.ball.radius
+    p.place_ball(front, -0.5 + offset)
+    for kept in range(frames):
+        drive(p, primitive, 1)
+        x, y, h = p.robots[0][:3]
+        dx, dy = p.ball[0] - x, p.ball[1] - y
+        ahead, left = dx * math.cos(h) + dy * math.sin(h), -dx * math.sin(h) + dy * math.cos(h)
+        if ahead > front + 0.12 or abs(left) > 0.25:
+            return kept
+    return frames
+
+
+def test_a_straight_drive_dribbles_the_ball_and_the_wings_hold_it_longer_in_a_turn():
+    offsets = (0.0, 0.03, 0.06)
+    for spec in (CAR, ATTACKER):
+        assert [frames_dribbled(spec, 8, o) for o in offsets] == [90] * 3  # 3 s straight ahead
+    # Arcing (left-fwd/right-stop) the ball rolls off a flat plate in about 6 frames; the
+    # attacker's wings keep it about half as long again (docs/learning.md, "the body").
+    flat, winged = ([frames_dribbled(spec, 7, o, 30) for o in offsets] for spec in (CAR, ATTACKER))
+    assert sum(winged) >= sum(flat) + 6, (flat, winged)
+
+
+def test_the_last_toucher_is_the_robot_whose_contact_began_last():
+    p = lone_robot()
     p.place_ball(0.4, -0.5)
-    drive(p, 8, 45)
-    assert p.ball[0] > 1.0
-    assert p.touches.sum() >= 0 and p.last_touch == 0
+    p.place_robot(5, 1.2, -0.5, math.pi)  # robot 5 faces robot 0 across the ball, standing still
+    commands = np.zeros((10, 3))
+    starts = []
+
+    def play(primitive, steps):
+        commands[0, :2] = PWS_PRIMITIVES[primitive]
+        for _ in range(steps):
+            p.step(commands)
+            starts.extend(int(i) for i in np.flatnonzero(p.touches))
+        return p.last_touch
+
+    assert play(8, 30) == 5 and starts == [0, 5]  # 0 pushes the ball into 5: 5 touched it last
+    assert play(0, 30) == 5  # 0 backs away; the ball rests against 5
+    assert play(8, 40) == 0 and starts[:3] == [0, 5, 0]  # 0 comes back and touches it again
 
 
 def test_walls_are_closed_and_goal_boxes_open():
