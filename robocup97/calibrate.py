@@ -286,15 +286,17 @@ class Evaluator:
         self.matches_played = 0
 
     def __call__(self, name: str, settings: Mapping[str, float], replays: int) -> tuple[Loss, pd.DataFrame]:
+        from robocup97.atomic import atomic_write_text
         from robocup97.tournament import run
 
         folder = self.root / name
-        knobs = folder / "knobs.json"
+        # The knobs stay beside the results folder, which holds only the runner's files.
+        knobs = self.root / f"{name}.knobs.json"
         wanted = json.dumps(sorted(calibration.check_values(settings, name).items()))
-        if knobs.is_file() and knobs.read_text() != wanted:
+        if folder.exists() and not (knobs.is_file() and knobs.read_text() == wanted):
             shutil.rmtree(folder)  # another search's trial of the same name: start afresh
-        folder.mkdir(parents=True, exist_ok=True)
-        knobs.write_text(wanted)
+        self.root.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(knobs, wanted)
         res = run(
             self.distinct,
             replays=replays,
@@ -451,7 +453,7 @@ def calibration_file(found: Search, args: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def write_json(path: Path, data: Mapping[str, Any]) -> None:
-    from robocup97.results import atomic_write_text
+    from robocup97.atomic import atomic_write_text
 
     atomic_write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 

@@ -420,7 +420,7 @@ def measure(
     if before_from is not None:
         from types import SimpleNamespace
 
-        from robocup97.results import read_tables
+        from robocup97.tournament.store import read_tables
 
         earlier = read_tables(before_from)["matches"]
         label = f"before ({Path(before_from).name})"
@@ -472,7 +472,7 @@ def draw_figures(runs: Mapping[str, Any], folder: Path) -> list[Path]:
 
 def update_doc(doc: Path, report: Report) -> None:
     """Rewrite the generated part of ``doc`` (between :data:`BEGIN` and :data:`END`)."""
-    from robocup97.results import atomic_write_text
+    from robocup97.atomic import atomic_write_text
 
     text = doc.read_text(encoding="utf-8") if doc.is_file() else f"{BEGIN}\n{END}\n"
     if BEGIN not in text or END not in text:

@@ -106,7 +106,11 @@ def test_goalie_does_not_knock_a_ball_near_it_into_its_own_goal():
     nobody else near. Measured: 0 own goals (the goalie before its keep-off rules: 6 of 40)."""
     team = Trackies()
     env = parallel_env(
-        home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60), noise="clean"
+        home=team.lineup(),
+        away=team.lineup(),
+        rules=MatchRules(stuck_seconds=60),
+        noise="clean",
+        info_mode="rich",
     )
     goal_x = -WORLD.field.half_length
     rng = np.random.default_rng(0)
