@@ -1,0 +1,654 @@
+"""Why goals happen: every touch, goal and stuck-ball restart of logged matches, explained.
+
+A match log (:class:`robocup97.match.MatchLog`, kept by ``python -m robocup97.tournament
+--out DIR --logs``) holds every action, so the match can be re-simulated without its
+teams (:func:`trace`: the robots' observation modes are switched to ``truth``, which
+draws no random numbers and changes nothing physical; every state hash is checked).
+From the trace come four tables, one row per
+
+* **touch** (:data:`TOUCH_COLUMNS`): a robot starting to touch the ball, with where it
+  happened in the toucher's attacking frame, how the robot came at the ball and where
+  the ball went;
+* **goal** (:data:`GOAL_COLUMNS`): the scorer's (last toucher's) last touch, how long
+  before the goal, and its *cause*;
+* **restart** (:data:`RESTART_COLUMNS`): where the referee found the ball stuck and who
+  was pinning it;
+* **robot** (:func:`presence_of`): where on the field it spent the match, how far it drove.
+
+A goal's cause is, first match wins:
+
+* ``deflection`` (own goals only): the ball was already heading into the toucher's own
+  goal (faster than :data:`HEADING_SPEED`) just before the touch, and another robot had
+  touched it last: the toucher only deflected somebody else's shot;
+* ``goal line``: the touch came with the ball on the goal line, within
+  :data:`GOAL_LINE_DEPTH` of it in front of the mouth: whatever touches a ball there
+  can knock it in;
+* ``scramble``: at the touch at least :data:`SCRAMBLE_CROWD` other robots were within
+  :data:`CROWD_RADIUS` of the ball, within :data:`SCRAMBLE_DISTANCE` of the goal: a
+  goal-mouth scramble, real 1997 football;
+* ``open``: anything else; for an own goal, the toucher drove the ball into its own
+  goal in open play, which no real team did on purpose.
+
+Each is judged at the start of the scorer's last *possession* (:func:`possession`: its
+last contact that began before the goal's step, and the contacts before it that followed
+each other within a second with nobody else touching the ball), so a robot that dribbles
+the ball from midfield into its own goal scores an ``open`` own goal, not a ``goal
+line`` one. (The state recorded for the goal's step is the kick-off that follows it.)
+
+``python -m robocup97.forensics DIR`` prints own goals per team, position and cause
+per match, how the touches went and where the ball got stuck. All frames are plain
+pandas; :func:`analyse` returns them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import math
+import multiprocessing
+import sys
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from robocup97.field import STEP_SECONDS, WORLD
+from robocup97.match import MatchLog
+
+_FIELD = WORLD.field
+HALF_LENGTH, HALF_WIDTH, HALF_GOAL = _FIELD.half_length, _FIELD.half_width, _FIELD.goal_width / 2.0
+
+#: The causes of a goal, in the order they are tried.
+CAUSES = ("deflection", "goal line", "scramble", "open")
+#: Robots (centres) nearer the ball than this (m) are in the crowd round it.
+CROWD_RADIUS = 0.6
+#: A goal from a touch with at least this many other robots in the crowd, ...
+SCRAMBLE_CROWD = 2
+#: ... with the ball at most this far (m) from the goal's centre, came from a scramble.
+SCRAMBLE_DISTANCE = 1.5
+#: Touches by one robot at most this many steps apart (1 s), with nobody else's between, are
+#: one possession (:func:`possession`).
+POSSESSION_GAP = 30
+#: A ball this near the goal line (m, centre to line) in front of the mouth is on the goal line.
+GOAL_LINE_DEPTH = 0.25
+#: A ball faster than this (m/s) that rolls far enough to cross a goal line inside the mouth
+#: heads into that goal.
+HEADING_SPEED = 0.3
+#: Where the ball went after a touch: its velocity this many steps after the touch began
+#: (0.17 s: long enough for the push to show, short enough that little else happened).
+AFTER_STEPS = 5
+#: Zones of the field by distance from the team's own goal line (m): the toucher's point of view.
+ZONES = ("own goal area", "own half", "opponents' half", "opponents' goal area")
+#: Depth (m) of a goal area for :data:`ZONES` (the 1997 penalty area is 0.675 m deep; 1 m
+#: takes in the robots that stand on its edge).
+GOAL_AREA = 1.0
+#: A stuck ball within this distance (m) of two walls is in a corner, of one wall at a wall.
+WALL_MARGIN = 0.4
+
+TOUCH_COLUMNS = {
+    "step": "control step at which the contact began",
+    "robot": "agent name of the toucher (home_0 .. away_4)",
+    "side": "home / away",
+    "team": "the toucher's team name",
+    "number": "robot number in its line-up (0-4)",
+    "position": "the team's name for the robot's position (Team.positions) or its role",
+    "ball_x": "ball x at the touch in the toucher's attacking frame (m; its own goal at -4.11)",
+    "ball_y": "ball y at the touch, attacking frame (m)",
+    "zone": "field zone of the ball from the toucher's point of view (ZONES)",
+    "own_goal_distance": "distance from the ball to the centre of the toucher's own goal (m)",
+    "approach": "angle (deg) between the robot-to-ball direction and the ball-to-own-goal "
+    "direction: 0 = pushing straight at its own goal, 180 = straight away from it",
+    "crowd": "other robots (either team) within CROWD_RADIUS of the ball",
+    "previous": "agent name of the robot whose touch came before this one (empty if none)",
+    "before_own": "the ball was heading into the toucher's own goal just before the touch",
+    "after_own": "AFTER_STEPS later the ball was heading into the toucher's own goal",
+    "after_target": "AFTER_STEPS later the ball was heading into the goal the toucher attacks",
+    "after_vx": "ball velocity x, attacking frame, AFTER_STEPS later (m/s; < 0 towards its own goal)",
+}
+GOAL_COLUMNS = {
+    "step": "control step of the goal",
+    "minute": "match minute (1 for the first 60 s)",
+    "credited": "home / away: the side credited",
+    "own_goal": "the last toucher put the ball into its own goal",
+    "robot": "agent name of the last toucher (empty if nobody touched the ball)",
+    "team": "the last toucher's team name",
+    "position": "the last toucher's position",
+    "touch_step": "step at which the last toucher's last possession began (:func:`possession`)",
+    "seconds": "seconds from the start of that possession to the goal",
+    "cause": "deflection / goal line / scramble / open (module docstring)",
+    "zone": "zone where that possession began, toucher's point of view",
+    "approach": "as in the touch table",
+    "crowd": "as in the touch table",
+}
+RESTART_COLUMNS = {
+    "step": "control step of the stuck-ball restart",
+    "ball_x": "where the ball was stuck (world frame, m)",
+    "ball_y": "",
+    "place": "corner / wall / goal mouth / open",
+    "home_near": "home robots within CROWD_RADIUS of the stuck ball",
+    "away_near": "away robots within CROWD_RADIUS of the stuck ball",
+}
+
+
+@dataclass
+class Trace:
+    """One re-simulated match: the world after the reset (row 0) and after every step."""
+
+    log: MatchLog
+    #: (steps + 1, 4): ball x, y, vx, vy (world frame).
+    ball: np.ndarray
+    #: (steps + 1, N, 6): robots x, y, heading, vx, vy, omega.
+    robots: np.ndarray
+    #: (steps + 1, N): contacts with the ball that began in that step, as the env counts
+    #: them (one per piece of the robot the ball met).
+    touches: np.ndarray
+    #: (steps + 1, 2): the sign of the goal each team attacks (+1 yellow at +x, -1 blue).
+    attack_sign: np.ndarray
+    events: list[Any]
+    agents: tuple[str, ...]
+    teams: tuple[str, str]
+    roles: tuple[str, ...]
+
+
+def _truth(lineup: Any) -> Any:
+    return replace(lineup, observations=("truth",) * len(lineup.observations))
+
+
+def trace(log: MatchLog) -> Trace:
+    """Re-simulate ``log`` (observations as ``truth``: nothing physical changes) and record it.
+
+    Raises ValueError naming the step if a state hash differs from the log's.
+    """
+    kwargs = log.env_kwargs()
+    env = log.make_env(home=_truth(kwargs["home"]), away=_truth(kwargs["away"]))
+    try:
+        env.reset(seed=log.seed)
+        n = log.steps
+        specs = env.specs
+        ball = np.empty((n + 1, 4))
+        robots = np.empty((n + 1, len(specs), 6))
+        touches = np.zeros((n + 1, len(specs)), dtype=np.int16)
+        attack_sign = np.empty((n + 1, 2), dtype=np.int8)
+
+        def keep(k: int) -> None:
+            snap = env.snapshot()
+            ball[k], robots[k] = snap.ball, snap.robots
+            attack_sign[k] = [side.sign for side in snap.attacks]
+
+        keep(0)
+        if env.state_hash() != log.hashes[0]:
+            raise ValueError(f"{log.config.get('home_team')} v {log.config.get('away_team')}: "
+                             "the re-simulated reset differs from the log")  # fmt: skip
+        previous = env.robot_stats()["touches"]
+        for k in range(n):
+            env.step(log.actions(k))
+            keep(k + 1)
+            now = env.robot_stats()["touches"]
+            touches[k + 1] = now - previous
+            previous = now
+            if env.state_hash() != log.hashes[k + 1]:
+                raise ValueError(f"the re-simulated match differs from its log after step {k}")
+        events = env.events
+        agents = tuple(env.possible_agents)
+    finally:
+        env.close()
+    return Trace(
+        log, ball, robots, touches, attack_sign, events, agents,
+        (log.config["home_team"], log.config["away_team"]), tuple(s.role.value for s in specs),
+    )  # fmt: skip
+
+
+def _heads_into(x: float, y: float, vx: float, vy: float, goal_x: float) -> bool:
+    """Whether a ball at (x, y) rolling at (vx, vy) reaches the line x = goal_x inside the
+    mouth: on its way there, and fast enough to roll that far on the carpet (a ball at
+    speed v rolls v / rolling_decay metres before it stops)."""
+    speed = math.hypot(vx, vy)
+    if speed < HEADING_SPEED or (goal_x - x) * vx <= 0:
+        return False
+    path = abs(goal_x - x) / abs(vx) * speed
+    return abs(y + vy * (goal_x - x) / vx) < HALF_GOAL and speed / WORLD.ball.rolling_decay >= path
+
+
+def _zone(own_line_distance: float) -> str:
+    if own_line_distance < GOAL_AREA:
+        return ZONES[0]
+    if own_line_distance < HALF_LENGTH:
+        return ZONES[1]
+    return ZONES[2] if own_line_distance < 2 * HALF_LENGTH - GOAL_AREA else ZONES[3]
+
+
+def _angle(ax: float, ay: float, bx: float, by: float) -> float:
+    """Angle (deg) between vectors a and b (NaN if either is zero)."""
+    na, nb = math.hypot(ax, ay), math.hypot(bx, by)
+    if na == 0 or nb == 0:
+        return math.nan
+    c = max(-1.0, min(1.0, (ax * bx + ay * by) / (na * nb)))
+    return math.degrees(math.acos(c))
+
+
+def touches_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> pd.DataFrame:
+    """The touch table of a trace (:data:`TOUCH_COLUMNS`); ``positions[team name]`` names
+    each robot's position (default: its role).
+
+    One row per robot and step in which a contact began: a ball that meets two pieces of
+    one robot in the same step (a winged plate's plate and wing, a plate and the hull) is
+    one touch here, where the env's count (:attr:`Trace.touches`) has one per piece."""
+    rows = []
+    n_steps = t.ball.shape[0] - 1
+    team_size = len(t.agents) // 2
+    previous = ""
+    for k, i in zip(*np.nonzero(t.touches), strict=True):  # in step order
+        side = int(i) // team_size
+        number = int(i) % team_size
+        s = int(t.attack_sign[k, side])
+        bx, by = s * t.ball[k, 0], s * t.ball[k, 1]
+        rx, ry = s * t.robots[k, i, 0], s * t.robots[k, i, 1]
+        before = t.ball[max(k - 1, 0)]
+        after = t.ball[min(k + AFTER_STEPS, n_steps)]
+        pb = (s * before[0], s * before[1], s * before[2], s * before[3])
+        pa = (s * after[0], s * after[1], s * after[2], s * after[3])
+        near = np.hypot(t.robots[k, :, 0] - t.ball[k, 0], t.robots[k, :, 1] - t.ball[k, 1]) < CROWD_RADIUS
+        team = t.teams[side]
+        names = (positions or {}).get(team)
+        rows.append(
+            {
+                "step": int(k),
+                "robot": t.agents[i],
+                "side": ("home", "away")[side],
+                "team": team,
+                "number": number,
+                "position": names[number] if names else t.roles[i],
+                "ball_x": bx,
+                "ball_y": by,
+                "zone": _zone(bx + HALF_LENGTH),
+                "own_goal_distance": math.hypot(bx + HALF_LENGTH, by),
+                "approach": _angle(bx - rx, by - ry, -HALF_LENGTH - bx, -by),
+                "crowd": int(near.sum() - near[i]),
+                "previous": previous,
+                "before_own": _heads_into(*pb, -HALF_LENGTH),
+                "after_own": _heads_into(*pa, -HALF_LENGTH),
+                "after_target": _heads_into(*pa, HALF_LENGTH),
+                "after_vx": pa[2],
+            }
+        )
+        previous = t.agents[i]
+    return pd.DataFrame(rows, columns=list(TOUCH_COLUMNS))
+
+
+def goals_of(t: Trace, touches: pd.DataFrame) -> pd.DataFrame:
+    """The goal table of a trace (:data:`GOAL_COLUMNS`) from its touch table."""
+    return goal_table(t.events, touches)
+
+
+def possession(mine: pd.DataFrame) -> pd.Series:
+    """The first touch of a robot's last possession, from its touches (in step order): its
+    last touch and those before it, each within :data:`POSSESSION_GAP` steps of the next
+    with nobody else touching the ball in between. A robot that dribbles the ball into a
+    goal started the goal where it took the ball, not where its last contact began."""
+    k = len(mine) - 1
+    steps, previous, robot = mine["step"].to_numpy(), mine["previous"].to_numpy(), mine["robot"].iloc[-1]
+    while k > 0 and previous[k] == robot and steps[k] - steps[k - 1] <= POSSESSION_GAP:
+        k -= 1
+    return mine.iloc[k]
+
+
+def goal_table(events: Iterable[Any], touches: pd.DataFrame) -> pd.DataFrame:
+    """:data:`GOAL_COLUMNS` for the goal events among ``events`` (kind, step, time, team,
+    robot, own_goal) from the match's touch table."""
+    rows = []
+    for e in events:
+        if str(getattr(e.kind, "value", e.kind)) != "goal":
+            continue
+        row: dict[str, Any] = {
+            "step": int(e.step),
+            "minute": int(e.time // 60) + 1,
+            "credited": str(e.team),
+            "own_goal": bool(e.own_goal),
+            "robot": e.robot or "",
+        }
+        mine = touches[(touches["robot"] == e.robot) & (touches["step"] < e.step)] if e.robot else touches[:0]
+        if len(mine):
+            first = possession(mine)
+            goal_is_own = bool(e.own_goal)
+            # The goal the ball went into, from the toucher's point of view.
+            if goal_is_own:
+                deflected = bool(first["before_own"]) and first["previous"] != e.robot
+                line = first["ball_x"] + HALF_LENGTH
+            else:
+                deflected = False  # a deflection into the opponents' goal is still a goal for
+                line = HALF_LENGTH - first["ball_x"]
+            distance = math.hypot(line, first["ball_y"])
+            if deflected:
+                cause = "deflection"
+            elif line < GOAL_LINE_DEPTH and abs(first["ball_y"]) < HALF_GOAL + WORLD.ball.radius:
+                cause = "goal line"
+            elif first["crowd"] >= SCRAMBLE_CROWD and distance <= SCRAMBLE_DISTANCE:
+                cause = "scramble"
+            else:
+                cause = "open"
+            row |= {
+                "team": first["team"],
+                "position": first["position"],
+                "touch_step": int(first["step"]),
+                "seconds": (e.step - int(first["step"])) * STEP_SECONDS,
+                "cause": cause,
+                "zone": first["zone"],
+                "approach": float(first["approach"]),
+                "crowd": int(first["crowd"]),
+            }
+        rows.append(row)
+    return pd.DataFrame(rows, columns=list(GOAL_COLUMNS))
+
+
+def _place(x: float, y: float) -> str:
+    near_end = HALF_LENGTH - abs(x) < WALL_MARGIN
+    near_side = HALF_WIDTH - abs(y) < WALL_MARGIN
+    if abs(x) > HALF_LENGTH - GOAL_AREA / 2 and abs(y) < HALF_GOAL + 0.2:
+        return "goal mouth"
+    if near_end and near_side:
+        return "corner"
+    if near_end or near_side:
+        return "wall"
+    return "open"
+
+
+def restarts_of(t: Trace) -> pd.DataFrame:
+    """The restart table of a trace (:data:`RESTART_COLUMNS`): the ball the step before each restart."""
+    rows = []
+    team_size = len(t.agents) // 2
+    for e in t.events:
+        if str(getattr(e.kind, "value", e.kind)) != "stuck_restart":
+            continue
+        k = max(int(e.step) - 1, 0)
+        bx, by = t.ball[k, 0], t.ball[k, 1]
+        near = np.hypot(t.robots[k, :, 0] - bx, t.robots[k, :, 1] - by) < CROWD_RADIUS
+        rows.append(
+            {
+                "step": int(e.step),
+                "ball_x": bx,
+                "ball_y": by,
+                "place": _place(bx, by),
+                "home_near": int(near[:team_size].sum()),
+                "away_near": int(near[team_size:].sum()),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(RESTART_COLUMNS))
+
+
+#: Displacements longer than this in one step (m) are the referee re-placing a robot, not driving.
+_TELEPORT = 0.2
+
+
+def presence_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> pd.DataFrame:
+    """Where each robot spent the match (:data:`PRESENCE_COLUMNS`): the share of steps in each
+    zone of :data:`ZONES` (by its own distance from its own goal line), its mean distance
+    from that line and the metres it drove."""
+    rows = []
+    team_size = len(t.agents) // 2
+    for i, agent in enumerate(t.agents):
+        side = i // team_size
+        s = t.attack_sign[:, side].astype(float)
+        line = s * t.robots[:, i, 0] + HALF_LENGTH  # distance from its own goal line
+        cuts = np.array([GOAL_AREA, HALF_LENGTH, 2 * HALF_LENGTH - GOAL_AREA])
+        zone = np.searchsorted(cuts, line, side="right")
+        steps = np.hypot(np.diff(t.robots[:, i, 0]), np.diff(t.robots[:, i, 1]))
+        names = (positions or {}).get(t.teams[side])
+        rows.append(
+            {
+                "robot": agent,
+                "side": ("home", "away")[side],
+                "team": t.teams[side],
+                "number": i % team_size,
+                "position": names[i % team_size] if names else t.roles[i],
+                **{f"{z} %": 100.0 * float((zone == k).mean()) for k, z in enumerate(ZONES)},
+                "line distance": float(line.mean()),
+                "distance": float(steps[steps < _TELEPORT].sum()),
+            }
+        )
+    return pd.DataFrame(rows, columns=list(PRESENCE_COLUMNS))
+
+
+PRESENCE_COLUMNS = {
+    "robot": "agent name",
+    "side": "home / away",
+    "team": "team name",
+    "number": "robot number in its line-up",
+    "position": "the team's name for the robot's position",
+    **{f"{z} %": f"share of the match's steps the robot spent in the {z} (ZONES)" for z in ZONES},
+    "line distance": "mean distance of the robot from its own goal line (m)",
+    "distance": "metres driven (re-placements by the referee left out)",
+}
+
+
+@dataclass
+class Forensics:
+    """The tables over many matches (each row also has ``fixture`` and ``replay``) and the
+    matches they came from (``matches``: fixture, replay, home, away team names)."""
+
+    matches: pd.DataFrame
+    touches: pd.DataFrame
+    goals: pd.DataFrame
+    restarts: pd.DataFrame
+    presence: pd.DataFrame
+
+    def per_match(self, team_column: str = "team") -> pd.Series:
+        """Matches played per team name."""
+        return pd.concat([self.matches["home"], self.matches["away"]]).value_counts().rename("matches")
+
+    def own_goals(self) -> pd.DataFrame:
+        """Own goals per match played, by team, position and cause (columns: causes and all)."""
+        own = self.goals.loc[self.goals["own_goal"].astype(bool)]
+        causes = list(CAUSES)
+        table = (
+            own.groupby(["team", "position", "cause"]).size().unstack("cause", fill_value=0)
+            if len(own)
+            else pd.DataFrame(index=pd.MultiIndex.from_tuples([], names=["team", "position"]))
+        )
+        table = table.reindex(columns=causes, fill_value=0)
+        table["all"] = table.sum(axis=1)
+        games = self.per_match()
+        return table.div(games.reindex(table.index.get_level_values("team")).to_numpy(), axis=0).round(3)
+
+    def goal_causes(self) -> pd.DataFrame:
+        """All goals by cause and own goal or not, as counts and per match."""
+        t = self.goals.groupby(["own_goal", "cause"]).size().rename("goals").to_frame()
+        t["per match"] = (t["goals"] / len(self.matches)).round(3)
+        return t
+
+    def touch_summary(self) -> pd.DataFrame:
+        """Per team and position: touches per match, and the shares of touches that sent the
+        ball towards its own goal (``own %``, ``away from own goal`` not counted) or at the
+        opponents' (``target %``), and whose robot came at the ball from the wrong side
+        (``wrong side %``: approach angle under 60 degrees, i.e. pushing towards its own goal)."""
+        t = self.touches
+        g = t.assign(wrong=t["approach"] < 60.0).groupby(["team", "position"])
+        games = self.per_match()
+        out = pd.DataFrame(
+            {
+                "touches/match": g.size(),
+                "own %": 100 * g["after_own"].mean(),
+                "target %": 100 * g["after_target"].mean(),
+                "wrong side %": 100 * g["wrong"].mean(),
+            }
+        )
+        out["touches/match"] = (
+            out["touches/match"] / games.reindex(out.index.get_level_values("team")).to_numpy()
+        )
+        return out.round(2)
+
+    def style(self) -> pd.DataFrame:
+        """Per team and position, the means per robot and match: touches, metres driven, the
+        share of the match spent in each zone and the mean distance from its own goal line."""
+        touches = self.touches.groupby(["fixture", "replay", "robot"]).size().rename("touches")
+        p = self.presence.join(touches, on=["fixture", "replay", "robot"]).fillna({"touches": 0})
+        columns = ["touches", "distance", *(f"{z} %" for z in ZONES), "line distance"]
+        return p.groupby(["team", "position"])[columns].mean().round(2)
+
+    def restart_summary(self) -> pd.DataFrame:
+        """Stuck-ball restarts per match, by place."""
+        t = self.restarts.groupby("place").size().rename("restarts").to_frame()
+        t["per match"] = (t["restarts"] / len(self.matches)).round(2)
+        t["mean robots near"] = (
+            self.restarts.assign(n=self.restarts["home_near"] + self.restarts["away_near"])
+            .groupby("place")["n"]
+            .mean()
+            .round(2)
+        )
+        return t
+
+    def report(self) -> str:
+        """The printed report of ``python -m robocup97.forensics``."""
+        parts = [
+            f"{len(self.matches)} matches, {len(self.goals)} goals "
+            f"({int(self.goals['own_goal'].sum())} own goals), {len(self.restarts)} stuck-ball restarts",
+            "\nown goals per match played, by team, position and cause:",
+            self.own_goals().to_string(),
+            "\nall goals by cause:",
+            self.goal_causes().to_string(),
+            "\ntouches by team and position:",
+            self.touch_summary().to_string(),
+            "\nstyle (per robot and match): touches, metres driven, where it spent the match:",
+            self.style().to_string(),
+            "\nstuck-ball restarts by place:",
+            self.restart_summary().to_string(),
+        ]
+        return "\n".join(parts)
+
+
+def shipped_positions() -> dict[str, tuple[str, ...]]:
+    """Team name -> the ``positions`` of robots 0-4 of every shipped team that names them
+    (a class attribute: no team is built)."""
+    import importlib
+
+    from robocup97.teams import shipped_teams
+
+    out = {}
+    for reference in shipped_teams().values():
+        module, attr = reference.split(":")
+        cls = getattr(importlib.import_module(module), attr)
+        if getattr(cls, "positions", None):
+            out[cls.name] = tuple(cls.positions)
+    return out
+
+
+def analyse_log(path: str | Path, positions: dict[str, Sequence[str]] | None = None) -> dict[str, Any]:
+    """The tables of one logged match, and its teams."""
+    log = MatchLog.load(path)
+    t = trace(log)
+    names = positions if positions is not None else shipped_positions()
+    touches = touches_of(t, names)
+    return {
+        "home": t.teams[0],
+        "away": t.teams[1],
+        "touches": touches,
+        "goals": goals_of(t, touches),
+        "restarts": restarts_of(t),
+        "presence": presence_of(t, names),
+    }
+
+
+def _key(path: Path) -> tuple[int, int]:
+    """(fixture, replay) of a tournament log file name ``fFFFF-rRRRRR.npz``."""
+    f, r = path.stem.split("-")
+    return int(f[1:]), int(r[1:])
+
+
+def analyse(paths: str | Path | Iterable[str | Path], workers: int = 1) -> Forensics:
+    """:class:`Forensics` of every log under a results folder (``DIR/logs/*.npz``) or of the given
+    log files (named ``fFFFF-rRRRRR.npz`` as the tournament writes them, else numbered in order)."""
+    if isinstance(paths, str | Path) and Path(paths).is_dir():
+        root = Path(paths)
+        files = sorted((root / "logs" if (root / "logs").is_dir() else root).glob("*.npz"))
+        if not files:
+            raise ValueError(
+                f"{str(root)!r}: no match logs (*.npz); run the tournament with --out DIR --logs"
+            )
+    else:
+        files = [Path(p) for p in ([paths] if isinstance(paths, str | Path) else paths)]
+    keys = []
+    for n, f in enumerate(files):
+        try:
+            keys.append(_key(f))
+        except ValueError:
+            keys.append((0, n))
+    if workers > 1:
+        ctx = multiprocessing.get_context("spawn")
+        with cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+            parts = list(pool.map(analyse_log, files))
+    else:
+        parts = [analyse_log(f) for f in files]
+    frames: dict[str, list[pd.DataFrame]] = {"touches": [], "goals": [], "restarts": [], "presence": []}
+    matches = []
+    for (fixture, replay), part in zip(keys, parts, strict=True):
+        matches.append({"fixture": fixture, "replay": replay, "home": part["home"], "away": part["away"]})
+        for name, rows in frames.items():
+            rows.append(part[name].assign(fixture=fixture, replay=replay))
+    return Forensics(pd.DataFrame(matches), *(pd.concat(frames[n], ignore_index=True) for n in frames))
+
+
+def totals(f: Forensics) -> dict[str, float]:
+    """Per match: goals, own goals, own goals from open play, stuck-ball restarts."""
+    n = max(len(f.matches), 1)
+    own = f.goals.loc[f.goals["own_goal"].astype(bool)]
+    return {
+        "matches": len(f.matches),
+        "goals/match": len(f.goals) / n,
+        "own goals/match": len(own) / n,
+        "open own goals/match": float((own["cause"] == "open").sum()) / n,
+        "restarts/match": len(f.restarts) / n,
+    }
+
+
+def compare(before: Forensics, after: Forensics) -> pd.DataFrame:
+    """Own goals per match played, all and from open play, by team and position, side by
+    side for two versions of the same matches (same seeds), with the totals per match."""
+    columns = {}
+    for name, f in (("before", before), ("after", after)):
+        own = f.own_goals()
+        columns[f"own goals {name}"] = own["all"]
+        columns[f"open {name}"] = own["open"]
+    table = pd.DataFrame(columns).fillna(0.0)
+    t = {name: totals(f) for name, f in (("before", before), ("after", after))}
+    for label, key in (("own goals per match", "own goals/match"), ("goals per match", "goals/match"),
+                       ("restarts per match", "restarts/match")):  # fmt: skip
+        row = {f"own goals {n}": t[n][key] for n in t} | {f"open {n}": np.nan for n in t}
+        if key == "own goals/match":
+            row |= {f"open {n}": t[n]["open own goals/match"] for n in t}
+        table.loc[("all matches", label), :] = pd.Series(row)
+    return table.round(3)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m robocup97.forensics", description=__doc__.split("\n")[0])
+    parser.add_argument("folder", help="a results folder written with --out DIR --logs (or a folder of logs)")
+    parser.add_argument("--workers", type=int, default=1, help="processes re-simulating the logs")
+    parser.add_argument("--csv", metavar="DIR", help="also write touches.csv, goals.csv, restarts.csv here")
+    parser.add_argument(
+        "--before", metavar="DIR", help="a results folder of the same matches by other teams: compare with it"
+    )
+    args = parser.parse_args(argv)
+    try:
+        f = analyse(args.folder, workers=args.workers)
+        earlier = analyse(args.before, workers=args.workers) if args.before else None
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f.report())
+    if earlier is not None:
+        print(f"\nbefore ({args.before}): own goals per match played, by team, position and cause:")
+        print(earlier.own_goals().to_string())
+        print(f"\nown goals per match played, {args.before} (before) and {args.folder} (after):")
+        print(compare(earlier, f).to_string())
+    if args.csv:
+        out = Path(args.csv)
+        out.mkdir(parents=True, exist_ok=True)
+        for name in ("matches", "touches", "goals", "restarts", "presence"):
+            getattr(f, name).to_csv(out / f"{name}.csv", index=False)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
