@@ -143,7 +143,7 @@ class Trace:
     #: (steps + 1, N, 6): robots x, y, heading, vx, vy, omega.
     robots: np.ndarray
     #: (steps + 1, N): contacts with the ball that began in that step, as the env counts
-    #: them (one per piece of the robot the ball met).
+    #: them (one per robot whose pieces were all clear of the ball before).
     touches: np.ndarray
     #: (steps + 1, 2): the sign of the goal each team attacks (+1 yellow at +x, -1 blue).
     attack_sign: np.ndarray
@@ -233,9 +233,8 @@ def touches_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> p
     """The touch table of a trace (:data:`TOUCH_COLUMNS`); ``positions[team name]`` names
     each robot's position (default: its role).
 
-    One row per robot and step in which a contact began: a ball that meets two pieces of
-    one robot in the same step (a winged plate's plate and wing, a plate and the hull) is
-    one touch here, where the env's count (:attr:`Trace.touches`) has one per piece."""
+    One row per robot and step in which a contact began (:attr:`Trace.touches`; a ball
+    that meets a second piece of a robot it already touches is no new touch)."""
     rows = []
     n_steps = t.ball.shape[0] - 1
     team_size = len(t.agents) // 2

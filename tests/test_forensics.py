@@ -30,8 +30,8 @@ def test_a_trace_re_simulates_the_match_and_counts_its_touches(logged):
     assert t.touches.shape == (result.steps + 1, 10)
     assert t.touches.sum(axis=0).tolist() == [r["touches"] for r in result.robots]
     touches = fx.touches_of(t, fx.shipped_positions())
-    # One row per robot and step with a contact start (a winged plate can start two at once).
-    assert len(touches) == np.count_nonzero(t.touches)
+    # One row per robot and step with a contact start, and a robot starts at most one a step.
+    assert len(touches) == np.count_nonzero(t.touches) == t.touches.sum()
     assert set(touches["position"]) <= {"goalie", "attacker", "keeper", "swarmer"}
     assert touches["ball_x"].abs().max() <= HL + 0.5 and touches["crowd"].min() >= 0
 

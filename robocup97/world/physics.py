@@ -88,9 +88,13 @@ class Physics:
             self._build_robot(index, spec)
         #: Robot index of the last robot to start touching the ball, or -1.
         self.last_touch = _NO_ROBOT
-        #: Ball-contact starts per robot during the current step.
+        #: Ball-contact starts per robot during the current step: a robot whose body, plate
+        #: or wing already touches the ball does not start a new touch with another piece.
         self.touches = np.zeros(len(specs), dtype=np.int64)
-        self.space.on_collision(BALL_TYPE, ROBOT_TYPE, begin=self._on_ball_touch)
+        self._in_contact = np.zeros(len(specs), dtype=np.int64)  # pieces touching the ball
+        self.space.on_collision(
+            BALL_TYPE, ROBOT_TYPE, begin=self._on_ball_touch, separate=self._on_ball_parted
+        )
         self.robots = np.zeros((len(specs), 6))
         self.ball = np.zeros(4)
         self._decay = math.exp(-world.ball.rolling_decay * STEP_SECONDS)
@@ -143,8 +147,14 @@ class Physics:
 
     def _on_ball_touch(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         robot = arbiter.shapes[1].robot_index
-        self.last_touch = robot
-        self.touches[robot] += 1
+        self._in_contact[robot] += 1
+        if self._in_contact[robot] == 1:
+            self.last_touch = robot
+            self.touches[robot] += 1
+
+    def _on_ball_parted(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
+        robot = arbiter.shapes[1].robot_index
+        self._in_contact[robot] = max(self._in_contact[robot] - 1, 0)
 
     # --- placement ----------------------------------------------------------------------
 

@@ -191,3 +191,15 @@ def test_ball_at_top_speed_never_leaves_the_field(angle, x, y):
     for _ in range(150):
         p.step(commands)
         assert inside_field(WORLD.field, p.ball[:1], p.ball[1:2], np.array([0.5 * WORLD.ball.radius]))[0]
+
+
+def test_a_ball_on_plate_and_wing_at_once_is_one_touch():
+    # The ball dropped into the corner between the plate and the left wing meets both.
+    p = lone_robot(ATTACKER)
+    front = ATTACKER.length / 2 + ATTACKER.plate_thickness + WORLD.ball.radius
+    p.place_ball(front, -0.5 + ATTACKER.plate_length / 2 + 0.02)
+    starts = np.zeros(10, dtype=np.int64)
+    for _ in range(30):
+        drive(p, 8, 1)
+        starts += p.touches
+    assert starts[0] == 1 and p.last_touch == 0
