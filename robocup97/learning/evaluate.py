@@ -10,7 +10,11 @@ episodes with a 95 % normal interval (seconds of match time).
 that scores most from a *validation* draw of starts (start seeds :data:`VALIDATION_SEED`
 on), never from the starts the evaluation reports (seed 0 on by default): one learner's
 result varies a lot with its seed (docs/learning.md), and a robot team would field the
-robot whose training went well, as the Trackies did.
+robot whose training went well, as the Trackies did. The validation adds, to the three
+start sets' 15 s, starts *anywhere* (ball possibly out of view) with
+:data:`VALIDATION_ANYWHERE_STEPS` to score: a match gives a robot minutes, not 15 s, and a
+greedy policy caught in a loop of two states (turning to the ball, then to the goal,
+then back) never scores in them.
 
 Baselines: the *random* policy (a uniformly random primitive at every state change,
 held like the learned ones) and a *same-steps no-LEM* table (trained from the same seed
@@ -27,7 +31,7 @@ import numpy as np
 import pandas as pd
 
 from robocup97.field import STEP_SECONDS
-from robocup97.learning.lem import S1, S2, S3, SET_NAMES
+from robocup97.learning.lem import ANYWHERE, S1, S2, S3, SET_NAMES
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings
 from robocup97.learning.qtable import QTable
 from robocup97.learning.senses import SHOOTING_STATES
@@ -140,12 +144,17 @@ def evaluate_shooting(
 #: First start seed of the validation draw :func:`train_selected` chooses by (the evaluation
 #: reports from seed 0 on, so the two draws never share a start).
 VALIDATION_SEED: int = 100
+#: Steps a validation episode from anywhere has (1800 = 60 s of match time).
+VALIDATION_ANYWHERE_STEPS: int = 1800
 
 
 def validation_success(table: QTable, episodes: int, settings: LearningSettings = DEFAULT_SETTINGS) -> float:
-    """Mean success over S1, S2, S3 from the validation starts (``episodes`` per set)."""
+    """Mean success over the validation starts (``episodes`` each): S1, S2, S3 in the
+    settings' episode length, and anywhere in :data:`VALIDATION_ANYWHERE_STEPS`."""
     sets = enumerate((S1, S2, S3))
     rates = [play(table, c, episodes, VALIDATION_SEED + k, settings)[0].mean() for k, c in sets]
+    long = replace(settings, episode_steps=VALIDATION_ANYWHERE_STEPS)
+    rates.append(play(table, ANYWHERE, episodes, VALIDATION_SEED + 3, long)[0].mean())
     return float(np.mean(rates))
 
 
