@@ -8,7 +8,9 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
   ``figure7.png`` and ``figure7.csv`` (the paper's Figure 7).
 * ``evaluate``: success rate and time-to-goal from S1/S2/S3 for a table, the random
   policy and a same-steps no-LEM table, with 95 % intervals.
-* ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c).
+* ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c): time to goal on
+  the starts every gamma scores from, first-shot distances, and with ``--figure`` the paths
+  of one start.
 * ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
   the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
@@ -100,12 +102,46 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
 
 def cmd_gamma(args: argparse.Namespace) -> int:
-    from robocup97.learning.evaluate import format_table, gamma_study
+    from robocup97.atomic import can_create
+    from robocup97.learning.figure6 import (
+        FIGURE_RULES,
+        check_gammas,
+        format_study,
+        plot_figure6,
+        run_gamma_study,
+        summarise_study,
+        target_verdicts,
+        write_csv,
+    )
 
-    frame = gamma_study(tuple(args.gammas), args.steps, args.seed, args.episodes, progress=not args.quiet)
-    print(format_table(frame))
-    if args.csv:
-        frame.to_csv(args.csv, index=False, float_format="%.6g")
+    # Every option is checked before minutes of training, so a typo costs nothing.
+    if args.gamma is not None:
+        raise ValueError("gamma: --gamma sets one discount; the study takes several with --gammas")
+    gammas = check_gammas(args.gammas)
+    if args.episodes < 2:
+        raise ValueError(f"gamma: --episodes must be >= 2 (an interval needs two), got {args.episodes}")
+    if args.figure_start not in FIGURE_RULES:
+        raise ValueError(
+            f"gamma: --figure-start must be one of {', '.join(FIGURE_RULES)}, got {args.figure_start!r}"
+        )
+    for option, value, suffix in (("--out", args.out, ".csv"), ("--figure", args.figure, ".png")):
+        if value is None:
+            continue
+        if Path(value).suffix.lower() != suffix:
+            raise ValueError(f"gamma: {option} must name a {suffix} file, got {value!r}")
+        if not can_create(value):
+            raise ValueError(f"gamma: {option} {value!r} cannot be written (does its folder exist?)")
+    study = run_gamma_study(
+        gammas, args.steps, args.seed, args.episodes, args.eval_seed, _settings(args), progress=not args.quiet
+    )
+    frame = summarise_study(study)
+    print(f"{len(gammas)} LEM tables of {args.steps} steps (seed {args.seed}), {args.episodes} episodes "
+          f"per start set from start seeds {args.eval_seed}.. ; {study.wall_seconds:.1f} s")  # fmt: skip
+    print(format_study(frame, gammas))
+    print("\n".join(target_verdicts(frame, gammas)))
+    print(f"wrote {write_csv(frame, args.out)}")
+    if args.figure:
+        print(f"wrote {plot_figure6(study, args.figure, args.figure_start)}")
     return 0
 
 
@@ -214,9 +250,16 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("gamma", help="effect of the discount factor (Figure 6 b/c)")
     _learning_options(p)
-    p.add_argument("--gammas", type=float, nargs="+", default=[0.5, 0.8, 0.95])
-    p.add_argument("--episodes", type=int, default=200)
-    p.add_argument("--csv", default=None)
+    p.add_argument("--gammas", type=float, nargs="+", default=[0.5, 0.8, 0.95], help="two or more, in [0, 1)")
+    p.add_argument("--episodes", type=int, default=400, help="episodes per start set (>= 2, default 400)")
+    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    p.add_argument("--out", "--csv", dest="out", default="docs/learning_gamma.csv", help="CSV of the figures")
+    p.add_argument("--figure", default=None, help="also draw Figure 6 b/c to this .png")
+    p.add_argument(
+        "--figure-start",
+        default="median",
+        help="which common start the figure shows: median (a typical time difference, default) or largest",
+    )
     p.set_defaults(func=cmd_gamma)
 
     p = sub.add_parser(

@@ -14,14 +14,17 @@ robot whose training went well, as the Trackies did.
 
 Baselines: the *random* policy (a uniformly random primitive at every state change,
 held like the learned ones) and a *same-steps no-LEM* table (trained from the same seed
-for the same number of steps, starting anywhere). :func:`gamma_study` trains one table
-per discount factor and compares their time-to-goal (the paper's Figure 6 b/c).
+for the same number of steps, starting anywhere).
+
+:func:`play_outcomes` also reports each episode's first settled shot and draws starts
+and policy choices from separate streams, so different tables meet the same starts
+(the gamma study of :mod:`robocup97.learning.figure6` compares them start by start).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
@@ -34,10 +37,12 @@ from robocup97.learning.senses import SHOOTING_STATES
 from robocup97.learning.trainer import (
     DEFAULT_SETTINGS,
     GREEDY,
+    PATH_COLUMNS,
     RANDOM,
     TrainingRun,
     check_seed,
     run_episodes,
+    run_outcomes,
     train_shooting,
 )
 from robocup97.learning.trainworld import train_params
@@ -47,9 +52,25 @@ Z95 = 1.959963984540054
 
 
 def t95(n: int) -> float:
-    """Two-sided 95 % Student t quantile for the mean of ``n`` samples (n - 1 degrees of freedom)."""
-    table = {2: 12.706, 3: 4.303, 4: 3.182, 5: 2.776, 6: 2.571, 7: 2.447, 8: 2.365, 9: 2.306, 10: 2.262}
-    return table.get(n, 2.045 if n <= 30 else Z95)
+    """Two-sided 95 % Student t quantile for the mean of ``n`` samples (n - 1 degrees of freedom).
+
+    Tabulated up to 9 degrees of freedom; beyond, the Cornish-Fisher series of Abramowitz
+    and Stegun 26.7.5 (four terms, within 1e-5 of the exact quantile from 10 degrees of freedom on).
+    """
+    table = {
+        2: 12.706205, 3: 4.302653, 4: 3.182446, 5: 2.776445, 6: 2.570582,
+        7: 2.446912, 8: 2.364624, 9: 2.306004, 10: 2.262157,
+    }  # fmt: skip
+    if n in table:
+        return table[n]
+    if n < 2:
+        raise ValueError(f"a t interval needs at least 2 samples, got {n!r}")
+    z, nu = Z95, float(n - 1)
+    g1 = (z**3 + z) / 4.0
+    g2 = (5 * z**5 + 16 * z**3 + 3 * z) / 96.0
+    g3 = (3 * z**7 + 19 * z**5 + 17 * z**3 - 15 * z) / 384.0
+    g4 = (79 * z**9 + 776 * z**7 + 1482 * z**5 - 1920 * z**3 - 945 * z) / 92160.0
+    return z + g1 / nu + g2 / nu**2 + g3 / nu**3 + g4 / nu**4
 
 
 def wilson_interval(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -75,6 +96,38 @@ def mean_interval(values: np.ndarray, z: float = Z95) -> tuple[float, float, flo
     return (mean, mean - half, mean + half)
 
 
+def paired_difference(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
+    """Mean of ``a - b`` over pairs (the same starts) and its 95 % t interval (nan where undefined)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if a.shape != b.shape or a.ndim != 1:
+        raise ValueError(f"paired samples must be two 1-D arrays of one length, got {a.shape} and {b.shape}")
+    return t_interval(a - b)
+
+
+def t_interval(values: np.ndarray) -> tuple[float, float, float]:
+    """Mean and 95 % Student t interval (nan where undefined): :func:`mean_interval` with t95."""
+    n = len(values)
+    return mean_interval(values, t95(n) if n > 1 else Z95)
+
+
+def bootstrap_median_difference(
+    a: np.ndarray, b: np.ndarray, rng: np.random.Generator, resamples: int = 10_000
+) -> tuple[float, float, float]:
+    """median(a) - median(b) of two independent samples and its 95 % percentile bootstrap interval.
+
+    Each sample is resampled on its own (they need not be paired); ``rng`` makes the
+    interval reproducible. nan where a sample is empty.
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if len(a) == 0 or len(b) == 0:
+        return (math.nan, math.nan, math.nan)
+    estimate = float(np.median(a) - np.median(b))
+    ra = np.median(a[rng.integers(0, len(a), size=(resamples, len(a)))], axis=1)
+    rb = np.median(b[rng.integers(0, len(b), size=(resamples, len(b)))], axis=1)
+    lo, hi = np.quantile(ra - rb, [0.025, 0.975])
+    return (estimate, float(lo), float(hi))
+
+
 def play(
     table: QTable | None,
     start_set: int,
@@ -93,6 +146,54 @@ def play(
     return run_episodes(
         q, train_params(), rng, start_set, episodes, policy, settings.max_hold_steps, settings.episode_steps
     )
+
+
+@dataclass
+class Outcomes:
+    """Per-episode results of :func:`play_outcomes` (arrays of one length, one entry per start)."""
+
+    scored: np.ndarray
+    #: Steps taken (to the goal, the own goal or the time limit).
+    steps: np.ndarray
+    #: Step of the first settled shot (trainworld.shot_decided), -1 where none was.
+    shot_step: np.ndarray
+    #: The ball's distance (m) to the centre of the attacked goal mouth at that step, nan where none.
+    shot_distance: np.ndarray
+    #: The starts, ``PATH_COLUMNS`` values each (robot state, then ball state).
+    starts: np.ndarray
+    #: Robot and ball after every step of the recorded episode (row 0: the start); empty if none.
+    path: np.ndarray
+
+
+def play_outcomes(
+    table: QTable,
+    start_set: int,
+    episodes: int,
+    seed: int,
+    settings: LearningSettings = DEFAULT_SETTINGS,
+    record: int | None = None,
+) -> Outcomes:
+    """Greedy episodes from ``start_set`` with their first settled shots; episode ``record`` is traced.
+
+    The starts and the policy's draws come from two streams spawned from ``seed``, so
+    every table meets the same starts in the same order (in :func:`play` one stream
+    serves both, and a table's tie-breaks shift the later starts).
+    """
+    seed = check_seed(seed)
+    if isinstance(episodes, bool) or not isinstance(episodes, int | np.integer) or episodes < 1:
+        raise ValueError(f"episodes must be an int >= 1, got {episodes!r}")
+    if record is not None and not 0 <= record < episodes:
+        raise ValueError(f"record must be an episode index in [0, {episodes}), got {record!r}")
+    start_stream, policy_stream = np.random.SeedSequence(seed).spawn(2)
+    path = np.zeros((settings.episode_steps + 1 if record is not None else 0, PATH_COLUMNS))
+    starts_rng, policy_rng = np.random.default_rng(start_stream), np.random.default_rng(policy_stream)
+    scored, steps, shot_step, shot_distance, starts = run_outcomes(
+        table.values, train_params(), starts_rng, policy_rng, start_set, episodes, GREEDY,
+        settings.max_hold_steps, settings.episode_steps, -1 if record is None else record, path,
+    )  # fmt: skip
+    if record is not None:
+        path = path[: steps[record] + 1]
+    return Outcomes(scored, steps, shot_step, shot_distance, starts, path)
 
 
 def summarise(policy: str, start_set: int, scored: np.ndarray, steps: np.ndarray) -> dict:
@@ -191,26 +292,6 @@ def no_lem_baseline(table: QTable, progress: bool = False) -> QTable:
         episodes = int(selection["episodes_per_set"])
         return train_selected(int(meta["steps"]), seeds, "none", settings, episodes, progress).table
     return train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress).table
-
-
-def gamma_study(
-    gammas: tuple[float, ...] = (0.5, 0.8, 0.95),
-    steps: int = 6_000_000,
-    seed: int = 1997,
-    episodes: int = 200,
-    progress: bool = False,
-) -> pd.DataFrame:
-    """Train a LEM table per gamma (same seed and steps) and evaluate each from S1, S2, S3."""
-    frames = []
-    for gamma in gammas:
-        settings = replace(DEFAULT_SETTINGS, gamma=gamma)
-        run = train_shooting(steps, seed, "lem", settings, progress=progress, label=f"gamma {gamma}")
-        frame = evaluate_shooting(run.table, episodes, seed, settings=settings)
-        frame = frame[frame["policy"] == "learned"].copy()
-        frame["policy"] = f"learned, gamma={gamma}"
-        frame.insert(1, "gamma", gamma)
-        frames.append(frame)
-    return pd.concat(frames, ignore_index=True)
 
 
 def format_table(frame: pd.DataFrame) -> str:

@@ -17,6 +17,7 @@ when any of those sources changes.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -239,6 +240,115 @@ def train_loop(
     return sum_q, delta_q, phase_of, goals, episodes, trend
 
 
+#: Columns of a recorded path (:func:`run_episode`): the robot's x, y, heading, vx, vy,
+#: omega, then the ball's x, y, vx, vy (the world's state arrays side by side).
+PATH_COLUMNS = 10
+
+
+@njit(cache=True)
+def _next_action(q: np.ndarray, s: int, policy: int, rng: np.random.Generator, stuck: int) -> int:
+    if policy == GREEDY:
+        return greedy_action(q, s, rng, stuck)
+    return int(rng.random() * q.shape[1])
+
+
+@njit(cache=True)
+def run_episode(
+    q: np.ndarray,
+    p: TrainParams,
+    rng: np.random.Generator,
+    robot: np.ndarray,
+    ball: np.ndarray,
+    memory: np.ndarray,
+    s: int,
+    policy: int,
+    max_hold: int,
+    episode_steps: int,
+    path: np.ndarray,
+) -> tuple[int, int, int, float]:
+    """One evaluation episode from state ``s`` (robot, ball and vision memory already placed).
+
+    The held-primitive policy (greedy on ``q``, or random) plays until a goal, an own goal
+    or ``episode_steps``. Returns (outcome: GOAL_SCORED, OWN_GOAL or PLAYING at the time
+    limit; steps taken; the step of the first settled shot, -1 if none; the ball's
+    distance to the centre of the attacked goal mouth at that step, nan if none). A
+    settled shot is :func:`~robocup97.learning.trainworld.shot_decided`, only watched
+    here: evaluation waits for the ball to enter. ``path``, if it has rows (at least
+    ``episode_steps + 1``), receives robot and ball at the start (row 0) and after
+    every step.
+    """
+    recording = path.shape[0] > 0
+    if recording:
+        path[0, :6] = robot
+        path[0, 6:] = ball
+    a = _next_action(q, s, policy, rng, -1)
+    hold = 0
+    shot_step = -1
+    shot_distance = np.nan
+    for t in range(episode_steps):
+        outcome = world_step(robot, ball, a, TARGET_SIGN, p)
+        hold += 1
+        if recording:
+            path[t + 1, :6] = robot
+            path[t + 1, 6:] = ball
+        if outcome != PLAYING:
+            return outcome, t + 1, shot_step, shot_distance
+        if shot_step < 0 and shot_decided(robot, ball, TARGET_SIGN, p):
+            shot_step = t + 1
+            shot_distance = math.hypot(ball[0] - TARGET_SIGN * p.half_length, ball[1])
+        s_next = observe(robot, ball, memory)
+        if s_next != s or hold >= max_hold:
+            stuck = a if s_next == s else -1
+            s = s_next
+            a = _next_action(q, s, policy, rng, stuck)
+            hold = 0
+    return PLAYING, episode_steps, shot_step, shot_distance
+
+
+@njit(cache=True)
+def run_outcomes(
+    q: np.ndarray,
+    p: TrainParams,
+    start_rng: np.random.Generator,
+    rng: np.random.Generator,
+    code: int,
+    n_episodes: int,
+    policy: int,
+    max_hold: int,
+    episode_steps: int,
+    record: int,
+    path: np.ndarray,
+):
+    """Play ``n_episodes`` from set ``code`` (:func:`run_episode` each); starts come from
+    ``start_rng``, the policy's draws (greedy ties, random primitives) from ``rng``.
+
+    With two generators every table meets the same starts: the policy's draws depend on
+    the table and would shift the start draws if they shared one stream. Passing one
+    generator twice is :func:`run_episodes`. Returns per episode: scored?, steps, first
+    settled shot's step (-1) and distance to the goal mouth's centre (nan), and the
+    start (``PATH_COLUMNS`` values). Episode ``record`` (-1: none) is written into ``path``.
+    """
+    scored = np.zeros(n_episodes, dtype=np.bool_)
+    steps = np.zeros(n_episodes, dtype=np.int64)
+    shot_step = np.full(n_episodes, -1, dtype=np.int64)
+    shot_distance = np.full(n_episodes, np.nan)
+    starts = np.zeros((n_episodes, PATH_COLUMNS))
+    robot = np.zeros(6)
+    ball = np.zeros(4)
+    memory = np.zeros(2, dtype=np.int64)
+    no_path = np.zeros((0, PATH_COLUMNS))
+    for e in range(n_episodes):
+        s = start_episode(robot, ball, memory, code, p, start_rng)
+        starts[e, :6] = robot
+        starts[e, 6:] = ball
+        traced = path if e == record else no_path
+        outcome, steps[e], shot_step[e], shot_distance[e] = run_episode(
+            q, p, rng, robot, ball, memory, s, policy, max_hold, episode_steps, traced
+        )
+        scored[e] = outcome == GOAL_SCORED
+    return scored, steps, shot_step, shot_distance, starts
+
+
 @njit(cache=True)
 def run_episodes(
     q: np.ndarray,
@@ -253,31 +363,12 @@ def run_episodes(
     """Play ``n_episodes`` from set ``code`` with the greedy held-primitive policy or a random one.
 
     Returns (scored?, steps taken) per episode; an episode ends at a goal, an own goal
-    or after ``episode_steps``.
+    or after ``episode_steps``. One generator draws starts and the policy's choices
+    (:func:`run_outcomes` with ``rng`` twice).
     """
-    scored = np.zeros(n_episodes, dtype=np.bool_)
-    steps = np.zeros(n_episodes, dtype=np.int64)
-    robot = np.zeros(6)
-    ball = np.zeros(4)
-    memory = np.zeros(2, dtype=np.int64)
-    n_actions = q.shape[1]
-    for e in range(n_episodes):
-        s = start_episode(robot, ball, memory, code, p, rng)
-        a = greedy_action(q, s, rng) if policy == GREEDY else int(rng.random() * n_actions)
-        hold = 0
-        for t in range(episode_steps):
-            outcome = world_step(robot, ball, a, TARGET_SIGN, p)
-            hold += 1
-            steps[e] = t + 1
-            if outcome != PLAYING:
-                scored[e] = outcome == GOAL_SCORED
-                break
-            s_next = observe(robot, ball, memory)
-            if s_next != s or hold >= max_hold:
-                stuck = a if s_next == s else -1
-                s = s_next
-                a = greedy_action(q, s, rng, stuck) if policy == GREEDY else int(rng.random() * n_actions)
-                hold = 0
+    scored, steps, _, _, _ = run_outcomes(
+        q, p, rng, rng, code, n_episodes, policy, max_hold, episode_steps, -1, np.zeros((0, PATH_COLUMNS))
+    )
     return scored, steps
 
 
@@ -402,17 +493,7 @@ def run_from(
     memory[0] = BALL_UNSEEN
     memory[1] = GOAL_UNSEEN
     s = observe(robot, ball, memory)
-    a = greedy_action(q, s, rng, -1)
-    hold = 0
-    for t in range(episode_steps):
-        outcome = world_step(robot, ball, a, TARGET_SIGN, p)
-        hold += 1
-        if outcome != PLAYING:
-            return outcome == GOAL_SCORED, t + 1
-        s_next = observe(robot, ball, memory)
-        if s_next != s or hold >= max_hold:
-            stuck = a if s_next == s else -1
-            s = s_next
-            a = greedy_action(q, s, rng, stuck)
-            hold = 0
-    return False, episode_steps
+    outcome, steps, _, _ = run_episode(
+        q, p, rng, robot, ball, memory, s, GREEDY, max_hold, episode_steps, np.zeros((0, PATH_COLUMNS))
+    )
+    return outcome == GOAL_SCORED, steps

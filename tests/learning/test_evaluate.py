@@ -1,0 +1,72 @@
+"""Evaluation statistics (t quantiles, paired differences, bootstrap) and play_outcomes' shared starts."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from robocup97.learning.evaluate import (
+    bootstrap_median_difference,
+    paired_difference,
+    play_outcomes,
+    t95,
+    t_interval,
+)
+from robocup97.learning.lem import S1
+from robocup97.learning.policy import load_table
+from robocup97.learning.qtable import QTable
+from robocup97.learning.trainer import SHOOTING_SPACE
+from robocup97.train import SHIPPED_DIR
+
+
+@pytest.mark.parametrize(
+    ("n", "exact"),
+    [(2, 12.706205), (5, 2.776445), (10, 2.262157), (11, 2.228139), (21, 2.085963), (101, 1.983972)],
+)
+def test_t95_is_the_student_quantile(n, exact):
+    assert t95(n) == pytest.approx(exact, abs=1e-5)
+
+
+def test_paired_difference_of_a_small_example():
+    a = np.array([3.0, 5.0, 4.0, 6.0])
+    b = np.array([1.0, 2.0, 2.0, 3.0])
+    # Differences 2, 3, 2, 3: mean 2.5, sd sqrt(1/3), t(3 df) = 3.182446.
+    half = 3.182446 * math.sqrt(1.0 / 3.0) / 2.0
+    assert paired_difference(a, b) == pytest.approx((2.5, 2.5 - half, 2.5 + half))
+    assert paired_difference(b, a) == pytest.approx((-2.5, -2.5 - half, -2.5 + half))
+    mean, lo, hi = paired_difference(a[:1], b[:1])
+    assert mean == 2.0 and math.isnan(lo) and math.isnan(hi)
+    assert all(math.isnan(v) for v in paired_difference(a[:0], b[:0]))
+    with pytest.raises(ValueError, match="one length"):
+        paired_difference(a, b[:3])
+    assert t_interval(a - b) == paired_difference(a, b)
+
+
+def test_bootstrap_median_difference_is_reproducible_and_brackets_a_clear_shift():
+    rng = np.random.default_rng(0)
+    a, b = rng.normal(3.0, 0.5, 60), rng.normal(1.0, 0.5, 40)
+    first = bootstrap_median_difference(a, b, np.random.default_rng(7), 2000)
+    assert first == bootstrap_median_difference(a, b, np.random.default_rng(7), 2000)
+    estimate, lo, hi = first
+    assert estimate == pytest.approx(np.median(a) - np.median(b))
+    assert 1.0 < lo < estimate < hi < 3.0
+    assert all(math.isnan(v) for v in bootstrap_median_difference(a, b[:0], np.random.default_rng(7)))
+
+
+def test_play_outcomes_gives_two_tables_the_same_starts():
+    shipped = load_table(Path(SHIPPED_DIR) / "trackies_shoot.npz", state_space=SHOOTING_SPACE)
+    blank = QTable(np.zeros_like(shipped.values), dict(shipped.meta))
+    a = play_outcomes(shipped, S1, 20, seed=3)
+    b = play_outcomes(blank, S1, 20, seed=3)
+    np.testing.assert_array_equal(a.starts, b.starts)
+    assert a.path.shape == (0, 10)
+    traced = play_outcomes(shipped, S1, 20, seed=3, record=19)
+    assert traced.path.shape == (a.steps[19] + 1, 10)
+    np.testing.assert_array_equal(traced.steps, a.steps)
+    with pytest.raises(ValueError, match="record"):
+        play_outcomes(shipped, S1, 20, seed=3, record=20)
+    with pytest.raises(ValueError, match="episodes"):
+        play_outcomes(shipped, S1, 0, seed=3)

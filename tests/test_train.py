@@ -1,0 +1,43 @@
+"""The training CLI: the gamma study refuses bad options before it trains, and writes its CSV."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from robocup97.train import main
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--gamma", "0.9"], "--gamma sets one discount"),
+        (["--gammas", "0.5"], "at least two distinct gammas"),
+        (["--gammas", "0.5", "1.2"], "every gamma must be in [0, 1)"),
+        (["--episodes", "1"], "--episodes must be >= 2"),
+        (["--out", "study.txt"], "--out must name a .csv file"),
+        (["--figure", "figure6.jpg"], "--figure must name a .png file"),
+        (["--figure", "no/such/folder/figure6.png"], "cannot be written"),
+        (["--figure-start", "best"], "--figure-start must be one of median, largest"),
+        (["--seed", "-3", "--steps", "1000"], "seed must be an int >= 0"),
+    ],
+)
+def test_gamma_refuses_bad_options(options, message, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["gamma", "--quiet", "--out", str(tmp_path / "g.csv"), *options]) == 2
+    err = capsys.readouterr().err
+    assert message in err, err
+    assert not (tmp_path / "g.csv").exists()  # refused before anything ran
+
+
+def test_gamma_writes_its_table(tmp_path, capsys):
+    out = tmp_path / "gamma.csv"
+    code = main(["gamma", "--quiet", "--steps", "100000", "--episodes", "10", "--gammas", "0.5", "0.9",
+                 "--out", str(out)])  # fmt: skip
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "paired" in printed and "target" in printed
+    frame = pd.read_csv(out)
+    assert {"time_to_goal_common_s", "time_to_goal_common_diff_s", "first_shot_distance_median_m"} <= set(
+        frame["quantity"]
+    )
