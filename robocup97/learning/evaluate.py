@@ -28,7 +28,7 @@ and policy choices from separate streams, so different tables meet the same star
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pandas as pd
@@ -45,7 +45,6 @@ from robocup97.learning.trainer import (
     RANDOM,
     TrainingRun,
     check_seed,
-    run_episodes,
     run_outcomes,
     train_shooting,
 )
@@ -139,17 +138,23 @@ def play(
     seed: int,
     settings: LearningSettings = DEFAULT_SETTINGS,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(scored?, steps) of ``episodes`` episodes from ``start_set``; ``table=None`` plays at random."""
+    """(scored?, steps) of ``episodes`` episodes from ``start_set``; ``table=None`` plays at random.
+
+    Starts and the policy's draws come from two streams spawned from ``seed`` (as in
+    :func:`play_outcomes`), so every policy meets the same starts in the same order.
+    """
     seed = check_seed(seed)
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes!r}")
     # The random policy never reads the table, but the kernel is typed on one.
     q = table.values if table is not None else np.zeros((SHOOTING_STATES, N_ACTIONS))
     policy = GREEDY if table is not None else RANDOM
-    rng = np.random.default_rng(seed)
-    return run_episodes(
-        q, train_params(), rng, start_set, episodes, policy, settings.max_hold_steps, settings.episode_steps
-    )
+    start_rng, policy_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+    scored, steps, *_ = run_outcomes(
+        q, train_params(), start_rng, policy_rng, start_set, episodes, policy,
+        settings.max_hold_steps, settings.episode_steps, -1, np.zeros((0, PATH_COLUMNS)),
+    )  # fmt: skip
+    return scored, steps
 
 
 @dataclass
