@@ -68,6 +68,17 @@ class Check:
     high: float = math.nan
     fmt: str = "{:.2f}"
 
+    def as_dict(self) -> dict[str, Any]:
+        """Plain Python values (numpy's bools and floats are not JSON)."""
+        return {
+            "name": self.name,
+            "value": float(self.value),
+            "target": self.target,
+            "passed": bool(self.passed),
+            "low": float(self.low),
+            "high": float(self.high),
+        }
+
     def row(self) -> dict[str, str]:
         interval = (
             "" if math.isnan(self.low) else f" [{self.fmt.format(self.low)}, {self.fmt.format(self.high)}]"
@@ -348,7 +359,7 @@ class Report:
             "seed": self.seed,
             "replays": self.replays,
             "notes": self.notes,
-            "checks": {s: [c.__dict__ for c in cs] for s, cs in self.checks.items()},
+            "checks": {s: [c.as_dict() for c in cs] for s, cs in self.checks.items()},
         }
 
 

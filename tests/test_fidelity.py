@@ -79,3 +79,14 @@ def test_the_score_grid_sums_to_one_and_caps_big_scores():
     m = pd.DataFrame({"fixture": [0, 0, 0, 1], "home_goals": [0, 7, 1, 0], "away_goals": [0, 1, 1, 0]})
     grid = fidelity.score_grid(m, 0)
     assert grid.sum() == pytest.approx(1.0) and grid[fidelity.MAX_GOALS, 1] == pytest.approx(1 / 3)
+
+
+def test_checks_made_of_numpy_values_write_as_json():
+    import json
+
+    check = fidelity.Check(
+        "ratio", np.float64(1.17), ">= 1.5", np.bool_(False), np.float64(0.8), np.float64(1.7)
+    )
+    assert json.loads(json.dumps(check.as_dict())) == {
+        "name": "ratio", "value": 1.17, "target": ">= 1.5", "passed": False, "low": 0.8, "high": 1.7,
+    }  # fmt: skip
