@@ -443,8 +443,9 @@ class Trackies(Team):
     default ``teams/data``) holding ``trackies_shoot.npz`` (state space ``"shooting"``);
     ``avoid_table``: the file name there of the shoot-and-avoid table (``"shoot_avoid"``)
     used while an opponent is in view (default ``trackies_avoid.npz``, the combined table
-    of section 5 that the learning room ships: against a goal keeper it scores 10.2 % of
-    episodes to the shooter's 3.9 %), or None to shoot only, as in section 4.
+    of section 5 that the learning room ships: against the training world's goal keeper it
+    scores 68.7 % of episodes to the shooter's 6.6 %, docs/learning.md), or None to shoot
+    only, as in section 4.
     The default is the paper's 1997 configuration (both behaviours) and carries no mark;
     shooting only is marked ``"shooting only"``.
     Without a shooting table the attackers run :class:`StandInShooter` and the results

@@ -101,7 +101,8 @@ class CoordinationSettings:
     #: Learning rate while learning on in the combined space. Learning on first degrades
     #: the summed prior (greedy values it inherited are corrected one action at a time)
     #: and recovers only with enough steps: measured against the keeper, 3 M steps gave
-    #: 1.6-1.8 % success, 15 M steps at this rate 9.4-10.1 % (the shooter: 3.3-3.9 %).
+    #: 1.6-1.8 % success, 15 M steps at this rate 9.4-10.1 % (the shooter: 3.3-3.9 %), with
+    #: the previous release's shooter; from this release's, 15 M steps reach 68.7 %.
     alpha: float = 0.05
     #: Keeper skills (fraction of top speed) of the weak-to-strong schedule, equal stages.
     keeper_skills: tuple[float, ...] = (0.0, 0.3, 0.6, 1.0)
