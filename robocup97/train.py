@@ -14,7 +14,8 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
   the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
-  shooter: the best of ``SHIPPED_CANDIDATES`` learners on validation starts).
+  shooter: the best of ``SHIPPED_CANDIDATES`` learners in validation matches against the
+  Lone Keeper, then on validation starts).
 """
 
 from __future__ import annotations
@@ -32,9 +33,9 @@ from robocup97.learning.qlearning import LearningSettings
 #: Where the shipped tables live (beside the Trackies team) and the seed they are made with.
 SHIPPED_DIR = Path(__file__).resolve().parent.parent / "teams" / "data"
 SHIPPED_SEED = 1997
-#: The shipped shooter is the best of this many learners (seeds SHIPPED_SEED on) on the
-#: validation starts (robocup97.learning.evaluate.train_selected).
-SHIPPED_CANDIDATES = 5
+#: The shipped shooter is the best of this many learners (seeds SHIPPED_SEED on) in the
+#: validation matches, then on the validation starts (robocup97.learning.evaluate.train_selected).
+SHIPPED_CANDIDATES = 10
 SHIPPED_SHOOT_STEPS = 6_000_000
 SHIPPED_SHOOT_AVOID_STEPS = 15_000_000
 
@@ -91,7 +92,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from robocup97.learning.trainer import SHOOTING_SPACE
 
     table = load_table(args.table, state_space=SHOOTING_SPACE)
-    baseline = None if args.no_baseline else no_lem_baseline(table, progress=not args.quiet)
+    from robocup97.bench.attackers import match_score
+
+    baseline = None if args.no_baseline else no_lem_baseline(table, not args.quiet, match_score)
     frame = evaluate_shooting(table, args.episodes, args.seed, baseline)
     print(f"{args.table}: {table.meta.get('steps')} steps, schedule {table.meta.get('schedule')}, "
           f"gamma {table.meta.get('gamma')}, seed {table.meta.get('seed')}")  # fmt: skip
@@ -189,6 +192,7 @@ def _keeper_table(frame) -> str:
 
 
 def cmd_ship(args: argparse.Namespace) -> int:
+    from robocup97.bench.attackers import match_score
     from robocup97.learning.coordination import train_shoot_avoid
     from robocup97.learning.evaluate import train_selected
     from robocup97.learning.qtable import save_table
@@ -196,7 +200,13 @@ def cmd_ship(args: argparse.Namespace) -> int:
     out = Path(args.out)
     seeds = tuple(range(SHIPPED_SEED, SHIPPED_SEED + SHIPPED_CANDIDATES))
     run = train_selected(
-        SHIPPED_SHOOT_STEPS, seeds, "lem", LearningSettings(), progress=not args.quiet, label="trackies_shoot"
+        SHIPPED_SHOOT_STEPS,
+        seeds,
+        "lem",
+        LearningSettings(),
+        progress=not args.quiet,
+        label="trackies_shoot",
+        match_score=match_score,
     )
     save_table(run.table, out / "trackies_shoot.npz")
     run.curve.to_csv(out / "trackies_shoot_curve.csv", index=False, float_format="%.6g")
@@ -206,6 +216,7 @@ def cmd_ship(args: argparse.Namespace) -> int:
             "seed": run.table.meta["seed"],
             "switches": run.switches,
             "validation": run.table.meta["selection"]["candidates"],
+            "match_goals": run.table.meta["selection"]["match_goals"],
         }
     }
     if not args.shoot_only:

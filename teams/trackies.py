@@ -397,9 +397,14 @@ class LearnedAttacker:
             self.avoid.reset()
         self.avoiding = False
 
-    def reset(self, rng: object) -> None:
+    def reset(self, rng: np.random.Generator | None) -> None:
         for controller in (self.shoot, self.avoid):
             if controller is not None:
+                if rng is not None:
+                    # Ties (an unvisited row is all ties) go to this robot's stream, as in
+                    # training and evaluation: the lowest id would reverse in every state
+                    # the training never met.
+                    controller.rng = rng
                 controller.reset()
         self.avoiding = False
 

@@ -18,19 +18,28 @@ import time
 from robocup97.learning.evaluate import t95
 from robocup97.match import play_match
 
-#: Seeds of the benchmark's matches (never used to train or calibrate anything).
+#: Seeds of the benchmark's matches (never used to train, select or calibrate anything).
 SEEDS = tuple(range(1000, 1010))
+#: Seeds of the matches that select the shipped shooter (``python -m robocup97.train ship``).
+VALIDATION_SEEDS = tuple(range(500, 504))
 TARGET_GOALS = 3.0
 
 
-def attacker_goals(seeds: tuple[int, ...] = SEEDS, match_seconds: float | None = None) -> list[dict]:
-    """One row per match: seed, Trackies goals (their own scoring), own goals for them, goals against."""
+def attacker_goals(
+    seeds: tuple[int, ...] = SEEDS,
+    match_seconds: float | None = None,
+    trackies: object = "trackies",
+) -> list[dict]:
+    """One row per match: seed, Trackies goals (their own scoring), own goals for them, goals against.
+
+    ``trackies``: the home side (a registry name or a :class:`~robocup97.teams.Team`).
+    """
     from robocup97.referee import MatchRules
 
     rules = MatchRules() if match_seconds is None else MatchRules(match_seconds=match_seconds)
     rows = []
     for seed in seeds:
-        result = play_match("trackies", "lone_keeper", seed=seed, noise="clean", rules=rules)
+        result = play_match(trackies, "lone_keeper", seed=seed, noise="clean", rules=rules)
         goals = [e for e in result.events if e.kind == "goal"]
         rows.append(
             {
@@ -43,6 +52,22 @@ def attacker_goals(seeds: tuple[int, ...] = SEEDS, match_seconds: float | None =
             }
         )
     return rows
+
+
+def match_score(table: object, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> float:
+    """Mean goals a match of four attackers shooting with ``table`` (a shooting
+    :class:`~robocup97.learning.qtable.QTable`), in this benchmark's matches on ``seeds``."""
+    import tempfile
+    from pathlib import Path
+
+    from robocup97_teams.trackies import SHOOT_TABLE, Trackies
+
+    from robocup97.learning.qtable import save_table
+
+    with tempfile.TemporaryDirectory(prefix="robocup97-select-") as folder:
+        save_table(table, Path(folder) / SHOOT_TABLE)
+        team = Trackies(data=folder, avoid_table=None)
+    return statistics.fmean(row["scored"] for row in attacker_goals(seeds, trackies=team))
 
 
 def run(quick: bool = False) -> None:

@@ -28,6 +28,7 @@ and policy choices from separate streams, so different tables meet the same star
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -272,39 +273,57 @@ def train_selected(
     episodes: int = 200,
     progress: bool = False,
     label: str = "",
+    match_score: Callable[[QTable], float] | None = None,
 ) -> TrainingRun:
-    """Train one learner per seed and keep the best on the validation starts.
+    """Train one learner per seed and keep the best on the validation.
 
-    The kept table's ``meta["selection"]`` records every candidate's seed and validation
-    success, so the choice can be checked and repeated (:func:`no_lem_baseline` repeats it).
+    The validation is the training world's starts (:func:`validation_success`) and, given
+    ``match_score`` (a table's mean goals a match on validation match seeds, see
+    :func:`robocup97.bench.attackers.match_score`), matches first: a learner is kept for
+    the job it is shipped for, and the training world's validation breaks ties. The kept
+    table's ``meta["selection"]`` records every candidate's seed and scores, so the choice
+    can be checked and repeated (:func:`no_lem_baseline` repeats it).
     """
     if not seeds:
         raise ValueError("train_selected needs at least one seed")
-    best, scores = None, {}
+    best, best_key, scores, goals = None, None, {}, {}
     for seed in seeds:
         name = f"{label} seed {seed}".strip()
         run = train_shooting(steps, seed, schedule, settings, progress=progress, label=name)
         scores[int(seed)] = round(validation_success(run.table, episodes, settings), 4)
-        if best is None or scores[int(seed)] > scores[int(best.table.meta["seed"])]:
-            best = run
+        if match_score is not None:
+            goals[int(seed)] = round(float(match_score(run.table)), 4)
+        key = (goals.get(int(seed), 0.0), scores[int(seed)])
+        if best_key is None or key > best_key:
+            best, best_key = run, key
     best.table.meta["selection"] = {
         "candidates": scores,
         "validation_seed": VALIDATION_SEED,
         "episodes_per_set": episodes,
     }
+    if match_score is not None:
+        best.table.meta["selection"]["match_goals"] = goals
     return best
 
 
-def no_lem_baseline(table: QTable, progress: bool = False) -> QTable:
+def no_lem_baseline(
+    table: QTable, progress: bool = False, match_score: Callable[[QTable], float] | None = None
+) -> QTable:
     """A no-LEM table made as ``table`` was: same steps and settings, and the same seed, or,
-    for a selected table, the best of the same candidate seeds on the same validation."""
+    for a selected table, the best of the same candidate seeds on the same validation
+    (``match_score`` is needed when the table was also selected in matches)."""
     meta = table.meta
     settings = LearningSettings(**meta["settings"]) if "settings" in meta else DEFAULT_SETTINGS
     selection = meta.get("selection")
     if selection:
+        if "match_goals" in selection and match_score is None:
+            raise ValueError("this table was selected in matches too: no_lem_baseline needs match_score")
         seeds = tuple(int(s) for s in selection["candidates"])
         episodes = int(selection["episodes_per_set"])
-        return train_selected(int(meta["steps"]), seeds, "none", settings, episodes, progress).table
+        scorer = match_score if "match_goals" in selection else None
+        return train_selected(
+            int(meta["steps"]), seeds, "none", settings, episodes, progress, match_score=scorer
+        ).table
     return train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress).table
 
 

@@ -16,9 +16,14 @@ This is the interface the Trackies team builds on; it stays stable.
 * :class:`HeldPrimitiveController` picks ``argmax_a Q(state, a)`` when the state
   *changes* and otherwise keeps the primitive it is holding, exactly as in training
   (paper, section 4.1). Like the trainer, a primitive held for ``max_hold_steps``
-  steps without changing the state is dropped for the best *other* one (so a greedy
-  robot does not stay stuck against a wall). Ties go to the optional ``rng`` (a
-  ``numpy.random.Generator``), else to the lowest primitive id.
+  steps without changing the state is dropped for the best one not yet tried in this
+  visit of the state (so a greedy robot does not stay stuck against a wall). In a
+  15 s training episode that is the best *other* one, as the trainer does; over a
+  10 min match a robot can time out in one state again and again, and alternating
+  between the two best primitives (say, forward into a wall and stop) would keep it
+  there for good. Ties go to the optional ``rng`` (a ``numpy.random.Generator``; an
+  unvisited row is all ties, and the trainer breaks them at random too), else to the
+  lowest primitive id.
 * :class:`ShootAvoidController` does the same over the combined shoot-and-avoid state
   of section 5 (see :mod:`robocup97.learning.coordination`): give it the shooting
   state id and the opponent substate each step; it tracks the "ball occluded" memory
@@ -39,6 +44,9 @@ __all__ = ["HeldPrimitiveController", "QTable", "ShootAvoidController", "TableEr
 
 #: Re-decide after this many steps in one state when the table does not say (3 s).
 DEFAULT_MAX_HOLD_STEPS = 90
+#: One bit per primitive, for the mask of primitives tried in a visit of a state.
+_BITS = 1 << np.arange(len(PWS_PRIMITIVES))
+_ALL_TRIED = (1 << len(PWS_PRIMITIVES)) - 1
 _INT64 = np.dtype(np.int64)
 
 
@@ -77,6 +85,7 @@ class HeldPrimitiveController:
         self.state = -1
         self.primitive = PWS_STOP
         self.held = 0
+        self.tried = 0  # bit mask of the primitives timed out in this visit of the state
 
     def act(self, state_id: int) -> int:
         """The primitive to drive now, given this step's discrete state id."""
@@ -87,12 +96,16 @@ class HeldPrimitiveController:
         self.held += 1
         if state != self.state:
             self.state = state
+            self.tried = 0
             self.primitive = self._greedy(state)
             self.held = 0
         elif self.held >= self.max_hold_steps:
-            # Held this long without changing the state: as in training, try the best
-            # *other* primitive so a greedy robot cannot stay stuck (e.g. against a wall).
-            self.primitive = self._greedy(state, exclude=self.primitive)
+            # Held this long without changing the state: try the best primitive not yet
+            # tried in this visit, so a greedy robot cannot stay stuck (e.g. at a wall).
+            self.tried |= 1 << self.primitive
+            if self.tried == _ALL_TRIED:
+                self.tried = 1 << self.primitive
+            self.primitive = self._greedy(state, self.tried)
             self.held = 0
         return self.primitive
 
@@ -109,13 +122,13 @@ class HeldPrimitiveController:
             )
         return state
 
-    def _greedy(self, state: int, exclude: int = -1) -> int:
+    def _greedy(self, state: int, tried: int = 0) -> int:
+        """The best primitive of ``state`` outside the bit mask ``tried``; ties to ``rng``."""
         # Read the table now, not at construction: a re-entered state decides afresh on
         # whatever the table holds then.
         row = self.table.values[state]
-        if exclude >= 0:
-            row = row.copy()
-            row[exclude] = -np.inf
+        if tried:
+            row = np.where(_BITS & tried, -np.inf, row)
         if self.rng is None:
             # argmax is the first of the best (the tie rule), unless the row holds a NaN:
             # then no action is best and the general path below raises.

@@ -10,10 +10,12 @@ import pytest
 
 from robocup97.learning.evaluate import (
     bootstrap_median_difference,
+    no_lem_baseline,
     paired_difference,
     play_outcomes,
     t95,
     t_interval,
+    train_selected,
 )
 from robocup97.learning.lem import S1
 from robocup97.learning.policy import load_table
@@ -70,3 +72,22 @@ def test_play_outcomes_gives_two_tables_the_same_starts():
         play_outcomes(shipped, S1, 20, seed=3, record=20)
     with pytest.raises(ValueError, match="episodes"):
         play_outcomes(shipped, S1, 0, seed=3)
+
+
+def test_selection_puts_matches_first_and_records_every_candidate():
+    # A scorer that prefers the seed the training world's validation would not choose.
+    goals = {}
+
+    def match_score(table):
+        seed = int(table.meta["seed"])
+        goals[seed] = 1.0 if seed == 4 else 0.0
+        return goals[seed]
+
+    run = train_selected(20_000, (3, 4), episodes=4, match_score=match_score)
+    selection = run.table.meta["selection"]
+    assert run.table.meta["seed"] == 4
+    assert selection["match_goals"] == {3: 0.0, 4: 1.0} and set(selection["candidates"]) == {3, 4}
+    with pytest.raises(ValueError, match="match_score"):
+        no_lem_baseline(run.table)
+    baseline = no_lem_baseline(run.table, match_score=match_score)
+    assert baseline.meta["schedule"] == "none" and baseline.meta["seed"] == 4

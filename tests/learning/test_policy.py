@@ -80,3 +80,22 @@ def test_a_primitive_that_never_changes_the_state_is_dropped_after_max_hold():
     assert picks[:10] == [4] * 10
     assert picks[10] == 7  # the best other primitive, as the trainer does
     assert len(set(picks[10:20])) == 1
+
+
+def test_timing_out_again_and_again_tries_every_primitive_in_rank_order():
+    values = np.zeros((360, 9))
+    values[7] = np.arange(9) / 10.0  # rank: 8, 7, 6, ..., 0
+    robot = HeldPrimitiveController(_table(values, max_hold=5))
+    held = [robot.act(7) for _ in range(5 * 10)][::5]
+    # Not forward-stop-forward-stop: each timed-out primitive is struck off for this
+    # visit of the state, until all nine have been tried; then the round starts again.
+    assert held == [8, 7, 6, 5, 4, 3, 2, 1, 0, 8]
+    robot.act(8)  # a new state ...
+    assert robot.act(7) == 8  # ... and back: a new visit decides afresh
+
+
+def test_an_unvisited_row_is_searched_at_random_not_by_the_lowest_id():
+    values = np.zeros((360, 9))  # nothing learnt anywhere: every row is all ties
+    robot = HeldPrimitiveController(_table(values, max_hold=3), rng=np.random.default_rng(5))
+    picks = {robot.act(s % 2) for s in range(200)}
+    assert len(picks) > 4

@@ -9,14 +9,25 @@ import numpy as np
 from robocup97.learning.coordination import SHOOT_AVOID_SPACE, SHOOT_AVOID_STATES
 from robocup97.learning.policy import HeldPrimitiveController, ShootAvoidController, load_table
 from robocup97.learning.trainer import SHOOTING_SPACE
-from robocup97.train import SHIPPED_DIR, SHIPPED_SEED, SHIPPED_SHOOT_AVOID_STEPS, SHIPPED_SHOOT_STEPS
+from robocup97.train import (
+    SHIPPED_CANDIDATES,
+    SHIPPED_DIR,
+    SHIPPED_SEED,
+    SHIPPED_SHOOT_AVOID_STEPS,
+    SHIPPED_SHOOT_STEPS,
+)
 
 DATA = Path(SHIPPED_DIR)
 
 
 def test_shipped_shooting_table_is_the_documented_run():
     table = load_table(DATA / "trackies_shoot.npz", state_space=SHOOTING_SPACE, n_states=360)
-    assert table.meta["seed"] == SHIPPED_SEED
+    # The best of the candidates in the validation matches, then on the validation starts.
+    selection = table.meta["selection"]
+    candidates = {int(s) for s in selection["candidates"]}
+    assert candidates == set(range(SHIPPED_SEED, SHIPPED_SEED + SHIPPED_CANDIDATES))
+    goals = {int(s): g for s, g in selection["match_goals"].items()}
+    assert goals[table.meta["seed"]] == max(goals.values())
     assert table.meta["steps"] == SHIPPED_SHOOT_STEPS
     assert table.meta["schedule"] == "lem" and table.meta["gamma"] == 0.8
     assert table.values.max() > 0.0  # it has learnt something

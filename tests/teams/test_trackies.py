@@ -37,6 +37,25 @@ def test_the_shipped_table_drives_the_attackers():
     assert all(attacker.act(row, {}) == first for _ in range(20))
 
 
+def test_each_attacker_breaks_ties_with_its_own_stream_from_the_team_seed(tmp_path):
+    from robocup97.learning.qtable import QTable, make_meta, save_table
+
+    values = np.zeros((360, 9))  # nothing learnt: every row is all ties
+    meta = make_meta("shooting", values, gamma=0.8, steps=0, seed=0, settings={"max_hold_steps": 2})
+    save_table(QTable(values, meta), tmp_path / SHOOT_TABLE)
+
+    def picks(seed):
+        team = Trackies(data=tmp_path, avoid_table=None)
+        team.reset(seed)
+        row = np.array([4 * 30 + 13, 4, 13, 9, 0])
+        return [[a.act(row, {}) for _ in range(40)] for a in team.attackers]
+
+    first = picks(3)
+    assert first == picks(3)  # same seed, same choices
+    assert len({tuple(p) for p in first}) > 1  # robots differ: not all the lowest id
+    assert len(set(first[0])) > 2
+
+
 def test_a_corrupt_table_fails_at_load_time(tmp_path):
     (tmp_path / SHOOT_TABLE).write_bytes(b"not a table")
     with pytest.raises(TeamLoadError, match="not a readable"):
