@@ -4,8 +4,9 @@ The Trackies (four learned attackers and their goalie) play ten-minute matches o
 clean link against the Lone Keeper (one rule-based goalie, the other four robots
 standing still at their kick-off spots), one match per seed; the figure is the
 Trackies' goals a match, mean and 95 % t-interval over the seeds, beside the own goals
-and the goals against. This is an example command with a target (at least 3 goals a
-match on average over 10 seeds), not a speed benchmark and not a test.
+and the goals against, for the team as shipped and with shooting only. This is an
+example command with a target (at least 3 goals a match on average over 10 seeds), not
+a speed benchmark and not a test.
 ``python -m robocup97.bench attackers [--quick]``.
 """
 
@@ -71,21 +72,27 @@ def match_score(table: object, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> flo
 
 
 def run(quick: bool = False) -> None:
+    from robocup97_teams.trackies import Trackies
+
     seeds = SEEDS[:2] if quick else SEEDS
-    start = time.perf_counter()
-    rows = attacker_goals(seeds, match_seconds=120.0 if quick else None)
-    for row in rows:
-        print(
-            f"  seed {row['seed']}: Trackies scored {row['scored']} (own goals for {row['own_goals_for']}, "
-            f"against {row['against']}), scorers {', '.join(row['scorers']) or '-'}"
-        )
-    scored = [row["scored"] for row in rows]
-    mean = statistics.fmean(scored)
-    n = len(scored)
-    half = t95(n) * statistics.stdev(scored) / math.sqrt(n) if n > 1 else math.nan
     minutes = (120.0 if quick else 600.0) / 60.0
-    print(
-        f"Trackies v Lone Keeper, clean link, {len(rows)} matches of {minutes:g} min: "
-        f"{mean:.2f} goals a match [95 % CI {mean - half:.2f}, {mean + half:.2f}] "
-        f"(target >= {TARGET_GOALS:g} a 10-min match); {time.perf_counter() - start:.0f} s"
-    )
+    # The 1997 configuration (shooting, and shoot-and-avoid while a robot is in view), then
+    # section 4's shooter alone: the standing robots are "opponents" to the avoiding table.
+    for label, team in (("as shipped", "trackies"), ("shooting only", Trackies(avoid_table=None))):
+        start = time.perf_counter()
+        rows = attacker_goals(seeds, match_seconds=60.0 * minutes, trackies=team)
+        for row in rows:
+            print(
+                f"  seed {row['seed']}: Trackies scored {row['scored']} "
+                f"(own goals for {row['own_goals_for']}, against {row['against']}), "
+                f"scorers {', '.join(row['scorers']) or '-'}"
+            )
+        scored = [row["scored"] for row in rows]
+        mean = statistics.fmean(scored)
+        n = len(scored)
+        half = t95(n) * statistics.stdev(scored) / math.sqrt(n) if n > 1 else math.nan
+        print(
+            f"Trackies ({label}) v Lone Keeper, clean link, {len(rows)} matches of {minutes:g} min: "
+            f"{mean:.2f} goals a match [95 % CI {mean - half:.2f}, {mean + half:.2f}] "
+            f"(target >= {TARGET_GOALS:g} a 10-min match); {time.perf_counter() - start:.0f} s"
+        )
