@@ -98,6 +98,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     frame = evaluate_shooting(table, args.episodes, args.seed, baseline)
     print(f"{args.table}: {table.meta.get('steps')} steps, schedule {table.meta.get('schedule')}, "
           f"gamma {table.meta.get('gamma')}, seed {table.meta.get('seed')}")  # fmt: skip
+    if baseline is not None:
+        print(f"no-LEM baseline: {baseline.meta.get('steps')} steps, seed {baseline.meta.get('seed')}")
     print(format_table(frame))
     if args.csv:
         frame.to_csv(args.csv, index=False, float_format="%.6g")

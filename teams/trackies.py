@@ -449,7 +449,7 @@ class Trackies(Team):
     ``avoid_table``: the file name there of the shoot-and-avoid table (``"shoot_avoid"``)
     used while an opponent is in view (default ``trackies_avoid.npz``, the combined table
     of section 5 that the learning room ships: against the training world's goal keeper it
-    scores 68.7 % of episodes to the shooter's 6.6 %, docs/learning.md), or None to shoot
+    scores 61.8 % of episodes to the shooter's 28.2 %, docs/learning.md), or None to shoot
     only, as in section 4.
     The default is the paper's 1997 configuration (both behaviours) and carries no mark;
     shooting only is marked ``"shooting only"``.

@@ -102,7 +102,7 @@ class CoordinationSettings:
     #: the summed prior (greedy values it inherited are corrected one action at a time)
     #: and recovers only with enough steps: measured against the keeper, 3 M steps gave
     #: 1.6-1.8 % success, 15 M steps at this rate 9.4-10.1 % (the shooter: 3.3-3.9 %), with
-    #: the previous release's shooter; from this release's, 15 M steps reach 68.7 %.
+    #: an early shooter; from the shooters since (settled shots), 15 M steps reach 62-69 %.
     alpha: float = 0.05
     #: Keeper skills (fraction of top speed) of the weak-to-strong schedule, equal stages.
     keeper_skills: tuple[float, ...] = (0.0, 0.3, 0.6, 1.0)
