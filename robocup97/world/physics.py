@@ -88,8 +88,10 @@ class Physics:
             self._build_robot(index, spec)
         #: Robot index of the last robot to start touching the ball, or -1.
         self.last_touch = _NO_ROBOT
-        #: Ball-contact starts per robot during the current step: a robot whose body, plate
-        #: or wing already touches the ball does not start a new touch with another piece.
+        #: 1 for each robot that started touching the ball during the current step: a robot
+        #: whose body, plate or wing already touches the ball does not start a new touch with
+        #: another piece, and a ball that parts and meets the robot again within one 33 ms
+        #: step (between substeps) is one touch, as a camera or a referee would see it.
         self.touches = np.zeros(len(specs), dtype=np.int64)
         self._in_contact = np.zeros(len(specs), dtype=np.int64)  # pieces touching the ball
         self.space.on_collision(
@@ -150,7 +152,7 @@ class Physics:
         self._in_contact[robot] += 1
         if self._in_contact[robot] == 1:
             self.last_touch = robot
-            self.touches[robot] += 1
+            self.touches[robot] = 1
 
     def _on_ball_parted(self, arbiter: pymunk.Arbiter, space: pymunk.Space, data: object) -> None:
         robot = arbiter.shapes[1].robot_index
