@@ -72,9 +72,8 @@ def fake_play(task):
 
 
 def slow_fake_play(task):
-    """Like :func:`fake_play` but slow enough for a run to be killed mid-way (0.15 s a
-    match once let a lightly loaded CI machine finish all 16 before the signal landed)."""
-    time.sleep(0.4)
+    """Like :func:`fake_play` but slow enough for a run to be killed mid-way."""
+    time.sleep(0.15)
     return fake_play(task)
 
 

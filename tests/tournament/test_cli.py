@@ -117,7 +117,10 @@ def test_league_summaries_and_figure_name_the_home_team(tmp_path, capsys):
 
 AGAIN = "run the same command again to resume"
 INTERRUPTIBLE = """
-import sys
+import signal, sys
+# A shell starts a background job with Ctrl-C ignored, and Python then never raises
+# KeyboardInterrupt: restore what a terminal gives, whoever runs the tests.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, {here!r})
 import fakeplay
 from robocup97.tournament import main
