@@ -15,9 +15,14 @@ from __future__ import annotations
 import math
 import statistics
 import time
+from typing import TYPE_CHECKING
 
 from robocup97.learning.evaluate import t95
 from robocup97.match import play_match
+
+if TYPE_CHECKING:
+    from robocup97.learning.qtable import QTable
+    from robocup97.teams import Team
 
 #: Seeds of the benchmark's matches (never used to train, select or calibrate anything).
 SEEDS = tuple(range(1000, 1010))
@@ -29,7 +34,7 @@ TARGET_GOALS = 3.0
 def attacker_goals(
     seeds: tuple[int, ...] = SEEDS,
     match_seconds: float | None = None,
-    trackies: object = "trackies",
+    trackies: str | Team = "trackies",
 ) -> list[dict]:
     """One row per match: seed, Trackies goals (their own scoring), own goals for them, goals against.
 
@@ -55,7 +60,7 @@ def attacker_goals(
     return rows
 
 
-def match_score(table: object, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> float:
+def match_score(table: QTable, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> float:
     """Mean goals a match of four attackers shooting with ``table`` (a shooting
     :class:`~robocup97.learning.qtable.QTable`), in this benchmark's matches on ``seeds``."""
     import tempfile
