@@ -49,7 +49,7 @@ from robocup97_teams._skills import (
     wrap,
 )
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import ATTACKER, GOALIE, STEP_SECONDS
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
 from robocup97.vision.states import (
@@ -108,6 +108,13 @@ class GoalieRules:
 
 
 GOALIE_RULES = GoalieRules()
+#: Seconds without the ball in view after which an attacker turns on the spot to look for
+#: it (L: ours; the paper says nothing of a lost ball in a match). The learnt table alone
+#: drives on, backs or stops in most "ball unseen" and "lost" states: in the training
+#: world's 15 s episodes those states mostly meant a ball at the plate, in a match they
+#: mean a ball somewhere else, and attackers without this saw the ball in about a tenth of
+#: their frames (docs/fidelity.md). Two seconds leave a blind dribble at the plate alone.
+SEARCH_AFTER = 2.0
 #: Aim cones of a clearance and of the drive back to the line.
 CLEAR_CONE, RETURN_CONE = math.radians(25.0), math.radians(30.0)
 _COUNTS = ("clear_steps", "blind_hold")
@@ -382,8 +389,13 @@ class LearnedAttacker:
     the shooting table, and the shoot-and-avoid table when an opponent is in view (if one is
     shipped). ``state`` observations: ``[state_id, ball_sub, goal_sub, opponent_sub, occluded]``."""
 
-    def __init__(self, shoot: object | None, avoid: object | None) -> None:
+    def __init__(self, shoot: object | None, avoid: object | None, search_after: int | None = None) -> None:
         from robocup97.learning.policy import HeldPrimitiveController
+
+        #: Frames without the ball in view after which the robot turns on the spot to look
+        #: for it (towards the side it was lost into), or None for the table alone.
+        self.search_after = search_after
+        self.unseen_frames = 0
 
         self.stand_in = StandInShooter() if shoot is None else None
         self.shoot = HeldPrimitiveController(shoot) if shoot is not None else None
@@ -407,6 +419,7 @@ class LearnedAttacker:
                     controller.rng = rng
                 controller.reset()
         self.avoiding = False
+        self.unseen_frames = 0
 
     def act(self, observation: np.ndarray, info: dict) -> int:
         if info.get("events") and kickoff_in(info):
@@ -414,6 +427,15 @@ class LearnedAttacker:
         state_id, ball, goal, opponent, _ = observation.tolist()
         if self.stand_in is not None:
             return self.stand_in.act(state_id, ball, goal, opponent)
+        if self.search_after is not None:
+            if ball < BALL_UNSEEN:
+                if self.unseen_frames > self.search_after:
+                    self.reset(None)  # back to the tables, deciding afresh
+                self.unseen_frames = 0
+            else:
+                self.unseen_frames += 1
+                if self.unseen_frames > self.search_after:
+                    return pws_primitive(0.0, -1.0 if ball == BALL_LOST_RIGHT else 1.0)
         avoiding = self.avoid is not None and opponent < OPP_UNSEEN
         if avoiding != self.avoiding:
             # Switching behaviour is a state change: the new controller decides afresh
@@ -450,7 +472,9 @@ class Trackies(Team):
     used while an opponent is in view (default ``trackies_avoid.npz``, the combined table
     of section 5 that the learning room ships: against the training world's goal keeper it
     scores 61.8 % of episodes to the shooter's 28.2 %, docs/learning.md), or None to shoot
-    only, as in section 4.
+    only, as in section 4; ``search_after``: seconds without the ball in view after which
+    an attacker turns on the spot towards where it lost the ball until it sees it again
+    (default :data:`SEARCH_AFTER`, L), or None for the tables alone (marked ``"no search"``).
     The default is the paper's 1997 configuration (both behaviours) and carries no mark;
     shooting only is marked ``"shooting only"``.
     Without a shooting table the attackers run :class:`StandInShooter` and the results
@@ -467,8 +491,16 @@ class Trackies(Team):
         goalie: GoalieRules = GOALIE_RULES,
         data: str | Path = DATA,
         avoid_table: str | None = AVOID_TABLE,
+        search_after: float | None = SEARCH_AFTER,
     ) -> None:
+        if search_after is not None and not (
+            isinstance(search_after, (int, float)) and 0.0 < search_after <= 60.0
+        ):
+            raise ValueError(
+                f"Trackies: search_after must be seconds in (0, 60] or None, got {search_after!r}"
+            )
         self.goalie_rules = goalie
+        self.search_after = search_after
         data = Path(data)
         shoot = _table(SHOOT_TABLE, "shooting", data)
         avoid = None
@@ -480,7 +512,8 @@ class Trackies(Team):
         self.avoids = avoid is not None
         self.goalie = RuleGoalie(goalie)
         self.goalie_eyes = eyes_for("blobs", (GOALIE,))
-        self.attackers = [LearnedAttacker(shoot, avoid) for _ in range(4)]
+        frames = None if search_after is None else round(search_after / STEP_SECONDS)
+        self.attackers = [LearnedAttacker(shoot, avoid, frames) for _ in range(4)]
 
     def lineup(self) -> Lineup:
         return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
@@ -501,4 +534,5 @@ class Trackies(Team):
     def marks(self) -> tuple[str, ...]:
         if not self.learned:
             return ("stand-in attackers",)
-        return () if self.avoids else ("shooting only",)
+        marks = () if self.avoids else ("shooting only",)
+        return marks if self.search_after is not None else (*marks, "no search")

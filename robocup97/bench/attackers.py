@@ -4,7 +4,8 @@ The Trackies (four learned attackers and their goalie) play ten-minute matches o
 clean link against the Lone Keeper (one rule-based goalie, the other four robots
 standing still at their kick-off spots), one match per seed; the figure is the
 Trackies' goals a match, mean and 95 % t-interval over the seeds, beside the own goals
-and the goals against, for the team as shipped and with shooting only. This is an
+and the goals against, for the team as shipped, with shooting only, and with the
+shooting table alone (no search reflex: what the shipped table was selected on). This is an
 example command with a target (at least 3 goals a match on average over 10 seeds), not
 a speed benchmark and not a test.
 ``python -m robocup97.bench attackers [--quick]``.
@@ -72,7 +73,8 @@ def match_score(table: QTable, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> flo
 
     with tempfile.TemporaryDirectory(prefix="robocup97-select-") as folder:
         save_table(table, Path(folder) / SHOOT_TABLE)
-        team = Trackies(data=folder, avoid_table=None)
+        # The table alone, as it was learnt: no avoiding table and no search reflex.
+        team = Trackies(data=folder, avoid_table=None, search_after=None)
     return statistics.fmean(row["scored"] for row in attacker_goals(seeds, trackies=team))
 
 
@@ -83,7 +85,12 @@ def run(quick: bool = False) -> None:
     minutes = (120.0 if quick else 600.0) / 60.0
     # The 1997 configuration (shooting, and shoot-and-avoid while a robot is in view), then
     # section 4's shooter alone: the standing robots are "opponents" to the avoiding table.
-    for label, team in (("as shipped", "trackies"), ("shooting only", Trackies(avoid_table=None))):
+    configurations = (
+        ("as shipped", "trackies"),
+        ("shooting only", Trackies(avoid_table=None)),
+        ("the shooting table alone, no search", Trackies(avoid_table=None, search_after=None)),
+    )
+    for label, team in configurations:
         start = time.perf_counter()
         rows = attacker_goals(seeds, match_seconds=60.0 * minutes, trackies=team)
         for row in rows:

@@ -117,3 +117,30 @@ def test_shooting_only_can_be_chosen_and_is_marked():
     assert result.home_status is Status.OK and result.home_marks == ("shooting only",), result.error
     with pytest.raises(TeamLoadError, match=r"no shoot-and-avoid table 'missing\.npz'"):
         load_team("trackies", avoid_table="missing.npz")
+
+
+def test_an_attacker_that_has_not_seen_the_ball_for_a_while_turns_to_look_for_it():
+    from robocup97_teams._skills import pws_primitive
+
+    from robocup97.vision.states import BALL_LOST_RIGHT
+
+    team = Trackies(search_after=0.5, avoid_table=None)  # 15 frames
+    attacker = team.attackers[0]
+    team.reset(1)
+    lost_right = np.array([BALL_LOST_RIGHT * 30 + 13, BALL_LOST_RIGHT, 13, 9, 0])
+    actions = [attacker.act(lost_right, {}) for _ in range(40)]
+    assert actions[16:] == [pws_primitive(0.0, -1.0)] * 24  # spins towards where it went
+    unseen = np.array([BALL_UNSEEN * 30 + 13, BALL_UNSEEN, 13, 9, 0])
+    assert [attacker.act(unseen, {}) for _ in range(5)] == [pws_primitive(0.0, 1.0)] * 5
+    # Seen again: the table decides, as a robot that never searched would.
+    seen = np.array([4 * 30 + 13, 4, 13, 9, 0])
+    fresh = Trackies(avoid_table=None)
+    fresh.reset(1)
+    assert attacker.act(seen, {}) == fresh.attackers[0].act(seen, {})
+    assert attacker.unseen_frames == 0
+
+
+@pytest.mark.parametrize("bad", [0, -1.0, "2", 100.0])
+def test_search_after_is_checked(bad):
+    with pytest.raises(ValueError, match="search_after"):
+        Trackies(search_after=bad)
