@@ -63,7 +63,7 @@ from robocup97.vision.states import (
     OPP_UNSEEN,
     RIGHT,
 )
-from robocup97.world.drive import PWS_STOP
+from robocup97.world.drive import PWS_FORWARD, PWS_STOP
 
 guard_jit_cache(__file__)
 
@@ -113,8 +113,11 @@ GOALIE_RULES = GoalieRules()
 #: drives on, backs or stops in most "ball unseen" and "lost" states: in the training
 #: world's 15 s episodes those states mostly meant a ball at the plate, in a match they
 #: mean a ball somewhere else, and attackers without this saw the ball in about a tenth of
-#: their frames (docs/fidelity.md). Two seconds leave a blind dribble at the plate alone.
+#: their frames (docs/fidelity.md). A ball that vanished at the plate does not count while
+#: the robot pushes straight on (a blind dribble).
 SEARCH_AFTER = 2.0
+#: The ball substate "centre, large": at the plate (robocup97.vision.states numbering).
+BALL_AT_PLATE = CENTRE * 3 + LARGE
 #: Aim cones of a clearance and of the drive back to the line.
 CLEAR_CONE, RETURN_CONE = math.radians(25.0), math.radians(30.0)
 _COUNTS = ("clear_steps", "blind_hold")
@@ -396,6 +399,7 @@ class LearnedAttacker:
         #: for it (towards the side it was lost into), or None for the table alone.
         self.search_after = search_after
         self.unseen_frames = 0
+        self.last_seen_ball = BALL_UNSEEN
 
         self.stand_in = StandInShooter() if shoot is None else None
         self.shoot = HeldPrimitiveController(shoot) if shoot is not None else None
@@ -420,6 +424,7 @@ class LearnedAttacker:
                 controller.reset()
         self.avoiding = False
         self.unseen_frames = 0
+        self.last_seen_ball = BALL_UNSEEN
 
     def act(self, observation: np.ndarray, info: dict) -> int:
         if info.get("events") and kickoff_in(info):
@@ -427,15 +432,24 @@ class LearnedAttacker:
         state_id, ball, goal, opponent, _ = observation.tolist()
         if self.stand_in is not None:
             return self.stand_in.act(state_id, ball, goal, opponent)
-        if self.search_after is not None:
-            if ball < BALL_UNSEEN:
-                if self.unseen_frames > self.search_after:
-                    self.reset(None)  # back to the tables, deciding afresh
-                self.unseen_frames = 0
-            else:
-                self.unseen_frames += 1
-                if self.unseen_frames > self.search_after:
-                    return pws_primitive(0.0, -1.0 if ball == BALL_LOST_RIGHT else 1.0)
+        if self.search_after is None:
+            return self._tables(observation, state_id, opponent)
+        if ball < BALL_UNSEEN:
+            if self.unseen_frames > self.search_after:
+                self.reset(None)  # found it: back to the tables, deciding afresh
+            self.unseen_frames = 0
+            self.last_seen_ball = ball
+            return self._tables(observation, state_id, opponent)
+        if self.unseen_frames > self.search_after:
+            return pws_primitive(0.0, -1.0 if ball == BALL_LOST_RIGHT else 1.0)
+        action = self._tables(observation, state_id, opponent)
+        # A ball that vanished at the plate (last seen large in the centre) is presumed
+        # there while the robot pushes straight on: a blind dribble is not a lost ball.
+        if not (self.last_seen_ball == BALL_AT_PLATE and action == PWS_FORWARD):
+            self.unseen_frames += 1
+        return action
+
+    def _tables(self, observation: np.ndarray, state_id: int, opponent: int) -> int:
         avoiding = self.avoid is not None and opponent < OPP_UNSEEN
         if avoiding != self.avoiding:
             # Switching behaviour is a state change: the new controller decides afresh

@@ -144,3 +144,23 @@ def test_an_attacker_that_has_not_seen_the_ball_for_a_while_turns_to_look_for_it
 def test_search_after_is_checked(bad):
     with pytest.raises(ValueError, match="search_after"):
         Trackies(search_after=bad)
+
+
+def test_a_ball_lost_at_the_plate_is_pushed_on_blind_not_searched_for(tmp_path):
+    from robocup97.learning.qtable import QTable, make_meta, save_table
+    from robocup97.world.drive import PWS_FORWARD
+
+    values = np.zeros((360, 9))
+    values[:, PWS_FORWARD] = 1.0  # a table that pushes straight on in every state
+    meta = make_meta("shooting", values, gamma=0.8, steps=0, seed=0, settings={"max_hold_steps": 1000})
+    save_table(QTable(values, meta), tmp_path / SHOOT_TABLE)
+    team = Trackies(data=tmp_path, avoid_table=None, search_after=0.5)
+    team.reset(1)
+    attacker = team.attackers[0]
+    at_plate = np.array([5 * 30 + 13, 5, 13, 9, 0])  # centre, large: at the plate
+    unseen = np.array([BALL_UNSEEN * 30 + 13, BALL_UNSEEN, 13, 9, 0])
+    attacker.act(at_plate, {})
+    assert [attacker.act(unseen, {}) for _ in range(60)] == [PWS_FORWARD] * 60  # a blind dribble
+    further = np.array([4 * 30 + 13, 4, 13, 9, 0])  # centre, medium: not at the plate
+    attacker.act(further, {})
+    assert PWS_FORWARD not in [attacker.act(unseen, {}) for _ in range(40)][16:]  # a lost ball
