@@ -392,12 +392,12 @@ class LearnedAttacker:
     the shooting table, and the shoot-and-avoid table when an opponent is in view (if one is
     shipped). ``state`` observations: ``[state_id, ball_sub, goal_sub, opponent_sub, occluded]``."""
 
-    def __init__(self, shoot: object | None, avoid: object | None, search_after: int | None = None) -> None:
+    def __init__(self, shoot: object | None, avoid: object | None, search_frames: int | None = None) -> None:
         from robocup97.learning.policy import HeldPrimitiveController
 
         #: Frames without the ball in view after which the robot turns on the spot to look
         #: for it (towards the side it was lost into), or None for the table alone.
-        self.search_after = search_after
+        self.search_frames = search_frames
         self.unseen_frames = 0
         self.last_seen_ball = BALL_UNSEEN
 
@@ -432,15 +432,15 @@ class LearnedAttacker:
         state_id, ball, goal, opponent, _ = observation.tolist()
         if self.stand_in is not None:
             return self.stand_in.act(state_id, ball, goal, opponent)
-        if self.search_after is None:
+        if self.search_frames is None:
             return self._tables(observation, state_id, opponent)
         if ball < BALL_UNSEEN:
-            if self.unseen_frames > self.search_after:
+            if self.unseen_frames > self.search_frames:
                 self.reset(None)  # found it: back to the tables, deciding afresh
             self.unseen_frames = 0
             self.last_seen_ball = ball
             return self._tables(observation, state_id, opponent)
-        if self.unseen_frames > self.search_after:
+        if self.unseen_frames > self.search_frames:
             return pws_primitive(0.0, -1.0 if ball == BALL_LOST_RIGHT else 1.0)
         action = self._tables(observation, state_id, opponent)
         # A ball that vanished at the plate (last seen large in the centre) is presumed
