@@ -54,6 +54,12 @@ from robocup97 import calibration
 from robocup97.calibration import KNOBS
 from robocup97.schedule import Fixture, Schedule
 
+#: The default budget: Optuna trials and replays of a finalist. 16 and 16 are what the
+#: shipped calibration was fitted with (704 ten-minute matches, 29.4 min on the 2-core build
+#: machine, docs/fidelity.md), so the plain command reproduces the shipped file within the
+#: issue's hour; 40 trials and 24 final replays would take over an hour there.
+TRIALS: int = 16
+FINAL_REPLAYS: int = 16
 #: The schedule the calibration fits: the paper's Table 1.
 SCHEDULE = "robocup97"
 #: The root seed of the match seeds the fit plays (the report uses another: see
@@ -339,11 +345,11 @@ class Search:
 
 def search(
     evaluate: Evaluator,
-    trials: int = 40,
+    trials: int = TRIALS,
     replays: int = 4,
     rungs: int = 3,
     finalists: int = 3,
-    final_replays: int = 24,
+    final_replays: int = FINAL_REPLAYS,
     seed: int = FIT_SEED,
     progress: Callable[[str], None] | None = None,
 ) -> Search:
@@ -466,11 +472,16 @@ def _parser() -> argparse.ArgumentParser:
         prog="python -m robocup97.calibrate", description=__doc__.split("\n")[0].split(": ", 1)[1]
     )
     p.add_argument("--seed", type=int, default=FIT_SEED, help=f"root seed of the fit (default {FIT_SEED})")
-    p.add_argument("--trials", type=int, default=40, help="Optuna trials (default 40)")
+    p.add_argument("--trials", type=int, default=TRIALS, help=f"Optuna trials (default {TRIALS})")
     p.add_argument("--replays", type=int, default=4, help="replays of a trial's first rung (default 4)")
     p.add_argument("--rungs", type=int, default=3, help="rungs: each doubles the replays (default 3)")
     p.add_argument("--finalists", type=int, default=3, help="best trials replayed at the end (default 3)")
-    p.add_argument("--final-replays", type=int, default=24, help="replays of a finalist (default 24)")
+    p.add_argument(
+        "--final-replays",
+        type=int,
+        default=FINAL_REPLAYS,
+        help=f"replays of a finalist (default {FINAL_REPLAYS})",
+    )
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
     p.add_argument("--scheduler", help="address of a Dask scheduler to use instead of local workers")
     p.add_argument("--out", help="folder for the history and the trials' results (default: a temporary one)")
