@@ -19,7 +19,8 @@ other than the calibration's:
    (:data:`STYLE_CHECKS`).
 
 With ``--before`` the Table 1 replays are also played with every knob at its prior (the
-hand-set values before calibration) for the before/after figures; ``--before-from DIR``
+hand-set values before calibration) for the before/after figures (``--before-replays N``
+plays N replays of them instead, fewer when time is short); ``--before-from DIR``
 draws a Table 1 results folder beside them (an earlier release's, say). ``--docs DIR`` draws
 one figure per fixture into ``DIR/fidelity/`` and rewrites the generated part of
 ``DIR/fidelity.md`` (between its ``fidelity:begin``/``fidelity:end`` markers); ``--plot
@@ -369,6 +370,7 @@ def measure(
     round_robin_replays: int = 100,
     style_replays: int = 2,
     before: bool = False,
+    before_replays: int | None = None,
     before_from: str | Path | None = None,
     workers: int = 1,
     scheduler: Any = None,
@@ -378,11 +380,18 @@ def measure(
     plot: str | Path | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> Report:
-    """Run the report (module docstring); ``out``: a folder for the runs' results (resumable)."""
+    """Run the report (module docstring); ``out``: a folder for the runs' results (resumable).
+
+    ``before_replays``: replays of the priors' Table 1 (default ``replays``; given, it implies
+    ``before``)."""
     from robocup97 import forensics
     from robocup97.calibrate import SettingsPlay
     from robocup97.tournament import run
 
+    if before_replays is not None and (
+        isinstance(before_replays, bool) or not isinstance(before_replays, int) or before_replays < 1
+    ):
+        raise ValueError(f"before_replays must be an int >= 1, got {before_replays!r}")
     say = progress or (lambda text: None)
     fitted = calibration.read(calibration.data_path()) if calibration.data_path().is_file() else {}
     fit_seed = fitted.get("fit", {}).get("seed")
@@ -414,12 +423,13 @@ def measure(
 
         plot_summary(after, plot)
     runs = {"after": after}
-    if before:
-        say("Table 1 with every knob at its prior")
+    if before or before_replays is not None:
+        n_before = replays if before_replays is None else before_replays
+        say(f"Table 1 with every knob at its prior, {n_before} replays")
         runs = {
             "before": run(
                 "robocup97",
-                replays=replays,
+                replays=n_before,
                 seed=seed,
                 out=folder("table1-priors"),
                 play=SettingsPlay.of(calibration.priors()),
@@ -428,6 +438,7 @@ def measure(
             **runs,
         }
         report.tables["Table 1, knobs at their priors"] = fixture_checks(runs["before"])[1]
+        report.notes.append(f"'before': every knob at its prior (replays of Table 1: {n_before})")
     if before_from is not None:
         from types import SimpleNamespace
 
@@ -507,6 +518,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--before", action="store_true", help="also play Table 1 with the knobs at their priors")
     p.add_argument(
+        "--before-replays",
+        type=int,
+        metavar="N",
+        help="replays of --before (default: --replays; implies --before)",
+    )
+    p.add_argument(
         "--before-from", metavar="DIR", help="also draw this Table 1 results folder (an earlier release, say)"
     )
     p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
@@ -528,6 +545,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             round_robin_replays=args.round_robin_replays,
             style_replays=args.style_replays,
             before=args.before,
+            before_replays=args.before_replays,
             before_from=args.before_from,
             workers=args.workers,
             scheduler=args.scheduler,

@@ -53,9 +53,10 @@ def test_a_short_report_end_to_end(tmp_path):
         round_robin_replays=1,
         style_replays=1,
         match_seconds=3.0,
-        before=True,
+        before_replays=1,
         docs=tmp_path,
     )
+    assert "'before': every knob at its prior (replays of Table 1: 1)" in report.notes
     names = [c.name for c in report.checks["Table 1 (section 3 targets)"]]
     assert len(names) == 5 * 3 + 3 and any("P(1997 score)" in n for n in names)
     never = [c.name for c in report.checks["Checks the calibration never saw"]]
@@ -65,6 +66,12 @@ def test_a_short_report_end_to_end(tmp_path):
     text = doc.read_text()
     assert text.startswith("# Fidelity\n\nprose") and text.endswith("more prose\n") and "old" not in text
     assert "fidelity/fixture-0.png" in text and "| check |" in text
+
+
+@pytest.mark.parametrize("bad", [0, -3, 2.5, True])
+def test_the_report_refuses_a_bad_before_replays(bad):
+    with pytest.raises(ValueError, match="before_replays must be an int >= 1"):
+        fidelity.measure(replays=1, before_replays=bad, round_robin_replays=0, style_replays=0)
 
 
 def test_the_report_refuses_the_calibrations_own_seed(tmp_path, monkeypatch):
