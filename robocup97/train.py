@@ -8,6 +8,8 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
   ``figure7.png`` and ``figure7.csv`` (the paper's Figure 7).
 * ``evaluate``: success rate and time-to-goal from S1/S2/S3 for a table, the random
   policy and a same-steps no-LEM table, with 95 % intervals.
+* ``schedules``: LEM against no-LEM as methods: one learner per training seed and schedule,
+  no selection, every table on the same starts; mean success over the seeds with t intervals.
 * ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c): time to goal on
   the starts every gamma scores from, first-shot distances, and with ``--figure`` the paths
   of one start.
@@ -106,6 +108,40 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_schedules(args: argparse.Namespace) -> int:
+    from robocup97.atomic import can_create
+    from robocup97.learning.evaluate import (
+        compare_schedules,
+        format_schedules,
+        schedule_verdicts,
+        summarise_schedules,
+    )
+
+    unknown = [name for name in args.schedules if name not in SCHEDULES]
+    if unknown:
+        raise ValueError(f"schedules: unknown schedule(s) {unknown}; expected some of {sorted(SCHEDULES)}")
+    if args.runs < 2:
+        raise ValueError(f"schedules: --runs must be >= 2 (an interval over seeds needs 2), got {args.runs}")
+    if args.episodes < 1:
+        raise ValueError(f"schedules: --episodes must be >= 1, got {args.episodes}")
+    if args.csv is not None and not can_create(args.csv):
+        raise ValueError(f"schedules: --csv {args.csv!r} cannot be written (does its folder exist?)")
+    seeds = tuple(range(args.seed, args.seed + args.runs))
+    frame = compare_schedules(tuple(args.schedules), seeds, args.steps, args.episodes, args.eval_seed,
+                              _settings(args), progress=not args.quiet)  # fmt: skip
+    summary = summarise_schedules(frame)
+    print(f"{len(args.schedules)} schedules x {args.runs} learners of {args.steps} steps (seeds "
+          f"{seeds[0]}-{seeds[-1]}), {args.episodes} episodes per start set from start seeds "
+          f"{args.eval_seed}..")  # fmt: skip
+    print(format_schedules(summary))
+    if "lem" in args.schedules and "none" in args.schedules:
+        print("\n".join(schedule_verdicts(summary)))
+    if args.csv:
+        frame.to_csv(args.csv, index=False, float_format="%.6g")
+        print(f"wrote {args.csv}")
+    return 0
+
+
 def cmd_gamma(args: argparse.Namespace) -> int:
     from robocup97.atomic import can_create
     from robocup97.learning.figure6 import (
@@ -125,6 +161,8 @@ def cmd_gamma(args: argparse.Namespace) -> int:
     gammas = check_gammas(args.gammas)
     if args.episodes < 2:
         raise ValueError(f"gamma: --episodes must be >= 2 (an interval needs two), got {args.episodes}")
+    if args.runs < 1:
+        raise ValueError(f"gamma: --runs must be >= 1 (training runs per gamma), got {args.runs}")
     if args.figure_start not in FIGURE_RULES:
         raise ValueError(
             f"gamma: --figure-start must be one of {', '.join(FIGURE_RULES)}, got {args.figure_start!r}"
@@ -137,11 +175,14 @@ def cmd_gamma(args: argparse.Namespace) -> int:
         if not can_create(value):
             raise ValueError(f"gamma: {option} {value!r} cannot be written (does its folder exist?)")
     study = run_gamma_study(
-        gammas, args.steps, args.seed, args.episodes, args.eval_seed, _settings(args), progress=not args.quiet
-    )
+        gammas, args.steps, args.seed, args.episodes, args.eval_seed, _settings(args),
+        progress=not args.quiet, runs=args.runs,
+    )  # fmt: skip
     frame = summarise_study(study)
-    print(f"{len(gammas)} LEM tables of {args.steps} steps (seed {args.seed}), {args.episodes} episodes "
-          f"per start set from start seeds {args.eval_seed}.. ; {study.wall_seconds:.1f} s")  # fmt: skip
+    seeds = ", ".join(str(s) for s in study.seeds)
+    print(f"{len(gammas)} x {args.runs} LEM tables of {args.steps} steps (seeds {seeds}), "
+          f"{args.episodes} episodes per start set from start seeds {args.eval_seed}.. ; "
+          f"{study.wall_seconds:.1f} s")  # fmt: skip
     print(format_study(frame, gammas))
     print("\n".join(target_verdicts(frame, gammas)))
     print(f"wrote {write_csv(frame, args.out)}")
@@ -261,10 +302,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_evaluate)
 
+    p = sub.add_parser("schedules", help="LEM against no-LEM as methods: one learner per seed, no selection")
+    _learning_options(p)
+    p.add_argument("--schedules", nargs="+", default=["lem", "none"], help="schedules (default: lem none)")
+    p.add_argument("--runs", type=int, default=10, help="learners per schedule, seeds --seed on (>= 2; 10)")
+    p.add_argument("--episodes", type=int, default=400, help="episodes per table and start set (default 400)")
+    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    p.add_argument("--csv", default=None, help="also write one row per schedule, seed and start set")
+    p.set_defaults(func=cmd_schedules)
+
     p = sub.add_parser("gamma", help="effect of the discount factor (Figure 6 b/c)")
     _learning_options(p)
     p.add_argument("--gammas", type=float, nargs="+", default=[0.5, 0.8, 0.95], help="two or more, in [0, 1)")
-    p.add_argument("--episodes", type=int, default=400, help="episodes per start set (>= 2, default 400)")
+    p.add_argument("--episodes", type=int, default=1000, help="episodes per start set (>= 2, default 1000)")
+    p.add_argument(
+        "--runs", type=int, default=4, help="training runs per gamma, seeds --seed, --seed + 1, ... (4)"
+    )
     p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
     p.add_argument("--out", "--csv", dest="out", default="docs/learning_gamma.csv", help="CSV of the figures")
     p.add_argument("--figure", default=None, help="also draw Figure 6 b/c to this .png")

@@ -15,6 +15,7 @@ from robocup97.train import main
         (["--gammas", "0.5"], "at least two distinct gammas"),
         (["--gammas", "0.5", "1.2"], "every gamma must be in [0, 1)"),
         (["--episodes", "1"], "--episodes must be >= 2"),
+        (["--runs", "0"], "--runs must be >= 1"),
         (["--out", "study.txt"], "--out must name a .csv file"),
         (["--figure", "figure6.jpg"], "--figure must name a .png file"),
         (["--figure", "no/such/folder/figure6.png"], "cannot be written"),
@@ -32,12 +33,26 @@ def test_gamma_refuses_bad_options(options, message, tmp_path, monkeypatch, caps
 
 def test_gamma_writes_its_table(tmp_path, capsys):
     out = tmp_path / "gamma.csv"
-    code = main(["gamma", "--quiet", "--steps", "100000", "--episodes", "10", "--gammas", "0.5", "0.9",
-                 "--out", str(out)])  # fmt: skip
+    code = main(["gamma", "--quiet", "--steps", "100000", "--episodes", "10", "--runs", "2",
+                 "--gammas", "0.5", "0.9", "--out", str(out)])  # fmt: skip
     assert code == 0
     printed = capsys.readouterr().out
-    assert "paired" in printed and "target" in printed
+    assert "paired" in printed and "target" in printed and "seeds 1997, 1998" in printed
     frame = pd.read_csv(out)
     assert {"time_to_goal_common_s", "time_to_goal_common_diff_s", "first_shot_distance_median_m"} <= set(
         frame["quantity"]
     )
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--schedules", "lem", "easy"], "unknown schedule(s) ['easy']"),
+        (["--runs", "1"], "--runs must be >= 2"),
+        (["--episodes", "0"], "--episodes must be >= 1"),
+        (["--csv", "no/such/folder/s.csv"], "cannot be written"),
+    ],
+)
+def test_schedules_refuses_bad_options(options, message, capsys):
+    assert main(["schedules", "--quiet", *options]) == 2
+    assert message in capsys.readouterr().err

@@ -327,6 +327,96 @@ def no_lem_baseline(
     return train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress).table
 
 
+def compare_schedules(
+    schedules: tuple[str, ...] = ("lem", "none"),
+    seeds: tuple[int, ...] = tuple(range(1997, 2007)),
+    steps: int = 6_000_000,
+    episodes: int = 400,
+    eval_seed: int = 0,
+    settings: LearningSettings = DEFAULT_SETTINGS,
+    progress: bool = False,
+) -> pd.DataFrame:
+    """LEM against its alternatives as *methods*: one learner per (schedule, seed), no selection.
+
+    A selected table is one draw from the best of several; the paper's point (LEM learns
+    better than starting anywhere) is about what training gives, so every seed counts.
+    Every table meets the same starts (start seed ``eval_seed + k`` for S1, S2, S3).
+    Returns one row per schedule, seed and start set: ``schedule``, ``seed``, ``start``,
+    ``episodes``, ``goals``, ``success``.
+    """
+    if not schedules or not seeds:
+        raise ValueError("compare_schedules needs at least one schedule and one seed")
+    seeds = tuple(check_seed(s) for s in seeds)
+    eval_seed = check_seed(eval_seed)
+    rows = []
+    for name in schedules:
+        for seed in seeds:
+            run = train_shooting(steps, seed, name, settings, progress=progress, label=f"{name} seed {seed}")
+            for k, code in enumerate((S1, S2, S3)):
+                scored, _ = play(run.table, code, episodes, eval_seed + k, settings)
+                rows.append(dict(schedule=name, seed=seed, start=SET_NAMES[code], episodes=len(scored),
+                                 goals=int(scored.sum()), success=float(scored.mean())))  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def summarise_schedules(frame: pd.DataFrame) -> pd.DataFrame:
+    """Per schedule and start set: mean success over the seeds with its 95 % t interval (over
+    seeds: how much training runs differ), the range over seeds, and the pooled episodes'
+    rate with its Wilson interval."""
+    rows = []
+    for (name, start), group in frame.groupby(["schedule", "start"], sort=False):
+        mean, lo, hi = t_interval(group["success"].to_numpy())
+        goals, n = int(group["goals"].sum()), int(group["episodes"].sum())
+        plo, phi = wilson_interval(goals, n)
+        rates = group["success"]
+        rows.append(dict(schedule=name, start=start, seeds=len(group), mean=mean, lo=lo, hi=hi,
+                         sd=rates.std(ddof=1), min=rates.min(), max=rates.max(),
+                         pooled=goals / n, pooled_lo=plo, pooled_hi=phi))  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def welch_difference(mean_a: float, sd_a: float, n_a: int, mean_b: float, sd_b: float, n_b: int):
+    """Difference of two means (a - b) with its 95 % Welch t interval (degrees of freedom by
+    Welch-Satterthwaite, rounded down: a little wider than exact)."""
+    va, vb = sd_a**2 / n_a, sd_b**2 / n_b
+    diff = mean_a - mean_b
+    if va + vb == 0.0:
+        return diff, diff, diff
+    df = (va + vb) ** 2 / (va**2 / (n_a - 1) + vb**2 / (n_b - 1))
+    half = t95(max(int(df), 1) + 1) * math.sqrt(va + vb)
+    return diff, diff - half, diff + half
+
+
+def schedule_verdicts(summary: pd.DataFrame, better: str = "lem", worse: str = "none") -> list[str]:
+    """Issue 11's target per start set: ``better`` above ``worse``, the intervals over seeds
+    apart; with the difference of the means and its Welch interval beside it."""
+    lines = []
+    for start in summary["start"].unique():
+        rows = summary[summary["start"] == start].set_index("schedule")
+        if better not in rows.index or worse not in rows.index:
+            continue
+        a, b = rows.loc[better], rows.loc[worse]
+        apart = a.lo > b.hi
+        diff, lo, hi = welch_difference(a["mean"], a.sd, int(a.seeds), b["mean"], b.sd, int(b.seeds))
+        lines.append(
+            f"{start}: {better} {a['mean']:.1%} [{a.lo:.1%}, {a.hi:.1%}] vs {worse} {b['mean']:.1%} "
+            f"[{b.lo:.1%}, {b.hi:.1%}] over {int(a.seeds)} / {int(b.seeds)} seeds: "
+            f"{'above, intervals apart' if apart else 'intervals overlap'}; "
+            f"difference {diff:+.1%} [{lo:+.1%}, {hi:+.1%}] (Welch)"
+        )
+    return lines
+
+
+def format_schedules(summary: pd.DataFrame) -> str:
+    """The terminal table of :func:`summarise_schedules`."""
+    lines = [f"{'schedule':<8} {'start':<17} {'mean over seeds [95% t]':<26} {'range':<13} pooled [Wilson]"]
+    for row in summary.itertuples():
+        mean = f"{row.mean:6.1%} [{row.lo:6.1%}, {row.hi:6.1%}]"
+        pooled = f"{row.pooled:5.1%} [{row.pooled_lo:5.1%}, {row.pooled_hi:5.1%}]"
+        lines.append(f"{row.schedule:<8} {row.start:<17} {mean:<26} {row.min:5.1%}-{row.max:5.1%}  {pooled}")
+    return "\n".join(lines)
+
+
 def format_table(frame: pd.DataFrame) -> str:
     """A plain-text table with intervals, for the terminal and the README."""
     lines = [

@@ -7,13 +7,16 @@ time-to-goal over each table's own successes cannot show that: each table scores
 a different, small subset of the starts (about 10 %), and which starts those are
 dominates any difference in style. So this study
 
-* trains one LEM table per gamma (same seed, steps and settings);
+* trains LEM tables per gamma, one per training run (run r from seed ``seed + r``; the
+  same seeds, steps and settings for every gamma): one run's table is one draw of what
+  training gives, and the effect must hold over runs, not for one lucky seed;
 * plays every table from the *same* starts (:func:`~robocup97.learning.evaluate.play_outcomes`
   draws starts from their own stream; start seeds ``eval_seed + k`` for S1, S2, S3);
-* compares time to goal only on the starts *every* gamma scores from (the common
-  successes), per start set and pooled over the three, with 95 % t intervals, and for
-  each pair of gammas the paired difference (mean over the common starts of the
-  difference, t interval);
+* compares time to goal only on the starts *every* gamma of the same run scores from (the
+  common successes, pooled over the runs), per start set and pooled over the three, with
+  95 % t intervals, and for each pair of gammas the paired difference (mean over the
+  common starts of the difference, t interval) and, with two runs or more, the t interval
+  of the runs' own mean differences (how much the runs themselves vary);
 * records the first shot of every episode: the ball's distance to the centre of the
   attacked goal mouth at the first frame the shot is settled
   (:func:`~robocup97.learning.trainworld.shot_decided`); median and quartiles per gamma
@@ -81,15 +84,23 @@ def check_gammas(gammas: object) -> tuple[float, ...]:
 
 @dataclass
 class GammaStudy:
-    """One table per gamma and its outcomes from the shared starts (``outcomes[gamma][set]``)."""
+    """Tables per gamma (one per training run, in ``seeds`` order) and their outcomes from the
+    shared starts. ``outcomes[gamma][set]`` holds the runs one after the other: entry
+    ``r * episodes + e`` is start ``e`` played by run ``r``'s table."""
 
     gammas: tuple[float, ...]
-    tables: dict[float, QTable]
+    tables: dict[float, tuple[QTable, ...]]
     outcomes: dict[float, dict[int, Outcomes]]
     episodes: int
     eval_seed: int
     settings: LearningSettings
     wall_seconds: float
+    #: The training seed of each run.
+    seeds: tuple[int, ...] = (0,)
+
+    def run_of(self, index: int) -> tuple[int, int]:
+        """(run, episode within the run) of entry ``index`` of an ``outcomes`` array."""
+        return divmod(int(index), self.episodes)
 
 
 def run_gamma_study(
@@ -100,26 +111,42 @@ def run_gamma_study(
     eval_seed: int = 0,
     settings: LearningSettings = DEFAULT_SETTINGS,
     progress: bool = False,
+    runs: int = 1,
 ) -> GammaStudy:
-    """Train a LEM table per gamma from ``seed`` and play each ``episodes`` times from every set.
+    """Train ``runs`` LEM tables per gamma (seeds ``seed``, ``seed + 1``, ...) and play each
+    ``episodes`` times from every set.
 
-    Only gamma differs between the tables (``settings`` gives the rest).
+    Only gamma differs between the tables of one run (``settings`` gives the rest).
     """
     gammas = check_gammas(gammas)
     eval_seed = check_seed(eval_seed)
     if isinstance(episodes, bool) or not isinstance(episodes, int | np.integer) or episodes < 2:
         raise ValueError(f"episodes must be an int >= 2 (an interval needs two), got {episodes!r}")
+    if isinstance(runs, bool) or not isinstance(runs, int | np.integer) or runs < 1:
+        raise ValueError(f"runs must be an int >= 1 (training runs per gamma), got {runs!r}")
+    seeds = tuple(check_seed(seed) + r for r in range(runs))
     start = time.perf_counter()
     tables, outcomes = {}, {}
     for gamma in gammas:
         learn = replace(settings, gamma=gamma)
-        run = train_shooting(steps, seed, "lem", learn, progress=progress, label=f"gamma {gamma}")
-        tables[gamma] = run.table
+        trained = tuple(
+            train_shooting(steps, s, "lem", learn, progress=progress, label=f"gamma {gamma}, seed {s}").table
+            for s in seeds
+        )
+        tables[gamma] = trained
         outcomes[gamma] = {
-            code: play_outcomes(run.table, code, episodes, eval_seed + k, learn)
+            code: _concatenate([play_outcomes(t, code, episodes, eval_seed + k, learn) for t in trained])
             for k, code in enumerate(SETS)
         }
-    return GammaStudy(gammas, tables, outcomes, episodes, eval_seed, settings, time.perf_counter() - start)
+    wall = time.perf_counter() - start
+    return GammaStudy(gammas, tables, outcomes, episodes, eval_seed, settings, wall, seeds)
+
+
+def _concatenate(parts: list[Outcomes]) -> Outcomes:
+    """The runs' outcomes one after the other (the recorded path is never kept here)."""
+    fields = ("scored", "steps", "shot_step", "shot_distance", "starts")
+    joined = {f: np.concatenate([getattr(o, f) for o in parts]) for f in fields}
+    return Outcomes(**joined, path=parts[0].path[:0])
 
 
 def _pooled(study: GammaStudy, gamma: float, codes: tuple[int, ...], field: str) -> np.ndarray:
@@ -161,9 +188,17 @@ def summarise_study(study: GammaStudy, resamples: int = RESAMPLES) -> pd.DataFra
             q1, median, q3 = np.quantile(settled, [0.25, 0.5, 0.75]) if len(settled) else (math.nan,) * 3
             add(name, g, "first_shot_distance_median_m", len(settled), median, q1, q3, "quartiles")
             add(name, g, "first_shot_distance_mean_m", len(settled), *t_interval(settled), "t95")
+        # Entry i of every array was played by run i // episodes (per set; pooled sets repeat it).
+        run = np.concatenate([np.arange(len(study.seeds)).repeat(study.episodes) for _ in codes])
         for low, high in itertools.combinations(study.gammas, 2):
+            gap = seconds[high] - seconds[low]
             diff = paired_difference(seconds[high][common], seconds[low][common])
             add(name, high, "time_to_goal_common_diff_s", common.sum(), *diff, "paired_t95", versus=low)
+            per_run = np.array([gap[common & (run == r)].mean() for r in range(len(study.seeds))
+                                if (common & (run == r)).any()])  # fmt: skip
+            if len(per_run) >= 2:
+                add(name, high, "time_to_goal_common_diff_over_runs_s", len(per_run), *t_interval(per_run),
+                    "t95_over_runs", versus=low)  # fmt: skip
             a, b = shots[high][~np.isnan(shots[high])], shots[low][~np.isnan(shots[low])]
             diff = bootstrap_median_difference(a, b, rng, resamples)
             add(name, high, "first_shot_distance_median_diff_m", len(a) + len(b), *diff, "bootstrap95",
@@ -171,11 +206,15 @@ def summarise_study(study: GammaStudy, resamples: int = RESAMPLES) -> pd.DataFra
     return pd.DataFrame(rows)
 
 
-def _value(frame: pd.DataFrame, start: str, gamma: float, quantity: str, versus: float | None = None):
+def _rows(frame: pd.DataFrame, start: str, gamma: float, quantity: str, versus: float | None = None):
     rows = frame[(frame["start"] == start) & (frame["gamma"] == gamma) & (frame["quantity"] == quantity)]
     if versus is not None:
         rows = rows[rows["versus"] == versus]
-    return rows.iloc[0]
+    return rows
+
+
+def _value(frame: pd.DataFrame, start: str, gamma: float, quantity: str, versus: float | None = None):
+    return _rows(frame, start, gamma, quantity, versus).iloc[0]
 
 
 def _ci(row, digits: int = 1) -> str:
@@ -226,9 +265,11 @@ def format_study(frame: pd.DataFrame, gammas: tuple[float, ...]) -> str:
         for low, high in itertools.combinations(gammas, 2):
             t = _value(frame, name, high, "time_to_goal_common_diff_s", versus=low)
             m = _value(frame, name, high, "first_shot_distance_median_diff_m", versus=low)
+            over = _rows(frame, name, high, "time_to_goal_common_diff_over_runs_s", low)
+            runs = f"; over {over.iloc[0].n} runs {_ci(over.iloc[0], 2)} s" if len(over) else ""
             lines.append(
-                f"{'':<17} gamma {high} - {low}: time to goal {_ci(t, 2)} s (paired, {t.n} common starts); "
-                f"first-shot median {_ci(m, 2)} m (bootstrap)"
+                f"{'':<17} gamma {high} - {low}: time to goal {_ci(t, 2)} s "
+                f"(paired, {t.n} common starts{runs}); first-shot median {_ci(m, 2)} m (bootstrap)"
             )
     return "\n".join(lines)
 
@@ -264,15 +305,17 @@ def figure_start(study: GammaStudy, low: float, high: float, rule: str = "median
 
 
 def record_path(study: GammaStudy, gamma: float, code: int, episode: int) -> Outcomes:
-    """Replay episode ``episode`` of set ``code`` for ``gamma`` with its path recorded.
+    """Replay entry ``episode`` of set ``code`` for ``gamma`` with its path recorded; the
+    result holds that run's episodes only, up to it (index them by ``study.run_of(episode)[1]``).
 
     The same seeds replay the same episodes, so its steps must be the study's.
     """
     seed = study.eval_seed + SETS.index(code)
     settings = replace(study.settings, gamma=gamma)
-    replay = play_outcomes(study.tables[gamma], code, episode + 1, seed, settings, record=episode)
+    run, local = study.run_of(episode)
+    replay = play_outcomes(study.tables[gamma][run], code, local + 1, seed, settings, record=local)
     expected = study.outcomes[gamma][code]
-    if replay.steps[episode] != expected.steps[episode] or replay.scored[episode] != expected.scored[episode]:
+    if replay.steps[local] != expected.steps[episode] or replay.scored[local] != expected.scored[episode]:
         raise RuntimeError(f"gamma {gamma}: the replay of episode {episode} differs from the study's")
     return replay
 
@@ -321,6 +364,7 @@ def plot_figure6(
     path = Path(path)
     low, high = min(study.gammas), max(study.gammas)
     code, episode = figure_start(study, low, high, rule)
+    run, local = study.run_of(episode)
     field = world.field
     ball_colour = np.array(Colour.BALL.value) / 255.0
     fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.2), dpi=120)
@@ -337,13 +381,13 @@ def plot_figure6(
         _draw_robot(ax, trace[0, :6], robot, color="tab:blue", linewidth=1.2)
         ax.plot([], [], color="tab:blue", label="robot at the start (grey: once a second)")
         ax.plot(*trace[0, 6:8], "o", color=ball_colour, markersize=5, label="ball at the start")
-        shot = int(replay.shot_step[episode])
-        seconds = replay.steps[episode] * STEP_SECONDS
+        shot = int(replay.shot_step[local])
+        seconds = replay.steps[local] * STEP_SECONDS
         if shot >= 0:
             ax.plot(*trace[shot, 6:8], "*", color="tab:orange", markersize=13, markeredgecolor="black",
                     label="ball and robot when the shot is settled")  # fmt: skip
             _draw_robot(ax, trace[shot, :6], robot, color="tab:orange", linewidth=1.2)
-            distance = replay.shot_distance[episode]
+            distance = replay.shot_distance[local]
             shot_text = f"shot settled at {shot * STEP_SECONDS:.1f} s, {distance:.2f} m from the goal"
         else:
             shot_text = "no settled shot (dribbled in)"
@@ -361,8 +405,8 @@ def plot_figure6(
     }[rule]
     seed = study.eval_seed + SETS.index(code)
     fig.suptitle(
-        f"Figure 6 (b)/(c) reproduced: one start for both gammas ({SET_NAMES[code]}, episode {episode} "
-        f"of start seed {seed}),\n{why}",
+        f"Figure 6 (b)/(c) reproduced: one start for both gammas ({SET_NAMES[code]}, episode {local} "
+        f"of start seed {seed}, tables of training seed {study.seeds[run]}),\n{why}",
         fontsize=9,
     )
     fig.tight_layout()

@@ -10,12 +10,16 @@ import pytest
 
 from robocup97.learning.evaluate import (
     bootstrap_median_difference,
+    compare_schedules,
     no_lem_baseline,
     paired_difference,
     play_outcomes,
+    schedule_verdicts,
+    summarise_schedules,
     t95,
     t_interval,
     train_selected,
+    welch_difference,
 )
 from robocup97.learning.lem import S1
 from robocup97.learning.policy import load_table
@@ -91,3 +95,39 @@ def test_selection_puts_matches_first_and_records_every_candidate():
         no_lem_baseline(run.table)
     baseline = no_lem_baseline(run.table, match_score=match_score)
     assert baseline.meta["schedule"] == "none" and baseline.meta["seed"] == 4
+
+
+def test_schedules_are_compared_over_every_seed_on_the_same_starts():
+    frame = compare_schedules(("lem", "none"), (3, 4), steps=100_000, episodes=20)
+    assert len(frame) == 2 * 2 * 3 and (frame["episodes"] == 20).all()
+    # No selection: every seed's own table, reproducible.
+    again = compare_schedules(("none",), (4,), steps=100_000, episodes=20)
+    mine = frame[(frame["schedule"] == "none") & (frame["seed"] == 4)].reset_index(drop=True)
+    assert mine.equals(again)
+    summary = summarise_schedules(frame)
+    assert list(summary["seeds"]) == [2] * 6
+    row = summary.iloc[0]
+    group = frame[(frame["schedule"] == row.schedule) & (frame["start"] == row.start)]
+    assert math.isclose(row["mean"], group["success"].mean())
+    assert row.pooled == group["goals"].sum() / 40
+    assert len(schedule_verdicts(summary)) == 3
+    with pytest.raises(ValueError, match="at least one schedule"):
+        compare_schedules((), (1,))
+
+
+def test_schedule_verdict_needs_the_intervals_apart():
+    import pandas as pd
+
+    rows = [dict(schedule="lem", start="S2", seeds=10, mean=0.5, lo=0.4, hi=0.6, sd=0.1),
+            dict(schedule="none", start="S2", seeds=10, mean=0.3, lo=0.2, hi=0.41, sd=0.1)]  # fmt: skip
+    assert "intervals overlap" in schedule_verdicts(pd.DataFrame(rows))[0]
+    rows[1]["hi"] = 0.39
+    assert "above, intervals apart" in schedule_verdicts(pd.DataFrame(rows))[0]
+
+
+def test_welch_difference_matches_the_equal_variance_case():
+    # Equal sds and sizes: Welch's df is 2n - 2 and the interval is the pooled t interval.
+    diff, lo, hi = welch_difference(0.5, 0.1, 10, 0.3, 0.1, 10)
+    half = t95(19) * math.sqrt(0.01 / 10 * 2)
+    assert math.isclose(diff, 0.2) and math.isclose(hi - diff, half) and math.isclose(diff - lo, half)
+    assert welch_difference(0.5, 0.0, 3, 0.5, 0.0, 3) == (0.0, 0.0, 0.0)

@@ -15,6 +15,7 @@ from robocup97.learning.figure6 import (
     check_gammas,
     figure_start,
     plot_figure6,
+    record_path,
     run_gamma_study,
     summarise_study,
 )
@@ -51,9 +52,26 @@ def test_a_tiny_study_compares_on_common_starts_only():
         np.testing.assert_array_equal(shots["n"], np.round(rate["value"] * rate["n"]))
     diff = _rows(frame, "time_to_goal_common_diff_s")
     assert list(zip(diff["gamma"], diff["versus"])) == [(0.95, 0.5)]
+    assert _rows(frame, "time_to_goal_common_diff_over_runs_s").empty  # one run: no spread over runs
     # The same seeds, the same study.
     again = summarise_study(run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20), resamples=500)
     assert frame.equals(again)
+
+
+def test_runs_pool_their_common_starts_and_report_their_own_spread():
+    one = run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20)
+    two = run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20, runs=2)
+    assert two.seeds == (5, 6) and len(two.tables[0.5]) == 2
+    # Run 0 is the one-run study, entry for entry; run 1 follows it.
+    for g in (0.5, 0.95):
+        for c in SETS:
+            np.testing.assert_array_equal(two.outcomes[g][c].steps[:20], one.outcomes[g][c].steps)
+    frame = summarise_study(two, resamples=200)
+    assert (_rows(frame, "success")["n"] == 120).all()
+    over = _rows(frame, "time_to_goal_common_diff_over_runs_s")
+    assert len(over) <= 1 and (over["n"] <= 2).all()
+    with pytest.raises(ValueError, match="runs must be"):
+        run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20, runs=0)
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +80,7 @@ def twin_study() -> GammaStudy:
     table = load_table(Path(SHIPPED_DIR) / "trackies_shoot.npz", state_space=SHOOTING_SPACE)
     gammas = (0.5, 0.95)
     outcomes = {g: {c: play_outcomes(table, c, 30, k) for k, c in enumerate(SETS)} for g in gammas}
-    return GammaStudy(gammas, {g: table for g in gammas}, outcomes, 30, 0, DEFAULT_SETTINGS, 0.0)
+    return GammaStudy(gammas, {g: (table,) for g in gammas}, outcomes, 30, 0, DEFAULT_SETTINGS, 0.0)
 
 
 def test_identical_tables_have_all_successes_in_common_and_no_difference(twin_study):
@@ -79,6 +97,31 @@ def test_the_figure_is_drawn_from_a_start_both_score_from(twin_study, tmp_path):
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     code, episode = figure_start(twin_study, 0.5, 0.95)
     assert twin_study.outcomes[0.5][code].scored[episode]
+
+
+def test_the_figure_replays_an_entry_of_a_later_run_with_that_runs_table(twin_study):
+    # The shipped table as run 1 behind an all-zero table as run 0: only run 1 scores.
+    table = twin_study.tables[0.5][0]
+    blank = type(table)(np.zeros_like(table.values), table.meta)
+    runs = (blank, table)
+    outcomes = {}
+    for g in twin_study.gammas:
+        outcomes[g] = {}
+        for k, c in enumerate(SETS):
+            parts = [play_outcomes(t, c, 30, k) for t in runs]
+            fields = {f: np.concatenate([getattr(o, f) for o in parts])
+                      for f in ("scored", "steps", "shot_step", "shot_distance", "starts")}  # fmt: skip
+            outcomes[g][c] = Outcomes(**fields, path=parts[0].path)
+    study = GammaStudy(twin_study.gammas, {g: runs for g in twin_study.gammas}, outcomes, 30, 0,
+                       DEFAULT_SETTINGS, 0.0, seeds=(8, 9))  # fmt: skip
+    code, episode = figure_start(study, 0.5, 0.95)
+    run, local = study.run_of(episode)
+    assert run == 1 and twin_study.outcomes[0.5][code].scored[local]
+    replay = record_path(study, 0.95, code, episode)
+    assert replay.steps[local] == twin_study.outcomes[0.95][code].steps[local]
+    frame = summarise_study(study, resamples=200)
+    over = _rows(frame, "time_to_goal_common_diff_over_runs_s")
+    assert over.empty  # only one run has common successes: no spread to report
 
 
 def _fake(steps_by_set: dict[int, list[int]]) -> dict[int, Outcomes]:
