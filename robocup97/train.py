@@ -305,7 +305,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("schedules", help="LEM against no-LEM as methods: one learner per seed, no selection")
     _learning_options(p)
     p.add_argument("--schedules", nargs="+", default=["lem", "none"], help="schedules (default: lem none)")
-    p.add_argument("--runs", type=int, default=10, help="learners per schedule, seeds --seed on (>= 2; 10)")
+    p.add_argument("--runs", type=int, default=20, help="learners per schedule, seeds --seed on (>= 2; 20)")
     p.add_argument("--episodes", type=int, default=400, help="episodes per table and start set (default 400)")
     p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
     p.add_argument("--csv", default=None, help="also write one row per schedule, seed and start set")
