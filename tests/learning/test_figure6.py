@@ -38,9 +38,13 @@ def test_bad_gammas_are_refused(gammas, message):
         check_gammas(gammas)
 
 
-def test_a_tiny_study_compares_on_common_starts_only():
-    study = run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20)
-    frame = summarise_study(study, resamples=500)
+@pytest.fixture(scope="module")
+def tiny() -> GammaStudy:
+    return run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20)
+
+
+def test_a_tiny_study_compares_on_common_starts_only(tiny):
+    frame = summarise_study(tiny, resamples=500)
     for name in [SET_NAMES[c] for c in SETS] + [POOLED]:
         success = _rows(frame, "success", name)
         common = _rows(frame, "time_to_goal_common_s", name)
@@ -58,8 +62,8 @@ def test_a_tiny_study_compares_on_common_starts_only():
     assert frame.equals(again)
 
 
-def test_runs_pool_their_common_starts_and_report_their_own_spread():
-    one = run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20)
+def test_runs_pool_their_common_starts_and_report_their_own_spread(tiny):
+    one = tiny
     two = run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20, runs=2)
     assert two.seeds == (5, 6) and len(two.tables[0.5]) == 2
     # Run 0 is the one-run study, entry for entry; run 1 follows it.
