@@ -111,26 +111,29 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 def cmd_schedules(args: argparse.Namespace) -> int:
     from robocup97.atomic import can_create
     from robocup97.learning.evaluate import (
+        METHOD_SEEDS,
         compare_schedules,
         format_schedules,
         schedule_verdicts,
         summarise_schedules,
     )
 
+    runs = len(METHOD_SEEDS) if args.runs is None else args.runs
+
     unknown = [name for name in args.schedules if name not in SCHEDULES]
     if unknown:
         raise ValueError(f"schedules: unknown schedule(s) {unknown}; expected some of {sorted(SCHEDULES)}")
-    if args.runs < 2:
-        raise ValueError(f"schedules: --runs must be >= 2 (an interval over seeds needs 2), got {args.runs}")
+    if runs < 2:
+        raise ValueError(f"schedules: --runs must be >= 2 (an interval over seeds needs 2), got {runs}")
     if args.episodes < 1:
         raise ValueError(f"schedules: --episodes must be >= 1, got {args.episodes}")
     if args.csv is not None and not can_create(args.csv):
         raise ValueError(f"schedules: --csv {args.csv!r} cannot be written (does its folder exist?)")
-    seeds = tuple(range(args.seed, args.seed + args.runs))
+    seeds = tuple(range(args.seed, args.seed + runs))
     frame = compare_schedules(tuple(args.schedules), seeds, args.steps, args.episodes, args.eval_seed,
                               _settings(args), progress=not args.quiet)  # fmt: skip
     summary = summarise_schedules(frame)
-    print(f"{len(args.schedules)} schedules x {args.runs} learners of {args.steps} steps (seeds "
+    print(f"{len(args.schedules)} schedules x {runs} learners of {args.steps} steps (seeds "
           f"{seeds[0]}-{seeds[-1]}), {args.episodes} episodes per start set from start seeds "
           f"{args.eval_seed}..")  # fmt: skip
     print(format_schedules(summary))
@@ -305,7 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("schedules", help="LEM against no-LEM as methods: one learner per seed, no selection")
     _learning_options(p)
     p.add_argument("--schedules", nargs="+", default=["lem", "none"], help="schedules (default: lem none)")
-    p.add_argument("--runs", type=int, default=20, help="learners per schedule, seeds --seed on (>= 2; 20)")
+    p.add_argument("--runs", type=int, default=None, help="learners per schedule, seeds --seed on (>= 2; 20)")
     p.add_argument("--episodes", type=int, default=400, help="episodes per table and start set (default 400)")
     p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
     p.add_argument("--csv", default=None, help="also write one row per schedule, seed and start set")

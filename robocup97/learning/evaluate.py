@@ -327,9 +327,13 @@ def no_lem_baseline(
     return train_shooting(int(meta["steps"]), int(meta["seed"]), "none", settings, progress=progress).table
 
 
+#: The training seeds :func:`compare_schedules` trains by default (``train schedules``' defaults).
+METHOD_SEEDS: tuple[int, ...] = tuple(range(1997, 2017))
+
+
 def compare_schedules(
     schedules: tuple[str, ...] = ("lem", "none"),
-    seeds: tuple[int, ...] = tuple(range(1997, 2007)),
+    seeds: tuple[int, ...] = METHOD_SEEDS,
     steps: int = 6_000_000,
     episodes: int = 400,
     eval_seed: int = 0,
@@ -365,17 +369,19 @@ def summarise_schedules(frame: pd.DataFrame) -> pd.DataFrame:
     rate with its Wilson interval."""
     rows = []
     for (name, start), group in frame.groupby(["schedule", "start"], sort=False):
-        mean, lo, hi = t_interval(group["success"].to_numpy())
+        rates = group["success"]
+        mean, lo, hi = t_interval(rates.to_numpy())
         goals, n = int(group["goals"].sum()), int(group["episodes"].sum())
         plo, phi = wilson_interval(goals, n)
-        rates = group["success"]
         rows.append(dict(schedule=name, start=start, seeds=len(group), mean=mean, lo=lo, hi=hi,
                          sd=rates.std(ddof=1), min=rates.min(), max=rates.max(),
                          pooled=goals / n, pooled_lo=plo, pooled_hi=phi))  # fmt: skip
     return pd.DataFrame(rows)
 
 
-def welch_difference(mean_a: float, sd_a: float, n_a: int, mean_b: float, sd_b: float, n_b: int):
+def welch_difference(
+    mean_a: float, sd_a: float, n_a: int, mean_b: float, sd_b: float, n_b: int
+) -> tuple[float, float, float]:
     """Difference of two means (a - b) with its 95 % Welch t interval (degrees of freedom by
     Welch-Satterthwaite, rounded down: a little wider than exact)."""
     va, vb = sd_a**2 / n_a, sd_b**2 / n_b

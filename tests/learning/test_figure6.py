@@ -72,8 +72,6 @@ def test_runs_pool_their_common_starts_and_report_their_own_spread(tiny):
             np.testing.assert_array_equal(two.outcomes[g][c].steps[:20], one.outcomes[g][c].steps)
     frame = summarise_study(two, resamples=200)
     assert (_rows(frame, "success")["n"] == 120).all()
-    over = _rows(frame, "time_to_goal_common_diff_over_runs_s")
-    assert len(over) <= 1 and (over["n"] <= 2).all()
     with pytest.raises(ValueError, match="runs must be"):
         run_gamma_study((0.5, 0.95), steps=200_000, seed=5, episodes=20, runs=0)
 
@@ -126,6 +124,17 @@ def test_the_figure_replays_an_entry_of_a_later_run_with_that_runs_table(twin_st
     frame = summarise_study(study, resamples=200)
     over = _rows(frame, "time_to_goal_common_diff_over_runs_s")
     assert over.empty  # only one run has common successes: no spread to report
+    # The same table as both runs: both have common successes, and no gamma differs in either.
+    both = GammaStudy(study.gammas, {g: (table, table) for g in study.gammas},
+                      {g: {c: _twice(twin_study.outcomes[g][c]) for c in SETS} for g in study.gammas},
+                      30, 0, DEFAULT_SETTINGS, 0.0, seeds=(8, 9))  # fmt: skip
+    over = _rows(summarise_study(both, resamples=200), "time_to_goal_common_diff_over_runs_s").iloc[0]
+    assert over.n == 2 and (over.value, over.lo, over.hi) == (0.0, 0.0, 0.0)
+
+
+def _twice(o: Outcomes) -> Outcomes:
+    fields = ("scored", "steps", "shot_step", "shot_distance", "starts")
+    return Outcomes(**{f: np.concatenate([getattr(o, f)] * 2) for f in fields}, path=o.path)
 
 
 def _fake(steps_by_set: dict[int, list[int]]) -> dict[int, Outcomes]:
