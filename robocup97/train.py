@@ -13,6 +13,8 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``gamma``: the effect of the discount factor (the paper's Figure 6 b/c): time to goal on
   the starts every gamma scores from, first-shot distances, and with ``--figure`` the paths
   of one start.
+* ``drift``: the greedy policy's success every N steps of training, from zeros or from the
+  hand-written rules (does Q-learning keep a better policy once it has one?).
 * ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
   the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
@@ -139,6 +141,29 @@ def cmd_schedules(args: argparse.Namespace) -> int:
     print(format_schedules(summary))
     if "lem" in args.schedules and "none" in args.schedules:
         print("\n".join(schedule_verdicts(summary)))
+    if args.csv:
+        frame.to_csv(args.csv, index=False, float_format="%.6g")
+        print(f"wrote {args.csv}")
+    return 0
+
+
+def cmd_drift(args: argparse.Namespace) -> int:
+    from robocup97.atomic import can_create
+    from robocup97.learning.evaluate import format_drift, learning_drift
+
+    if args.runs < 1:
+        raise ValueError(f"drift: --runs must be >= 1, got {args.runs}")
+    if args.episodes < 1:
+        raise ValueError(f"drift: --episodes must be >= 1, got {args.episodes}")
+    if args.csv is not None and not can_create(args.csv):
+        raise ValueError(f"drift: --csv {args.csv!r} cannot be written (does its folder exist?)")
+    seeds = tuple(range(args.seed, args.seed + args.runs))
+    frame = learning_drift(args.start, seeds, args.steps, args.every, args.episodes, args.eval_seed,
+                           _settings(args), progress=not args.quiet)  # fmt: skip
+    print(f"LEM learners of {args.steps} steps from {args.start} (seeds {seeds[0]}-{seeds[-1]}), greedy "
+          f"policy every {args.every} steps, {args.episodes} episodes per start set from start seeds "
+          f"{args.eval_seed}..")  # fmt: skip
+    print(format_drift(frame))
     if args.csv:
         frame.to_csv(args.csv, index=False, float_format="%.6g")
         print(f"wrote {args.csv}")
@@ -313,6 +338,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
     p.add_argument("--csv", default=None, help="also write one row per schedule, seed and start set")
     p.set_defaults(func=cmd_schedules)
+
+    p = sub.add_parser("drift", help="the greedy policy's success along training, from zeros or the rules")
+    _learning_options(p)
+    p.set_defaults(seed=1)
+    p.add_argument("--start", choices=["zeros", "rules"], default="rules", help="what learning starts from")
+    p.add_argument("--runs", type=int, default=3, help="learners, seeds --seed on (default 3, seeds 1-3)")
+    p.add_argument("--every", type=int, default=1_000_000, help="steps between snapshots (multiple of 50k)")
+    p.add_argument("--episodes", type=int, default=400, help="episodes per snapshot and start set (400)")
+    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    p.add_argument("--csv", default=None, help="also write one row per seed, snapshot and start set")
+    p.set_defaults(func=cmd_drift)
 
     p = sub.add_parser("gamma", help="effect of the discount factor (Figure 6 b/c)")
     _learning_options(p)

@@ -1,4 +1,4 @@
-"""The training CLI: the gamma study refuses bad options before it trains, and writes its CSV."""
+"""The training CLI: the studies refuse bad options before they train, and write their CSVs."""
 
 from __future__ import annotations
 
@@ -56,3 +56,26 @@ def test_gamma_writes_its_table(tmp_path, capsys):
 def test_schedules_refuses_bad_options(options, message, capsys):
     assert main(["schedules", "--quiet", *options]) == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        (["--runs", "0"], "--runs must be >= 1"),
+        (["--episodes", "0"], "--episodes must be >= 1"),
+        (["--every", "30000"], "snapshot_every must be a multiple of 50000"),
+        (["--csv", "no/such/folder/d.csv"], "cannot be written"),
+    ],
+)
+def test_drift_refuses_bad_options(options, message, capsys):
+    assert main(["drift", "--quiet", "--steps", "50000", "--every", "50000", *options]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_drift_writes_its_table(tmp_path, capsys):
+    out = tmp_path / "drift.csv"
+    code = main(["drift", "--quiet", "--start", "zeros", "--runs", "1", "--steps", "50000",
+                 "--every", "50000", "--episodes", "5", "--csv", str(out)])  # fmt: skip
+    assert code == 0 and "from zeros (seeds 1-1)" in capsys.readouterr().out
+    frame = pd.read_csv(out)
+    assert list(frame["step"].unique()) == [0, 50000] and set(frame["start_from"]) == {"zeros"}

@@ -18,7 +18,7 @@ when any of those sources changes.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import pandas as pd
@@ -387,6 +387,8 @@ class TrainingRun:
     table: QTable
     curve: pd.DataFrame
     switches: list[int]
+    #: (step, copy of the values) every ``snapshot_every`` steps, if asked for.
+    snapshots: list[tuple[int, np.ndarray]] = field(default_factory=list)
 
 
 def check_seed(seed: object) -> int:
@@ -406,22 +408,43 @@ def train_shooting(
     world: World = WORLD,
     progress: bool = False,
     label: str | None = None,
+    initial: np.ndarray | None = None,
+    snapshot_every: int | None = None,
 ) -> TrainingRun:
-    """Learn the shooting behaviour from scratch for ``steps`` 33 ms steps (rounded up to whole windows).
+    """Learn the shooting behaviour for ``steps`` 33 ms steps (rounded up to whole windows).
 
-    Every random draw comes from ``numpy.random.default_rng(seed)``, so the same
-    arguments give the same table, bit for bit.
+    Learning starts from zeros, or from a copy of ``initial`` (SHOOTING_STATES x
+    N_ACTIONS values: the drift study starts from the hand-written rules). With
+    ``snapshot_every`` (a multiple of the criterion's window) the run keeps a copy of the
+    values at step 0 and every that many steps. Every random draw comes from
+    ``numpy.random.default_rng(seed)``, so the same arguments give the same table, bit for bit.
     """
     seed = check_seed(seed)
     if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
         raise ValueError(f"steps must be an int >= 1, got {steps!r}")
+    window = criterion.window
+    snap_windows = 0
+    if snapshot_every is not None:
+        if (
+            isinstance(snapshot_every, bool)
+            or not isinstance(snapshot_every, int | np.integer)
+            or (snapshot_every < window or snapshot_every % window)
+        ):
+            raise ValueError(f"snapshot_every must be a multiple of {window} steps, got {snapshot_every!r}")
+        snap_windows = int(snapshot_every) // window
     phases = schedule(schedule_name)
     params = train_params(robot, world)
     state_set = start_sets(SHOOTING_STATES)
-    q = np.zeros((SHOOTING_STATES, N_ACTIONS))
+    if initial is None:
+        q = np.zeros((SHOOTING_STATES, N_ACTIONS))
+    else:
+        q = np.array(initial, dtype=np.float64)  # a copy: the caller's array is left alone
+        if q.shape != (SHOOTING_STATES, N_ACTIONS) or not np.isfinite(q).all():
+            shape = (SHOOTING_STATES, N_ACTIONS)
+            raise ValueError(f"initial values must be finite, of shape {shape}; got shape {q.shape}")
     rng = np.random.default_rng(seed)
-    window = criterion.window
     n_windows = -(-int(steps) // window)
+    snapshots = [(0, q.copy())] if snap_windows else []
     switches = np.full(max(len(phases) - 1, 0), -1, dtype=np.int64)
     carry = new_carry(criterion.span)
     parts = []
@@ -436,6 +459,8 @@ def train_shooting(
     done = 0
     while done < n_windows:
         todo = min(chunk, n_windows - done)
+        if snap_windows:  # end the chunk at the next snapshot
+            todo = min(todo, snap_windows - done % snap_windows)
         parts.append(
             train_loop(
                 q, params, rng, *carry, todo, window, phases, switches, state_set,
@@ -446,6 +471,8 @@ def train_shooting(
         )  # fmt: skip
         done += todo
         bar.update(todo * window)
+        if snap_windows and done % snap_windows == 0:
+            snapshots.append((done * window, q.copy()))
     bar.close()
     sum_q, delta_q, phase_of, goals, episodes, trend = (np.concatenate(cols) for cols in zip(*parts))
     curve = pd.DataFrame(
@@ -474,8 +501,10 @@ def train_shooting(
         criterion=criterion.as_dict(),
         robot=robot.role.value,
         state_definitions=state_fingerprint(),
+        # Only a run that did not start from zeros says so (the shipped tables' metadata stays as it was).
+        **({} if initial is None else {"initial": "given"}),
     )
-    return TrainingRun(QTable(q, meta), curve, switch_steps)
+    return TrainingRun(QTable(q, meta), curve, switch_steps, snapshots)
 
 
 @njit(cache=True)

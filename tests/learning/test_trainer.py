@@ -4,6 +4,7 @@ keeps starts apart from the policy's draws, and records first settled shots and 
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -98,3 +99,30 @@ def test_the_recorded_path_starts_at_the_start_and_is_the_episode_played(shipped
     assert moved[: steps[7]].all() and not moved[steps[7] :].any()
     if scored[7]:
         assert path[steps[7], 6] > P.half_length  # the ball's centre is in the goal mouth
+
+
+def test_snapshots_do_not_change_the_run_and_start_from_the_given_values(tiny):
+    run = train_shooting(200_000, 3, "lem", snapshot_every=100_000)
+    # Ending chunks at the snapshots changes nothing: the same table as the plain run.
+    assert np.array_equal(run.table.values, tiny)
+    assert [step for step, _ in run.snapshots] == [0, 100_000, 200_000]
+    assert not run.snapshots[0][1].any() and np.array_equal(run.snapshots[-1][1], tiny)
+    assert "initial" not in run.table.meta  # the shipped tables' metadata is unchanged
+    start = np.full_like(tiny, 0.5)
+    given = train_shooting(50_000, 3, "lem", initial=start, snapshot_every=50_000)
+    assert np.array_equal(given.snapshots[0][1], start) and (start == 0.5).all()  # copied, not changed
+    assert given.table.meta["initial"] == "given"
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"snapshot_every": 70_000}, "snapshot_every must be a multiple of 50000"),
+        ({"snapshot_every": 0}, "snapshot_every must be a multiple"),
+        ({"initial": np.zeros((10, 9))}, "initial values must be finite, of shape (360, 9)"),
+        ({"initial": np.full((360, 9), np.nan)}, "initial values must be finite"),
+    ],
+)
+def test_bad_snapshots_and_initial_values_are_refused(options, message):
+    with pytest.raises(ValueError, match=re.escape(message)):
+        train_shooting(50_000, 1, "lem", **options)
