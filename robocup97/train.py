@@ -31,6 +31,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
+from robocup97.learning.baselines import DRIFT_STARTS
 from robocup97.learning.lem import SCHEDULES, LemCriterion
 from robocup97.learning.qlearning import LearningSettings
 
@@ -63,6 +64,10 @@ def _learning_options(parser: argparse.ArgumentParser) -> None:
         "--epsilon", type=float, default=None, help="epsilon-greedy exploration (default 0.1)"
     )
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def _eval_seed_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
 
 
 def cmd_shoot(args: argparse.Namespace) -> int:
@@ -335,18 +340,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--schedules", nargs="+", default=["lem", "none"], help="schedules (default: lem none)")
     p.add_argument("--runs", type=int, default=None, help="learners per schedule, seeds --seed on (>= 2; 20)")
     p.add_argument("--episodes", type=int, default=400, help="episodes per table and start set (default 400)")
-    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    _eval_seed_option(p)
     p.add_argument("--csv", default=None, help="also write one row per schedule, seed and start set")
     p.set_defaults(func=cmd_schedules)
 
     p = sub.add_parser("drift", help="the greedy policy's success along training, from zeros or the rules")
     _learning_options(p)
     p.set_defaults(seed=1)
-    p.add_argument("--start", choices=["zeros", "rules"], default="rules", help="what learning starts from")
+    p.add_argument("--start", choices=DRIFT_STARTS, default="rules", help="what learning starts from")
     p.add_argument("--runs", type=int, default=3, help="learners, seeds --seed on (default 3, seeds 1-3)")
     p.add_argument("--every", type=int, default=1_000_000, help="steps between snapshots (multiple of 50k)")
     p.add_argument("--episodes", type=int, default=400, help="episodes per snapshot and start set (400)")
-    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    _eval_seed_option(p)
     p.add_argument("--csv", default=None, help="also write one row per seed, snapshot and start set")
     p.set_defaults(func=cmd_drift)
 
@@ -357,7 +362,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--runs", type=int, default=4, help="training runs per gamma, seeds --seed, --seed + 1, ... (4)"
     )
-    p.add_argument("--eval-seed", type=int, default=0, help="first start seed (S1; S2, S3 the next two)")
+    _eval_seed_option(p)
     p.add_argument("--out", "--csv", dest="out", default="docs/learning_gamma.csv", help="CSV of the figures")
     p.add_argument("--figure", default=None, help="also draw Figure 6 b/c to this .png")
     p.add_argument(

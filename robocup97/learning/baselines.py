@@ -76,3 +76,12 @@ def hand_table() -> QTable:
         values[s, hand_primitive(s // GOAL_STATES, s % GOAL_STATES)] = 1.0
     meta = make_meta(HAND_SPACE, values, gamma=0.0, steps=0, seed=0, task="shoot", policy="hand-written")
     return QTable(values, meta)
+
+
+#: What the drift study's learners start from (:func:`robocup97.learning.evaluate.learning_drift`):
+#: zeros, as every shipped learner, or the rules' policy, their primitive :data:`RULES_MARGIN`
+#: above the other eight.
+DRIFT_STARTS: tuple[str, ...] = ("zeros", "rules")
+#: Lead of the rules' primitive in a table that starts from them: small against the values
+#: learnt (0.8^(k-1) for a goal k decisions away), so learning can overturn it at once.
+RULES_MARGIN: float = 0.01

@@ -39,7 +39,7 @@ import numpy as np
 import pandas as pd
 
 from robocup97.field import STEP_SECONDS
-from robocup97.learning.baselines import hand_table
+from robocup97.learning.baselines import DRIFT_STARTS, RULES_MARGIN, hand_table
 from robocup97.learning.lem import ANYWHERE, S1, S2, S3, SET_NAMES
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings
 from robocup97.learning.qtable import QTable
@@ -443,14 +443,6 @@ def format_table(frame: pd.DataFrame) -> str:
             time = f"{row.time_to_goal_s:5.1f} [{row.time_lo:4.1f}, {row.time_hi:4.1f}]"
         lines.append(f"{row.policy:<26} {row.start:<17} {row.episodes:>4}  {success:<22} {time:<24}")
     return "\n".join(lines)
-
-
-#: What the drift study's learners start from: zeros (as every shipped learner) or the
-#: hand-written rules' policy, their primitive :data:`RULES_MARGIN` above the other eight.
-DRIFT_STARTS = ("zeros", "rules")
-#: Lead of the rules' primitive in a table that starts from them: small against the values
-#: learnt (a goal is 0.8^k for a goal k decisions away), so learning can overturn it at once.
-RULES_MARGIN: float = 0.01
 
 
 def rules_agreement(values: np.ndarray) -> float:
