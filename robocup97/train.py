@@ -154,24 +154,37 @@ def cmd_schedules(args: argparse.Namespace) -> int:
 
 def cmd_drift(args: argparse.Namespace) -> int:
     from robocup97.atomic import can_create
-    from robocup97.learning.evaluate import format_drift, learning_drift
+    from robocup97.learning.drift import format_drift, learning_drift, mean_success, plot_drift, rules_success
 
     if args.runs < 1:
         raise ValueError(f"drift: --runs must be >= 1, got {args.runs}")
     if args.episodes < 1:
         raise ValueError(f"drift: --episodes must be >= 1, got {args.episodes}")
-    if args.csv is not None and not can_create(args.csv):
-        raise ValueError(f"drift: --csv {args.csv!r} cannot be written (does its folder exist?)")
+    for option, path, suffix in (("--csv", args.csv, ".csv"), ("--figure", args.figure, ".png")):
+        if path is None:
+            continue
+        if not path.endswith(suffix):
+            raise ValueError(f"drift: {option} must name a {suffix} file, got {path!r}")
+        if not can_create(path):
+            raise ValueError(f"drift: {option} {path!r} cannot be written (does its folder exist?)")
+    starts = tuple(dict.fromkeys(args.start))
     seeds = tuple(range(args.seed, args.seed + args.runs))
-    frame = learning_drift(args.start, seeds, args.steps, args.every, args.episodes, args.eval_seed,
+    frame = learning_drift(starts, seeds, args.steps, args.every, args.episodes, args.eval_seed,
                            _settings(args), progress=not args.quiet)  # fmt: skip
-    print(f"LEM learners of {args.steps} steps from {args.start} (seeds {seeds[0]}-{seeds[-1]}), greedy "
-          f"policy every {args.every} steps, {args.episodes} episodes per start set from start seeds "
-          f"{args.eval_seed}..")  # fmt: skip
+    rules = rules_success(args.episodes, args.eval_seed, _settings(args))
+    print(f"LEM learners of {args.steps} steps from {' and '.join(starts)} (seeds {seeds[0]}-{seeds[-1]}), "
+          f"greedy policy every {args.every} steps, {args.episodes} episodes per start set from start "
+          f"seeds {args.eval_seed}..; the hand-written rules: {rules:.1%} mean")  # fmt: skip
     print(format_drift(frame))
+    means = mean_success(frame)
+    final = means[means["step"] == means["step"].max()].groupby("start_from", sort=False)["success"].mean()
+    for start, success in final.items():
+        print(f"from {start}: mean success {success:.1%} at the last snapshot, over {len(seeds)} seeds")
     if args.csv:
         frame.to_csv(args.csv, index=False, float_format="%.6g")
         print(f"wrote {args.csv}")
+    if args.figure:
+        print(f"wrote {plot_drift(frame, args.figure, rules)}")
     return 0
 
 
@@ -347,12 +360,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("drift", help="the greedy policy's success along training, from zeros or the rules")
     _learning_options(p)
     p.set_defaults(seed=1)
-    p.add_argument("--start", choices=DRIFT_STARTS, default="rules", help="what learning starts from")
+    p.add_argument("--start", nargs="+", choices=DRIFT_STARTS, default=list(DRIFT_STARTS),
+                   help="what learning starts from: zeros, rules or both (default both)")  # fmt: skip
     p.add_argument("--runs", type=int, default=3, help="learners, seeds --seed on (default 3, seeds 1-3)")
     p.add_argument("--every", type=int, default=1_000_000, help="steps between snapshots (multiple of 50k)")
     p.add_argument("--episodes", type=int, default=400, help="episodes per snapshot and start set (400)")
     _eval_seed_option(p)
-    p.add_argument("--csv", default=None, help="also write one row per seed, snapshot and start set")
+    p.add_argument("--csv", default=None, help="also write one row per start, seed, snapshot and start set")
+    p.add_argument("--figure", default=None, help="also draw the mean success along training to this .png")
     p.set_defaults(func=cmd_drift)
 
     p = sub.add_parser("gamma", help="effect of the discount factor (Figure 6 b/c)")

@@ -65,6 +65,7 @@ def test_schedules_refuses_bad_options(options, message, capsys):
         (["--episodes", "0"], "--episodes must be >= 1"),
         (["--every", "30000"], "snapshot_every must be a multiple of 50000"),
         (["--csv", "no/such/folder/d.csv"], "cannot be written"),
+        (["--figure", "drift.jpg"], "--figure must name a .png file"),
     ],
 )
 def test_drift_refuses_bad_options(options, message, capsys):
@@ -74,8 +75,11 @@ def test_drift_refuses_bad_options(options, message, capsys):
 
 def test_drift_writes_its_table(tmp_path, capsys):
     out = tmp_path / "drift.csv"
-    code = main(["drift", "--quiet", "--start", "zeros", "--runs", "1", "--steps", "50000",
-                 "--every", "50000", "--episodes", "5", "--csv", str(out)])  # fmt: skip
-    assert code == 0 and "from zeros (seeds 1-1)" in capsys.readouterr().out
+    figure = tmp_path / "drift.png"
+    code = main(["drift", "--quiet", "--start", "zeros", "--runs", "1", "--steps", "50000", "--every",
+                 "50000", "--episodes", "5", "--csv", str(out), "--figure", str(figure)])  # fmt: skip
+    printed = capsys.readouterr().out
+    assert code == 0 and "from zeros (seeds 1-1)" in printed and "the hand-written rules:" in printed
+    assert "from zeros: mean success" in printed and figure.exists()
     frame = pd.read_csv(out)
     assert list(frame["step"].unique()) == [0, 50000] and set(frame["start_from"]) == {"zeros"}

@@ -23,10 +23,6 @@ for the same number of steps, starting anywhere).
 :func:`play_outcomes` also reports each episode's first settled shot and draws starts
 and policy choices from separate streams, so different tables meet the same starts
 (the gamma study of :mod:`robocup97.learning.figure6` compares them start by start).
-
-:func:`learning_drift` follows the greedy policy's success along training, from zeros or
-from the hand-written rules: whether Q(lambda) on the aliased states keeps a better policy
-once it has one (docs/learning.md: it does not).
 """
 
 from __future__ import annotations
@@ -39,7 +35,6 @@ import numpy as np
 import pandas as pd
 
 from robocup97.field import STEP_SECONDS
-from robocup97.learning.baselines import DRIFT_STARTS, RULES_MARGIN, hand_table
 from robocup97.learning.lem import ANYWHERE, S1, S2, S3, SET_NAMES
 from robocup97.learning.qlearning import N_ACTIONS, LearningSettings
 from robocup97.learning.qtable import QTable
@@ -442,66 +437,4 @@ def format_table(frame: pd.DataFrame) -> str:
         else:
             time = f"{row.time_to_goal_s:5.1f} [{row.time_lo:4.1f}, {row.time_hi:4.1f}]"
         lines.append(f"{row.policy:<26} {row.start:<17} {row.episodes:>4}  {success:<22} {time:<24}")
-    return "\n".join(lines)
-
-
-def rules_agreement(values: np.ndarray) -> float:
-    """Share of the 360 shooting states whose greedy primitive, unshared, is the rules' one."""
-    rules = hand_table().values.argmax(axis=1)
-    rows = np.arange(values.shape[0])
-    lead = values[rows, rules]
-    others = values.copy()
-    others[rows, rules] = -np.inf
-    return float((lead > others.max(axis=1)).mean())
-
-
-def learning_drift(
-    start: str = "rules",
-    seeds: tuple[int, ...] = (1, 2, 3),
-    steps: int = 6_000_000,
-    every: int = 1_000_000,
-    episodes: int = 400,
-    eval_seed: int = 0,
-    settings: LearningSettings = DEFAULT_SETTINGS,
-    progress: bool = False,
-) -> pd.DataFrame:
-    """The greedy policy's success along training: does Q(lambda) keep a better policy?
-
-    Each learner (LEM, ``settings``) starts from zeros or from the hand-written rules
-    (:data:`DRIFT_STARTS`); every ``every`` steps, and at step 0, its greedy policy plays
-    ``episodes`` starts of S1, S2 and S3 (start seeds ``eval_seed + k``, the same for every
-    snapshot). Returns one row per seed, step and start set: ``start_from``, ``seed``,
-    ``step``, ``start``, ``episodes``, ``goals``, ``success``, ``rules_agreement``.
-    """
-    if start not in DRIFT_STARTS:
-        raise ValueError(f"start must be one of {DRIFT_STARTS}, got {start!r}")
-    if not seeds:
-        raise ValueError("learning_drift needs at least one seed")
-    seeds = tuple(check_seed(s) for s in seeds)
-    eval_seed = check_seed(eval_seed)
-    initial = hand_table().values * RULES_MARGIN if start == "rules" else None
-    rows = []
-    for seed in seeds:
-        label = f"from {start}, seed {seed}"
-        run = train_shooting(steps, seed, "lem", settings, progress=progress, label=label,
-                             initial=initial, snapshot_every=every)  # fmt: skip
-        for step, values in run.snapshots:
-            snapshot = QTable(values, run.table.meta)
-            agreement = rules_agreement(values)
-            for k, code in enumerate((S1, S2, S3)):
-                scored, _ = play(snapshot, code, episodes, eval_seed + k, settings)
-                rows.append(dict(start_from=start, seed=seed, step=step, start=SET_NAMES[code],
-                                 episodes=len(scored), goals=int(scored.sum()), success=float(scored.mean()),
-                                 rules_agreement=agreement))  # fmt: skip
-    return pd.DataFrame(rows)
-
-
-def format_drift(frame: pd.DataFrame) -> str:
-    """One line per seed and snapshot: success from S1 / S2 / S3, their mean, rules' agreement."""
-    lines = [f"{'from':<6} {'seed':>5} {'step':>10}  S1 / S2 / S3 success (mean)        rules' rows"]
-    for (start, seed, step), group in frame.groupby(["start_from", "seed", "step"], sort=False):
-        rates = group["success"].to_numpy()
-        cells = " / ".join(f"{r:5.1%}" for r in rates)
-        agreement = group["rules_agreement"].iloc[0]
-        lines.append(f"{start:<6} {seed:>5} {step:>10}  {cells} ({rates.mean():5.1%})  {agreement:6.1%}")
     return "\n".join(lines)

@@ -1,5 +1,5 @@
-"""Evaluation statistics (t quantiles, paired differences, bootstrap), play_outcomes' shared starts,
-the schedules comparison and the drift study."""
+"""Evaluation statistics (t quantiles, paired differences, bootstrap), play_outcomes' shared starts
+and the schedules comparison."""
 
 from __future__ import annotations
 
@@ -9,15 +9,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from robocup97.learning.baselines import hand_table
 from robocup97.learning.evaluate import (
     bootstrap_median_difference,
     compare_schedules,
-    format_drift,
-    learning_drift,
     no_lem_baseline,
     paired_difference,
-    play,
     play_outcomes,
     schedule_verdicts,
     summarise_schedules,
@@ -26,7 +22,7 @@ from robocup97.learning.evaluate import (
     train_selected,
     welch_difference,
 )
-from robocup97.learning.lem import S1, S2, S3
+from robocup97.learning.lem import S1
 from robocup97.learning.policy import load_table
 from robocup97.learning.qtable import QTable
 from robocup97.learning.trainer import SHOOTING_SPACE
@@ -136,18 +132,3 @@ def test_welch_difference_matches_the_equal_variance_case():
     half = t95(19) * math.sqrt(0.01 / 10 * 2)
     assert math.isclose(diff, 0.2) and math.isclose(hi - diff, half) and math.isclose(diff - lo, half)
     assert welch_difference(0.5, 0.0, 3, 0.5, 0.0, 3) == (0.0, 0.0, 0.0)
-
-
-def test_drift_from_the_rules_starts_at_the_rules_and_follows_learning():
-    frame = learning_drift("rules", (5,), steps=100_000, every=50_000, episodes=20)
-    assert list(frame["step"].unique()) == [0, 50_000, 100_000] and len(frame) == 9
-    first = frame[frame["step"] == 0]
-    # Step 0 is the rules themselves, played on the same starts.
-    rules = [play(hand_table(), code, 20, k)[0].mean() for k, code in enumerate((S1, S2, S3))]
-    assert list(first["success"]) == rules and (first["rules_agreement"] == 1.0).all()
-    assert frame["rules_agreement"].iloc[-1] < 1.0  # learning overturns some of the rules' rows
-    assert "from" in format_drift(frame) and len(format_drift(frame).splitlines()) == 4
-    zeros = learning_drift("zeros", (5,), steps=50_000, every=50_000, episodes=5)
-    assert (zeros[zeros["step"] == 0]["rules_agreement"] == 0.0).all()  # all ties: no row agrees
-    with pytest.raises(ValueError, match="start must be one of"):
-        learning_drift("hand", (1,))
