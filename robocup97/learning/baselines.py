@@ -78,7 +78,7 @@ def hand_table() -> QTable:
     return QTable(values, meta)
 
 
-#: What the drift study's learners start from (:func:`robocup97.learning.evaluate.learning_drift`):
+#: What the drift study's learners start from (:func:`robocup97.learning.drift.learning_drift`):
 #: zeros, as every shipped learner, or the rules' policy, their primitive :data:`RULES_MARGIN`
 #: above the other eight.
 DRIFT_STARTS: tuple[str, ...] = ("zeros", "rules")
