@@ -45,6 +45,7 @@ from robocup97.env import check_action
 from robocup97.errors import ActionError
 from robocup97.field import RobotSpec
 from robocup97.lineup import TEAM_SIZE
+from robocup97.match.isolate import DOING, NO_MARKER, SETUP_LIMIT_S, Marker
 from robocup97.teams import Team
 
 #: Default per-step wall-clock budget of one team's ``act`` (s): one video frame.
@@ -53,6 +54,7 @@ DEFAULT_STEP_BUDGET_S = 1.0 / 30.0
 DEFAULT_OVERAGE_S = 10.0
 #: How often the hang watchdog looks (s).
 _WATCHDOG_PERIOD_S = 0.1
+_ACT = DOING.index("act()")
 
 
 class Status(enum.StrEnum):
@@ -85,6 +87,16 @@ class Guard:
     agents: tuple[str, ...] = field(default_factory=tuple)
     #: Each robot's body, in the order of ``agents`` (its drive says what its action must be).
     specs: tuple[RobotSpec, ...] = field(default_factory=tuple)
+    #: Where the team's calls are marked for a supervising parent (:mod:`robocup97.match.isolate`).
+    marker: Marker = NO_MARKER
+    #: Slow steps so far and the bank the match started with (for the TIMEOUT message).
+    slow_steps: int = 0
+    bank_s: float = -1.0
+
+    def __post_init__(self) -> None:
+        self.index = 0 if self.side == "home" else 1
+        if self.bank_s < 0:
+            self.bank_s = self.overage_s
 
     def fault(self, status: Status, message: str) -> None:
         if self.status is Status.OK:
@@ -108,16 +120,25 @@ class Guard:
     def hang_limit_s(self) -> float:
         return self.step_budget_s + self.overage_s
 
-    def reset(self, seed: int) -> None:
+    def call(self, doing: str, fn: Any, *args: Any) -> Any:
+        """``fn(*args)``, a team call other than ``act``, marked as ``doing``; ERROR if it raises."""
+        self.marker.enter(self.index, DOING.index(doing), SETUP_LIMIT_S)
         try:
-            self.team.reset(seed)
-        except Exception:
-            self.fault(
-                Status.ERROR, f"{self.side} team {self.team.name!r} reset() raised:\n{traceback.format_exc()}"
-            )
+            return fn(*args)
+        except self.marker.team_faults:
+            trace = traceback.format_exc()
+            self.fault(Status.ERROR, f"{self.side} team {self.team.name!r} {doing} raised:\n{trace}")
+            return None
+        finally:
+            self.marker.leave()
+
+    def reset(self, seed: int) -> None:
+        self.call("reset()", self.team.reset, seed)
 
     def act(self, observations: tuple[Any, ...], infos: tuple[Any, ...]) -> dict[str, Any] | None:
         """The team's actions as an env dict, or None after recording a fault."""
+        marker = self.marker
+        marker.enter(self.index, _ACT, self.hang_limit_s)
         start = time.perf_counter()
         self.running_since = start
         failure = None
@@ -126,10 +147,11 @@ class Guard:
             # running_since is cleared, is caught by the outer handler.
             try:
                 out = self.team.act(observations, infos)
-            except Exception:
+            except marker.team_faults:
                 failure = traceback.format_exc()
             finally:
                 self.running_since = None
+                marker.leave()
         except TeamHang:
             self.act_seconds += time.perf_counter() - start
             self.fault(
@@ -146,11 +168,14 @@ class Guard:
             return None
         if elapsed > self.step_budget_s:
             self.overage_s -= elapsed - self.step_budget_s
+            self.slow_steps += 1
             if self.overage_s < 0:
                 self.fault(
                     Status.TIMEOUT,
-                    f"{self.side} team {self.team.name!r}: act() took {elapsed:.3f} s at this step, over the "
-                    f"{self.step_budget_s:.4f} s budget, and the per-match overage bank is spent",
+                    f"{self.side} team {self.team.name!r}: the overage bank is spent: act() took "
+                    f"{elapsed:.3f} s at this step, over the {self.step_budget_s:.4f} s step budget, and its "
+                    f"{self.slow_steps} steps over budget have used the whole {self.bank_s:g} s overage bank "
+                    "of the match",
                 )
                 return None
         return self._as_env_actions(out)

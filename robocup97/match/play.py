@@ -24,11 +24,12 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from robocup97.errors import ActionError
-from robocup97.lineup import TEAM_SIZE
+from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.match.guard import DEFAULT_OVERAGE_S, DEFAULT_STEP_BUDGET_S, Guard, Status, Watchdog
+from robocup97.match.isolate import DOING, SETUP_LIMIT_S, marker
 from robocup97.match.log import Recorder, lineup_to_dict, rules_to_dict
 from robocup97.match.result import SIDES, MatchResult
-from robocup97.teams import Team, load_team, uses_truth
+from robocup97.teams import Team, TeamLoadError, load_team, uses_truth
 
 if TYPE_CHECKING:
     from robocup97.referee import MatchRules
@@ -94,10 +95,10 @@ def play_match(
         raise ValueError(f"play_match: overage_s must be >= 0, got {overage_s!r}")
     started = time.perf_counter()
     owned = [isinstance(t, str) for t in (home, away)]
-    teams = [load_team(home)]
+    teams = [_load(home, 0)]
     try:
-        teams.append(load_team(away))
-    except Exception:
+        teams.append(_load(away, 1))
+    except BaseException:
         _close(teams, owned)
         raise
     if teams[0] is teams[1]:
@@ -135,13 +136,33 @@ def _judge(guards: list[Guard], got: list[dict[str, Any] | None], exc: ActionErr
         guard.fault(Status.INVALID, f"{guard.side} team {guard.team.name!r}: {exc}")
 
 
+def _load(ref: Team | str, side_index: int) -> Team:
+    """:func:`load_team`, marked as the side's code: a team module that exits while it is
+    imported fails to load (:class:`TeamLoadError`) instead of ending the caller."""
+    if not isinstance(ref, str):
+        return load_team(ref)
+    mark = marker()
+    mark.enter(side_index, DOING.index("loading"), SETUP_LIMIT_S)
+    try:
+        return load_team(ref)
+    except TeamLoadError:
+        raise
+    except mark.team_faults as exc:
+        raise TeamLoadError(ref, f"loading it raised {exc!r}") from exc
+    finally:
+        mark.leave()
+
+
 def _close(teams: list[Team], owned: list[bool]) -> None:
     """Close the teams this module loaded (a caller's own team objects stay open)."""
-    for team, own in zip(teams, owned, strict=False):
+    mark = marker()
+    for k, (team, own) in enumerate(zip(teams, owned, strict=False)):
         if own:
             # A team that fails to clean up has still played its match.
-            with contextlib.suppress(Exception):
+            mark.enter(k, DOING.index("close()"), SETUP_LIMIT_S)
+            with contextlib.suppress(*mark.team_faults):
                 team.close()
+            mark.leave()
 
 
 def _play(
@@ -159,7 +180,22 @@ def _play(
 ) -> MatchResult:
     from robocup97 import parallel_env
 
-    lineups = [t.lineup() for t in teams]
+    mark = marker()
+    guards = [
+        Guard(side, team, step_budget_s, overage_s, marker=mark)
+        for side, team in zip(SIDES, teams, strict=True)
+    ]
+    lineups = [guard.call("lineup()", guard.team.lineup) for guard in guards]
+    for guard, lineup in zip(guards, lineups):
+        if lineup is not None and not isinstance(lineup, Lineup):
+            guard.fault(
+                Status.INVALID,
+                f"{guard.side} team {guard.team.name!r}: lineup() returned {type(lineup).__name__}; "
+                "expected a robocup97.lineup.Lineup",
+            )
+    mark.teams(teams[0].name, teams[1].name)
+    if any(g.status is not Status.OK for g in guards):  # no line-up, no match: the faulty side forfeits
+        return _unplayed(guards, seed, rules, noise, vision_path, started)
     options = {**(observation_options or {}), "vision_path": vision_path}
     env = parallel_env(  # rich infos: teams read the events (kick-offs) and the score
         home=lineups[0],
@@ -169,7 +205,6 @@ def _play(
         observation_options=options,
         info_mode="rich",
     )
-    guards = [Guard(side, team, step_budget_s, overage_s) for side, team in zip(SIDES, teams, strict=True)]
     for guard, lineup in zip(guards, lineups):
         guard.agents = tuple(f"{guard.side}_{k}" for k in range(TEAM_SIZE))
         guard.specs = lineup.robots
@@ -200,6 +235,8 @@ def _play(
                     _judge(guards, got, exc)
                     break
                 steps += 1
+                score = env.score
+                mark.step(steps, score["home"], score["away"])
                 if recorder is not None:
                     recorder.add(actions, env.state_hash())
                 if progress is not None and steps % PROGRESS_EVERY == 0:
@@ -213,9 +250,6 @@ def _play(
     finally:
         env.close()
 
-    faulted = [g.side for g in guards if g.status is not Status.OK]
-    forfeit = "both" if len(faulted) == 2 else (faulted[0] if faulted else None)
-    errors = [g.error for g in guards if g.error]
     robots = []
     for j, agent in enumerate(all_agents):
         side_index, number = divmod(j, TEAM_SIZE)
@@ -249,6 +283,50 @@ def _play(
             "observation_options": options,
         }
         log = recorder.log(config, seed)
+    return _result(
+        guards,
+        seed,
+        rules,
+        noise,
+        vision_path,
+        started,
+        score=score,
+        events=events,
+        robots=robots,
+        steps=steps,
+        truth=(uses_truth(lineups[0]), uses_truth(lineups[1])),
+        log=log,
+    )
+
+
+def _unplayed(
+    guards: list[Guard], seed: int, rules: MatchRules, noise: str, vision_path: str, started: float
+) -> MatchResult:
+    """The result of a match that never started because a team gave no line-up."""
+    return _result(guards, seed, rules, noise, vision_path, started)
+
+
+def _result(
+    guards: list[Guard],
+    seed: int,
+    rules: MatchRules,
+    noise: str,
+    vision_path: str,
+    started: float,
+    *,
+    score: Mapping[str, int] | None = None,
+    events: list[Any] | None = None,
+    robots: list[dict[str, Any]] | None = None,
+    steps: int = 0,
+    truth: tuple[bool, bool] = (False, False),
+    log: Any = None,
+) -> MatchResult:
+    """The :class:`MatchResult`, with the forfeit rule applied to the guards' statuses."""
+    faulted = [g.side for g in guards if g.status is not Status.OK]
+    forfeit = "both" if len(faulted) == 2 else (faulted[0] if faulted else None)
+    errors = [g.error for g in guards if g.error]
+    score = score or {"home": 0, "away": 0}
+    teams = [g.team for g in guards]
     return MatchResult(
         home=teams[0].name,
         away=teams[1].name,
@@ -259,12 +337,12 @@ def _play(
         away_status=guards[1].status,
         forfeit=forfeit,
         error="\n".join(errors) if errors else None,
-        events=events,
-        robots=robots,
+        events=events or [],
+        robots=robots or [],
         steps=steps,
         wall_time=time.perf_counter() - started,
-        home_uses_truth=uses_truth(lineups[0]),
-        away_uses_truth=uses_truth(lineups[1]),
+        home_uses_truth=truth[0],
+        away_uses_truth=truth[1],
         home_marks=tuple(teams[0].marks),
         away_marks=tuple(teams[1].marks),
         home_act_seconds=guards[0].act_seconds,

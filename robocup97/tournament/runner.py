@@ -12,12 +12,11 @@ tables are the same whichever worker played which match, in whatever order (only
 
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing
-import signal
 import time
+from collections import deque
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
@@ -28,10 +27,18 @@ from tqdm import tqdm
 from robocup97 import results as res_mod
 from robocup97 import schedule as sched_mod
 from robocup97.errors import describe
+from robocup97.match.isolate import POLL_S, ChildDied, MatchProcess
 from robocup97.schedule import Schedule
 from robocup97.tournament import views
 from robocup97.tournament.store import IDENTITY_KEYS, ResultsFolder, make_manifest
-from robocup97.tournament.task import LogNotWritten, MatchTask, match_seed, play_task
+from robocup97.tournament.task import (
+    LogNotWritten,
+    MatchTask,
+    death_record,
+    match_seed,
+    play_task,
+    play_task_supervised,
+)
 
 #: The schedule run when none is named.
 DEFAULT_SCHEDULE = "robocup97"
@@ -115,6 +122,7 @@ def run(
     progress: bool | None = False,
     play: Callable[[MatchTask], Any] | None = None,
     command: Sequence[str] | None = None,
+    isolate: bool = True,
 ) -> TournamentResult:
     """Play every fixture of ``schedule`` ``replays`` times and return the tables.
 
@@ -129,7 +137,10 @@ def run(
     keep each match's log under ``out/logs/`` for :mod:`robocup97.replay`. ``progress``: a
     progress bar on stderr (``None``: only when stderr is a terminal). ``play``: the
     function playing one :class:`MatchTask` (default :func:`play_match_default`; must be
-    picklable for workers).
+    picklable by reference: it runs in the match processes). ``isolate``: play every match in
+    a supervised match process (default; :mod:`robocup97.match.isolate`), so that a team
+    that exits, crashes or hangs loses its match only; ``False`` plays in this process
+    (``workers=1`` only: for profiling and debuggers).
 
     Everything is checked before anything is written: bad arguments and schedules raise
     ``ValueError``, an unusable results folder
@@ -142,6 +153,8 @@ def run(
     replays = _check_count("replays", replays, 1)
     seed = _check_count("seed", seed, 0)
     workers = _check_count("workers", workers, 1)
+    if not isolate and (workers > 1 or scheduler is not None):
+        raise ValueError("isolate=False plays in this process: it needs workers=1 and no scheduler")
     if logs and out is None:
         raise ValueError("logs=True needs an out folder to keep the logs in")
     if not (isinstance(scheduler_timeout, int | float) and scheduler_timeout > 0):
@@ -179,7 +192,7 @@ def run(
         if folder is not None:
             folder.start(manifest, logs=logs)
         start = time.perf_counter()
-        _play(pending, records, folder, len(tasks), play, workers, client, progress, sched)
+        _play(pending, records, folder, len(tasks), play, workers, client, progress, sched, isolate)
         elapsed = time.perf_counter() - start
 
         frames = res_mod.tables(
@@ -225,6 +238,7 @@ def _play(
     client: Any,
     progress: bool | None,
     sched: Schedule,
+    isolate: bool,
 ) -> None:
     """Play ``pending``, saving each record as it comes and adding it to ``records``."""
     bar = tqdm(
@@ -237,7 +251,7 @@ def _play(
     )
     out = folder.root if folder is not None else None
     try:
-        for rec in _execute(pending, play, workers, client):
+        for rec in _execute(pending, play, workers, client, isolate):
             if folder is not None:
                 try:
                     folder.save_record(rec)
@@ -273,65 +287,73 @@ def _connect(scheduler: Any, timeout: float) -> Any:
 
 
 def _execute(
-    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int, client: Any
+    tasks: Sequence[MatchTask],
+    play: Callable[[MatchTask], Any] | None,
+    workers: int,
+    client: Any,
+    isolate: bool,
 ) -> Iterable[dict[str, Any]]:
-    """Records of ``tasks`` as they finish: in this process, in a process pool, or on Dask."""
+    """Records of ``tasks`` as they finish: on Dask, in supervised match processes, or in this one."""
     if not tasks:
         return
     if client is not None:
         yield from _execute_dask(tasks, play, client)
-    elif workers == 1:
+    elif isolate:
+        yield from _execute_supervised(tasks, play, workers)
+    else:
         for t in tasks:
             yield play_task(t, play)
-    else:
-        yield from _execute_pool(tasks, play, workers)
 
 
-def _ignore_sigint() -> None:
-    """Worker initializer: Ctrl-C at a terminal reaches every process of the group; the parent
-    alone handles it (it stops the workers), so no worker prints a traceback of its own."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def _execute_pool(
+def _execute_supervised(
     tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, workers: int
 ) -> Iterable[dict[str, Any]]:
-    # spawn: a clean interpreter per worker (no inherited threads or locks from the parent).
-    ctx = multiprocessing.get_context("spawn")
-    pool = cf.ProcessPoolExecutor(
-        max_workers=min(workers, len(tasks)), mp_context=ctx, initializer=_ignore_sigint
-    )
-    futures = [pool.submit(play_task, t, play) for t in tasks]
-    broken = None
-    finished = False
+    """Play ``tasks`` in ``workers`` match processes watched from here (:mod:`robocup97.match.isolate`).
+
+    A team that kills or hangs its match process forfeits that match and the process is
+    replaced; a process that dies with no team to blame stops the run once the other
+    processes' matches are in. Leaving (the run stops, Ctrl-C) kills every process.
+    """
+    queue = deque(tasks)
+    procs = [MatchProcess() for _ in range(min(workers, len(tasks)))]
+    running: dict[int, tuple[MatchTask, float]] = {}
+    lost: list[tuple[MatchTask, ChildDied]] = []
     try:
-        for fut in cf.as_completed(futures):
-            try:
-                rec = fut.result()
-            except cf.process.BrokenProcessPool as exc:  # a worker died: keep collecting the finished
-                broken = exc
-                continue
-            yield rec
-        finished = True
+        while queue or running:
+            for k, proc in enumerate(procs):
+                if k not in running and queue and not lost:
+                    if not proc.alive:
+                        procs[k] = proc = MatchProcess()
+                    task = queue.popleft()
+                    proc.submit(play_task, task, play)
+                    running[k] = (task, time.perf_counter())
+            wait([procs[k].conn for k in running], timeout=POLL_S)
+            for k in list(running):
+                out = procs[k].poll()
+                if out is None:
+                    continue
+                task, started = running.pop(k)
+                kind, value = out
+                if kind == "ok":
+                    yield value
+                elif kind == "raised":
+                    raise value
+                elif value.side is not None:
+                    yield death_record(task, value, time.perf_counter() - started)
+                else:
+                    lost.append((task, ChildDied(value)))
+            if lost and not running:
+                break
     finally:
-        if not finished:  # interrupted, or the caller stopped: abandon the matches being played
-            _stop_workers(pool)
-        pool.shutdown(wait=True, cancel_futures=True)
-    if broken is not None:
+        for proc in procs:
+            proc.close()
+    if lost:
+        task, exc = lost[0]
         raise _NotPlayed(
-            "a worker process died while playing (killed, out of memory, or a crash in native code)"
-        ) from broken
-
-
-def _stop_workers(pool: cf.ProcessPoolExecutor) -> None:
-    """Terminate a process pool's workers now (a match in progress is played again on resume)."""
-    if hasattr(pool, "terminate_workers"):  # Python 3.14
-        pool.terminate_workers()
-        return
-    # Before 3.14 the executor offers no way to stop a running call; its process table is
-    # the only handle on the workers.
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
-        process.terminate()
+            f"a match process died while playing fixture {task.fixture} replay {task.replay}: "
+            f"it {exc.death.how()} "
+            "outside any team's code (a crash in the simulator or a native library, or killed from outside)"
+        ) from exc
 
 
 def _execute_dask(
@@ -339,7 +361,7 @@ def _execute_dask(
 ) -> Iterable[dict[str, Any]]:
     from distributed import as_completed
 
-    futures = client.map(play_task, list(tasks), play=play, pure=False)
+    futures = client.map(play_task_supervised, list(tasks), play=play, pure=False)
     task_of = {fut.key: task for fut, task in zip(futures, tasks)}
     failed: list[tuple[MatchTask, BaseException]] = []
     try:

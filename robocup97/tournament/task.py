@@ -12,13 +12,16 @@ import time
 import traceback
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from robocup97.errors import describe
 from robocup97.results import RECORD_FORMAT, SIDES
 from robocup97.schedule import MatchSettings
+
+if TYPE_CHECKING:
+    from robocup97.match.isolate import Death
 
 
 class LogNotWritten(OSError):
@@ -43,6 +46,10 @@ class MatchTask:
     #: The references as written in the schedule, for the tables (empty: as ``home``/``away``).
     home_spec: str = ""
     away_spec: str = ""
+    #: The teams' own names, as found when the schedule was checked (for a match that ends
+    #: before the teams are built; empty: unknown).
+    home_name: str = ""
+    away_name: str = ""
 
 
 def match_seed(root_seed: int, fixture: int, replay: int) -> int:
@@ -51,8 +58,9 @@ def match_seed(root_seed: int, fixture: int, replay: int) -> int:
     return int(state[0] >> np.uint64(1))  # fits a signed 64-bit column
 
 
-def play_match_default(task: MatchTask) -> Any:
-    """Play ``task`` with the match room's :func:`robocup97.match.play_match`."""
+def play_match_default(task: MatchTask, **options: Any) -> Any:
+    """Play ``task`` with the match room's :func:`robocup97.match.play_match` (``options``: more of
+    its keywords, e.g. ``overage_s``; ``functools.partial`` of this is a picklable ``play``)."""
     from robocup97.match import play_match
     from robocup97.referee import MatchRules
 
@@ -65,6 +73,7 @@ def play_match_default(task: MatchTask) -> Any:
         noise=s.noise,
         vision_path=s.vision,
         record=task.log_path is not None,
+        **options,
     )
 
 
@@ -75,10 +84,12 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
     cannot even be built) still gives a record: both teams ERROR, the match forfeited
     by both, 0-0, with the traceback kept. The tournament goes on.
     """
+    from robocup97.match.isolate import marker
+
     start, cpu_start = time.perf_counter(), time.process_time()
     try:
         result = (play or play_match_default)(task)
-    except Exception:
+    except marker().team_faults:
         record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
     else:
         if task.log_path is not None and getattr(result, "log", None) is not None:
@@ -93,6 +104,63 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
     # regardless of how long it waited for a core.
     record["cpu_time"] = time.process_time() - cpu_start
     return record
+
+
+def play_task_supervised(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -> dict[str, Any]:
+    """:func:`play_task` in this thread's supervised match process (:mod:`robocup97.match.isolate`).
+
+    A team that kills or hangs the match process forfeits (:func:`death_record`); a death
+    that no team is to blame for raises :class:`~robocup97.match.isolate.ChildDied`.
+    """
+    from robocup97.match import isolate
+
+    start = time.perf_counter()
+    try:
+        return isolate.call(play_task, task, play)
+    except isolate.ChildDied as exc:
+        if exc.death.side is None:
+            raise
+        return death_record(task, exc.death, time.perf_counter() - start)
+
+
+def death_record(task: MatchTask, death: Death, wall_time: float) -> dict[str, Any]:
+    """The record of a match whose process a team killed (it crashed) or hung (it was killed):
+    that team forfeits, ``TIMEOUT`` for a hang and ``ERROR`` for a crash; the opponent is ``OK``."""
+    side = death.side
+    assert side in SIDES, death
+    names = death.names or (
+        task.home_name or task.home_spec or task.home,
+        task.away_name or task.away_spec or task.away,
+    )
+    name = names[SIDES.index(side)]
+    if death.hung:
+        status = "TIMEOUT"
+        text = (
+            f"{side} team {name!r}: its {death.doing} did not return for {death.silent_s:.1f} s (past its "
+            f"time limit) and could not be interrupted, so its match process was killed at step {death.step}"
+        )
+    else:
+        status = "ERROR"
+        cause = (
+            "os._exit or a fatal error in native code"
+            if (death.returncode or 0) >= 0
+            else "a crash or a kill"
+        )
+        text = (
+            f"{side} team {name!r} crashed: the match process {death.how()} ({cause}) during its "
+            f"{death.doing} at step {death.step}"
+        )
+    record = _record(task, None, wall_time, text)
+    return record | {
+        "home_name": names[0],
+        "away_name": names[1],
+        "home_goals": death.score[0],
+        "away_goals": death.score[1],
+        "home_status": status if side == "home" else "OK",
+        "away_status": status if side == "away" else "OK",
+        "forfeit": side,
+        "steps": death.step,
+    }
 
 
 def _value(x: Any) -> Any:

@@ -86,3 +86,20 @@ def dying_play(task):
         time.sleep(0.3)  # let the other worker finish a few matches first
         os.kill(os.getpid(), signal.SIGKILL)
     return fake_play(task)
+
+
+class _FullDiskLog:
+    """A match log whose disk is full."""
+
+    def save(self, path):
+        raise OSError(28, "No space left on device")
+
+
+def full_disk_log_play(task):
+    """The real match, but the log of fixture 1 cannot be written (the disk is full)."""
+    from robocup97.tournament.task import play_match_default
+
+    result = play_match_default(task)
+    if task.fixture == 1:
+        object.__setattr__(result, "log", _FullDiskLog())
+    return result

@@ -244,7 +244,7 @@ def test_a_full_disk_a_dead_worker_and_a_damaged_folder_are_one_line_each(tmp_pa
     monkeypatch.undo()
     assert main([*args, "--workers", "2"], play=fakeplay.dying_play) == 3
     captured = capsys.readouterr()
-    _one_error_line(captured.err, "a worker process died while playing")
+    _one_error_line(captured.err, "a match process died while playing")
     assert captured.out == ""
     record = next((out / "records").glob("f*.json"))
     record.write_text(record.read_text()[:-20])

@@ -7,11 +7,11 @@ import shutil
 import subprocess
 import sys
 
+import fakeplay
 import pytest
 from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
 from robocup97 import replay, schedule
-from robocup97.match import MatchLog
 from robocup97.tournament import run
 from robocup97.tournament.runner import RunStopped
 
@@ -90,23 +90,12 @@ def test_a_file_teams_name_and_its_reference_as_written_are_separate_columns(tmp
     assert manifest["matches"][0]["home"] == "wanderers.py:Wanderers"
 
 
-def test_a_match_log_that_cannot_be_written_stops_the_run_and_resumes(tmp_path, user_schedule, monkeypatch):
-    saved = []
-    real = MatchLog.save
-
-    def save(log, path):
-        if saved:
-            raise OSError(28, "No space left on device")
-        saved.append(path)
-        return real(log, path)
-
-    monkeypatch.setattr(MatchLog, "save", save)
+def test_a_match_log_that_cannot_be_written_stops_the_run_and_resumes(tmp_path, user_schedule):
     with pytest.raises(RunStopped) as caught:
-        run(user_schedule, seed=2, out=tmp_path, logs=True)
+        run(user_schedule, seed=2, out=tmp_path, logs=True, play=fakeplay.full_disk_log_play)
     assert str(caught.value).startswith(
         f"could not write {tmp_path}/logs/f0001-r00000.npz (OSError: No space"
     )
     assert "1 of 2 matches are saved" in str(caught.value)
-    monkeypatch.undo()
     assert run(user_schedule, seed=2, out=tmp_path, logs=True).played == 1
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == ["f0000-r00000.npz", "f0001-r00000.npz"]

@@ -165,7 +165,9 @@ def test_tables_that_cannot_be_written_leave_every_record_saved(tmp_path, short_
 
 
 def test_a_worker_that_dies_stops_the_run_and_keeps_what_was_saved(tmp_path, short_schedule):
-    with pytest.raises(RunStopped, match="a worker process died while playing") as caught:
+    with pytest.raises(
+        RunStopped, match="a match process died while playing fixture 1 replay 1: it was killed by SIGKILL"
+    ) as caught:
         run(short_schedule, replays=2, seed=5, workers=2, out=tmp_path, play=fakeplay.dying_play)
     saved = _saved(tmp_path)
     assert f"{len(saved)} of 10 matches are saved in {tmp_path}" in str(caught.value)
@@ -197,7 +199,8 @@ def test_a_match_that_kills_its_dask_workers_stops_the_run_and_keeps_the_rest(tm
             play=fakeplay.dying_play,
         )
     saved = _saved(tmp_path)
-    assert "KilledWorker" in str(caught.value) and "\n" not in str(caught.value)
+    # The match process died, not the Dask worker: the task names it, and the worker lives on.
+    assert "killed by SIGKILL outside any team's code" in str(caught.value) and "\n" not in str(caught.value)
     assert f"{len(saved)} of 10 matches are saved in {tmp_path}" in str(caught.value)
     assert "f0001-r00001.json" not in saved and len(saved) >= 5  # at most a few queued with it
     resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
