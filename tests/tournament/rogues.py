@@ -24,6 +24,8 @@ AT = 5
 class _Rogue(Wanderers):
     def act(self, observations, infos):
         if infos[0]["step"] >= AT:
+            if os.environ.get("ROGUE_FLAG"):  # tell a test the misbehaviour has begun
+                open(os.environ["ROGUE_FLAG"], "w").close()
             self.misbehave()
         return super().act(observations, infos)
 
@@ -72,6 +74,16 @@ class Stubborn(_Rogue):
                     pass
             except BaseException:  # swallowing everything is the point of this team
                 continue
+
+
+class Loops(_Rogue):
+    """A plain endless loop in Python."""
+
+    name = "Loops"
+
+    def misbehave(self):
+        while True:
+            pass
 
 
 class HangsInC(_Rogue):

@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import os
+import signal
+import subprocess
 import sys
+import time
+from pathlib import Path
 
 import pytest
 import rogues
@@ -79,3 +83,111 @@ def test_in_process_play_is_still_there_for_debugging():
     assert verdicts(res)["Exits"] == ("ERROR", "OK", "home", rogues.AT)
     with pytest.raises(ValueError, match="workers=1"):
         run(league(), isolate=False, workers=2)
+
+
+def descendants(pid: int) -> set[int]:
+    """Every process below ``pid`` (read from /proc), whatever session it put itself in."""
+    parents = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        parents[int(stat.parent.name)] = int(fields[1])
+    found, frontier = set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+def gone(pids: set[int], within_s: float) -> bool:
+    deadline = time.monotonic() + within_s
+    while time.monotonic() < deadline:
+        alive = set()
+        for pid in pids:
+            try:
+                state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+            except OSError:
+                continue
+            if state != "Z":
+                alive.add(pid)
+        if not alive:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+STUBBORN_RUN = """
+import signal, sys
+signal.signal(signal.SIGINT, signal.default_int_handler)  # as a terminal gives it
+sys.path.insert(0, {here!r})  # rogues.py imports wanderers.py beside it
+from robocup97.tournament import main
+raise SystemExit(main([{schedule!r}, "--workers", {workers!r}, "--out", {out!r}, "--no-progress"]))
+"""
+
+
+def start_stubborn_run(tmp_path, workers: int):
+    """A run (own process group, as a terminal starts it) whose matches are all held by Stubborn,
+    once Stubborn is swallowing every interrupt; its processes."""
+    stubborn = f"{ROGUES}:Stubborn"
+    text = (
+        '[tournament]\nname = "stubborn"\n[settings]\nmatch_seconds = 60.0\nnoise = "clean"\n'
+        f'[[fixture]]\nhome = "{stubborn}"\naway = "{WANDERERS}"\n'
+        f'[[fixture]]\nhome = "{WANDERERS}"\naway = "{stubborn}"\n'
+    )
+    (tmp_path / "s.toml").write_text(text)
+    flag = tmp_path / "flag"
+    code = STUBBORN_RUN.format(
+        here=str(HERE), schedule=str(tmp_path / "s.toml"), workers=str(workers), out=str(tmp_path / "out")
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", code],
+        start_new_session=True,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "ROGUE_FLAG": str(flag)},
+    )
+    deadline = time.monotonic() + 120
+    while not flag.exists():
+        assert proc.poll() is None, proc.stderr.read()
+        assert time.monotonic() < deadline, "Stubborn never started to misbehave"
+        time.sleep(0.05)
+    return proc, descendants(proc.pid)
+
+
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_and_sigterm_stop_the_run_within_two_seconds_while_a_team_swallows_them(tmp_path, how):
+    proc, children = start_stubborn_run(tmp_path, workers=1)
+    assert children
+    started = time.monotonic()
+    if how == "SIGINT":
+        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C reaches the terminal's process group
+    else:
+        proc.terminate()  # `kill PID`: the run alone
+    _, err = proc.communicate(timeout=30)
+    assert time.monotonic() - started < 2.0
+    assert proc.returncode == (130 if how == "SIGINT" else 143), err
+    assert err.startswith("interrupted")
+    assert gone(children, within_s=2.0)
+
+
+def test_sigkill_of_the_run_leaves_no_process_behind(tmp_path):
+    proc, children = start_stubborn_run(tmp_path, workers=2)
+    assert len(children) >= 2
+    proc.kill()  # the run alone, as the kernel's OOM killer or `kill -9 PID` would
+    proc.wait()
+    assert gone(children, within_s=2.0), descendants(1) & children
+
+
+def test_on_dask_a_hanging_team_forfeits_and_the_next_run_on_the_cluster_works():
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        address = cluster.scheduler_address
+        first = run(league("Loops", "HangsInC"), scheduler=address, play=rogues.short_bank_play)
+        assert verdicts(first)["Loops"] == ("TIMEOUT", "OK", "home", rogues.AT)
+        assert verdicts(first)["HangsInC"] == ("TIMEOUT", "OK", "home", rogues.AT)
+        second = run(league(), scheduler=address, play=rogues.short_bank_play)
+        assert verdicts(second)["innocent"] == ("OK", "OK", "none", 30)
