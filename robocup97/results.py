@@ -140,6 +140,94 @@ TABLES: dict[str, dict[str, tuple[str, str]]] = {
 }
 
 
+# --- records: what a valid one holds ---------------------------------------------------------
+
+_INT16 = 2**15 - 1
+_INT32 = 2**31 - 1
+
+
+def _is_int(x: Any, low: int, high: int) -> bool:
+    return isinstance(x, int) and not isinstance(x, bool) and low <= x <= high
+
+
+def _is_number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and bool(np.isfinite(x))
+
+
+_RECORD_FIELDS: dict[str, tuple[Any, str]] = {
+    "fixture": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+    "replay": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+    "seed": (lambda x: _is_int(x, 0, 2**63 - 1), "an int >= 0"),
+    "home_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
+    "away_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
+    "home_own_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
+    "away_own_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
+    "home_status": (lambda x: x in STATUSES, f"one of {', '.join(STATUSES)}"),
+    "away_status": (lambda x: x in STATUSES, f"one of {', '.join(STATUSES)}"),
+    "forfeit": (lambda x: x in FORFEITS, f"one of {', '.join(FORFEITS)}"),
+    "home_dropout": (lambda x: _is_number(x) and 0 <= x <= 1, "a fraction 0-1"),
+    "away_dropout": (lambda x: _is_number(x) and 0 <= x <= 1, "a fraction 0-1"),
+    "steps": (lambda x: _is_int(x, 0, _INT32), "a step count, an int >= 0"),
+    "wall_time": (_is_number, "seconds, a number"),
+    **{key: (lambda x: isinstance(x, str), "a string") for key in ("home", "away", "home_name", "away_name")},
+    **{
+        key: (lambda x: isinstance(x, list) and all(isinstance(m, str) for m in x), "a list of strings")
+        for key in ("home_marks", "away_marks")
+    },
+    "events": (lambda x: isinstance(x, list), "a list"),
+    "robots": (lambda x: isinstance(x, list), "a list"),
+}
+_EVENT_FIELDS: dict[str, tuple[Any, str]] = {
+    "step": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+    "time": (_is_number, "seconds, a number"),
+    "kind": (lambda x: x in EVENT_KINDS, f"one of {', '.join(EVENT_KINDS)}"),
+    "team": (lambda x: x is None or x in SIDES, "home, away or null"),
+    "robot": (lambda x: x is None or x in AGENTS, "an agent name or null"),
+    "own_goal": (lambda x: isinstance(x, bool), "true or false"),
+}
+_ROBOT_FIELDS: dict[str, tuple[Any, str]] = {
+    "robot": (lambda x: x in AGENTS, "an agent name (home_0 .. away_4)"),
+    "role": (lambda x: x in ("attacker", "goalie"), "attacker or goalie"),
+    "distance": (lambda x: _is_number(x) and x >= 0, "metres, a number >= 0"),
+    "touches": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+    "shots": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+    "frames_corrupted": (lambda x: _is_int(x, 0, _INT32), "an int >= 0"),
+}
+
+
+def record_problem(record: Mapping[str, Any]) -> str | None:
+    """What is wrong with a match record (a key, the value found, what was expected), or None.
+
+    Checks what :func:`tables` relies on: every key of :data:`RECORD_KEYS`, its type and
+    range (goal counts fit the int16 columns, statuses and event kinds are known), own
+    goals at most the goals, each event and robot entry.
+    """
+    missing = [k for k in RECORD_KEYS if k not in record]
+    if missing:
+        return f"lacks {', '.join(missing)}"
+    for where, fields, items in (
+        ("", _RECORD_FIELDS, [record]),
+        ("events", _EVENT_FIELDS, record["events"] if isinstance(record["events"], list) else []),
+        ("robots", _ROBOT_FIELDS, record["robots"] if isinstance(record["robots"], list) else []),
+    ):
+        for k, item in enumerate(items):
+            if not isinstance(item, Mapping):
+                return f"{where}[{k}] is {item!r}; expected an object"
+            for key, (ok, expected) in fields.items():
+                if key not in item and where:
+                    if key in ("frames_corrupted", "team", "robot", "own_goal"):
+                        continue  # optional in an entry
+                    return f"{where}[{k}] lacks {key}"
+                if not ok(item.get(key)):
+                    name = f"{where}[{k}].{key}" if where else key
+                    return f"{name} is {item.get(key)!r}; expected {expected}"
+    for side in SIDES:
+        own, goals = record[f"{side}_own_goals"], record[f"{side}_goals"]
+        if own > goals:
+            return f"{side}_own_goals ({own}) exceeds {side}_goals ({goals})"
+    return None
+
+
 # --- records -> tables --------------------------------------------------------------------------
 
 

@@ -8,6 +8,9 @@ Figures, all measured in one run of this module:
 * **Throughput**: ``--replays R`` of Table 1 on 1 worker (in-process) and on 2 worker
   processes, in matches per second, and their ratio (the issue's target: >= 1.8 on
   2 cores; spawning the two workers is included in their time).
+* **Isolation**: Table 1 played in this process (``isolate=False``) and in a supervised
+  match process (the default), alternately, median of repeats: the whole replay (the
+  match process's start and warm-up included) and the median match, and their ratios.
 
 Issue targets: Table 1 (five 10-minute matches) under 15 s on one core; 2 workers >= 1.8x
 the throughput of one. ``quick`` shortens the matches (30 s) and the replays (4).
@@ -29,7 +32,7 @@ def _table1(match_seconds: float, repeats: int) -> None:
     walls, cpus, overheads, per_match = [], [], [], []
     for k in range(repeats):
         start, cpu_start = time.perf_counter(), time.process_time()
-        res = run_tournament("robocup97", seed=k, match_seconds=match_seconds)
+        res = run_tournament("robocup97", seed=k, match_seconds=match_seconds, isolate=False)
         wall = time.perf_counter() - start
         played = float(res.matches["wall_time"].sum())
         walls.append(wall)
@@ -56,7 +59,12 @@ def _throughput(match_seconds: float, replays: int) -> None:
     for workers in (1, 2):
         start = time.perf_counter()
         res = run_tournament(
-            "robocup97", replays=replays, seed=100, workers=workers, match_seconds=match_seconds
+            "robocup97",
+            replays=replays,
+            seed=100,
+            workers=workers,
+            match_seconds=match_seconds,
+            isolate=workers > 1,
         )
         wall = time.perf_counter() - start
         rates[workers] = len(res.matches) / wall
@@ -77,12 +85,38 @@ def _throughput(match_seconds: float, replays: int) -> None:
     print(f"  2 workers / 1 worker throughput: {ratio:.2f}x (target >= 1.8x; cores here: {os.cpu_count()})")
 
 
+def _isolation(match_seconds: float, repeats: int) -> None:
+    walls: dict[bool, list[float]] = {False: [], True: []}
+    matches: dict[bool, list[float]] = {False: [], True: []}
+    cpus: dict[bool, list[float]] = {False: [], True: []}
+    for k in range(repeats):
+        for isolate in (False, True):  # alternately, so that the machine's load hits both alike
+            start = time.perf_counter()
+            res = run_tournament("robocup97", seed=k, match_seconds=match_seconds, isolate=isolate)
+            walls[isolate].append(time.perf_counter() - start)
+            matches[isolate].extend(res.matches["wall_time"])
+            cpus[isolate].extend(res.matches["cpu_time"])  # the process that played it, either way
+    wall = {i: statistics.median(w) for i, w in walls.items()}
+    match = {i: statistics.median(m) for i, m in matches.items()}
+    cpu = {i: statistics.median(c) for i, c in cpus.items()}
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(
+        f"Table 1, 5 x {match_seconds:g} s matches, {repeats} pair(s): "
+        f"in this process median {wall[False]:.2f} s, "
+        f"in a supervised match process {wall[True]:.2f} s (its start and warm-up included): "
+        f"{wall[True] / wall[False]:.3f}x; median match {match[False]:.3f} s v {match[True]:.3f} s: "
+        f"{match[True] / match[False]:.3f}x; its CPU {cpu[False]:.3f} s v {cpu[True]:.3f} s: "
+        f"{cpu[True] / cpu[False]:.3f}x (load average after {load:.2f})"
+    )
+
+
 def run(quick: bool = False, *, match_seconds: float | None = None, replays: int | None = None) -> None:
     seconds = match_seconds or (30.0 if quick else MATCH_SECONDS)
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"load average before: {load:.2f} on {os.cpu_count()} cores (a busy machine slows every figure)")
     _table1(seconds, 1 if quick else 5)
     _throughput(seconds, replays or (4 if quick else 20))
+    _isolation(seconds, 1 if quick else 5)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -94,7 +128,16 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--replays", type=int, help="replays for the throughput figure (default: 20, or 4 with --quick)"
     )
+    p.add_argument(
+        "--isolation",
+        type=int,
+        metavar="PAIRS",
+        help="only the isolation figure, from PAIRS in-process / supervised Table 1 replays",
+    )
     args = p.parse_args(argv)
+    if args.isolation:
+        _isolation(args.match_seconds or MATCH_SECONDS, args.isolation)
+        return 0
     run(args.quick, match_seconds=args.match_seconds, replays=args.replays)
     return 0
 

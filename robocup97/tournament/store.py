@@ -43,11 +43,11 @@ from robocup97.results import (
     EVENT_KINDS,
     FORFEITS,
     RECORD_FORMAT,
-    RECORD_KEYS,
     RESULTS,
     SIDES,
     STATUSES,
     TABLES,
+    record_problem,
 )
 from robocup97.schedule import Schedule
 from robocup97.tournament.task import MatchTask
@@ -57,6 +57,7 @@ try:  # POSIX; elsewhere a folder is not locked against a second run
 except ImportError:  # pragma: no cover - Windows
     fcntl = None  # type: ignore[assignment]
 
+_NOFOLLOW = getattr(os, "O_NOFOLLOW", 0)
 #: Distributions whose versions go into the manifest.
 VERSIONED = (
     "robocup97",
@@ -73,10 +74,11 @@ VERSIONED = (
     "tqdm",
 )
 #: Manifest entries that must match for a run to resume into an existing results folder.
-IDENTITY_KEYS = ("schedule_text", "root_seed", "settings", "logs")
+IDENTITY_KEYS = ("schedule_text", "root_seed", "settings", "logs", "teams")
 #: Version of the folder's layout and manifest; a folder of another format is refused.
 #: 2: records of format 2 (team names and references as written), the lock file.
-MANIFEST_FORMAT = 2
+#: 3: the teams' source digests (``teams``).
+MANIFEST_FORMAT = 3
 #: Categories that are the same in every run (the rest are the run's own: read back as seen).
 _FIXED_CATEGORIES = {
     "result": RESULTS,
@@ -106,6 +108,7 @@ def make_manifest(
         except importlib.metadata.PackageNotFoundError:
             versions[dist] = None
     return {
+        "teams": team_sources(sorted({ref for t in tasks for ref in (t.home, t.away)})),
         "format": MANIFEST_FORMAT,
         "schedule": {"name": schedule.name, "source": schedule.source},
         "schedule_text": schedule.text,
@@ -127,6 +130,33 @@ def make_manifest(
         "command": list(command) if command is not None else list(sys.argv),
         "written": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
     }
+
+
+def team_sources(refs: Sequence[str]) -> dict[str, str | None]:
+    """Each team reference's source file digest (sha256; None when it has no file of its own),
+    so that a team file edited between two runs into one folder is noticed."""
+    import hashlib
+    import importlib.util
+
+    out: dict[str, str | None] = {}
+    for ref in refs:
+        where = ref.rpartition(":")[0] or ref
+        path: str | None = where if where.endswith(".py") else None
+        if path is None:
+            if ":" not in ref:  # a short name: the module the registry names
+                from robocup97.teams import shipped_teams
+
+                where = shipped_teams().get(ref, "").rpartition(":")[0]
+            try:
+                spec = importlib.util.find_spec(where) if where else None
+            except (ImportError, ValueError):
+                spec = None
+            path = spec.origin if spec is not None and spec.has_location else None
+        try:
+            out[ref] = hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
+        except OSError:
+            out[ref] = None
+    return out
 
 
 class ResultsFolderError(ValueError):
@@ -214,11 +244,15 @@ class ResultsFolder:
         lock = self.root / self.LOCK
         while True:
             try:
+                if lock.is_symlink():  # opening it would write the lock holder into the file it names
+                    raise ResultsFolderError(
+                        f"{lock}: a symbolic link, not this folder's lock file; remove it and run again"
+                    )
                 try:
-                    fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_EXCL, 0o666)
+                    fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_EXCL | _NOFOLLOW, 0o666)
                     made = True
                 except FileExistsError:
-                    fd, made = os.open(lock, os.O_RDWR), False
+                    fd, made = os.open(lock, os.O_RDWR | _NOFOLLOW), False
             except OSError as exc:
                 raise ResultsFolderError(
                     f"{self.root}: cannot write the results folder ({describe(exc)}); "
@@ -248,7 +282,7 @@ class ResultsFolder:
         """Refuse to fill a folder of other files (a typo'd --out such as one's home folder)."""
         if (self.root / self.MANIFEST).exists() or self.records_dir.is_dir():
             return
-        ours = {self.RECORDS, self.LOGS, self.LOCK, self.MANIFEST} | {
+        ours = {self.RECORDS, self.LOGS, self.LOCK, self.MANIFEST, STAMP} | {
             f"{name}.{ext}" for name in TABLES for ext in ("csv", "parquet")
         }
         others = sorted(p.name for p in self.root.iterdir() if p.name not in ours)
@@ -282,6 +316,17 @@ class ResultsFolder:
                 f"this is robocup97 {here} (format {manifest.get('format')!r}), whose matches may differ: "
                 "finish it with the robocup97 that made it, or use a new --out folder"
             )
+        changed = [
+            ref
+            for ref, digest in (manifest.get("teams") or {}).items()
+            if (old.get("teams") or {}).get(ref, digest) != digest
+        ]
+        if "teams" in identity_keys and changed:
+            raise ResultsFolderError(
+                f"{self.root}: the source of team {changed[0]!r} changed since this folder's matches were "
+                "played (two versions of a team cannot share one results folder); restore it, or use a new "
+                "--out folder"
+            )
         for key in identity_keys:
             if old.get(key) != manifest.get(key):
                 raise ResultsFolderError(
@@ -293,7 +338,17 @@ class ResultsFolder:
     def _finished(self, tasks: Sequence[MatchTask]) -> dict[tuple[int, int], dict[str, Any]]:
         records = {}
         seeds = {(t.fixture, t.replay): t.seed for t in tasks}
-        for key in sorted(self.done() & seeds.keys()):
+        logs = {(t.fixture, t.replay): t.log_path for t in tasks}
+        done = self.done()
+        beyond = sorted(done - seeds.keys()) if seeds else []
+        if beyond:
+            replays, example = max(r for _, r in done) + 1, self.record_path(*beyond[0]).name
+            raise ResultsFolderError(
+                f"{self.root}: holds {replays} replays' matches (e.g. {example}) and this run asks for "
+                f"{max(r for _, r in seeds) + 1}: its tables would lose the others; ask for "
+                f"--replays {replays} or more, or use a new --out folder"
+            )
+        for key in sorted(done & seeds.keys()):
             rec = self.load_record(*key)
             if rec["seed"] != seeds[key]:
                 raise ResultsFolderError(
@@ -301,6 +356,8 @@ class ResultsFolder:
                     f"{seeds[key]}; the folder holds another run's matches (changed by hand or by another "
                     "run): use a new --out folder"
                 )
+            if logs[key] is not None and not _whole_log(logs[key]):
+                continue  # its log is missing or damaged: the match is played again (same seed, same match)
             records[key] = rec
         return records
 
@@ -329,11 +386,17 @@ class ResultsFolder:
         for folder in (self.root, self.records_dir, self.root / self.LOGS):
             for stale in folder.glob(TEMP_PREFIX + "*") if folder.is_dir() else ():
                 stale.unlink()  # left by a run killed mid-write; the real file (if any) is intact
-        self.records_dir.mkdir(exist_ok=True)
-        if logs:
-            (self.root / self.LOGS).mkdir(exist_ok=True)
-        atomic_write_json(self.root / self.MANIFEST, manifest)
-        self._started = True
+        try:  # the manifest first: a full disk here leaves the folder as it was
+            atomic_write_json(self.root / self.MANIFEST, manifest)
+            self._started = True
+            self.records_dir.mkdir(exist_ok=True)
+            if logs:
+                (self.root / self.LOGS).mkdir(exist_ok=True)
+        except OSError as exc:
+            raise ResultsFolderError(
+                f"{self.root / self.MANIFEST}: cannot be written ({describe(exc)}); nothing was played: "
+                "free space (or fix the folder) and run the command again"
+            ) from None
         if self._lock_fd is not None:
             holder = {
                 "pid": os.getpid(),
@@ -397,22 +460,28 @@ class ResultsFolder:
                 f"{path}: a match record of format {rec.get('format')!r}, from another robocup97 version "
                 f"(this one reads format {RECORD_FORMAT}); use a new --out folder"
             )
-        missing = [k for k in RECORD_KEYS if k not in rec]
-        if missing or (rec["fixture"], rec["replay"]) != (fixture, replay):
-            problem = (
-                f"lacks {', '.join(missing)}" if missing else f"is of match {rec['fixture'], rec['replay']}"
-            )
+        problem = record_problem(rec)
+        if problem is None and (rec["fixture"], rec["replay"]) != (fixture, replay):
+            problem = f"is of match {rec['fixture'], rec['replay']}"
+        elif problem is not None and not problem.startswith("lacks"):
+            problem = f"has {problem}"
+        if problem is not None:
             raise ResultsFolderError(f"{path}: a damaged match record (it {problem}); {replay_it}")
         return rec
 
     def write_tables(self, frames: Mapping[str, pd.DataFrame]) -> None:
-        """Each table as CSV and Parquet (pyarrow), atomically."""
+        """Each table as CSV and Parquet (pyarrow), atomically, then ``tables.json``: each file's
+        digest. The stamp goes first and comes back last, so tables of two runs side by side (a
+        write that failed half-way) are never read as one run's (:func:`read_tables`)."""
+        stamp = self.root / STAMP
+        stamp.unlink(missing_ok=True)
         for name, df in frames.items():
             atomic_write(self.root / f"{name}.csv", lambda tmp, df=df: df.to_csv(tmp, index=False))
             atomic_write(
                 self.root / f"{name}.parquet",
                 lambda tmp, df=df: df.to_parquet(tmp, engine="pyarrow", index=False),
             )
+        atomic_write_json(stamp, {f: _digest(self.root / f) for f in _table_files()})
 
 
 def read_tables(root: str | Path, fmt: str = "parquet") -> dict[str, pd.DataFrame]:
@@ -425,10 +494,11 @@ def read_tables(root: str | Path, fmt: str = "parquet") -> dict[str, pd.DataFram
     own categories (teams, stages) are the values present, sorted.
     """
     root = Path(root)
+    if fmt not in ("parquet", "csv"):
+        raise ValueError(f"fmt must be 'parquet' or 'csv', got {fmt!r}")
+    _check_stamp(root, fmt)
     if fmt == "parquet":
         return {name: pd.read_parquet(root / f"{name}.parquet", engine="pyarrow") for name in TABLES}
-    if fmt != "csv":
-        raise ValueError(f"fmt must be 'parquet' or 'csv', got {fmt!r}")
     out = {}
     for name, columns in TABLES.items():
         raw = pd.read_csv(root / f"{name}.csv", dtype=str, keep_default_na=False)
@@ -449,6 +519,61 @@ def read_tables(root: str | Path, fmt: str = "parquet") -> dict[str, pd.DataFram
                 frame[column] = text.replace("", np.nan).astype(dtype)
         out[name] = pd.DataFrame(frame)
     return out
+
+
+#: The tables' stamp: each table file's digest, written after them.
+STAMP = "tables.json"
+
+
+def _table_files() -> list[str]:
+    return [f"{name}.{ext}" for name in TABLES for ext in ("csv", "parquet")]
+
+
+def _digest(path: Path) -> str:
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _check_stamp(root: Path, fmt: str) -> None:
+    """Refuse tables that are not one run's whole set (see :meth:`ResultsFolder.write_tables`)."""
+    again = "run the command that made them again (it resumes, and rewrites the tables)"
+    try:
+        stamp = json.loads((root / STAMP).read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        try:  # folders of manifest format 2 had no stamp
+            old = json.loads((root / ResultsFolder.MANIFEST).read_text(encoding="utf-8")).get("format", 0) < 3
+        except (OSError, ValueError, AttributeError, TypeError):
+            old = False
+        if old:
+            return
+        raise ResultsFolderError(
+            f"{root}: no complete tables ({STAMP} missing: the run did not finish); {again}"
+        ) from None
+    except (OSError, ValueError) as exc:
+        raise ResultsFolderError(f"{root / STAMP}: cannot be read ({describe(exc)}); {again}") from None
+    for name in TABLES:
+        file = f"{name}.{fmt}"
+        try:
+            same = isinstance(stamp, dict) and stamp.get(file) == _digest(root / file)
+        except OSError as exc:
+            raise ResultsFolderError(f"{root / file}: cannot be read ({describe(exc)}); {again}") from None
+        if not same:
+            raise ResultsFolderError(
+                f"{root / file}: not the table {STAMP} names (tables of two runs side by side, or changed "
+                f"since); {again}"
+            )
+
+
+def _whole_log(path: str) -> bool:
+    """Whether a match log is there and reads back whole."""
+    from robocup97.match import MatchLog, MatchLogError
+
+    try:
+        MatchLog.load(path)
+    except (OSError, MatchLogError):
+        return False
+    return True
 
 
 def _holder(lock: Path) -> str:

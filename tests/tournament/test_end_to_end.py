@@ -99,3 +99,15 @@ def test_a_match_log_that_cannot_be_written_stops_the_run_and_resumes(tmp_path, 
     assert "1 of 2 matches are saved" in str(caught.value)
     assert run(user_schedule, seed=2, out=tmp_path, logs=True).played == 1
     assert sorted(p.name for p in (tmp_path / "logs").iterdir()) == ["f0000-r00000.npz", "f0001-r00000.npz"]
+
+
+def test_a_deleted_or_truncated_log_is_played_again_on_resume(tmp_path, user_schedule):
+    first = run(user_schedule, seed=2, out=tmp_path, logs=True)
+    logs = sorted((tmp_path / "logs").iterdir())
+    logs[0].unlink()
+    logs[1].write_bytes(logs[1].read_bytes()[:100])
+    again = run(user_schedule, seed=2, out=tmp_path, logs=True)
+    assert again.played == 2
+    same_tables(first, again)
+    for log in logs:
+        assert replay.replay(log).ok

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import os
+import re
+import sys
 import tempfile
 from pathlib import Path
 
@@ -15,6 +17,7 @@ from conftest import same_tables, snapshot
 
 from robocup97 import results
 from robocup97.tournament import match_seed, run
+from robocup97.tournament.runner import RunStopped
 from robocup97.tournament.store import ResultsFolder, ResultsFolderError, read_tables
 from tests.test_results import make_record
 
@@ -217,3 +220,122 @@ def test_csv_tables_read_back_with_their_dtypes_and_empty_strings(tmp_path, shor
         )
     with pytest.raises(ValueError, match="fmt must be"):
         read_tables(tmp_path, "xlsx")
+
+
+FSIZE_RUN = """
+import resource, sys
+sys.path.insert(0, {here!r})
+import fakeplay
+from conftest import no_team_check
+from robocup97 import schedule
+from robocup97.tournament import cli
+s = {schedule!r}
+resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))  # files above this cannot be written
+args = [s, "--out", {out!r}, "--match-seconds", "4", "--no-progress"]
+raise SystemExit(cli.main(args, play=fakeplay.fake_play))
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="RLIMIT_FSIZE (resource) is POSIX")
+def test_a_full_disk_while_writing_the_manifest_is_one_line_and_leaves_no_folder(tmp_path):
+    import subprocess
+
+    from conftest import HERE
+
+    out = tmp_path / "out"
+    code = FSIZE_RUN.format(here=str(HERE), schedule="robocup97", out=str(out), limit=1000)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith(f"error: {out}/manifest.json: cannot be written (OSError: File too large)")
+    assert done.stderr.count("\n") == 1 and not out.exists()
+
+
+def test_tables_of_two_runs_side_by_side_are_refused_by_read_tables(tmp_path, short_schedule, monkeypatch):
+    from robocup97 import atomic
+    from robocup97.tournament import store
+
+    _run(short_schedule, tmp_path, replays=1)
+    assert len(read_tables(tmp_path)["matches"]) == 5
+    real = atomic.atomic_write
+
+    def fails_on_robots(path, write):
+        if Path(path).name == "robots.parquet":
+            raise OSError(28, "No space left on device")
+        return real(path, write)
+
+    monkeypatch.setattr(store, "atomic_write", fails_on_robots)
+    with pytest.raises(RunStopped, match="tables could not be written"):
+        _run(short_schedule, tmp_path, replays=2)
+    # matches.parquet has 10 rows now, robots.parquet still the first run's 50: never read as one run's.
+    assert len(pd.read_parquet(tmp_path / "matches.parquet")) == 10
+    for fmt in ("parquet", "csv"):
+        with pytest.raises(ResultsFolderError, match=r"no complete tables \(tables.json missing"):
+            read_tables(tmp_path, fmt)
+    monkeypatch.undo()
+    assert _run(short_schedule, tmp_path, replays=2).played == 0  # the resume rewrites them
+    assert len(read_tables(tmp_path)["robots"]) == 100
+    # A table copied in from another run does not pass for this one's.
+    other = tmp_path / "other"
+    _run(short_schedule, other, replays=1)
+    (tmp_path / "robots.csv").write_bytes((other / "robots.csv").read_bytes())
+    with pytest.raises(ResultsFolderError, match=r"robots\.csv: not the table tables.json names"):
+        read_tables(tmp_path, "csv")
+
+
+def test_a_lock_that_is_a_symbolic_link_is_refused_and_its_target_untouched(tmp_path, short_schedule):
+    victim = tmp_path / "precious.txt"
+    victim.write_text("do not overwrite")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / ".lock").symlink_to(victim)
+    with pytest.raises(ResultsFolderError, match=r"\.lock: a symbolic link"):
+        _run(short_schedule, out)
+    assert victim.read_text() == "do not overwrite"
+
+
+@pytest.mark.parametrize(
+    ("change", "says"),
+    [
+        ({"home_goals": 99999}, "home_goals is 99999; expected a goal count, an int 0-32767"),
+        ({"home_goals": "2"}, "home_goals is '2'; expected a goal count"),
+        ({"away_status": "BRIBED"}, "away_status is 'BRIBED'; expected one of OK, ERROR"),
+        ({"home_own_goals": 9}, "home_own_goals (9) exceeds home_goals"),
+        ({"events": [{"step": 1, "time": 0.0, "kind": "penalty"}]}, "events[0].kind is 'penalty'"),
+    ],
+)
+def test_a_record_with_impossible_values_is_refused_before_anything_is_written(
+    tmp_path, short_schedule, change, says
+):
+    _run(short_schedule, tmp_path)
+    path = tmp_path / "records" / "f0002-r00001.json"
+    path.write_text(json.dumps(json.loads(path.read_text()) | change))
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError) as caught:
+        _run(short_schedule, tmp_path)
+    assert str(caught.value).startswith(f"{path}: a damaged match record (it has {says}")
+    assert snapshot(tmp_path) == before  # the manifest was not rewritten
+
+
+def test_fewer_replays_into_a_folder_of_more_are_refused(tmp_path, short_schedule):
+    _run(short_schedule, tmp_path, replays=2)
+    before = snapshot(tmp_path)
+    with pytest.raises(ResultsFolderError, match=r"holds 2 replays' matches .* ask for --replays 2 or more"):
+        _run(short_schedule, tmp_path, replays=1)
+    assert snapshot(tmp_path) == before
+
+
+def test_a_team_file_edited_between_runs_is_refused(tmp_path):
+    from conftest import HERE
+
+    team = tmp_path / "mine.py"
+    team.write_text((HERE / "wanderers.py").read_text())
+    text = (
+        '[tournament]\nname = "t"\n[settings]\nmatch_seconds = 1.0\n'
+        f'[[fixture]]\nhome = "{team}:Wanderers"\naway = "{team}:Roamers"\n'
+    )
+    sched = tmp_path / "s.toml"
+    sched.write_text(text)
+    _run(str(sched), tmp_path / "out", replays=1)
+    team.write_text(team.read_text() + "\n# a new version\n")
+    with pytest.raises(ResultsFolderError, match=re.escape(f"the source of team '{team}:Roamers' changed")):
+        _run(str(sched), tmp_path / "out", replays=2)
