@@ -18,7 +18,7 @@ link corrupted that step marked, with OpenCV's ``VideoWriter``.
 
 from __future__ import annotations
 
-import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -27,8 +27,9 @@ from typing import Any
 
 import numpy as np
 
+from robocup97.errors import OneLineParser, describe
 from robocup97.field import STEP_SECONDS
-from robocup97.match import MatchLog, package_versions
+from robocup97.match import MatchLog, MatchLogError, package_versions
 
 #: FourCC of the MP4 video codec (MPEG-4 part 2: in every OpenCV build, no extra codecs needed).
 VIDEO_FOURCC = "mp4v"
@@ -91,6 +92,9 @@ class _VideoOut:
         import cv2
 
         if self.writer is None:
+            # Its write failures are judged in close(), in one line: not OpenCV's warning per frame.
+            self._log_level = cv2.utils.logging.getLogLevel()
+            cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
             h, w = rgb.shape[:2]
             self.size = (w - w % 2, h - h % 2)  # even sizes: what MPEG-4 encoders want
             self.writer = cv2.VideoWriter(
@@ -106,8 +110,54 @@ class _VideoOut:
         self.frames += 1
 
     def close(self) -> None:
-        if self.writer is not None:
-            self.writer.release()
+        """Finish the file and read it back: OpenCV's writer reports no write error (a full
+        disk leaves a short or empty file), so a video that does not hold every frame raises."""
+        if self.writer is None:
+            return
+        import cv2
+
+        self.writer.release()
+        self.writer = None
+        cv2.utils.logging.setLogLevel(self._log_level)
+        readable = 0
+        if _mp4_whole(self.path):  # (FFmpeg complains aloud about a file cut short: look first)
+            cap = cv2.VideoCapture(self.path)
+            try:
+                readable = int(cap.get(cv2.CAP_PROP_FRAME_COUNT)) if cap.isOpened() else 0
+            finally:
+                cap.release()
+        if readable != self.frames:
+            raise VideoNotWritten(
+                f"{self.path}: the video was not written whole ({readable} of {self.frames} frames can be "
+                "read back; a full disk?)"
+            )
+
+
+def _mp4_whole(path: str) -> bool:
+    """Whether an MP4 file's top-level boxes (4-byte size, 4-byte type) fill it exactly and
+    include the ``moov`` index, which the writer adds last."""
+    try:
+        with open(path, "rb") as fh:
+            size, at, kinds = os.fstat(fh.fileno()).st_size, 0, set()
+            while at < size:
+                fh.seek(at)
+                head = fh.read(16)
+                if len(head) < 8:
+                    return False
+                box, kind = int.from_bytes(head[:4], "big"), head[4:8]
+                if box == 1 and len(head) == 16:  # a 64-bit size follows the type
+                    box = int.from_bytes(head[8:16], "big")
+                if box < 8:
+                    return False
+                kinds.add(kind)
+                at += box
+    except OSError:
+        return False
+    return at == size and b"moov" in kinds
+
+
+class VideoNotWritten(OSError):
+    """The replay's video could not be written whole."""
 
 
 def annotate(
@@ -164,7 +214,10 @@ def replay(
         log.steps,
         version_changes={k: (v, here.get(k, "absent")) for k, v in log.versions.items() if here.get(k) != v},
     )
-    env = log.make_env(render_mode="rgb_array" if video is not None else None)
+    try:
+        env = log.make_env(render_mode="rgb_array" if video is not None else None)
+    except ValueError as exc:  # a configuration this version cannot build
+        raise MatchLogError(path, f"its configuration cannot be played ({describe(exc)})") from exc
     out = _VideoOut(video, fps) if video is not None else None
     try:
         _, infos = env.reset(seed=log.seed)
@@ -173,7 +226,10 @@ def replay(
         if out is not None:
             out.write(annotate(env.render(), log, 0, env.score, []))
         for k in range(log.steps):
-            _, _, _, _, infos = env.step(log.actions(k))
+            try:
+                _, _, _, _, infos = env.step(log.actions(k))
+            except ValueError as exc:  # an action the env refuses
+                raise MatchLogError(path, f"step {k}: {describe(exc)}") from exc
             if not _check(report, k, log.hashes[k + 1], env.state_hash()) and stop_at_divergence:
                 break
             if out is not None and (k + 1) % every == 0:
@@ -200,12 +256,12 @@ def _check(report: ReplayReport, step: int, expected: str, got: str) -> bool:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(
+    p = OneLineParser(
         prog="python -m robocup97.replay",
         description="Re-simulate a match log, check every per-step state hash, optionally write an MP4.",
         epilog="Exit status: 0 every hash matched, 1 the replay diverged (tampered log or other versions), "
         "2 the log could not be read (missing, damaged, truncated, another format) or a bad option, "
-        "130 interrupted.",
+        "3 the video could not be written whole (a full disk), 130 interrupted.",
     )
     p.add_argument("log", help="a match log (.npz) written by the tournament's --logs or MatchLog.save")
     p.add_argument("--video", metavar="OUT.mp4", help="write the replay as an MP4 video (OpenCV, 'mp4v')")
@@ -219,6 +275,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         report = replay(
             args.log, video=args.video, fps=args.fps, every=args.every, stop_at_divergence=not args.keep_going
         )
+    except VideoNotWritten as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 3
     except (OSError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -89,3 +89,33 @@ def test_a_damaged_log_gives_one_line_and_exit_2(logged, tmp_path, capsys):
         [sys.executable, "-m", "robocup97.replay", str(path)], capture_output=True, text=True
     )
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "could not be read" in proc.stderr
+
+
+FSIZE_REPLAY = """
+import resource, sys
+resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))  # a disk that fills after 20 kB
+from robocup97 import replay
+raise SystemExit(replay.main([{log!r}, "--video", {video!r}]))
+"""
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="RLIMIT_FSIZE (resource) is POSIX")
+def test_a_video_onto_a_full_disk_is_an_error_not_success(logged, tmp_path):
+    video = tmp_path / "match.mp4"
+    code = FSIZE_REPLAY.format(log=str(logged), video=str(video))
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 3, proc.stderr
+    assert proc.stderr.startswith(f"error: {video}: the video was not written whole (")
+    assert proc.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("command", ["robocup97.replay", "robocup97.match", "robocup97.tournament"])
+def test_a_bad_option_is_one_line(command):
+    proc = subprocess.run(
+        [sys.executable, "-m", command, "x", "--no-such-option"], capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"error: python -m {command}: ") and proc.stderr.count("\n") == 1, (
+        proc.stderr
+    )
+    assert "--no-such-option" in proc.stderr and proc.stdout == ""

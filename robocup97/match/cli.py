@@ -6,19 +6,17 @@ import sys
 from collections.abc import Sequence
 
 from robocup97.atomic import can_create
-from robocup97.errors import describe
+from robocup97.errors import OneLineParser, describe
 from robocup97.match.play import play_match
 from robocup97.match.result import SIDES
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """``python -m robocup97.match HOME AWAY [--seed N] [--seconds S] ...``: play one match."""
-    import argparse
-
     from robocup97.referee import MatchRules
     from robocup97.teams import TeamLoadError, available_teams
 
-    parser = argparse.ArgumentParser(
+    parser = OneLineParser(
         prog="python -m robocup97.match",
         description="Play one robocup97 match.",
         epilog="Exit status: 0 the match was played (whatever its result, forfeits included); 2 bad input "

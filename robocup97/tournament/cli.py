@@ -19,7 +19,7 @@ from typing import Any
 
 from robocup97 import schedule as sched_mod
 from robocup97.atomic import can_create
-from robocup97.errors import describe
+from robocup97.errors import OneLineParser, describe
 from robocup97.tournament.figure import plot
 from robocup97.tournament.runner import (
     DEFAULT_SCHEDULE,
@@ -47,7 +47,7 @@ EXIT_STATUSES = {
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = OneLineParser(
         prog="python -m robocup97.tournament",
         description="Replay RoboCup-97 middle-size matches. With no arguments: the Trackies' five matches "
         "(the paper's Table 1) once, ten-minute 5-vs-5 matches, simulated scores beside the 1997 ones.",

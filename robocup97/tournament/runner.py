@@ -160,7 +160,8 @@ def run(
     if not (isinstance(scheduler_timeout, int | float) and scheduler_timeout > 0):
         raise ValueError(f"scheduler_timeout must be a number of seconds > 0, got {scheduler_timeout!r}")
 
-    folder = ResultsFolder(out) if out is not None else None
+    # Absolute: a team playing in this process (isolate=False) may change the working folder.
+    folder = ResultsFolder(Path(out).absolute()) if out is not None else None
     tasks = [
         MatchTask(
             f.index,

@@ -78,9 +78,11 @@ def test_every_rogue_forfeits_its_own_match_and_the_run_goes_on(tmp_path, monkey
     assert os.getcwd() == str(tmp_path)
 
 
-def test_in_process_play_is_still_there_for_debugging():
-    res = run(league("Exits", "MovesAway"), play=rogues.short_bank_play, isolate=False)
+def test_in_process_play_is_still_there_for_debugging(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    res = run(league("Exits", "MovesAway"), out="results", play=rogues.short_bank_play, isolate=False)
     assert verdicts(res)["Exits"] == ("ERROR", "OK", "home", rogues.AT)
+    assert (tmp_path / "results" / "matches.parquet").is_file()  # not under /, where MovesAway went
     with pytest.raises(ValueError, match="workers=1"):
         run(league(), isolate=False, workers=2)
 
