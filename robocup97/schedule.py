@@ -44,12 +44,14 @@ import itertools
 import math
 import tomllib
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from robocup97.errors import describe
 from robocup97.field import MATCH_SECONDS, STEP_SECONDS
+from robocup97.match.play import MAX_MATCH_SECONDS
 
 #: The package holding the shipped schedules.
 SHIPPED_PACKAGE = "robocup97_tournaments"
@@ -57,8 +59,6 @@ SHIPPED_PACKAGE = "robocup97_tournaments"
 VISION_PATHS: tuple[str, ...] = ("geometric", "pixels")
 #: Noise profiles used when the vision room does not publish its own list.
 DEFAULT_NOISE_PROFILES: tuple[str, ...] = ("clean", "robocup97")
-#: Longest match a schedule may ask for; beyond this a setting is surely a typo (minutes for seconds x 60).
-MAX_MATCH_SECONDS = 3600.0
 
 
 class ScheduleError(ValueError):
@@ -146,6 +146,8 @@ class Schedule:
     source: str = "<memory>"
     #: The TOML text it was read from (kept for the manifest).
     text: str = ""
+    #: Each team reference's own name, as found when it was checked (empty when not loaded).
+    team_names: Mapping[str, str] = field(default_factory=dict, compare=False)
 
     def with_settings(self, **changes: Any) -> Schedule:
         """The same fixtures with some settings changed (``None`` values are ignored), validated."""
@@ -197,9 +199,17 @@ def load(ref: str | Path, *, team_check: Callable[[str], str | None] | None = No
             raise ScheduleError(
                 str(ref), "file", f"no such schedule file; shipped schedules: {list(shipped())}"
             )
-        return parse(
-            path.read_text(encoding="utf-8"), source=str(path), team_check=team_check, base_dir=path.parent
-        )
+        try:
+            text = path.read_text(encoding="utf-8")
+        except UnicodeDecodeError as exc:
+            raise ScheduleError(
+                str(ref),
+                "file",
+                f"not a text file (UTF-8 TOML expected; byte {exc.start} is {exc.object[exc.start]:#04x})",
+            ) from None
+        except OSError as exc:
+            raise ScheduleError(str(ref), "file", f"cannot be read ({describe(exc)})") from None
+        return parse(text, source=str(path), team_check=team_check, base_dir=path.parent)
     text = resources.files(SHIPPED_PACKAGE).joinpath(f"{name}.toml").read_text(encoding="utf-8")
     return parse(text, source=f"shipped:{name}", team_check=team_check)
 
@@ -242,7 +252,8 @@ def parse(
         fixtures.extend(_round_robin(_table(doc, "round_robin", source), len(fixtures), source, check))
     if not fixtures:
         raise ScheduleError(source, "fixture", "a schedule needs at least one [[fixture]] or a [round_robin]")
-    return Schedule(name, tuple(fixtures), settings, description, source, text)
+    names = dict(getattr(check.check, "names", {}))
+    return Schedule(name, tuple(fixtures), settings, description, source, text, names)
 
 
 # --- validation helpers ---------------------------------------------------------------------
@@ -255,6 +266,7 @@ def default_team_check() -> Callable[[str], str | None]:
     any match runs, with the loader's message.
     """
     verdicts: dict[str, str | None] = {}
+    names: dict[str, str] = {}
 
     def check(ref: str) -> str | None:
         if ref not in verdicts:
@@ -262,14 +274,16 @@ def default_team_check() -> Callable[[str], str | None]:
 
             try:
                 team = load_team(ref)
-            except Exception as exc:
-                verdicts[ref] = str(exc)
+            except (Exception, SystemExit) as exc:  # a team module may call sys.exit() as it loads
+                verdicts[ref] = str(exc) or repr(exc)
             else:
                 verdicts[ref] = None
+                names[ref] = str(team.name)
                 with contextlib.suppress(Exception):
                     team.close()
         return verdicts[ref]
 
+    check.names = names  # type: ignore[attr-defined]
     return check
 
 

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import math
+import os
 import sys
 from collections.abc import Sequence
 
 from robocup97.atomic import can_create
 from robocup97.errors import OneLineParser, describe
-from robocup97.match.play import play_match
-from robocup97.match.result import SIDES
+from robocup97.field import STEP_SECONDS
+from robocup97.match.play import MAX_MATCH_SECONDS, play_match
+from robocup97.match.result import SIDES, MatchResult
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -38,6 +41,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     if not (args.home and args.away):
         parser.error("give HOME and AWAY team references (or --list)")
+    if not (math.isfinite(args.seconds) and 0 < args.seconds <= MAX_MATCH_SECONDS):
+        parser.error(
+            f"--seconds: expected seconds of play in (0, {MAX_MATCH_SECONDS:g}], got {args.seconds:g}"
+        )
     if args.record is not None and not can_create(args.record):
         print(
             f"error: --record {args.record}: cannot write a file there (no such folder, or not writable)",
@@ -60,6 +67,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         return 130
+    if args.record:
+        try:
+            result.log.save(args.record)
+        except OSError as exc:
+            print(f"error: --record {args.record}: {describe(exc)}", file=sys.stderr)
+            return 2
+    try:
+        _report(result)
+        if args.record:
+            print(f"log written to {args.record}")
+        sys.stdout.flush()
+    except BrokenPipeError:  # `... | head`: the reader has all it wants
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - so that the exit's flush does not complain
+    return 0
+
+
+def _report(result: MatchResult) -> None:
+    """The score, each side's status, the goals and, for a forfeit, who, when and why."""
     print(result.summary())
     for side in SIDES:
         marks = getattr(result, f"{side}_marks") + (("truth",) if result.uses_truth[side] else ())
@@ -69,13 +94,16 @@ def main(argv: Sequence[str] | None = None) -> int:
         if event.kind == "goal":
             own = " (own goal)" if event.own_goal else ""
             print(f"  {event.time:6.1f} s  goal for {event.team} by {event.robot}{own}")
+    if result.forfeit:
+        minutes, seconds = divmod(result.steps * STEP_SECONDS, 60)
+        culprits = SIDES if result.forfeit == "both" else (result.forfeit,)
+        who = " and ".join(
+            f"{side} ({getattr(result, side)}, {result.status(side).value})" for side in culprits
+        )
+        last = (result.error or "").strip().splitlines()
+        print(
+            f"  forfeit by {who} at step {result.steps} ({int(minutes)}:{seconds:04.1f} of play): "
+            f"{last[-1] if last else 'no message'}"
+        )
     if result.error:
         print(result.error, file=sys.stderr)
-    if args.record:
-        try:
-            result.log.save(args.record)
-        except OSError as exc:
-            print(f"error: --record {args.record}: {describe(exc)}", file=sys.stderr)
-            return 2
-        print(f"log written to {args.record}")
-    return 0

@@ -34,6 +34,8 @@ from robocup97.teams import Team, TeamLoadError, load_team, uses_truth
 if TYPE_CHECKING:
     from robocup97.referee import MatchRules
 
+#: The longest match played (s): an hour; longer is a typo (and would not fit in memory).
+MAX_MATCH_SECONDS = 3600.0
 #: Steps between two ``progress`` calls (ten seconds of match time).
 PROGRESS_EVERY = 300
 
@@ -84,6 +86,11 @@ def play_match(
     rules = MatchRules() if rules is None else rules
     if not isinstance(rules, MatchRules):
         raise ValueError(f"play_match: rules must be a robocup97.MatchRules, got {rules!r}")
+    if not (math.isfinite(rules.match_seconds) and 0 < rules.match_seconds <= MAX_MATCH_SECONDS):
+        raise ValueError(
+            f"play_match: rules.match_seconds must be seconds of play in (0, {MAX_MATCH_SECONDS:g}], "
+            f"got {rules.match_seconds!r}"
+        )
     for name, value in (("noise", noise), ("vision_path", vision_path)):
         if not isinstance(value, str):
             raise ValueError(f"play_match: {name} must be a name (str), got {value!r}")

@@ -177,6 +177,8 @@ def run(
             else None,
             f.home_spec,
             f.away_spec,
+            sched.team_names.get(f.home, ""),
+            sched.team_names.get(f.away, ""),
         )
         for r in range(replays)
         for f in sched.fixtures

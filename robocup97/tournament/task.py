@@ -89,8 +89,11 @@ def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -
     start, cpu_start = time.perf_counter(), time.process_time()
     try:
         result = (play or play_match_default)(task)
-    except marker().team_faults:
+    except marker().team_faults as exc:
         record = _record(task, None, time.perf_counter() - start, traceback.format_exc())
+        side = _side_of(task, exc)
+        if side is not None:  # one team could not be built: it alone forfeits
+            record |= {f"{side}_status": "ERROR", f"{_other(side)}_status": "OK", "forfeit": side}
     else:
         if task.log_path is not None and getattr(result, "log", None) is not None:
             try:
@@ -163,6 +166,19 @@ def death_record(task: MatchTask, death: Death, wall_time: float) -> dict[str, A
     }
 
 
+def _side_of(task: MatchTask, exc: BaseException) -> str | None:
+    """The side whose team reference a :class:`~robocup97.teams.TeamLoadError` names, if one."""
+    from robocup97.teams import TeamLoadError
+
+    if not isinstance(exc, TeamLoadError) or task.home == task.away:
+        return None
+    return "home" if exc.reference == task.home else "away" if exc.reference == task.away else None
+
+
+def _other(side: str) -> str:
+    return SIDES[1 - SIDES.index(side)]
+
+
 def _value(x: Any) -> Any:
     """An enum's value (EventKind, Status are str enums: ``str()`` would give ``EventKind.GOAL``)."""
     return getattr(x, "value", x)
@@ -205,9 +221,10 @@ def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -
     }
     if result is None:
         return base | {
-            # No team object was built to ask: the references stand for the names.
-            "home_name": base["home"],
-            "away_name": base["away"],
+            # No team object was built to ask: the names found when the schedule was checked,
+            # else the references.
+            "home_name": task.home_name or base["home"],
+            "away_name": task.away_name or base["away"],
             "home_marks": [],
             "away_marks": [],
             "home_goals": 0,

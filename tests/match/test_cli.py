@@ -47,6 +47,11 @@ def test_two_teams_invalid_on_the_same_step_both_forfeit(tmp_path, capsys):
     assert main([team, team, "--seconds", "1"]) == 0
     captured = capsys.readouterr()
     assert "Nine 0-0 Nine (forfeit: both; INVALID/INVALID)" in captured.out
+    # When and why, on stdout too: the first step (0) of play.
+    assert (
+        "  forfeit by home (Nine, INVALID) and away (Nine, INVALID) at step 0 (0:00.0 of play): "
+        in captured.out
+    )
     assert "'home_0' is 9" in captured.err and "'away_0' is 9" in captured.err
 
 
@@ -58,3 +63,25 @@ def test_a_record_path_that_cannot_be_written_is_refused_before_playing(tmp_path
     err = capsys.readouterr().err
     assert err.startswith("error: --record ") and err.count("\n") == 1
     assert time.perf_counter() - started < 10  # a ten-minute match was not played first
+
+
+def test_an_absurd_match_length_is_one_line_not_a_memory_error(capsys):
+    import pytest
+
+    from robocup97.match import main
+
+    with pytest.raises(SystemExit) as caught:
+        main(["spirit_of_bolivia", "usc_dreamteam", "--seconds", "1e9"])
+    assert caught.value.code == 2
+    expected = "--seconds: expected seconds of play in (0, 3600], got 1e+09 (see --help)"
+    assert capsys.readouterr().err == f"error: python -m robocup97.match: {expected}\n"
+
+
+def test_piped_into_head_it_ends_quietly():
+    import subprocess
+    import sys
+
+    command = f"{sys.executable} -m robocup97.match spirit_of_bolivia usc_dreamteam --seconds 20 | head -1"
+    done = subprocess.run(command, shell=True, capture_output=True, text=True, timeout=300)
+    assert done.stdout.startswith("The Spirit of Bolivia ") and done.stdout.count("\n") == 1
+    assert done.stderr == ""

@@ -193,3 +193,26 @@ def test_on_dask_a_hanging_team_forfeits_and_the_next_run_on_the_cluster_works()
         assert verdicts(first)["HangsInC"] == ("TIMEOUT", "OK", "home", rogues.AT)
         second = run(league(), scheduler=address, play=rogues.short_bank_play)
         assert verdicts(second)["innocent"] == ("OK", "OK", "none", 30)
+
+
+def test_a_team_that_cannot_be_built_at_match_time_forfeits_alone_under_its_own_name(tmp_path):
+    team = tmp_path / "fragile.py"
+    team.write_text(
+        "from robocup97.field import ATTACKER, GOALIE\nfrom robocup97.lineup import Lineup\n"
+        "from robocup97.teams import Team\n\n\nclass Fragile(Team):\n    name = 'Fragile'\n\n"
+        "    def lineup(self):\n"
+        "        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ('truth',) * 5)\n\n"
+        "    def act(self, observations, infos):\n        return [4] * 5\n"
+    )
+    text = (
+        '[tournament]\nname = "t"\n[settings]\nmatch_seconds = 1.0\n'
+        f'[[fixture]]\nhome = "{team}:Fragile"\naway = "{WANDERERS}"\n'
+    )
+    sched = schedule.parse(text)  # checked (and named) while the file still builds
+    team.write_text(
+        team.read_text() + "\n    def __init__(self):\n        raise OSError('lost its batteries')\n"
+    )
+    res = run(sched)
+    assert verdicts(res)[""] == ("ERROR", "OK", "home", 0)
+    assert set(res.standings()["team"]) == {"Fragile", "Wanderers"}
+    assert "lost its batteries" in res.matches["error"][0]

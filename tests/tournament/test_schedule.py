@@ -157,3 +157,11 @@ def test_relative_team_files_are_found_beside_the_schedule(tmp_path, monkeypatch
 def test_a_fixture_of_a_team_against_itself_cannot_be_built():
     with pytest.raises(ValueError, match="home and away are the same team 'a'"):
         schedule.Fixture(0, "a", "a")
+
+
+def test_a_binary_schedule_file_is_named(tmp_path):
+    path = tmp_path / "league.toml"
+    path.write_bytes(b"\x89PNG\r\n\x1a\n" + bytes(range(256)))
+    with pytest.raises(ScheduleError) as caught:
+        schedule.load(path)
+    assert str(caught.value) == f"{path}: file: not a text file (UTF-8 TOML expected; byte 0 is 0x89)"
