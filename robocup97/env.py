@@ -336,12 +336,19 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             world=self.world,
         )
 
+    def _after_reset(self, name: str) -> None:
+        # As PettingZoo's order-enforcing wrapper says it: an AttributeError naming the getter.
+        if self.physics is None:
+            raise AttributeError(f"RoboCup97Env.{name} cannot be accessed before reset()")
+
     def state(self) -> np.ndarray:
         """Global state: ball (x, y, vx, vy) then each robot's (x, y, heading, vx, vy, omega)."""
+        self._after_reset("state()")
         return np.concatenate([self.physics.ball, self.physics.robots.ravel()])
 
     def state_hash(self) -> str:
         """A digest of the exact physical state and score, for replay checks."""
+        self._after_reset("state_hash()")
         digest = hashlib.blake2b(digest_size=16)
         digest.update(self.physics.ball.tobytes())
         digest.update(self.physics.robots.tobytes())
@@ -351,15 +358,18 @@ class RoboCup97Env(Resimulated, ParallelEnv):
     @property
     def events(self) -> list[Event]:
         """Every event of the match so far."""
+        self._after_reset("events")
         return list(self.referee.events)
 
     @property
     def score(self) -> dict[str, int]:
+        self._after_reset("score")
         return {"home": self.referee.score[0], "away": self.referee.score[1]}
 
     def robot_stats(self) -> dict[str, np.ndarray]:
         """Per-robot totals so far: ``distance`` driven (m), ball ``touches``, ``shots`` and
         ``frames_corrupted`` (camera frames the video link corrupted, 0 without vision)."""
+        self._after_reset("robot_stats()")
         ref = self.referee
         corrupted = np.zeros(len(self.specs), dtype=np.int64)
         for mode in self.modes:
@@ -436,9 +446,11 @@ def _holonomic(action: Any, agent: str) -> Sequence[float]:
     expected = "3 finite floats in [-1, 1] (forward, leftward, turn)"
     try:
         value = np.asarray(action, dtype=np.float64)
+        # True is not a speed (numpy reads it as 1.0).
+        booleans = any(isinstance(x, bool | np.bool_) for x in np.asarray(action, dtype=object).ravel())
     except (TypeError, ValueError):
         raise ActionError(agent, action, expected) from None
-    if value.shape != (3,) or not np.isfinite(value).all() or np.abs(value).max() > 1.0:
+    if booleans or value.shape != (3,) or not np.isfinite(value).all() or np.abs(value).max() > 1.0:
         raise ActionError(agent, action, expected)
     return value
 

@@ -154,11 +154,17 @@ class Guard:
                 marker.leave()
         except TeamHang:
             self.act_seconds += time.perf_counter() - start
+            used = (
+                f"the {self.overage_s:.2f} s left of its {self.bank_s:g} s overage bank; its "
+                f"{self.slow_steps} earlier steps over budget used the rest"
+                if self.slow_steps
+                else f"its whole {self.bank_s:g} s overage bank"
+            )
             self.fault(
                 Status.TIMEOUT,
-                f"{self.side} team {self.team.name!r}: act() ran {self.hang_limit_s:.2f} s without returning "
-                f"(step budget {self.step_budget_s:.4f} s + overage bank {self.overage_s:.2f} s): "
-                "interrupted",
+                f"{self.side} team {self.team.name!r}: the overage bank is spent: act() ran "
+                f"{self.hang_limit_s:.2f} s without returning (step budget {self.step_budget_s:.4f} s + "
+                f"{used}): interrupted",
             )
             return None
         elapsed = time.perf_counter() - start

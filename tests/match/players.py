@@ -86,6 +86,8 @@ class Faulty(Pusher):
             actions[0] = "fast"
         elif how == "nan":
             actions[1] = np.array([0.0, math.nan, 0.0])
+        elif how == "booleans":
+            actions[1] = [True, False, True]
         elif how == "too big":
             actions[1] = (0.0, 2.0, 0.0)
         elif how == "missing list":

@@ -51,7 +51,7 @@ def test_invalid_pws_actions_name_the_robot_and_value(how, robot, value):
     assert value in result.error
 
 
-@pytest.mark.parametrize("how", ["nan", "too big", "string"])
+@pytest.mark.parametrize("how", ["nan", "too big", "string", "booleans"])
 def test_invalid_holonomic_actions(how):
     robots = (GOALIE,) + (HOLO,) * 4
     result = play_match(Pusher(), Faulty(how, at=3, robots=robots), seed=2, rules=SHORT, noise="clean")
@@ -71,7 +71,8 @@ def test_a_slow_team_times_out_when_its_overage_bank_is_spent():
         overage_s=0.25,
     )
     assert result.away_status is Status.TIMEOUT and result.forfeit == "away"
-    assert "budget" in result.error
+    # Spent by slow steps, or interrupted with the rest of it: the message says the bank is spent.
+    assert "the overage bank is spent" in result.error and "0.25 s overage bank" in result.error
     # 100 ms over budget per slow step, a 250 ms bank: the third slow step spends it.
     assert 5 + 1 <= result.steps <= 5 + 3
 
@@ -113,3 +114,19 @@ def test_a_good_team_is_not_slowed_or_timed_out_by_the_budget():
     )
     assert result.home_status is Status.OK and result.away_status is Status.OK
     assert result.home_act_seconds / result.steps < 0.005
+
+
+def test_the_env_says_which_getter_needs_a_reset_first():
+    import robocup97
+
+    env = robocup97.parallel_env()
+    for getter in ("score", "events"):
+        with pytest.raises(
+            AttributeError, match=rf"RoboCup97Env.{getter} cannot be accessed before reset\(\)"
+        ):
+            getattr(env, getter)
+    for method in ("state", "state_hash", "robot_stats"):
+        with pytest.raises(
+            AttributeError, match=rf"RoboCup97Env.{method}\(\) cannot be accessed before reset"
+        ):
+            getattr(env, method)()
