@@ -108,6 +108,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--no-progress", action="store_true", help="no progress bar (it is off anyway when not a terminal)"
     )
+    p.add_argument(
+        "--no-isolation",
+        action="store_true",
+        help="play in this process, not in supervised match processes (with --workers 1 only; for "
+        "profilers and debuggers: a team that exits or hangs in native code then ends the run)",
+    )
     return p
 
 
@@ -139,6 +145,7 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
                 progress=False if args.no_progress else None,
                 command=argv_list,
                 play=play,
+                isolate=not args.no_isolation,
             )
     except (ValueError, SchedulerError) as exc:  # ScheduleError, ResultsFolderError are ValueErrors
         print(f"error: {exc}", file=sys.stderr)

@@ -30,6 +30,8 @@ from robocup97.errors import describe
 from robocup97.match.isolate import POLL_S, ChildDied, MatchProcess
 from robocup97.schedule import Schedule
 from robocup97.tournament import views
+from robocup97.tournament.cluster import NotPlayed, check_address, connect, execute_dask
+from robocup97.tournament.cluster import SchedulerError as SchedulerError  # re-exported: run() raises it
 from robocup97.tournament.store import IDENTITY_KEYS, ResultsFolder, make_manifest
 from robocup97.tournament.task import (
     LogNotWritten,
@@ -37,17 +39,12 @@ from robocup97.tournament.task import (
     death_record,
     match_seed,
     play_task,
-    play_task_supervised,
 )
 
 #: The schedule run when none is named.
 DEFAULT_SCHEDULE = "robocup97"
 #: Seconds to wait for a Dask scheduler to answer before giving up (Dask's own default is 30).
 SCHEDULER_TIMEOUT_S = 10.0
-
-
-class SchedulerError(ConnectionError):
-    """The Dask scheduler could not be reached (nothing was played or written)."""
 
 
 class RunStopped(RuntimeError):
@@ -64,11 +61,6 @@ class RunStopped(RuntimeError):
                 f"{saved} of {total} matches are saved in {out}: run the same command again to play the rest"
             )
         super().__init__(f"{reason}; {kept}")
-
-
-class _NotPlayed(Exception):
-    """Raised by an executor after its last finished record: some matches could not be played
-    (the message says why); the run turns it into :class:`RunStopped` with what was kept."""
 
 
 @dataclass
@@ -159,6 +151,7 @@ def run(
         raise ValueError("logs=True needs an out folder to keep the logs in")
     if not (isinstance(scheduler_timeout, int | float) and scheduler_timeout > 0):
         raise ValueError(f"scheduler_timeout must be a number of seconds > 0, got {scheduler_timeout!r}")
+    check_address(scheduler)
 
     # Absolute: a team playing in this process (isolate=False) may change the working folder.
     folder = ResultsFolder(Path(out).absolute()) if out is not None else None
@@ -191,11 +184,23 @@ def run(
             records = folder.check(manifest, IDENTITY_KEYS, tasks)
         pending = [t for t in tasks if (t.fixture, t.replay) not in records]
         if scheduler is not None and pending:
-            client = _connect(scheduler, scheduler_timeout)
+            client = connect(scheduler, scheduler_timeout)
         if folder is not None:
             folder.start(manifest, logs=logs)
         start = time.perf_counter()
-        _play(pending, records, folder, len(tasks), play, workers, client, progress, sched, isolate)
+        _play(
+            pending,
+            records,
+            folder,
+            len(tasks),
+            play,
+            workers,
+            client,
+            progress,
+            sched,
+            isolate,
+            scheduler_timeout,
+        )
         elapsed = time.perf_counter() - start
 
         frames = res_mod.tables(
@@ -242,6 +247,7 @@ def _play(
     progress: bool | None,
     sched: Schedule,
     isolate: bool,
+    scheduler_timeout: float,
 ) -> None:
     """Play ``pending``, saving each record as it comes and adding it to ``records``."""
     bar = tqdm(
@@ -254,7 +260,7 @@ def _play(
     )
     out = folder.root if folder is not None else None
     try:
-        for rec in _execute(pending, play, workers, client, isolate):
+        for rec in _execute(pending, play, workers, client, isolate, scheduler_timeout):
             if folder is not None:
                 try:
                     folder.save_record(rec)
@@ -265,28 +271,12 @@ def _play(
                     ) from exc
             records[(rec["fixture"], rec["replay"])] = rec
             bar.update(1)
-    except _NotPlayed as exc:
+    except NotPlayed as exc:
         raise RunStopped(str(exc), len(records), total, out) from exc.__cause__
     except LogNotWritten as exc:
         raise RunStopped(str(exc), len(records), total, out) from exc
     finally:
         bar.close()
-
-
-def _connect(scheduler: Any, timeout: float) -> Any:
-    """A ``distributed.Client`` of ``scheduler`` (an address or a client); :class:`SchedulerError` if
-    it does not answer within ``timeout`` seconds."""
-    from distributed import Client
-
-    if isinstance(scheduler, Client):
-        return scheduler
-    try:
-        return Client(scheduler, timeout=timeout, set_as_default=False)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise SchedulerError(
-            f"could not reach the Dask scheduler {scheduler!r} within {timeout:g} s ({describe(exc)}); "
-            "check the address and that the scheduler runs (dask scheduler), or play without --scheduler"
-        ) from None
 
 
 def _execute(
@@ -295,12 +285,13 @@ def _execute(
     workers: int,
     client: Any,
     isolate: bool,
+    scheduler_timeout: float,
 ) -> Iterable[dict[str, Any]]:
     """Records of ``tasks`` as they finish: on Dask, in supervised match processes, or in this one."""
     if not tasks:
         return
     if client is not None:
-        yield from _execute_dask(tasks, play, client)
+        yield from execute_dask(tasks, play, client, scheduler_timeout)
     elif isolate:
         yield from _execute_supervised(tasks, play, workers)
     else:
@@ -352,34 +343,8 @@ def _execute_supervised(
             proc.close()
     if lost:
         task, exc = lost[0]
-        raise _NotPlayed(
+        raise NotPlayed(
             f"a match process died while playing fixture {task.fixture} replay {task.replay}: "
             f"it {exc.death.how()} "
             "outside any team's code (a crash in the simulator or a native library, or killed from outside)"
-        ) from exc
-
-
-def _execute_dask(
-    tasks: Sequence[MatchTask], play: Callable[[MatchTask], Any] | None, client: Any
-) -> Iterable[dict[str, Any]]:
-    from distributed import as_completed
-
-    futures = client.map(play_task_supervised, list(tasks), play=play, pure=False)
-    task_of = {fut.key: task for fut, task in zip(futures, tasks)}
-    failed: list[tuple[MatchTask, BaseException]] = []
-    try:
-        for fut in as_completed(futures, loop=client.loop):
-            try:
-                rec = fut.result()
-            except Exception as exc:  # a task that killed its workers (KilledWorker), a lost cluster
-                failed.append((task_of[fut.key], exc))
-                continue
-            yield rec
-    finally:
-        client.cancel(futures)
-    if failed:
-        task, exc = failed[0]
-        raise _NotPlayed(
-            f"{len(failed)} match(es) failed on the Dask cluster, first fixture {task.fixture} "
-            f"replay {task.replay} ({describe(exc)})"
         ) from exc
