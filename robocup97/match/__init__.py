@@ -5,6 +5,9 @@ This package is the contract the tournament runner builds on (:func:`play_match`
 
 * :mod:`robocup97.match.guard`: a team's guard: the statuses (``OK``, ``ERROR``,
   ``INVALID``, ``TIMEOUT``), the per-step time budget and overage bank, the hang watchdog;
+* :mod:`robocup97.match.isolate`: the supervised match process (team code runs in a child
+  the caller watches through a shared-memory marker, kills when it stalls, and blames the
+  acting team when it dies);
 * :mod:`robocup97.match.play`: the match loop and the forfeit rule (a side that faults
   loses whatever the score; both sides faulting in one step lose both);
 * :mod:`robocup97.match.result`: :class:`MatchResult`;

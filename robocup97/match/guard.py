@@ -24,8 +24,11 @@ forfeit a good team; when the bank is spent the team gets ``TIMEOUT``. Measuring
 two ``perf_counter`` calls per team per step. A team that never returns (an endless
 loop) is interrupted by a ``SIGALRM`` watchdog once it has used its step budget and
 the whole bank, when the match runs in a process's main thread on a platform with
-``setitimer`` (a run in another thread, e.g. a Dask worker thread, only measures: a
-hang there cannot be interrupted from Python).
+``setitimer``. A team that this cannot stop (a loop inside one C call, one that catches
+the interrupt or turns the timer off, one that exits the process) is judged from
+outside when the match runs in a match process (:mod:`robocup97.match.isolate`): the
+guard marks each team call there, and the supervising parent kills a stalled process
+and blames the marked team.
 """
 
 from __future__ import annotations

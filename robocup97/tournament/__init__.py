@@ -14,8 +14,10 @@ From Python::
 Its rooms:
 
 * :mod:`robocup97.tournament.task`: one match's task, seed and record (what a worker does);
-* :mod:`robocup97.tournament.runner`: :func:`run`, the workers (local processes, Dask)
-  and :class:`TournamentResult`;
+* :mod:`robocup97.tournament.runner`: :func:`run`, the local workers (supervised match
+  processes, :mod:`robocup97.match.isolate`) and :class:`TournamentResult`;
+* :mod:`robocup97.tournament.cluster`: a Dask cluster as the workers (address, connection,
+  a cluster that loses its workers);
 * :mod:`robocup97.tournament.store`: the results folder (manifest, records, tables) and resume;
 * :mod:`robocup97.tournament.views`: Table 1, the per-fixture summary, the standings;
 * :mod:`robocup97.tournament.figure`: the results figure;
