@@ -259,32 +259,48 @@ def parse(
 # --- validation helpers ---------------------------------------------------------------------
 
 
-def default_team_check() -> Callable[[str], str | None]:
+def default_team_check(supervised: bool = False) -> Callable[[str], str | None]:
     """Load each team reference once with :func:`robocup97.teams.load_team` (then close it).
 
     Loading (not just looking up the name) means a broken team file fails here, before
-    any match runs, with the loader's message.
+    any match runs, with the loader's message. ``supervised``: load in this thread's match
+    process (:func:`robocup97.match.isolate.call`), so that a team module that exits,
+    crashes or hangs while it is imported is refused instead of ending the caller. The
+    check's ``names`` maps each good reference to its team's own name.
     """
     verdicts: dict[str, str | None] = {}
     names: dict[str, str] = {}
 
     def check(ref: str) -> str | None:
         if ref not in verdicts:
-            from robocup97.teams import load_team  # the teams room owns the registry and the routes
+            if supervised:
+                from robocup97.match import isolate
 
-            try:
-                team = load_team(ref)
-            except (Exception, SystemExit) as exc:  # a team module may call sys.exit() as it loads
-                verdicts[ref] = str(exc) or repr(exc)
+                try:
+                    verdicts[ref], name = isolate.call(team_verdict, ref)
+                except isolate.ChildDied as exc:
+                    verdicts[ref], name = f"loading it, the process {exc.death.how()}", None
             else:
-                verdicts[ref] = None
-                names[ref] = str(team.name)
-                with contextlib.suppress(Exception):
-                    team.close()
+                verdicts[ref], name = team_verdict(ref)
+            if name is not None:
+                names[ref] = name
         return verdicts[ref]
 
     check.names = names  # type: ignore[attr-defined]
     return check
+
+
+def team_verdict(ref: str) -> tuple[str | None, str | None]:
+    """``(None, the team's name)`` if ``ref`` loads, else ``(why not, None)``; the team is closed."""
+    from robocup97.teams import load_team  # the teams room owns the registry and the routes
+
+    try:
+        team = load_team(ref)
+    except (Exception, SystemExit) as exc:  # a team module may call sys.exit() as it loads
+        return str(exc) or repr(exc), None
+    with contextlib.suppress(Exception):
+        team.close()
+    return None, str(team.name)
 
 
 def _only_keys(table: Mapping[str, Any], allowed: set[str], source: str, where: str) -> None:

@@ -163,6 +163,22 @@ class Death:
         return f"exited with status {code}"
 
 
+def adopt() -> MatchProcess:
+    """This thread's match process of :func:`call` (it has loaded what was checked there), handed
+    over to the caller to supervise; a new one if there is none."""
+    proc: MatchProcess | None = getattr(_local, "proc", None)
+    _local.proc = None
+    return proc if proc is not None and proc.alive and not proc.busy else MatchProcess()
+
+
+def release() -> None:
+    """Stop this thread's match process of :func:`call`, if any."""
+    proc: MatchProcess | None = getattr(_local, "proc", None)
+    _local.proc = None
+    if proc is not None:
+        proc.close()
+
+
 class ChildDied(Exception):
     """A supervised call never returned: its match process died or was killed; ``death`` says how."""
 

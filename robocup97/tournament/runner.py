@@ -27,7 +27,7 @@ from tqdm import tqdm
 from robocup97 import results as res_mod
 from robocup97 import schedule as sched_mod
 from robocup97.errors import describe
-from robocup97.match.isolate import POLL_S, ChildDied, MatchProcess
+from robocup97.match.isolate import POLL_S, ChildDied, MatchProcess, adopt, release
 from robocup97.schedule import Schedule
 from robocup97.tournament import views
 from robocup97.tournament.cluster import NotPlayed, check_address, connect, execute_dask
@@ -140,7 +140,10 @@ def run(
     :class:`SchedulerError`. A run that stops part-way raises :class:`RunStopped` (and
     Ctrl-C ``KeyboardInterrupt``) with every finished match kept in ``out``.
     """
-    sched = schedule if isinstance(schedule, Schedule) else sched_mod.load(schedule)
+    if isinstance(schedule, Schedule):
+        sched = schedule
+    else:  # its teams are loaded to check them: in a match process, unless told to play here
+        sched = sched_mod.load(schedule, team_check=sched_mod.default_team_check(supervised=isolate))
     sched = sched.with_settings(vision=vision, noise=noise, match_seconds=match_seconds)
     replays = _check_count("replays", replays, 1)
     seed = _check_count("seed", seed, 0)
@@ -219,6 +222,7 @@ def run(
                     folder.root,
                 ) from exc
     finally:
+        release()  # the match process that checked the teams, if no match took it over
         if client is not None and client is not scheduler:
             client.close()
         if folder is not None:
@@ -309,7 +313,7 @@ def _execute_supervised(
     processes' matches are in. Leaving (the run stops, Ctrl-C) kills every process.
     """
     queue = deque(tasks)
-    procs = [MatchProcess() for _ in range(min(workers, len(tasks)))]
+    procs = [adopt() if k == 0 else MatchProcess() for k in range(min(workers, len(tasks)))]
     running: dict[int, tuple[MatchTask, float]] = {}
     lost: list[tuple[MatchTask, ChildDied]] = []
     try:

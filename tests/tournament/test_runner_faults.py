@@ -216,3 +216,16 @@ def test_a_team_that_cannot_be_built_at_match_time_forfeits_alone_under_its_own_
     assert verdicts(res)[""] == ("ERROR", "OK", "home", 0)
     assert set(res.standings()["team"]) == {"Fragile", "Wanderers"}
     assert "lost its batteries" in res.matches["error"][0]
+
+
+def test_a_team_module_that_exits_as_it_is_imported_is_refused_not_obeyed(tmp_path):
+    (tmp_path / "quitter.py").write_text("import os\n\nos._exit(0)  # at import: not even a class to build\n")
+    path = tmp_path / "s.toml"
+    path.write_text(
+        '[tournament]\nname = "t"\n[settings]\nmatch_seconds = 1.0\n'
+        f'[[fixture]]\nhome = "quitter.py:Quitter"\naway = "{WANDERERS}"\n'
+    )
+    with pytest.raises(schedule.ScheduleError) as caught:
+        run(str(path))
+    assert str(caught.value).startswith(f"{path}: fixture[0].home: unknown team ")
+    assert str(caught.value).endswith("loading it, the process exited with status 0")
