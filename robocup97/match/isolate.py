@@ -318,14 +318,15 @@ def call(fn: Callable[..., Any], *args: Any) -> Any:
         while (out := proc.poll()) is None:
             proc.conn.poll(POLL_S)
     except BaseException:
-        proc.kill()
         _local.proc = None
+        proc.close()  # busy: killed
         raise
     kind, value = out
     if kind == "ok":
         return value
     if kind == "died":
         _local.proc = None
+        proc.close()
         raise ChildDied(value)
     raise value
 

@@ -320,7 +320,8 @@ def _execute_supervised(
         while queue or running:
             for k, proc in enumerate(procs):
                 if k not in running and queue and not lost:
-                    if not proc.alive:
+                    if not proc.alive:  # a team killed it, or it was killed for a team: replace it
+                        proc.close()
                         procs[k] = proc = MatchProcess()
                     task = queue.popleft()
                     proc.submit(play_task, task, play)
