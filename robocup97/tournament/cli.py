@@ -11,6 +11,7 @@ do, and an exit status (:data:`EXIT_STATUSES`).
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import threading
@@ -121,6 +122,8 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
     """The command; ``play`` plays one match task (as :func:`run`'s ``play``; default the match room)."""
     args = _parser().parse_args(argv)
     argv_list = list(sys.argv if argv is None else ["python -m robocup97.tournament", *argv])
+    if args.plot:  # absolute now: a team played in this process (--no-isolation) may change folder
+        args.plot = os.path.abspath(args.plot)
     if args.plot and not can_create(args.plot):
         print(
             f"error: --plot {args.plot}: cannot write a file there (no such folder, or not writable)",
