@@ -51,8 +51,9 @@ from typing import Any
 GRACE_S = 0.5
 #: How often the parent looks at its children (s).
 POLL_S = 0.05
-#: Seconds a team may take to load (import, build) and for ``lineup``/``reset``/``close``.
-SETUP_LIMIT_S = 60.0
+#: Seconds a team may take to load (import, build) and for ``lineup``/``reset``/``close``:
+#: generous, as a team may compile its kernels there on a clean clone of a busy machine.
+SETUP_LIMIT_S = 300.0
 #: Seconds without a heartbeat while no team is acting (the simulator itself; a clean
 #: clone compiles its kernels during the first match, which takes a minute or two).
 ENGINE_LIMIT_S = 600.0
