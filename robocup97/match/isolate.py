@@ -244,6 +244,9 @@ class MatchProcess:
                 return kind, value
         except (EOFError, OSError):
             return "died", self._death(hung=False)
+        except Exception as exc:  # an answer this process cannot unpickle (a class it cannot import)
+            self.busy = False
+            return "raised", RuntimeError(f"the match process's answer cannot be read here: {exc!r}")
         now = time.monotonic()
         seq = self._words[_SEQ]
         if seq != self._seen[0]:
