@@ -186,7 +186,10 @@ def test_a_second_run_on_a_folder_in_use_is_refused_and_sigterm_stops_the_first(
     from robocup97.tournament import main
 
     proc, schedule, out = _start_and_wait_for_records(tmp_path)
-    assert main([str(schedule), "--replays", "8", "--out", str(out)], play=fakeplay.fake_play) == 2
+    # --no-isolation: refused at the lock at once, while the first run still plays (checking the
+    # teams in a match process first would take seconds on a busy machine).
+    second = [str(schedule), "--replays", "8", "--out", str(out), "--no-isolation"]
+    assert main(second, play=fakeplay.fake_play) == 2
     err = capsys.readouterr().err
     assert err.startswith(f"error: {out}: in use by another run (pid {proc.pid} on ") and err.count("\n") == 1
     proc.terminate()  # SIGTERM to the run alone, as `kill PID` sends it
