@@ -37,21 +37,45 @@ def test_a_calibration_file_is_checked(tmp_path):
         calibration.read(bad)
 
 
-def test_the_shipped_file_sets_the_teams_and_the_noise_profile_defaults():
-    from robocup97_teams.rmit_raiders import RmitRaiders
-    from robocup97_teams.usc_dreamteam import UscDreamteam
+def _shipped_file() -> dict[str, float]:
+    """The shipped calibration file's settings, read as JSON (not through the module under test)."""
+    from importlib import resources
 
-    from robocup97.vision.noise import PROFILES
+    text = resources.files("robocup97").joinpath("data/calibration.json").read_text(encoding="utf-8")
+    return json.loads(text)["settings"]
 
-    values = calibration.values()
-    assert calibration.shipped().keys() <= KNOB_BY_NAME.keys()
-    usc = UscDreamteam()
-    assert usc.aim_cone == values["usc_dreamteam.aim_cone"]
-    assert usc.think_every == values["usc_dreamteam.think_every"]
-    assert RmitRaiders().confusion == values["rmit_raiders.confusion"]
-    link = PROFILES["robocup97"].link
-    assert link.bad_fraction == pytest.approx(values["robocup97.bad_frames"])
-    assert link.mean_burst_frames == pytest.approx(30 * values["robocup97.burst_seconds"])
+
+def test_the_shipped_file_names_every_knob():
+    # A knob missing from the file silently keeps its hand-set prior.
+    assert set(_shipped_file()) == set(KNOB_BY_NAME)
+
+
+@pytest.mark.parametrize("name", [k.name for k in KNOBS if k.owner != "robocup97"])
+def test_every_team_knob_takes_the_shipped_files_value(name):
+    # Catches a team whose default ignores the file (a literal default, a misspelt knob
+    # name, a knob read for the wrong team): each loaded team carries the file's value,
+    # which differs from the knob's prior, so falling back to the prior fails here too.
+    from robocup97.teams import load_team
+
+    owner, setting = name.split(".")
+    value = _shipped_file()[name]
+    assert value != KNOB_BY_NAME[name].prior  # else this test could not tell them apart
+    assert getattr(load_team(owner), setting) == pytest.approx(value, rel=1e-12)
+
+
+def test_the_robocup97_profile_takes_the_shipped_link_from_the_file():
+    # A Gilbert-Elliott bad spell lasts 1 / p_good frames and the chain spends
+    # p_bad / (p_bad + p_good) of its frames bad, so at 30 frames a second:
+    #   p_good = 1 / (30 * burst_seconds),  p_bad = p_good * share / (1 - share).
+    from robocup97.vision.noise import profile
+
+    share, burst = _shipped_file()["robocup97.bad_frames"], _shipped_file()["robocup97.burst_seconds"]
+    p_good = 1.0 / (30.0 * burst)
+    link = profile("robocup97").link
+    assert link.p_good == pytest.approx(p_good, rel=1e-12)
+    assert link.p_bad == pytest.approx(p_good * share / (1.0 - share), rel=1e-12)
+    # the priors (1/11 of the frames, 1/3 s spells) are p_bad 0.01, p_good 0.1: not these
+    assert link.p_good != pytest.approx(0.1) and link.p_bad != pytest.approx(0.01)
 
 
 def test_the_link_parameters_give_the_share_and_the_spell_length_asked_for():

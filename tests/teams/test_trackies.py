@@ -11,7 +11,7 @@ from robocup97_teams.trackies import DATA, SHOOT_TABLE, StandInShooter, Trackies
 from robocup97.match import Status, play_match
 from robocup97.referee import MatchRules
 from robocup97.teams import TeamLoadError, load_team
-from robocup97.vision.states import BALL_UNSEEN, GOAL_UNSEEN
+from robocup97.vision.states import BALL_LOST_LEFT, BALL_LOST_RIGHT, BALL_UNSEEN, GOAL_UNSEEN
 
 SHORT = MatchRules(match_seconds=2.0)
 
@@ -75,11 +75,66 @@ def test_stand_in_answers_every_state_with_a_primitive():
     assert shooter.act(BALL_UNSEEN * 30 + GOAL_UNSEEN, BALL_UNSEEN, GOAL_UNSEEN, BALL_UNSEEN) == 2
 
 
+def _first_actions(team, states):
+    """Each state's first primitive from a fresh attacker (the ball unseen: no search)."""
+    attacker = team.attackers[0]
+    out = []
+    for s in states:
+        attacker.reset(None)
+        out.append(attacker.act(np.array([s, s // 30, s % 30, 9, 0]), {}))
+    return out
+
+
 def test_a_copied_table_folder_is_used(tmp_path):
+    # The attackers play the table in the folder given, not the shipped one: the copy's
+    # greedy primitive in every state with one best primitive, and the greedy primitive of
+    # a changed table (values negated: the worst becomes the best) once it is changed.
+    from robocup97.learning.policy import load_table
+    from robocup97.learning.qtable import QTable, save_table
+
     if not (DATA / SHOOT_TABLE).is_file():
         pytest.skip("no trained table shipped yet")
     shutil.copy(DATA / SHOOT_TABLE, tmp_path / SHOOT_TABLE)
-    assert Trackies(data=tmp_path).learned
+    values = load_table(tmp_path / SHOOT_TABLE).values
+    unique = [s for s in range(360) if np.sum(values[s] == values[s].max()) == 1]
+    unique = [s for s in unique if np.sum(-values[s] == (-values[s]).max()) == 1]
+    assert len(unique) > 100
+    team = Trackies(data=tmp_path, avoid_table=None, search_after=None)
+    assert _first_actions(team, unique) == [int(np.argmax(values[s])) for s in unique]
+    table = load_table(tmp_path / SHOOT_TABLE)
+    save_table(QTable(-values, table.meta), tmp_path / SHOOT_TABLE)
+    team = Trackies(data=tmp_path, avoid_table=None, search_after=None)
+    assert _first_actions(team, unique) == [int(np.argmin(values[s])) for s in unique]
+
+
+def test_the_search_turns_towards_the_lost_side_after_the_set_time_blind(tmp_path):
+    # search_after = 0.45 s at 30 frames a second is 13.5 frames, rounded to 14 (truncated it
+    # would be 13). A table whose best primitive is STOP in every state shows who decides: the
+    # table while at most 14 frames have gone by blind before the current one (blind frames 1
+    # to 15), the search once more than 14 have (0.45 s), from the 16th blind frame on,
+    # spinning towards the side the ball was lost to (PWS ids 3 * (left + 1) + (right + 1):
+    # 2 spins left, 6 right). Catches a search time truncated or in the wrong unit, a >= for a
+    # > (one frame early), a turn the wrong way, a count that goes on after the ball was seen.
+    from robocup97.learning.qtable import QTable, make_meta, save_table
+
+    stop, spin_left, spin_right = 4, 2, 6
+    values = np.zeros((360, 9))
+    values[:, stop] = 1.0
+    save_table(
+        QTable(values, make_meta("shooting", values, gamma=0.8, steps=1, seed=0)), tmp_path / SHOOT_TABLE
+    )
+    team = Trackies(data=tmp_path, avoid_table=None, search_after=0.45)
+    team.reset(0)
+    attacker = team.attackers[0]
+
+    def run(ball, frames):
+        return [attacker.act(np.array([ball * 30 + 13, ball, 13, 9, 0]), {}) for _ in range(frames)]
+
+    assert run(4, 3) == [stop] * 3  # the ball in view, centred
+    assert run(BALL_LOST_RIGHT, 20) == [stop] * 15 + [spin_right] * 5
+    assert run(4, 1) == [stop]  # seen again: back to the table
+    assert run(BALL_LOST_LEFT, 10) + run(4, 1) == [stop] * 11  # blind a while, then seen ...
+    assert run(BALL_LOST_LEFT, 20) == [stop] * 15 + [spin_left] * 5  # ... the count starts afresh
 
 
 def test_a_shoot_and_avoid_table_takes_over_when_an_opponent_is_in_view(tmp_path):

@@ -116,3 +116,60 @@ def test_a_repeated_frame_shows_the_last_delivered_image():
             seen += 1
         last = image
     assert seen > 5
+
+
+def test_a_new_channel_starts_in_the_stationary_share_of_bad_links():
+    # The chain's stationary share of bad links is p_bad / (p_bad + p_good): 0.05 / 0.2 = 1/4
+    # here. Catches a channel that starts every link good (a match's first seconds clean)
+    # or bad, or draws the start the wrong way round (3/4); on-board links never start bad.
+    n = 40_000
+    link = nz.LinkNoise(p_bad=0.05, p_good=0.15)
+    remote = np.arange(n) % 4 != 0  # every fourth robot on-board
+    channel = nz.LinkChannel(link, remote, np.random.default_rng(1))
+    share = channel.bad[remote].mean()
+    assert abs(share - 0.25) < 4 * math.sqrt(0.25 * 0.75 / remote.sum())
+    assert not channel.bad[~remote].any()
+
+
+def test_the_first_frame_of_every_spell_is_spoilt_in_the_stated_shares():
+    # A link that turns bad on its first frame (p_bad = 1 from a good start) spoils that
+    # frame as black-and-white, snow or a repeat with the probabilities given, and counts it.
+    # Catches the kind drawn from the wrong cut (shares shifted by one kind) or a spell's
+    # first frame delivered clean.
+    n = 30_000
+    link = nz.LinkNoise(p_bad=1.0, p_good=0.5, black_and_white=0.5, snow=0.2, repeat=0.3)
+    channel = nz.LinkChannel(link, np.ones(n, bool), np.random.default_rng(2))
+    channel.bad[:] = False
+    first = channel.step()
+    tol = 4 * math.sqrt(0.25 / n)
+    for kind, share in ((nz.BLACK_AND_WHITE, 0.5), (nz.SNOW, 0.2), (nz.REPEAT, 0.3)):
+        assert abs((first == kind).mean() - share) < tol, nz.FRAME_KINDS[kind]
+    assert channel.corrupted_frames.sum() == n
+    # Next frame: half the links recover (p_good = 1/2) and a clean frame is not counted.
+    second = channel.step()
+    assert abs((second == nz.CLEAN_FRAME).mean() - 0.5) < tol
+    assert channel.corrupted_frames.sum() == n + np.count_nonzero(second)
+
+
+#: Golden run: the first 40 frames of a fixed-seed channel of four links (robot 3 on-board),
+#: one row of frame kinds a link (0 clean, 1 black and white, 2 snow, 3 repeat). It pins the
+#: whole stream (the start draw, the block of uniforms, the flips, the kind cuts), so a change
+#: here changes every match's corruption and every result with the 1997 link: it must be
+#: deliberate. Regenerate by printing `_golden_frames()` and say why in the commit.
+GOLDEN_FRAMES = (
+    "0000001111211120000000112110000100000031",
+    "0200000000000220000000000000000000000000",
+    "1110111100000000000000000000000000000002",
+    "0000000000000000000000000000000000000000",
+)
+
+
+def _golden_frames() -> tuple[str, ...]:
+    link = nz.LinkNoise(p_bad=0.1, p_good=0.25, black_and_white=0.6, snow=0.3, repeat=0.1)
+    channel = nz.LinkChannel(link, np.array([True, True, True, False]), np.random.default_rng(1997))
+    frames = np.array([channel.step() for _ in range(40)])
+    return tuple("".join(map(str, row)) for row in frames.T)
+
+
+def test_a_fixed_seed_channel_gives_the_golden_first_frames():
+    assert _golden_frames() == GOLDEN_FRAMES
