@@ -44,6 +44,21 @@ def test_shoot_starts_are_drawn_from_the_lem_set(code):
         assert goal_set(goal) == code, (seed, goal)
 
 
+@pytest.mark.parametrize("name", ["shoot", "shoot_keeper"])
+def test_by_default_the_starts_come_from_all_three_lem_sets(name):
+    # LEM's three sets, drawn uniformly: in 45 resets each set comes up (a set missed has
+    # probability 3 * (2/3)**45 < 1e-7) and none takes more than half. Catches a default of
+    # S1 alone (the easy set only) or a draw that never reaches the last set. With a keeper
+    # in the goal, its body may hide the goal from the start (set 0, goal unseen: 1 of 45).
+    env = scenario_env(name, observation="state")
+    counts = {0: 0, S1: 0, S2: 0, S3: 0}
+    for seed in range(45):
+        obs, _ = env.reset(seed=seed)
+        counts[goal_set(obs["home_1"].tolist()[2])] += 1
+    assert counts[0] <= (3 if name == "shoot_keeper" else 0), counts
+    assert min(counts[S1], counts[S2], counts[S3]) >= 5 and max(counts.values()) <= 25, counts
+
+
 def test_a_start_is_turned_for_a_side_that_attacks_minus_x():
     from robocup97.field import ATTACKER, WORLD, Side
     from robocup97.referee import HOME

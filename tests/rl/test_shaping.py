@@ -14,6 +14,7 @@ import robocup97.rl
 from robocup97 import MatchRules
 from robocup97.learning.lem import S1
 from robocup97.rl import ShapedReward, ShapedRewards, scenario_env
+from robocup97.rl.shaping import match_of
 
 
 def _distances(env):
@@ -24,13 +25,51 @@ def _distances(env):
 
 
 def test_the_envs_own_rewards_are_the_goal_rewards():
-    env = scenario_env("shoot", start_sets=(S1,))
-    env.reset(seed=1)
-    rewards = []
-    while env.agents:
-        _, r, *_ = env.step({"home_1": 8})
-        rewards.append(r["home_1"])
-    assert set(rewards) <= {0.0, 1.0, -1.0}
+    # A ball rolled into the goal the learner attacks: 0 every step, then 1 on the goal step;
+    # a wrapper with every weight 0 pays exactly the same. Catches shaping switched on by
+    # default, or a wrapper that drops or rescales the env's own reward.
+    def rewards(env):
+        env.reset(seed=1)
+        m = match_of(env)
+        goal_x = m.referee.attacks[0].sign * m.world.field.half_length
+        m.physics.place_ball(goal_x - 0.5 * np.sign(goal_x), 0.0, 3.0 * np.sign(goal_x), 0.0)
+        out = []
+        while env.agents and len(out) < 60:
+            out.append(env.step({"home_1": 4})[1]["home_1"])
+        return out
+
+    plain = rewards(scenario_env("shoot", start_sets=(S1,)))
+    assert plain == [0.0] * (len(plain) - 1) + [1.0] and len(plain) > 2
+    zero = ShapedRewards(scenario_env("shoot", start_sets=(S1,)), progress=0.0, approach=0.0, touch=0.0)
+    assert rewards(zero) == plain
+
+
+def test_a_learner_on_the_away_side_is_paid_for_progress_towards_the_goal_it_attacks():
+    # Both teams' agents of a full match, the ball rolling across the field: each agent's
+    # progress is how much nearer the ball came to the goal its own team attacks (x = sign *
+    # half length, the sign from the referee), its approach how much nearer its own robot came
+    # to the ball. Catches the away side paid for the home side's goal (its progress then
+    # has the wrong sign) or for another robot's approach.
+    env = ShapedRewards(
+        robocup97.parallel_env(rules=MatchRules(match_seconds=20.0)), progress=1.0, approach=0.5, touch=0.0
+    )
+    env.reset(seed=4)
+    m = env.env
+    hl = m.world.field.half_length
+    m.physics.place_ball(0.5, 1.2, -2.5, 0.3)
+    m.physics.place_robot(7, -1.5, 1.0, 0.0)  # away_2, in the ball's path
+    env.step(dict.fromkeys(env.agents, 8))  # paid from the kick-off poses: not checked
+    before_ball, before_robots = m.physics.ball[:2].copy(), m.physics.robots[:, :2].copy()
+    _, rewards, *_ = env.step(dict.fromkeys(env.agents, 8))
+    ball, robots = m.physics.ball[:2], m.physics.robots[:, :2]
+    for row, agent in enumerate(m.possible_agents):
+        goal = np.array([m.referee.attacks[row // 5].sign * hl, 0.0])
+        progress = np.hypot(*(goal - before_ball)) - np.hypot(*(goal - ball))
+        approach = np.hypot(*(before_robots[row] - before_ball)) - np.hypot(*(robots[row] - ball))
+        assert rewards[agent] == pytest.approx(progress + 0.5 * approach, abs=1e-9), agent
+    away_goal = m.referee.attacks[1].sign
+    assert away_goal == -m.referee.attacks[0].sign
+    assert (rewards["away_0"] > rewards["home_0"]) == (away_goal < 0)  # the ball runs towards -x
 
 
 def test_progress_and_approach_telescope_to_the_distances_gained():
