@@ -90,6 +90,10 @@ class Faulty(Pusher):
             actions[1] = (0.0, 2.0, 0.0)
         elif how == "missing list":
             actions = actions[:4]
+        elif how == "six":
+            actions = [*actions, 8]
+        elif how == "six in an array":
+            actions = np.array([*actions, 8])
         elif how == "missing key":
             actions = {k: a for k, a in enumerate(actions) if k != 3}
         elif how == "unknown key":

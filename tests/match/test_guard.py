@@ -51,6 +51,16 @@ def test_invalid_pws_actions_name_the_robot_and_value(how, robot, value):
     assert value in result.error
 
 
+@pytest.mark.parametrize("how", ["six", "six in an array"])
+def test_more_than_five_actions_is_invalid_not_an_error(how):
+    # Six actions for five robots is a bad answer (INVALID, the count named), not a crash of
+    # the match (ERROR) nor a sixth action silently dropped (OK).
+    result = play_match(Faulty(how, at=5), Pusher(), seed=2, rules=SHORT, noise="clean")
+    assert result.home_status is Status.INVALID, (result.home_status, result.error)
+    assert result.forfeit == "home" and result.steps == 4
+    assert "returned 6 actions; expected 5" in result.error
+
+
 @pytest.mark.parametrize("how", ["nan", "too big", "string"])
 def test_invalid_holonomic_actions(how):
     robots = (GOALIE,) + (HOLO,) * 4

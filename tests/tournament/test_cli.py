@@ -254,3 +254,28 @@ def test_a_full_disk_a_dead_worker_and_a_damaged_folder_are_one_line_each(tmp_pa
     assert main(args, play=fakeplay.fake_play) == 0
     assert main([*args, "--plot", str(tmp_path / "no_such_folder" / "x.png")], play=fakeplay.fake_play) == 2
     _one_error_line(capsys.readouterr().err, "--plot ")
+
+
+def test_a_plot_that_fails_after_the_run_exits_3_and_keeps_the_results(tmp_path, capsys, monkeypatch):
+    # The figure is drawn after every match is played and saved: a disk that fills while it is
+    # written is status 3 (the run stopped part-way, EXIT_STATUSES), one error line that says
+    # the results are complete, and the tables stay in --out. Catches a failing --plot that
+    # crashes (1), passes for a success (0), or is reported as bad input (2).
+    import matplotlib.figure
+
+    from robocup97.tournament import main
+    from robocup97.tournament.cli import EXIT_STATUSES
+
+    path, out, png = tmp_path / "user.toml", tmp_path / "out", tmp_path / "figure.png"
+    path.write_text(USER_SCHEDULE)
+
+    def full(self, *args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", full)
+    code = main([str(path), "--out", str(out), "--no-progress", "--plot", str(png)], play=fakeplay.fake_play)
+    assert code == 3 and "stopped part-way" in EXIT_STATUSES[3]
+    err = capsys.readouterr().err
+    _one_error_line(err, f"--plot {png}: ")
+    assert "No space left on device" in err and "the results are complete" in err
+    assert not png.exists() and len(results.read_tables(out)["matches"]) == 2
