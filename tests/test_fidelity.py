@@ -57,8 +57,15 @@ def test_a_short_report_end_to_end(tmp_path):
         docs=tmp_path,
     )
     assert "'before': every knob at its prior (replays of Table 1: 1)" in report.notes
-    names = [c.name for c in report.checks["Table 1 (section 3 targets)"]]
-    assert len(names) == 5 * 3 + 3 and any("P(1997 score)" in n for n in names)
+    checks = report.checks["Table 1 (section 3 targets)"]
+    assert len(checks) == 5 * 3 + 3
+    # Two replays a fixture: each probability is 0, 50 or 100 %, and passes at its threshold;
+    # the goal-difference checks carry the 1997 differences (1-0, 2-2, 1-0, 0-0, 0-1).
+    for c in checks:
+        if "P(1997 result)" in c.name or "P(1997 score)" in c.name:
+            assert c.value in (0.0, 50.0, 100.0), c
+            assert c.passed == (c.value >= (20 if "result" in c.name else 5)), c
+    assert [c.value for c in checks if "goal difference" in c.name] == [1, 0, 1, 0, -1]
     never = [c.name for c in report.checks["Checks the calibration never saw"]]
     assert never[0].startswith("the paper's cause") and any("RMIT" in n for n in never)
     assert report.checks["Styles"] and len(report.figures) == 5 and all(p.is_file() for p in report.figures)
@@ -97,3 +104,74 @@ def test_checks_made_of_numpy_values_write_as_json():
     assert json.loads(json.dumps(check.as_dict())) == {
         "name": "ratio", "value": 1.17, "target": ">= 1.5", "passed": False, "low": 0.8, "high": 1.7,
     }  # fmt: skip
+
+
+#: Ten replays of Table 1, made by hand (home, away) per fixture; 1997: 1-0, 2-2, 1-0, 0-0, 0-1.
+_SCORES = {
+    0: [(1, 0)] * 4 + [(0, 0)] * 3 + [(0, 2)] * 3,  # W 40 %, the 1-0 40 %; GD -2,-2,-2,0,0,0,1,1,1,1
+    1: [(2, 2)] * 2 + [(1, 1)] * 3 + [(3, 0)] * 5,  # D 50 %, the 2-2 20 %; GD 0 x 5, 3 x 5
+    2: [(2, 1)] * 10,  # W 100 %, the 1-0 never; GD 1
+    3: [(0, 0)] * 9 + [(0, 3)],  # D 90 %, the 0-0 90 %; GD's 5 % quantile -3 + 0.45 * 3 = -1.65
+    4: [(0, 1)] * 10,  # L 100 %, the 0-1 100 %
+}
+
+
+def _table1_run():
+    from robocup97 import schedule
+
+    sched = schedule.load("robocup97")
+    rows = []
+    for f, scores in _SCORES.items():
+        for replay, (gf, ga) in enumerate(scores):
+            rows.append(
+                {
+                    "fixture": f,
+                    "replay": replay,
+                    "away_name": sched.fixtures[f].away,
+                    "home_goals": gf,
+                    "away_goals": ga,
+                    # own goals: one for the Trackies in every 2-1, one for USC in the two 2-2s
+                    "home_own_goals": int(f == 2),
+                    "away_own_goals": int(f == 1 and replay < 2),
+                }
+            )
+    return SimpleNamespace(root_seed=5, schedule=sched, matches=pd.DataFrame(rows))
+
+
+def test_the_per_fixture_checks_of_a_hand_made_table1():
+    # Every value worked out by hand from _SCORES. Catches a draw counted as a win (fixture
+    # 1's P(result) 0 % or fixture 0's 70 %), the goal columns swapped (fixture 0: P(W) 30 %,
+    # P(1-0) 0 %), the goal difference's sign or quantiles, and a wrong aggregate.
+    checks, table = fidelity.fixture_checks(_table1_run())
+    got = {c.name: (c.value, c.passed) for c in checks}
+    rmit, usc, uttori, usc2, bolivia = (
+        "rmit_raiders (1-0)",
+        "usc_dreamteam (2-2)",
+        "uttori_united (1-0)",
+        "usc_dreamteam (0-0)",
+        "spirit_of_bolivia (0-1)",
+    )
+    expected = {
+        f"{rmit}: P(1997 result)": (40.0, True),
+        f"{rmit}: 1997 goal difference +1 in the central 90 %": (1, True),  # [-2, +1]
+        f"{rmit}: P(1997 score)": (40.0, True),
+        f"{usc}: P(1997 result)": (50.0, True),
+        f"{usc}: 1997 goal difference +0 in the central 90 %": (0, True),  # [0, +3]
+        f"{usc}: P(1997 score)": (20.0, True),
+        f"{uttori}: P(1997 result)": (100.0, True),
+        f"{uttori}: 1997 goal difference +1 in the central 90 %": (1, True),
+        f"{uttori}: P(1997 score)": (0.0, False),
+        f"{usc2}: P(1997 result)": (90.0, True),
+        f"{usc2}: P(1997 score)": (90.0, True),
+        f"{bolivia}: P(1997 result)": (100.0, True),
+        f"{bolivia}: P(1997 score)": (100.0, True),
+        # goals: 10 + 29 + 30 + 3 + 10 = 82 in ten replays; own goals 10 + 2 = 12
+        "own goals, share of all goals": (100 * 12 / 82, False),  # 14.6 %: just below 15-45 %
+        "the Trackies' own goals for, per five matches": (1.0, True),
+        "all goals, per five matches": (8.2, True),
+    }
+    for name, (value, passed) in expected.items():
+        assert got[name][0] == pytest.approx(value) and got[name][1] == passed, name
+    assert table["W/D/L %"].tolist() == ["40/30/30", "50/50/0", "100/0/0", "0/90/10", "0/0/100"]
+    assert table["GD central 90 %"].tolist() == ["[-2, +1]", "[+0, +3]", "[+1, +1]", "[-2, +0]", "[-1, -1]"]
+    assert table["goals for"].tolist() == ["0.40", "2.20", "2.00", "0.00", "0.00"]
