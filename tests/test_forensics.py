@@ -33,7 +33,14 @@ def test_a_trace_re_simulates_the_match_and_counts_its_touches(logged):
     # One row per robot and step with a contact start, and a robot starts at most one a step.
     assert len(touches) == np.count_nonzero(t.touches) == t.touches.sum()
     assert set(touches["position"]) <= {"goalie", "attacker", "keeper", "swarmer"}
-    assert touches["ball_x"].abs().max() <= HL + 0.5 and touches["crowd"].min() >= 0
+    assert touches["ball_x"].abs().max() <= HL + 0.5
+    # The crowd at each touch: the other robots whose centres are within 0.6 m of the ball
+    # at that step, counted here from the re-simulated positions (either team; not the toucher).
+    for row in touches.itertuples():
+        k, i = row.step, t.agents.index(row.robot)
+        distance = np.hypot(*(t.robots[k, :, :2] - t.ball[k, :2]).T)
+        assert row.crowd == np.count_nonzero(np.delete(distance, i) < 0.6), row
+    assert touches["crowd"].max() >= 1  # the check above met a crowd at least once
 
 
 def test_a_tampered_log_is_refused(logged):
@@ -132,3 +139,41 @@ def test_compare_puts_two_versions_of_the_same_matches_side_by_side(logged):
         totals["restarts/match"], abs=1e-3
     )
     assert totals["matches"] == 1 and totals["goals/match"] == len(f.goals)
+
+
+def _touch(robot, step, ball_x, ball_y, crowd, previous="away_1", before_own=False):
+    """One row of a touch table, in the toucher's attacking frame (its target goal at +HL)."""
+    return {
+        "step": step, "robot": robot, "side": robot.split("_")[0], "team": "T", "number": 2,
+        "position": "attacker", "ball_x": ball_x, "ball_y": ball_y, "zone": "opponents' goal area",
+        "own_goal_distance": 0.0, "approach": 0.0, "crowd": crowd, "previous": previous,
+        "before_own": before_own, "after_own": False, "after_target": True, "after_vx": 1.0,
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("ball_x", "ball_y", "crowd", "cause"),
+    [
+        (HL - 1.0, 0.3, 2, "scramble"),  # two others within 0.6 m, 1.04 m from the goal
+        (HL - 1.0, 0.3, 1, "open"),  # one other is no crowd
+        (HL - 1.4, 0.5, 3, "scramble"),  # 1.49 m from the goal's centre: still a scramble
+        (HL - 1.5, 0.3, 3, "open"),  # 1.53 m: too far for a scramble
+        (HL - 0.2, 0.1, 0, "goal line"),  # 0.2 m in front of the mouth
+    ],
+)
+def test_a_goals_cause_from_the_crowd_and_the_distance_at_its_touch(ball_x, ball_y, crowd, cause):
+    # A goal by home_2 ten steps after its touch: its cause and crowd come from that touch,
+    # scramble meaning >= 2 other robots in the crowd and the ball <= 1.5 m from the goal.
+    # Catches > for >=, the distance measured from the wrong goal, the crowd of another touch.
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    touches = pd.DataFrame(
+        [_touch("away_3", 50, 0.0, 0.0, 5), _touch("home_2", 90, ball_x, ball_y, crowd)],
+        columns=list(fx.TOUCH_COLUMNS),
+    )
+    goal = SimpleNamespace(kind="goal", step=100, time=50.0, team="home", robot="home_2", own_goal=False)
+    table = fx.goal_table([goal], touches)
+    assert table["cause"].tolist() == [cause] and table["crowd"].tolist() == [crowd]
+    assert table["touch_step"].tolist() == [90] and table["seconds"].tolist() == pytest.approx([10 / 30])
