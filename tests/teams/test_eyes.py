@@ -21,8 +21,9 @@ HALF_LENGTH = WORLD.field.half_length
 ROBOTS = (GOALIE,) + (ATTACKER,) * 4
 
 
-def _scenes(n: int, mirror: bool, seed: int = 0, vision_path: str = "geometric"):
-    """(true pose, true ball, view) of robot 0 (mirror) or 1 (wide lens), n random scenes."""
+def _scenes(n: int, mirror: bool, seed: int = 0, vision_path: str = "geometric", beside_post: bool = False):
+    """(true pose, true ball, view) of robot 0 (mirror) or 1 (wide lens), n random scenes;
+    ``beside_post``: the goalie beyond a post of its goal (0.85-1.25 m from the middle)."""
     env = parallel_env(
         home=Lineup("eyes", ROBOTS, ("blobs",) * 5),
         away=Lineup("others", ROBOTS, ("truth",) * 5),
@@ -40,11 +41,8 @@ def _scenes(n: int, mirror: bool, seed: int = 0, vision_path: str = "geometric")
             if i != me:
                 physics.place_robot(i, -3.0 + 0.7 * i, 2.0, 0.0)
         if mirror:
-            pose = (
-                -HALF_LENGTH + rng.uniform(0.2, 0.5),
-                rng.uniform(-0.6, 0.6),
-                -math.pi / 2 + rng.uniform(-0.4, 0.4),
-            )
+            along = rng.choice([-1, 1]) * rng.uniform(0.85, 1.25) if beside_post else rng.uniform(-0.6, 0.6)
+            pose = (-HALF_LENGTH + rng.uniform(0.2, 0.5), along, -math.pi / 2 + rng.uniform(-0.4, 0.4))
             ball = (rng.uniform(-HALF_LENGTH + 0.4, -1.5), rng.uniform(-1.5, 1.5))
         else:
             pose = (rng.uniform(0.5, 2.8), rng.uniform(-1.5, 1.5), rng.uniform(-0.5, 0.5))
@@ -87,3 +85,23 @@ def test_a_goal_gives_a_rough_pose(mirror):
     # centre leans towards the nearer post; read as the centre it was 0.23 m off in median):
     # measured median 0.007 m.
     assert dx < 0.3 and dy < (0.1 if mirror else 0.35) and dh < 0.2, (dx, dy, dh)
+
+
+def test_a_goalie_beside_a_post_knows_how_far_out_it_stands():
+    # Beyond a post (|y| > 0.75 m, half the 1.5 m mouth) the nearest strip of the mouth is the
+    # post, sqrt(u**2 + (|y| - 0.75)**2) away, not the goal line u away: read as u, a goalie
+    # 0.3 m out at y = 1.2 m would think itself 0.54 m out. Catches the correction dropped,
+    # or applied from the middle of the goal (|y|) or inside the posts too.
+    errors = []
+    for pose, _, view in _scenes(80, True, seed=2, beside_post=True):
+        goal = view.own_goal
+        if goal is None or not goal.complete:
+            continue
+        x, y, h = pose_from_goal(goal, target=False)
+        errors.append((abs(x - pose[0]), abs(y - pose[1])))
+    errors = np.array(errors)
+    assert len(errors) >= 30
+    dx, dy = np.median(errors, axis=0)
+    # measured: median 0.011 m out from the line, 0.023 m along it; without the correction
+    # the distance out is 0.051 m off in median
+    assert dx < 0.03 and dy < 0.06, (dx, dy)
