@@ -97,7 +97,7 @@ def test_a_goalie_beside_a_post_knows_how_far_out_it_stands():
         goal = view.own_goal
         if goal is None or not goal.complete:
             continue
-        x, y, h = pose_from_goal(goal, target=False)
+        x, y, _ = pose_from_goal(goal, target=False)
         errors.append((abs(x - pose[0]), abs(y - pose[1])))
     errors = np.array(errors)
     assert len(errors) >= 30
