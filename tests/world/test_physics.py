@@ -203,3 +203,26 @@ def test_a_ball_on_plate_and_wing_at_once_is_one_touch():
         drive(p, 8, 1)
         starts += p.touches
     assert starts[0] == 1 and p.last_touch == 0
+
+
+def test_a_ball_that_glances_off_a_wing_and_comes_back_is_two_touches():
+    # A ball rolled at the tip of the left wing (0.21 m left of the axis: clear of the
+    # 0.22 m plate) meets the wing once and glances off, away from the robot; rolled in again
+    # it is a new touch. Catches a contact that never ends when the ball leaves a wing (the
+    # second touch lost) or a touch counted on every substep of one contact.
+    p = lone_robot(ATTACKER)
+    x0, y0 = p.robots[0][:2]
+    assert ATTACKER.plate_length / 2 < 0.21 < ATTACKER.plate_length / 2 + ATTACKER.plate_wing_length
+    commands = np.zeros((10, 3))
+    counts = []
+    for _ in range(2):
+        p.place_ball(x0 + 0.9, y0 + 0.21, -1.5, 0.0)
+        touches = 0
+        for _ in range(40):
+            p.step(commands)
+            touches += int(p.touches[0])
+        counts.append(touches)
+        # it has left: half a metre from the robot's centre and moving away from it
+        away = np.array(p.ball[:2]) - (x0, y0)
+        assert np.hypot(*away) > 0.5 and np.dot(away, p.ball[2:4]) > 0
+    assert counts == [1, 1] and p.last_touch == 0
