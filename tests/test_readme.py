@@ -16,7 +16,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 import robocup97.tournament
 from robocup97.match import Status, play_match
@@ -113,7 +112,11 @@ def test_every_python_block_runs_in_order(monkeypatch, tmp_path, capsys):
     exec(compile(tournament_block, str(README), "exec"), namespace)
     res = namespace["res"]
     assert len(res.matches) == 5 * 2 and res.replays == 2
-    assert isinstance(res.events, pd.DataFrame) and isinstance(res.robots, pd.DataFrame)
+    # What the README says each table holds: a goal row per goal scored, ten robots a match.
+    goals = res.events[res.events["kind"] == "goal"]
+    assert len(goals) == int(res.matches["home_goals"].sum() + res.matches["away_goals"].sum())
+    assert len(res.robots) == 10 * len(res.matches)
+    assert res.robots.groupby(["fixture", "replay"]).size().eq(10).all()
     printed = capsys.readouterr().out
     assert "touches" in printed and "goalie" in printed  # the robots table grouped by role
 

@@ -34,7 +34,14 @@ def test_summary_over_replays(short_schedule):
     m = res.matches[res.matches["fixture"] == 1]
     assert s.loc[1, "goals for"] == pytest.approx(m["home_goals"].mean())
     assert s.loc[1, "p_1997_score"] == pytest.approx(((m["home_goals"] == 2) & (m["away_goals"] == 2)).mean())
-    assert s["gd_1997_percentile"].min() >= 0 and s["gd_1997_percentile"].max() <= 100
+    # The 1997 goal difference's mid-rank among the replays' (ties count half): from where it
+    # would be inserted in the sorted differences, before and after its equals.
+    for f, actual in enumerate([1, 0, 1, 0, -1]):  # 1997: 1-0, 2-2, 1-0, 0-0, 0-1
+        fm = res.matches[res.matches["fixture"] == f]
+        gd = np.sort((fm["home_goals"] - fm["away_goals"]).to_numpy())
+        below, up_to = np.searchsorted(gd, actual, "left"), np.searchsorted(gd, actual, "right")
+        assert s.loc[f, "gd_1997_percentile"] == pytest.approx(100 * (below + up_to) / 2 / len(gd)), f
+    assert s["gd_1997_percentile"].nunique() > 1
 
 
 def test_standings_apply_the_forfeit_rule_and_the_three_point_win():
