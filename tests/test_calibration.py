@@ -85,3 +85,22 @@ def test_the_link_parameters_give_the_share_and_the_spell_length_asked_for():
     assert calibration.team_settings(
         "rmit_raiders", {"rmit_raiders.speed": 0.5, "robocup97.bad_frames": 0.1}
     ) == {"speed": 0.5}
+
+
+def test_values_are_the_files_with_checked_overrides_on_top():
+    # Every knob at the file's value, but an override; whole-number knobs come back as ints
+    # and in-range values pass the check unchanged. Catches overrides ignored or unchecked,
+    # a knob dropped from the table, an integer knob returned as a float.
+    file = _shipped_file()
+    got = calibration.values({"rmit_raiders.speed": 0.5, "usc_dreamteam.think_every": 4.0})
+    assert got == {**file, "rmit_raiders.speed": 0.5, "usc_dreamteam.think_every": 4}
+    assert type(got["usc_dreamteam.think_every"]) is int and type(got["spirit_of_bolivia.think_every"]) is int
+    assert calibration.check_values({"uttori_united.zone_radius": 0.6}, "here") == {
+        "uttori_united.zone_radius": 0.6
+    }
+    with pytest.raises(ValueError, match=r"overrides: rmit_raiders\.speed must be"):
+        calibration.values({"rmit_raiders.speed": 0.1})
+    # the noise settings of given knob values, the rest from the file
+    assert calibration.noise_settings({"robocup97.bad_frames": 0.2}) == pytest.approx(
+        dict(zip(("p_bad", "p_good"), calibration.link_parameters(0.2, file["robocup97.burst_seconds"])))
+    )
