@@ -177,3 +177,34 @@ def test_a_goals_cause_from_the_crowd_and_the_distance_at_its_touch(ball_x, ball
     table = fx.goal_table([goal], touches)
     assert table["cause"].tolist() == [cause] and table["crowd"].tolist() == [crowd]
     assert table["touch_step"].tolist() == [90] and table["seconds"].tolist() == pytest.approx([10 / 30])
+
+
+@pytest.mark.parametrize(
+    ("steps", "between", "start"),
+    [
+        ([10, 40, 70], None, 10),  # touches 30 steps (1 s) apart: one possession from step 10
+        ([10, 41, 70], None, 41),  # 31 steps apart: a new possession at 41
+        ([10, 40, 70], 55, 70),  # somebody else touched it at 55: the possession starts at 70
+        ([70], None, 70),  # one touch
+    ],
+)
+def test_a_goal_is_judged_where_the_scorers_possession_began(steps, between, start):
+    # The scorer's last possession: its touches, each at most POSSESSION_GAP = 30 steps after
+    # the one before, with nobody else's touch in between. Catches a gap of 31 counted as
+    # one possession, another robot's touch ignored, the last or first touch of the match
+    # taken instead.
+    from types import SimpleNamespace
+
+    import pandas as pd
+
+    rows = [(s, "home_2") for s in steps] + ([(between, "away_3")] if between else [])
+    rows.sort()
+    previous = [""] + [robot for _, robot in rows[:-1]]
+    touches = pd.DataFrame(
+        [_touch(robot, s, HL - 2.0 + 0.01 * s, 0.0, 0, prev) for (s, robot), prev in zip(rows, previous)],
+        columns=list(fx.TOUCH_COLUMNS),
+    )
+    goal = SimpleNamespace(kind="goal", step=80, time=40.0, team="home", robot="home_2", own_goal=False)
+    table = fx.goal_table([goal], touches)
+    assert table["touch_step"].tolist() == [start]
+    assert table["seconds"].tolist() == pytest.approx([(80 - start) / 30])

@@ -131,6 +131,36 @@ def test_the_gymnasium_wrapper_and_copies():
         assert a[1] == b[1] and a[4]["shaping"] == b[4]["shaping"]
 
 
+def test_the_gymnasium_wrapper_pays_the_progress_of_its_robot():
+    # The single-robot wrapper: reset reports no shaping; each step pays the env's reward
+    # plus progress * (metres the ball came nearer the goal its robot attacks), measured here
+    # from the ball's positions. Catches a reset that does not restart the distances (the
+    # first step then pays for the start's placement) or a step that drops the bonus.
+    env = ShapedReward(
+        gym.make("robocup97/Shoot-v0", start_sets=(S1,)), progress=1.0, approach=0.0, touch=0.0
+    )
+    plain = gym.make("robocup97/Shoot-v0", start_sets=(S1,))
+    paid = []
+    for seed in (2, 3):  # on seed 2 the robot pushes the ball (away from the goal, as it happens)
+        _, info = env.reset(seed=seed)
+        plain.reset(seed=seed)
+        assert info["shaping"] == 0.0
+        m = match_of(env)
+        goal = np.array([m.referee.attacks[0].sign * m.world.field.half_length, 0.0])
+        before = np.hypot(*(goal - m.physics.ball[:2]))
+        for _ in range(90):
+            _, reward, terminated, truncated, info = env.step(8)
+            _, raw, *_ = plain.step(8)
+            now = np.hypot(*(goal - m.physics.ball[:2]))
+            assert info["shaping"] == pytest.approx(before - now, abs=1e-9)
+            assert reward == pytest.approx(raw + before - now, abs=1e-9)
+            before = now
+            paid.append(info["shaping"])
+            if terminated or truncated:
+                break
+    assert max(np.abs(paid)) > 0.01  # the ball moved
+
+
 def test_bad_weights_are_refused():
     with pytest.raises(ValueError, match="progress"):
         ShapedRewards(scenario_env("shoot"), progress=float("nan"))
