@@ -135,6 +135,12 @@ def test_the_search_turns_towards_the_lost_side_after_the_set_time_blind(tmp_pat
     assert run(4, 1) == [stop]  # seen again: back to the table
     assert run(BALL_LOST_LEFT, 10) + run(4, 1) == [stop] * 11  # blind a while, then seen ...
     assert run(BALL_LOST_LEFT, 20) == [stop] * 15 + [spin_left] * 5  # ... the count starts afresh
+    # A kick-off re-places the robots: an attacker that was searching starts counting afresh.
+    from types import SimpleNamespace
+
+    kickoff = {"events": [SimpleNamespace(kind="kickoff")]}
+    assert attacker.act(np.array([BALL_LOST_LEFT * 30 + 13, BALL_LOST_LEFT, 13, 9, 0]), kickoff) == stop
+    assert run(BALL_LOST_LEFT, 16) == [stop] * 14 + [spin_left] * 2
 
 
 def test_a_shoot_and_avoid_table_takes_over_when_an_opponent_is_in_view(tmp_path):
