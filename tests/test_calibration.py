@@ -37,21 +37,45 @@ def test_a_calibration_file_is_checked(tmp_path):
         calibration.read(bad)
 
 
-def test_the_shipped_file_sets_the_teams_and_the_noise_profile_defaults():
-    from robocup97_teams.rmit_raiders import RmitRaiders
-    from robocup97_teams.usc_dreamteam import UscDreamteam
+def _shipped_file() -> dict[str, float]:
+    """The shipped calibration file's settings, read as JSON (not through the module under test)."""
+    from importlib import resources
 
-    from robocup97.vision.noise import PROFILES
+    text = resources.files("robocup97").joinpath("data/calibration.json").read_text(encoding="utf-8")
+    return json.loads(text)["settings"]
 
-    values = calibration.values()
-    assert calibration.shipped().keys() <= KNOB_BY_NAME.keys()
-    usc = UscDreamteam()
-    assert usc.aim_cone == values["usc_dreamteam.aim_cone"]
-    assert usc.think_every == values["usc_dreamteam.think_every"]
-    assert RmitRaiders().confusion == values["rmit_raiders.confusion"]
-    link = PROFILES["robocup97"].link
-    assert link.bad_fraction == pytest.approx(values["robocup97.bad_frames"])
-    assert link.mean_burst_frames == pytest.approx(30 * values["robocup97.burst_seconds"])
+
+def test_the_shipped_file_names_every_knob():
+    # A knob missing from the file silently keeps its hand-set prior.
+    assert set(_shipped_file()) == set(KNOB_BY_NAME)
+
+
+@pytest.mark.parametrize("name", [k.name for k in KNOBS if k.owner != "robocup97"])
+def test_every_team_knob_takes_the_shipped_files_value(name):
+    # Catches a team whose default ignores the file (a literal default, a misspelt knob
+    # name, a knob read for the wrong team): each loaded team carries the file's value,
+    # which differs from the knob's prior, so falling back to the prior fails here too.
+    from robocup97.teams import load_team
+
+    owner, setting = name.split(".")
+    value = _shipped_file()[name]
+    assert value != KNOB_BY_NAME[name].prior  # else this test could not tell them apart
+    assert getattr(load_team(owner), setting) == pytest.approx(value, rel=1e-12)
+
+
+def test_the_robocup97_profile_takes_the_shipped_link_from_the_file():
+    # A Gilbert-Elliott bad spell lasts 1 / p_good frames and the chain spends
+    # p_bad / (p_bad + p_good) of its frames bad, so at 30 frames a second:
+    #   p_good = 1 / (30 * burst_seconds),  p_bad = p_good * share / (1 - share).
+    from robocup97.vision.noise import profile
+
+    share, burst = _shipped_file()["robocup97.bad_frames"], _shipped_file()["robocup97.burst_seconds"]
+    p_good = 1.0 / (30.0 * burst)
+    link = profile("robocup97").link
+    assert link.p_good == pytest.approx(p_good, rel=1e-12)
+    assert link.p_bad == pytest.approx(p_good * share / (1.0 - share), rel=1e-12)
+    # the priors (1/11 of the frames, 1/3 s spells) are p_bad 0.01, p_good 0.1: not these
+    assert link.p_good != pytest.approx(0.1) and link.p_bad != pytest.approx(0.01)
 
 
 def test_the_link_parameters_give_the_share_and_the_spell_length_asked_for():
@@ -61,3 +85,22 @@ def test_the_link_parameters_give_the_share_and_the_spell_length_asked_for():
     assert calibration.team_settings(
         "rmit_raiders", {"rmit_raiders.speed": 0.5, "robocup97.bad_frames": 0.1}
     ) == {"speed": 0.5}
+
+
+def test_values_are_the_files_with_checked_overrides_on_top():
+    # Every knob at the file's value, but an override; whole-number knobs come back as ints
+    # and in-range values pass the check unchanged. Catches overrides ignored or unchecked,
+    # a knob dropped from the table, an integer knob returned as a float.
+    file = _shipped_file()
+    got = calibration.values({"rmit_raiders.speed": 0.5, "usc_dreamteam.think_every": 4.0})
+    assert got == {**file, "rmit_raiders.speed": 0.5, "usc_dreamteam.think_every": 4}
+    assert type(got["usc_dreamteam.think_every"]) is int and type(got["spirit_of_bolivia.think_every"]) is int
+    assert calibration.check_values({"uttori_united.zone_radius": 0.6}, "here") == {
+        "uttori_united.zone_radius": 0.6
+    }
+    with pytest.raises(ValueError, match=r"overrides: rmit_raiders\.speed must be"):
+        calibration.values({"rmit_raiders.speed": 0.1})
+    # the noise settings of given knob values, the rest from the file
+    assert calibration.noise_settings({"robocup97.bad_frames": 0.2}) == pytest.approx(
+        dict(zip(("p_bad", "p_good"), calibration.link_parameters(0.2, file["robocup97.burst_seconds"])))
+    )
