@@ -14,7 +14,7 @@ import sys
 
 import robocup97.bench as package
 
-ORDER = ("world", "vision", "teams", "learning", "tournament")
+ORDER = ("world", "stages", "vision", "teams", "learning", "tournament")
 
 
 def areas() -> list[str]:

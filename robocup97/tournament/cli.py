@@ -17,6 +17,7 @@ import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
+from robocup97 import jitcache
 from robocup97 import schedule as sched_mod
 from robocup97.atomic import can_create
 from robocup97.errors import describe
@@ -124,6 +125,8 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
     stopped_by = _StopSignals()
     try:
         with stopped_by:
+            if play is None and args.scheduler is None:  # compile the kernels once, before any worker
+                jitcache.warm_up(args.schedule, vision=args.vision)
             res = run(
                 args.schedule,
                 replays=args.replays,

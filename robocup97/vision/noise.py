@@ -240,7 +240,10 @@ def corrupt_blobs(blobs, prev, kinds, density):
     for k in range(blobs.shape[0]):
         kind = kinds[k]
         if kind == REPEAT:
-            blobs[k, :, :] = prev[k, :, :]
+            # Element by element: a slice copy compiles a shape-error path (seconds of a cold start).
+            for s in range(blobs.shape[1]):
+                for f in range(blobs.shape[2]):
+                    blobs[k, s, f] = prev[k, s, f]
         elif kind == BLACK_AND_WHITE:
             for s in range(g.SLOT_ROBOTS):
                 blobs[k, s, :] = 0.0

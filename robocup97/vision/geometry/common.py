@@ -113,7 +113,8 @@ def body_table(robots):
     """The ``(N, 6)`` robot table with the cos and sin of each heading appended (N, 8)."""
     body = np.empty((robots.shape[0], 8))
     for j in range(robots.shape[0]):
-        body[j, :6] = robots[j, :6]
+        for f in range(6):  # element by element: a slice copy compiles a shape-error path (seconds)
+            body[j, f] = robots[j, f]
         body[j, 6], body[j, 7] = math.cos(robots[j, 2]), math.sin(robots[j, 2])
     return body
 

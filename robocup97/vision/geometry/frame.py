@@ -75,6 +75,9 @@ def all_blobs(
         mirrors = mirrors or cams[k, 4] > 0.0
     iwork = np.empty((3, max(n, rays[7].shape[0] if mirrors else 0)), np.int64)
     box = work[7, :4]
+    # The raster's kinds as int64 values, not literals: numba compiles a literal argument once
+    # per value (three copies of omni_raster, a third of the vision kernels' cold start).
+    ball_kind, goal_kind, robots_kind = np.int64(0), np.int64(1), np.int64(2)
     for k in range(cams.shape[0]):
         cx, cy, cz = cams[k, 0], cams[k, 1], cams[k, 2]
         j = int(cams[k, 3])
@@ -105,7 +108,7 @@ def all_blobs(
                     if b[SEEN] == 0.0 or not _countable(_blob_box(b, box), OMNI_RASTER):
                         continue
                 omni_raster(
-                    1, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
+                    goal_kind, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gxs,
                     goal_half_w, goal_h, rays, box, radius, emin, emax, b, work, iwork,
                 )  # fmt: skip
             counted = False
@@ -123,8 +126,8 @@ def all_blobs(
                     )
                     if _countable(box, OMNI_RASTER):
                         omni_raster(
-                            0, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
-                            goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL], work, iwork,
+                            ball_kind, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length,
+                            gx, goal_half_w, goal_h, rays, box, radius, emin, emax, o[SLOT_BALL], work, iwork,
                         )  # fmt: skip
                         counted = True
             if not counted:
@@ -144,8 +147,8 @@ def all_blobs(
                     continue
                 if b[SEEN] > 0.0 and _countable(_blob_box(b, box), OMNI_RASTER_ROBOTS):
                     omni_raster(
-                        2, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length, gx,
-                        goal_half_w, goal_h, rays, box, radius, emin, emax, b, work, iwork,
+                        robots_kind, cx, cy, cz, heading, body, j, sil, ball_x, ball_y, ball_r, half_length,
+                        gx, goal_half_w, goal_h, rays, box, radius, emin, emax, b, work, iwork,
                     )  # fmt: skip
             _sort_robot_slots(o)
         else:
