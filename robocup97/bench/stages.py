@@ -116,11 +116,12 @@ def fixture_stages(away: str, seconds: float, seed: int) -> tuple[dict[str, int]
     return dict(totals), motion
 
 
-def bare_replay(motion: list[Any]) -> float:
+def bare_replay(motion: list[Any], bare: Physics | None = None) -> float:
     """CPU seconds for pymunk alone to replay a recorded match: a fresh space of the same
-    bodies, each step one batched write of every body's state then the same substeps."""
+    bodies (or ``bare``'s), each step one batched write of every body's state then the
+    same substeps."""
     recorded = motion[0]
-    bare = Physics(recorded.specs, recorded.world)
+    bare = bare or Physics(recorded.specs, recorded.world)
     fields = _Fields.POSITION | _Fields.ANGLE | _Fields.VELOCITY | _Fields.ANGULAR_VELOCITY
     layout = pymunk.batch.get_body_layout(fields)
     read = pymunk.batch.get_body_layout(_READ_FIELDS)
