@@ -40,13 +40,13 @@ def _dependency_dirs() -> list[str]:
     return list(dict.fromkeys(dirs))
 
 
-def fresh_install(folder: Path) -> Path:
-    """A fresh copy of the tree in ``folder`` installed in a new venv; its Python."""
+def fresh_install(folder: Path, tree: Path = _TREE) -> Path:
+    """A fresh copy of ``tree`` (default: this one) in ``folder`` installed in a new venv; its Python."""
     source = folder / "src"
     source.mkdir()
     skip = shutil.ignore_patterns("__pycache__", "*.pyc", "*.nbi", "*.nbc", "*.numba-deps")
     for name in _COPIED:
-        path = _TREE / name
+        path = tree / name
         if path.is_dir():
             shutil.copytree(path, source / name, ignore=skip)
         elif path.exists():
@@ -86,16 +86,18 @@ def timed_run(python: Path, args: list[str], cwd: Path) -> tuple[float, float, s
     return wall, cpu, done.stderr
 
 
-def run(quick: bool = False, *, args: list[str] | None = None) -> None:
+def run(quick: bool = False, *, args: list[str] | None = None, tree: Path = _TREE) -> None:
     job = args if args is not None else (["--match-seconds", "60"] if quick else [])
     load = os.getloadavg()[0]
-    print(f"main job: python -m robocup97.tournament {shlex.join(job)}; load average before {load:.2f}")
+    print(f"main job: python -m robocup97.tournament {shlex.join(job)} from {tree}")
+    print(f"load average before {load:.2f}")
     with tempfile.TemporaryDirectory(prefix="robocup97-coldstart-") as tmp:
         folder = Path(tmp)
-        python = fresh_install(folder)
+        python = fresh_install(folder, tree)
+        # The probe in a fresh process of this interpreter (the same numba), whatever the tree.
         probe = subprocess.run(
-            [str(python), "-c", "from robocup97.jitcache import _probe_seconds; print(_probe_seconds())"],
-            check=True, capture_output=True, text=True, cwd=folder,
+            [sys.executable, "-c", "from robocup97.jitcache import _probe_seconds; print(_probe_seconds())"],
+            check=True, capture_output=True, text=True,
         ).stdout  # fmt: skip
         first = timed_run(python, job, folder)
         second = timed_run(python, job, folder)
@@ -122,8 +124,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--quick", action="store_true", help="60 s matches instead of the main job's 600 s")
     p.add_argument("--args", help="the tournament's arguments instead (one quoted string)")
+    p.add_argument("--tree", type=Path, default=_TREE, help="another checkout to measure")
     a = p.parse_args(argv)
-    run(a.quick, args=shlex.split(a.args) if a.args is not None else None)
+    run(a.quick, args=shlex.split(a.args) if a.args is not None else None, tree=a.tree)
     return 0
 
 
