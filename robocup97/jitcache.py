@@ -70,10 +70,11 @@ SENTINELS: tuple[tuple[str, str], ...] = (
 #: Seconds of a 2 s warm-up match of each fixture: enough steps to reach every kernel
 #: of the teams' and the env's usual paths (kick-off, play, the link's noise).
 WARM_UP_SECONDS = 2.0
-#: A first run's compile time in units of the probe kernel's compile time, as measured by
-#: ``python -m robocup97.bench coldstart`` on the 2-core build machine (326 probe compiles,
-#: load 12); scaling a probe measured now lets the estimate follow the machine and its load.
-COMPILE_PER_PROBE = 330.0
+#: A first run's compile time in units of the probe kernel's compile time measured just
+#: before it (scaling a probe timed now lets the estimate follow the machine and its load).
+#: From ``python -m robocup97.bench coldstart`` on the 2-core build machine: 440 (60 s
+#: matches, load 12) and 579 (the main job, load 19-25) probe compiles.
+COMPILE_PER_PROBE = 500.0
 
 
 def needs_compiling() -> bool:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import resource
 import shlex
 import shutil
@@ -94,11 +95,6 @@ def run(quick: bool = False, *, args: list[str] | None = None, tree: Path = _TRE
     with tempfile.TemporaryDirectory(prefix="robocup97-coldstart-") as tmp:
         folder = Path(tmp)
         python = fresh_install(folder, tree)
-        # The probe in a fresh process of this interpreter (the same numba), whatever the tree.
-        probe = subprocess.run(
-            [sys.executable, "-c", "from robocup97.jitcache import _probe_seconds; print(_probe_seconds())"],
-            check=True, capture_output=True, text=True,
-        ).stdout  # fmt: skip
         first = timed_run(python, job, folder)
         second = timed_run(python, job, folder)
     for name, (wall, cpu, _) in (("first run (compiles)", first), ("second run (cached)", second)):
@@ -108,13 +104,15 @@ def run(quick: bool = False, *, args: list[str] | None = None, tree: Path = _TRE
     )
     said = [line for line in first[2].splitlines() if "compiling" in line]
     print(f"  the first run said: {said[0] if said else '(nothing about compiling)'}")
-    # What calibrates robocup97.jitcache.COMPILE_PER_PROBE: the extra wall time of the first
-    # run in units of the probe kernel's compile time, measured just before it.
+    # What calibrates robocup97.jitcache.COMPILE_PER_PROBE: the announced estimate against the
+    # first run's extra wall time.
     extra = first[0] - second[0]
-    print(
-        f"  extra wall time of the first run {extra:.1f} s = {extra / float(probe):.0f} probe compiles "
-        f"({float(probe):.3f} s each)"
-    )
+    estimate = re.search(r"about (\d+) s", said[0]) if said else None
+    if estimate:
+        print(
+            f"  extra wall time of the first run {extra:.0f} s; announced {estimate[1]} s "
+            f"(actual / announced {extra / float(estimate[1]):.2f})"
+        )
     print(f"  load average after {os.getloadavg()[0]:.2f}")
 
 
