@@ -67,8 +67,8 @@ SENTINELS: tuple[tuple[str, str], ...] = (
     ("robocup97.referee", "_drive_on"),
     ("robocup97.vision.sight", "_geometric_frame"),
 )
-#: Seconds of a 2 s warm-up match of each fixture: enough steps to reach every kernel
-#: of the teams' and the env's usual paths (kick-off, play, the link's noise).
+#: Length (s) of the warm-up match of each pairing: enough steps to reach the kernels of
+#: the teams' and the env's usual paths (kick-off, play, the link's noise).
 WARM_UP_SECONDS = 2.0
 #: A first run's compile time in units of the probe kernel's compile time measured just
 #: before it (scaling a probe timed now lets the estimate follow the machine and its load).

@@ -76,7 +76,7 @@ def all_blobs(
     iwork = np.empty((3, max(n, rays[7].shape[0] if mirrors else 0)), np.int64)
     box = work[7, :4]
     # The raster's kinds as int64 values, not literals: numba compiles a literal argument once
-    # per value (three copies of omni_raster, a third of the vision kernels' cold start).
+    # per value (three copies of omni_raster, over a quarter of the vision kernels' compile time).
     ball_kind, goal_kind, robots_kind = np.int64(0), np.int64(1), np.int64(2)
     for k in range(cams.shape[0]):
         cx, cy, cz = cams[k, 0], cams[k, 1], cams[k, 2]
