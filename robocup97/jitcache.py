@@ -19,7 +19,7 @@ _PACKAGE = Path(__file__).resolve().parent  # robocup97/
 
 #: The package's kernel rooms: their sources, subpackages included (the vision geometry
 #: is one), are what a kernel may inline from another file.
-KERNEL_ROOMS: tuple[str, ...] = ("learning", "vision", "world")
+KERNEL_ROOMS: tuple[str, ...] = ("kit", "learning", "vision", "world")
 
 
 def _dependency_hash(extra: Sequence[Path]) -> str:

@@ -11,10 +11,10 @@ the learner keeps its confidence).
 
 from __future__ import annotations
 
-from robocup97_teams._skills import eyes_for
 from robocup97_teams.trackies import GOALIE_RULES, GoalieRules, RuleGoalie
 
 from robocup97.field import CAR, GOALIE
+from robocup97.kit.eyes import eyes_for
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
 from robocup97.world.drive import PWS_STOP

@@ -19,30 +19,18 @@ import math
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import (
-    BALL_X,
-    Brain,
-    BrainTeam,
-    HolonomicKeeper,
-    KeeperSettings,
-    bearing,
-    check_setting,
-    clip,
-    distance,
-    guard_jit_cache,
-    holonomic,
-    holonomic_actions,
-    holonomic_keeper,
-    holonomic_turn_begins,
-    holonomic_turn_ends,
-    seen,
-)
 
+from robocup97 import jitcache
 from robocup97.calibration import default
 from robocup97.field import CAR, STEP_SECONDS, Drive, Role, VisionLink
+from robocup97.kit.actions import holonomic, holonomic_actions
+from robocup97.kit.brains import Brain, BrainTeam, check_setting, holonomic_turn_begins, holonomic_turn_ends
+from robocup97.kit.geometry import bearing, clip, distance
+from robocup97.kit.keeper import HolonomicKeeper, KeeperSettings, holonomic_keeper
+from robocup97.kit.sightings import BALL_X, seen
 from robocup97.lineup import Lineup
 
-guard_jit_cache(__file__)
+jitcache.guard(__file__)
 
 #: An omnidirectional-drive robot with an on-board camera (body numbers as the generic car's, L).
 OMNI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.ONBOARD)
@@ -126,7 +114,7 @@ def swarmer(r, p):
 
 @njit(cache=True)
 def _think(points, rows, think, actions):
-    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`); True when a
+    """The team's step (see :class:`~robocup97.kit.brains.BrainTeam`); True when a
     swarmer has used up a block of draws."""
     refill = False
     for k in range(rows.shape[0]):

@@ -18,27 +18,18 @@ import math
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import (
-    BALL_X,
-    OWN,
-    ROBOT_X,
-    Brain,
-    BrainTeam,
-    check_setting,
-    guard_jit_cache,
-    own_goal_beyond,
-    pws_actions,
-    pws_primitive,
-    seen,
-    steer_pws,
-)
 
+from robocup97 import jitcache
 from robocup97.calibration import default
 from robocup97.field import CAR, Role, VisionLink
+from robocup97.kit.actions import pws_actions, pws_primitive
+from robocup97.kit.brains import Brain, BrainTeam, check_setting
+from robocup97.kit.sightings import BALL_X, OWN, ROBOT_X, seen
+from robocup97.kit.skills import own_goal_beyond, steer_pws
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
 
-guard_jit_cache(__file__)
+jitcache.guard(__file__)
 
 ROBOT = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
@@ -89,7 +80,7 @@ def reflexes(r, p):
 
 @njit(cache=True)
 def _think(points, rows, think, actions):
-    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`): reflexes have no
+    """The team's step (see :class:`~robocup97.kit.brains.BrainTeam`): reflexes have no
     memory, so a kick-off changes nothing."""
     for k in range(rows.shape[0]):
         r = rows[k]

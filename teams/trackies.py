@@ -24,32 +24,16 @@ from pathlib import Path
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import (
-    BALL_X,
-    HALF_GOAL,
-    HALF_LENGTH,
-    OWN,
-    POINTS,
-    Brain,
-    advance_pws,
-    brain_dtype,
-    clearing_point,
-    clip,
-    complete,
-    eyes_for,
-    fix_pose,
-    guard_jit_cache,
-    hypot,
-    kickoff_in,
-    pws_primitive,
-    seen,
-    steer_pws,
-    to_robot,
-    to_world,
-    wrap,
-)
 
+from robocup97 import jitcache
 from robocup97.field import ATTACKER, GOALIE, STEP_SECONDS
+from robocup97.kit.actions import pws_primitive
+from robocup97.kit.brains import Brain, brain_dtype, kickoff_in
+from robocup97.kit.eyes import eyes_for
+from robocup97.kit.geometry import HALF_GOAL, HALF_LENGTH, clip, hypot, to_robot, to_world, wrap
+from robocup97.kit.localise import advance_pws, fix_pose
+from robocup97.kit.sightings import BALL_X, OWN, POINTS, complete, seen
+from robocup97.kit.skills import clearing_point, steer_pws
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
 from robocup97.vision.states import (
@@ -65,7 +49,7 @@ from robocup97.vision.states import (
 )
 from robocup97.world.drive import PWS_FORWARD, PWS_STOP
 
-guard_jit_cache(__file__)
+jitcache.guard(__file__)
 
 
 @dataclass(frozen=True)

@@ -9,7 +9,7 @@ Trackies and shared the 1997 title; two of the Trackies' goals were USC own goal
 Ours (assumptions): the trucks are PWS-driven (tank-steered) like the Trackies' cars,
 with the same wide-lens forward camera, except the goalkeeper, which (like every goalie
 here) looks through an omnidirectional mirror; the behaviours and their settings below. The
-roles share one skill set (:class:`~robocup97_teams._skills.Striker` and :class:`Guard`),
+roles share one skill set (:class:`~robocup97.kit.striker.Striker` and :class:`Guard`),
 differing only in how far from home they go.
 """
 
@@ -21,24 +21,17 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import (
-    BALL_X,
-    Brain,
-    BrainTeam,
-    Striker,
-    check_setting,
-    guard_jit_cache,
-    pws_actions,
-    pws_primitive,
-    seen,
-    striker,
-)
 
+from robocup97 import jitcache
 from robocup97.calibration import default
 from robocup97.field import CAR, Role, VisionLink
+from robocup97.kit.actions import pws_actions, pws_primitive
+from robocup97.kit.brains import Brain, BrainTeam, check_setting
+from robocup97.kit.sightings import BALL_X, seen
+from robocup97.kit.striker import Striker, striker
 from robocup97.lineup import Lineup
 
-guard_jit_cache(__file__)
+jitcache.guard(__file__)
 
 #: A converted toy truck: PWS, camera and computer on board (body numbers as the generic car's, L).
 TRUCK = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
@@ -101,7 +94,7 @@ def guard(r, p):
 
 @njit(cache=True)
 def _think(points, rows, think, actions):
-    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`)."""
+    """The team's step (see :class:`~robocup97.kit.brains.BrainTeam`)."""
     for k in range(rows.shape[0]):
         r = rows[k]
         if r.kickoff:

@@ -21,37 +21,19 @@ import dataclasses
 
 import numpy as np
 from numba import njit
-from robocup97_teams._skills import (
-    BALL_X,
-    HALF_LENGTH,
-    Brain,
-    BrainTeam,
-    HolonomicKeeper,
-    KeeperSettings,
-    attack_point,
-    bearing,
-    check_setting,
-    clip,
-    distance,
-    guard_jit_cache,
-    holonomic,
-    holonomic_actions,
-    holonomic_keeper,
-    holonomic_turn_begins,
-    holonomic_turn_ends,
-    hypot,
-    same_view,
-    seen,
-    stalled,
-    to_robot,
-    to_world,
-)
 
+from robocup97 import jitcache
 from robocup97.calibration import default
 from robocup97.field import CAR, Drive, Role, VisionLink
+from robocup97.kit.actions import holonomic, holonomic_actions
+from robocup97.kit.brains import Brain, BrainTeam, check_setting, holonomic_turn_begins, holonomic_turn_ends
+from robocup97.kit.geometry import HALF_LENGTH, bearing, clip, distance, hypot, to_robot, to_world
+from robocup97.kit.keeper import HolonomicKeeper, KeeperSettings, holonomic_keeper
+from robocup97.kit.sightings import BALL_X, seen
+from robocup97.kit.skills import attack_point, same_view, stalled
 from robocup97.lineup import Lineup
 
-guard_jit_cache(__file__)
+jitcache.guard(__file__)
 
 #: An omnidirectional-drive robot watched over a radio video link (body numbers as the generic car's, L).
 UTTORI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
@@ -166,7 +148,7 @@ def _orbit(r, p):
 
 @njit(cache=True)
 def _think(points, rows, think, actions):
-    """The team's step (see :class:`~robocup97_teams._skills.BrainTeam`)."""
+    """The team's step (see :class:`~robocup97.kit.brains.BrainTeam`)."""
     for k in range(rows.shape[0]):
         r, p = rows[k], points[k]
         if holonomic_turn_begins(r, p, think):

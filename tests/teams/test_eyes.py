@@ -10,10 +10,12 @@ import math
 
 import numpy as np
 import pytest
-from robocup97_teams._skills import eyes_for, pose_from_goal, to_robot, wrap
 
 from robocup97 import parallel_env
 from robocup97.field import ATTACKER, GOALIE, WORLD
+from robocup97.kit.eyes import eyes_for
+from robocup97.kit.geometry import to_robot, wrap
+from robocup97.kit.localise import pose_from_goal
 from robocup97.lineup import Lineup
 from robocup97.referee import MatchRules
 

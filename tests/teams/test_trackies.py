@@ -120,8 +120,7 @@ def test_shooting_only_can_be_chosen_and_is_marked():
 
 
 def test_an_attacker_that_has_not_seen_the_ball_for_a_while_turns_to_look_for_it():
-    from robocup97_teams._skills import pws_primitive
-
+    from robocup97.kit.actions import pws_primitive
     from robocup97.vision.states import BALL_LOST_RIGHT
 
     team = Trackies(search_after=0.5, avoid_table=None)  # 15 frames
