@@ -1,6 +1,6 @@
 """``python -m robocup97.calibrate``: fit the knobs to the paper's Table 1 and ship the result.
 
-The knobs (:data:`robocup97.calibration.KNOBS`: the ``robocup97`` link's share of spoilt
+The knobs (:func:`robocup97.calibration.knobs`: the ``robocup97`` link's share of spoilt
 frames and spell length, and each scripted team's strength settings, each inside a
 plausible range) are searched with Optuna's TPE sampler to minimise a stated loss over
 seeded replays of Table 1 (:func:`loss`):
@@ -51,7 +51,6 @@ import numpy as np
 import pandas as pd
 
 from robocup97 import calibration
-from robocup97.calibration import KNOBS
 from robocup97.schedule import Fixture, Schedule
 
 #: The default budget: Optuna trials and replays of a finalist. 16 and 16 are what the
@@ -87,7 +86,7 @@ PROFILE_PREFIX = "robocup97~"
 @dataclass(frozen=True)
 class SettingsPlay:
     """Plays a :class:`robocup97.tournament.MatchTask` with knob ``settings`` (name -> value):
-    each shipped team built with its own knobs, the ``robocup97`` profile with the link
+    each team built with the knobs it declares, the ``robocup97`` profile with the link
     knobs (a ``clean`` match stays clean). Picklable, for worker processes and Dask."""
 
     settings: tuple[tuple[str, float], ...]
@@ -111,14 +110,11 @@ class SettingsPlay:
     def __call__(self, task: Any) -> Any:
         from robocup97.match import play_match
         from robocup97.referee import MatchRules
-        from robocup97.teams import load_team, shipped_teams
+        from robocup97.teams import load_team
 
         values = dict(self.settings)
-        shipped = shipped_teams()
-        teams = [
-            load_team(ref, **calibration.team_settings(ref, values)) if ref in shipped else load_team(ref)
-            for ref in (task.home, task.away)
-        ]
+        # Each team built with the knobs it declares (none for a team that declares none).
+        teams = [load_team(ref, **calibration.team_settings(ref, values)) for ref in (task.home, task.away)]
         s = task.settings
         try:
             return play_match(
@@ -322,7 +318,7 @@ class Evaluator:
 def suggest(trial: Any) -> dict[str, float]:
     """One trial's knob values, each inside its range."""
     out: dict[str, float] = {}
-    for k in KNOBS:
+    for k in calibration.knobs():
         if k.integer:
             out[k.name] = trial.suggest_int(k.name, int(k.low), int(k.high))
         else:
@@ -395,7 +391,7 @@ def search(
                 "nll": last.nll if last else math.nan,
                 "penalty": last.penalty if last else math.nan,
                 **{f"loss@{s}": v for s, v in sorted(t.intermediate_values.items())},
-                **{k.name: t.params.get(k.name, math.nan) for k in KNOBS},
+                **{k.name: t.params.get(k.name, math.nan) for k in calibration.knobs()},
             }
         )
     history = pd.DataFrame(rows)
@@ -404,7 +400,7 @@ def search(
     final_rows = []
     candidates = []
     for t in best:
-        settings = {k.name: t.params[k.name] for k in KNOBS}
+        settings = {k.name: t.params[k.name] for k in calibration.knobs()}
         result, _ = evaluate(f"trial-{t.number:04d}", settings, final_replays)
         say(f"finalist trial {t.number}: loss {result.total:.3f} at {final_replays} replays")
         candidates.append((result.total, t.number, settings, result))
@@ -415,7 +411,7 @@ def search(
     candidates.append((prior_loss.total, -1, calibration.priors(), prior_loss))
     _, _, settings, chosen = min(candidates, key=lambda c: (c[0], c[1]))
     return Search(
-        settings={k.name: settings[k.name] for k in KNOBS},
+        settings={k.name: settings[k.name] for k in calibration.knobs()},
         loss=chosen,
         prior_loss=prior_loss,
         history=history,

@@ -1,29 +1,37 @@
 """The calibrated settings: the knobs ``python -m robocup97.calibrate`` fits, and the shipped values.
 
-A *knob* is one named setting with a physical or tactical meaning, a plausible range the
-search cannot leave, and a *prior*: the value set by hand before any calibration. The
-knobs are the ``robocup97`` noise profile's link parameters and each scripted team's
-strength settings; none is keyed to a fixture, a score or the clock, so a calibrated team
-plays every opponent (a round robin, a user's own team) the same way.
+A *knob* (:class:`robocup97.knobs.Knob`) is one named setting with a physical or tactical
+meaning, a plausible range the search cannot leave, and a *prior*: the value set by hand
+before any calibration. The knobs are the ``robocup97`` noise profile's link parameters
+(:data:`NOISE_KNOBS`) and whatever knobs the registered teams declare
+(:attr:`robocup97.teams.Team.knobs`, found through the ``robocup97.teams`` entry points,
+the shipped teams' as any other's); this module names no team. None is keyed to a
+fixture, a score or the clock, so a calibrated team plays every opponent (a round robin,
+a user's own team) the same way.
 
 The fitted values live in one file shipped with the package,
 ``robocup97/data/calibration.json`` (:data:`DATA_FILE`), written by
-:mod:`robocup97.calibrate`. The ``robocup97`` noise profile and the scripted teams'
-constructors take their defaults from it (:func:`default`); a knob the file does not
-name keeps its prior. The file is read once per process and checked: an unknown knob or
-a value outside its range is an error naming the file and the knob.
+:mod:`robocup97.calibrate`, under ``<entry point name>.<setting>``. The ``robocup97``
+noise profile takes its defaults from it (:func:`default`), and a team module from
+:func:`team_defaults`, which reads only that team's knobs; a knob the file does not name
+keeps its prior. The file is read once per process and checked: an unknown knob or a
+value outside its range is an error naming the file and the knob.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import importlib.metadata
+import importlib.util
 import json
-import math
-from collections.abc import Mapping
-from dataclasses import dataclass
+import sys
+from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
 from pathlib import Path
 from typing import Any
+
+from robocup97.knobs import Knob
 
 #: The shipped calibration, inside the package (``robocup97/data/``).
 DATA_FILE = "data/calibration.json"
@@ -31,108 +39,101 @@ DATA_FILE = "data/calibration.json"
 FORMAT = 1
 #: Frames a second (the 1997 video rate, FACTS 15); the noise knobs are in seconds and shares.
 _FPS = 30.0
+#: Entry-point group of the teams (as :data:`robocup97.teams.ENTRY_POINT_GROUP`).
+_TEAMS = "robocup97.teams"
 
-
-@dataclass(frozen=True)
-class Knob:
-    """One calibrated setting. ``owner`` is ``"robocup97"`` (the noise profile) or the short
-    name of a shipped team; ``setting`` the team constructor's keyword (or the profile's
-    quantity); values are kept within ``[low, high]``; ``integer`` knobs take whole numbers;
-    ``log`` ones are searched on a log scale."""
-
-    owner: str
-    setting: str
-    low: float
-    high: float
-    prior: float
-    unit: str
-    meaning: str
-    integer: bool = False
-    log: bool = False
-
-    @property
-    def name(self) -> str:
-        return f"{self.owner}.{self.setting}"
-
-    def check(self, value: Any, where: str) -> float:
-        """``value`` as a number of this knob, or a ValueError naming ``where`` and the knob."""
-        ok = isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
-        if ok and self.integer:
-            ok = float(value).is_integer()
-        if not ok or not self.low <= value <= self.high:
-            kind = "a whole number" if self.integer else "a number"
-            raise ValueError(
-                f"{where}: {self.name} must be {kind} in [{self.low}, {self.high}], got {value!r}"
-            )
-        return int(value) if self.integer else float(value)
-
-
-#: Every knob the calibration fits, in a fixed order (the search and the file keep it).
-KNOBS: tuple[Knob, ...] = (
+#: The ``robocup97`` noise profile's knobs: the radio link of the remote-brain robots.
+NOISE_KNOBS: tuple[Knob, ...] = (
     Knob(
-        "robocup97", "bad_frames", 0.02, 0.30, 1.0 / 11.0, "share of frames",
+        "bad_frames", 0.02, 0.30, 1.0 / 11.0, "share of frames",
         "long-run share of the remote-brain robots' camera frames the UHF link spoils "
         "(paper, section 7: 'the image became black and white so often')",
+        owner="robocup97",
     ),
     Knob(
-        "robocup97", "burst_seconds", 0.1, 1.5, 1.0 / 3.0, "s",
+        "burst_seconds", 0.1, 1.5, 1.0 / 3.0, "s",
         "mean length of a spell of spoilt frames on the link (a Gilbert-Elliott bad state)",
-        log=True,
-    ),
-    Knob(
-        "usc_dreamteam", "aim_cone", 0.15, 0.8, 0.35, "rad",
-        "how squarely a USC forward must face its target before it drives (smaller: "
-        "straighter pushes, more time turning)",
-    ),
-    Knob(
-        "usc_dreamteam", "think_every", 1, 6, 1, "frames",
-        "frames per decision of USC's on-board computers (30 / think_every decisions a second)",
-        integer=True,
-    ),
-    Knob(
-        "rmit_raiders", "confusion", 0.0, 8.0, 2.0, "per robot per minute",
-        "how often an RMIT swarmer loses the plot and wanders off ('headed off in the wrong "
-        "direction')",
-    ),
-    Knob(
-        "rmit_raiders", "speed", 0.4, 1.0, 0.9, "of top speed",
-        "the speed RMIT's omnidirectional drives run at",
-    ),
-    Knob(
-        "uttori_united", "speed", 0.4, 1.0, 0.8, "of top speed",
-        "the speed UTTORI's omnidirectional drives run at",
-    ),
-    Knob(
-        "uttori_united", "zone_radius", 0.6, 2.0, 1.3, "m",
-        "how far a UTTORI zone defender leaves its spot to engage the ball",
-    ),
-    Knob(
-        "spirit_of_bolivia", "aim_cone", 0.2, 1.0, 0.5, "rad",
-        "how squarely a Bolivia robot must face the ball before it drives at it",
-    ),
-    Knob(
-        "spirit_of_bolivia", "think_every", 1, 6, 1, "frames",
-        "frames per decision of Bolivia's on-board computers",
-        integer=True,
+        log=True, owner="robocup97",
     ),
 )  # fmt: skip
-KNOB_BY_NAME: dict[str, Knob] = {k.name: k for k in KNOBS}
+
+
+def _registered() -> list[importlib.metadata.EntryPoint]:
+    return list(importlib.metadata.entry_points(group=_TEAMS))
+
+
+@functools.cache
+def _declared(teams: tuple[str, ...] | None) -> tuple[Knob, ...]:
+    out = list(NOISE_KNOBS)
+    for ep in _registered():
+        if teams is not None and ep.name not in teams:
+            continue
+        try:
+            target = ep.load()
+        except Exception:  # a broken team is reported where it is played, not here
+            continue
+        out += [dataclasses.replace(k, owner=ep.name) for k in getattr(target, "knobs", ())]
+    return tuple(out)
+
+
+def knobs(teams: Iterable[str] | None = None) -> tuple[Knob, ...]:
+    """Every knob: the noise profile's, then each registered team's as it declares them
+    (owner: the entry-point name), in registration order; ``teams``: only those teams'."""
+    return _declared(None if teams is None else tuple(teams))
+
+
+def knob_by_name() -> dict[str, Knob]:
+    """Knob name (``owner.setting``) -> knob, of every registered team and the noise profile."""
+    return {k.name: k for k in knobs()}
+
+
+@functools.cache
+def _file_settings() -> dict[str, Any]:
+    """The shipped file's settings as written (each checked by whoever reads it)."""
+    path = data_path()
+    return _load(path).get("settings", {}) if path.is_file() else {}
+
+
+def _same_module(ep: importlib.metadata.EntryPoint, module: str) -> bool:
+    """Whether entry point ``ep`` names a team of ``module`` (imported by name or from its file)."""
+    if ep.module == module:
+        return True
+    here = getattr(sys.modules.get(module), "__file__", None)
+    try:
+        spec = importlib.util.find_spec(ep.module)
+    except (ImportError, ValueError):
+        return False
+    return bool(here and spec and spec.origin) and Path(spec.origin).resolve() == Path(here).resolve()
+
+
+def team_defaults(module: str, declared: Sequence[Knob]) -> dict[str, float]:
+    """Setting -> default of the knobs ``declared`` by a team of ``module`` (its
+    ``__name__``): the shipped calibration's value under the name an entry point registers
+    the team by, else the knob's prior. Called by a team module at import, for its
+    constructor's defaults; reads nothing but those knobs."""
+    names = [ep.name for ep in _registered() if _same_module(ep, module)]
+    settings, where = _file_settings(), str(data_path())
+    out = {}
+    for k in declared:
+        keys = [f"{n}.{k.setting}" for n in names if f"{n}.{k.setting}" in settings]
+        out[k.setting] = k.check(settings[keys[0]] if keys else k.prior, where)
+    return out
 
 
 def priors() -> dict[str, float]:
     """Every knob at its hand-set value (the settings before any calibration)."""
-    return {k.name: k.prior for k in KNOBS}
+    return {k.name: k.prior for k in knobs()}
 
 
 def check_values(values: Mapping[str, Any], where: str) -> dict[str, float]:
-    """``values`` checked against :data:`KNOBS` (unknown names and out-of-range values are errors)."""
+    """``values`` checked against :func:`knobs` (unknown names and out-of-range values are errors)."""
     if not isinstance(values, Mapping):
         raise ValueError(f"{where}: the settings must be a table of knob name -> value, got {values!r}")
-    out = {}
+    by_name, out = knob_by_name(), {}
     for name, value in values.items():
-        if name not in KNOB_BY_NAME:
-            raise ValueError(f"{where}: unknown knob {name!r}; knobs: {', '.join(KNOB_BY_NAME)}")
-        out[name] = KNOB_BY_NAME[name].check(value, where)
+        if name not in by_name:
+            raise ValueError(f"{where}: unknown knob {name!r}; knobs: {', '.join(by_name)}")
+        out[name] = by_name[name].check(value, where)
     return out
 
 
@@ -141,15 +142,20 @@ def data_path() -> Path:
     return Path(str(resources.files("robocup97").joinpath(DATA_FILE)))
 
 
-def read(path: str | Path) -> dict[str, Any]:
-    """A calibration file's contents, checked (see :func:`write`)."""
-    path = Path(path)
+def _load(path: Path) -> dict[str, Any]:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
         raise ValueError(f"{str(path)!r}: not a readable calibration file: {exc}") from exc
     if not isinstance(data, dict) or data.get("format") != FORMAT:
         raise ValueError(f"{str(path)!r}: expected a calibration file of format {FORMAT}")
+    return data
+
+
+def read(path: str | Path) -> dict[str, Any]:
+    """A calibration file's contents, checked (knob names and ranges)."""
+    path = Path(path)
+    data = _load(path)
     data["settings"] = check_values(data.get("settings", {}), str(path))
     return data
 
@@ -163,21 +169,23 @@ def shipped() -> dict[str, float]:
 
 def default(name: str) -> float:
     """The value a knob takes by default: the shipped calibration's, else its prior."""
-    knob = KNOB_BY_NAME[name]
-    value = shipped().get(name, knob.prior)
-    return int(value) if knob.integer else float(value)
+    noise = {k.name: k for k in NOISE_KNOBS}
+    knob = noise[name] if name in noise else knob_by_name()[name]
+    value = _file_settings().get(name, knob.prior)
+    return knob.check(value, str(data_path()))
 
 
 def values(overrides: Mapping[str, float] | None = None) -> dict[str, float]:
     """Every knob's value: the defaults with ``overrides`` (checked) on top."""
-    out = {name: default(name) for name in KNOB_BY_NAME}
+    out = {name: default(name) for name in knob_by_name()}
     out.update(check_values(overrides or {}, "overrides"))
     return out
 
 
 def team_settings(team: str, settings: Mapping[str, float]) -> dict[str, float]:
-    """The constructor keywords of shipped team ``team`` (short name) among ``settings``."""
-    return {KNOB_BY_NAME[n].setting: v for n, v in settings.items() if KNOB_BY_NAME[n].owner == team}
+    """The constructor keywords of team ``team`` (its entry-point name) among ``settings``."""
+    by_name = knob_by_name()
+    return {by_name[n].setting: v for n, v in settings.items() if by_name[n].owner == team}
 
 
 def link_parameters(bad_frames: float, burst_seconds: float) -> tuple[float, float]:
@@ -189,7 +197,10 @@ def link_parameters(bad_frames: float, burst_seconds: float) -> tuple[float, flo
 
 
 def noise_settings(settings: Mapping[str, float]) -> dict[str, float]:
-    """The ``robocup97`` profile's link parameters (``p_bad``, ``p_good``) from knob values."""
-    get = {**{n: default(n) for n in ("robocup97.bad_frames", "robocup97.burst_seconds")}, **settings}
+    """The ``robocup97`` profile's link parameters (``p_bad``, ``p_good``) from knob values
+    (``settings``: knob name -> value; its noise knobs are checked, the others ignored;
+    a noise knob it does not name takes its default). Loads no team."""
+    get = {k.name: k.check(settings[k.name], "settings") if k.name in settings else default(k.name)
+           for k in NOISE_KNOBS}  # fmt: skip
     p_bad, p_good = link_parameters(get["robocup97.bad_frames"], get["robocup97.burst_seconds"])
     return {"p_bad": p_bad, "p_good": p_good}

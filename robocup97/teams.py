@@ -3,8 +3,9 @@
 A team is written against three things only: :class:`Team` (this module),
 :class:`robocup97.lineup.Lineup` (its five robot bodies and the observation mode each
 robot wants) and the observation/action spaces of :mod:`robocup97.observations` and
-:mod:`robocup97.world.drive`. The shipped teams in ``teams/`` (the package
-``robocup97_teams``) use nothing else, so each doubles as an example.
+:mod:`robocup97.world.drive`; the team kit (:mod:`robocup97.kit`) adds building blocks
+(eyes, localisation, memory, skills, compiled brains). The shipped teams in ``teams/``
+use nothing else, so each doubles as an example.
 
 Writing a team
 --------------
@@ -55,9 +56,12 @@ Loading
 * a short name of a shipped team (``"trackies"``, ``"usc_dreamteam"``, ...: see
   :func:`available_teams`),
 * ``"package.module:attr"``,
-* ``"path/to/file.py:attr"`` (the file is imported as a module, never ``exec``-ed),
+* ``"path/to/file.py:attr"`` (the file is imported as a module, never ``exec``-ed; its
+  folder goes at the end of ``sys.path``, so a helper module beside it imports by name),
 * the name of a ``robocup97.teams`` entry point, so a team in its own distribution
   plugs in with ``[project.entry-points."robocup97.teams"] myteam = "mypkg.team:MyTeam"``.
+  The shipped teams are registered the same way (robocup97's own ``pyproject.toml``):
+  the short names are entry-point names, the shipped ones listed first.
 
 ``attr`` may be a :class:`Team` subclass (built with no arguments, or with the keyword
 ``params`` given to :func:`load_team`), a zero-argument factory returning a team, or a
@@ -78,10 +82,13 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
+from robocup97.knobs import Knob
 from robocup97.lineup import TEAM_SIZE, Lineup
 
-#: Entry-point group under which other distributions register teams.
+#: Entry-point group under which distributions (robocup97 itself too) register teams.
 ENTRY_POINT_GROUP = "robocup97.teams"
+#: The distribution whose entry points are the shipped teams.
+SHIPPED_DISTRIBUTION = "robocup97"
 
 #: An RGB colour, 0-255 per channel.
 RGB = tuple[int, int, int]
@@ -102,13 +109,22 @@ class Team(ABC):
     """A team of five robots: its line-up and a policy from observations to actions.
 
     Compulsory: :attr:`name`, :meth:`lineup`, :meth:`act`. Optional: :meth:`reset`,
-    :meth:`close`, :attr:`colours`, :attr:`marks`.
+    :meth:`close`, :attr:`colours`, :attr:`marks`, :attr:`positions`, :attr:`knobs`.
     """
 
-    #: Display name, used in results and as the line-up's name.
-    name: str = "team"
+    #: Display name, used in results and as the line-up's name. Required: a team without
+    #: one (or with an empty one) is refused at load time.
+    name: str
     #: Marker colours (primary, secondary) for drawings; the 1997 robots themselves are black.
     colours: ClassVar[tuple[RGB, RGB]] = ((255, 255, 255), (0, 0, 0))
+    #: What each robot plays (robots 0-4, e.g. ``("keeper", "defender", ...)``), for
+    #: analyses such as :mod:`robocup97.forensics`; None: not said.
+    positions: ClassVar[tuple[str, ...] | None] = None
+    #: The tunable settings (constructor keywords) a calibration may fit: each its meaning,
+    #: unit, range and prior (:class:`robocup97.knobs.Knob`). Found by
+    #: :mod:`robocup97.calibration` through the team's entry point; a team module takes
+    #: their defaults from :func:`robocup97.calibration.team_defaults`.
+    knobs: ClassVar[tuple[Knob, ...]] = ()
 
     @abstractmethod
     def lineup(self) -> Lineup:
@@ -136,7 +152,7 @@ class Team(ABC):
         return ()
 
     def __repr__(self) -> str:
-        return f"<{type(self).__name__} {self.name!r}>"
+        return f"<{type(self).__name__} {getattr(self, 'name', None)!r}>"
 
 
 class PolicyTeam(Team):
@@ -243,22 +259,25 @@ def check_team(team: Any, reference: str | None = None) -> Team:
 # --- loading -----------------------------------------------------------------------------
 
 
-def shipped_teams() -> dict[str, str]:
-    """Short name -> ``module:attr`` of every team shipped in ``robocup97_teams``."""
-    from robocup97_teams.registry import SHIPPED
-
-    return dict(SHIPPED)
-
-
 def entry_point_teams() -> dict[str, importlib.metadata.EntryPoint]:
     """Name -> entry point of every team registered under :data:`ENTRY_POINT_GROUP`."""
     return {ep.name: ep for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)}
 
 
+def _shipped(ep: importlib.metadata.EntryPoint) -> bool:
+    return ep.dist is not None and ep.dist.name == SHIPPED_DISTRIBUTION
+
+
+def shipped_teams() -> dict[str, str]:
+    """Short name -> ``module:attr`` of every team robocup97 itself registers (its entry points)."""
+    return {name: ep.value for name, ep in sorted(entry_point_teams().items()) if _shipped(ep)}
+
+
 def available_teams() -> tuple[str, ...]:
-    """Every short name :func:`load_team` resolves: shipped teams, then entry points."""
-    shipped = shipped_teams()
-    return tuple(shipped) + tuple(sorted(n for n in entry_point_teams() if n not in shipped))
+    """Every short name :func:`load_team` resolves: the shipped teams, then every other
+    distribution's, each in alphabetical order."""
+    teams = entry_point_teams()
+    return tuple(sorted(teams, key=lambda name: (not _shipped(teams[name]), name)))
 
 
 def _is_file_reference(reference: str) -> bool:
@@ -282,13 +301,15 @@ def _import_file(reference: str, path_text: str) -> Any:
         raise TeamLoadError(reference, f"{str(path)!r} is not an importable Python file")
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
+    # As a script's folder is for the script: helper modules beside the team file import by
+    # name. At the end, so that a helper never shadows an installed module.
+    if str(path.parent) not in sys.path:
+        sys.path.append(str(path.parent))
     try:
         spec.loader.exec_module(module)
     except SyntaxError as exc:
         del sys.modules[module_name]
-        raise TeamLoadError(
-            reference, f"syntax error in {exc.filename} line {exc.lineno}: {exc.msg}"
-        ) from exc
+        raise TeamLoadError(reference, _syntax_error(exc)) from exc
     except Exception as exc:
         del sys.modules[module_name]
         raise TeamLoadError(reference, f"importing {str(path)!r} raised {exc!r}") from exc
@@ -303,11 +324,16 @@ def _import_module(reference: str, module_name: str) -> Any:
             raise TeamLoadError(reference, f"no module named {module_name!r}") from exc
         raise TeamLoadError(reference, f"importing {module_name!r} raised {exc!r}") from exc
     except SyntaxError as exc:
-        raise TeamLoadError(
-            reference, f"syntax error in {exc.filename} line {exc.lineno}: {exc.msg}"
-        ) from exc
+        raise TeamLoadError(reference, _syntax_error(exc)) from exc
     except Exception as exc:
         raise TeamLoadError(reference, f"importing {module_name!r} raised {exc!r}") from exc
+
+
+def _syntax_error(exc: SyntaxError) -> str:
+    """Where a syntax error is and the line as its author wrote it."""
+    text = (exc.text or "").rstrip("\n").strip()
+    shown = f": {text}" if text else ""
+    return f"syntax error in {exc.filename} line {exc.lineno}: {exc.msg}{shown}"
 
 
 def _team_attributes(module: Any) -> list[str]:
@@ -384,21 +410,16 @@ def load_team(reference: str | Team, **params: Any) -> Team:
         return _build(reference, _resolve_attr(reference, module, attr, f"module {where!r}"), params)
     if _is_file_reference(ref):
         raise TeamLoadError(reference, "a file reference needs the attribute: path/to/file.py:attr")
-    shipped = shipped_teams()
-    if ref in shipped:
-        try:
-            return load_team(shipped[ref], **params)
-        except TeamLoadError as exc:  # name what the caller asked for, and where it led
-            raise TeamLoadError(reference, f"{exc.reason} (shipped team {shipped[ref]!r})") from exc
     entry_points = entry_point_teams()
     if ref in entry_points:
-        try:
-            target = entry_points[ref].load()
-        except Exception as exc:
-            raise TeamLoadError(
-                reference, f"entry point {entry_points[ref].value!r} failed to load: {exc!r}"
-            ) from exc
-        return _build(reference, target, params)
+        ep = entry_points[ref]
+        module, _, attr = ep.value.partition(":")
+        try:  # through the module:attr route, for its messages; name what the caller asked for
+            imported = _import_module(reference, module)
+            target = _resolve_attr(reference, imported, attr, f"module {module!r}") if attr else imported
+            return _build(reference, target, params)
+        except TeamLoadError as exc:
+            raise TeamLoadError(reference, f"{exc.reason} (entry point {ep.value!r})") from exc
     known = ", ".join(available_teams())
     raise TeamLoadError(
         reference, f"no such team; known short names: {known} (or use module:attr / path/to/file.py:attr)"

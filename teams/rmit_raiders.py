@@ -21,16 +21,29 @@ import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.calibration import default
+from robocup97.calibration import team_defaults
 from robocup97.field import CAR, STEP_SECONDS, Drive, Role, VisionLink
 from robocup97.kit.actions import holonomic, holonomic_actions
 from robocup97.kit.brains import Brain, BrainTeam, check_setting, holonomic_turn_begins, holonomic_turn_ends
 from robocup97.kit.geometry import bearing, clip, distance
 from robocup97.kit.keeper import HolonomicKeeper, KeeperSettings, holonomic_keeper
 from robocup97.kit.sightings import BALL_X, seen
+from robocup97.knobs import Knob
 from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
+
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+KNOBS = (
+    Knob(
+        "confusion", 0.0, 8.0, 2.0, "per robot per minute",
+        "how often an RMIT swarmer loses the plot and wanders off ('headed off in the wrong "
+        "direction')",
+    ),
+    Knob("speed", 0.4, 1.0, 0.9, "of top speed", "the speed RMIT's omnidirectional drives run at"),
+)  # fmt: skip
+#: Their defaults: the shipped calibration's values, else the priors.
+DEFAULTS = team_defaults(__name__, KNOBS)
 
 #: An omnidirectional-drive robot with an on-board camera (body numbers as the generic car's, L).
 OMNI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.ONBOARD)
@@ -132,10 +145,11 @@ class RmitRaiders(BrainTeam):
     Strength settings: ``speed`` (fraction of top speed), ``confusion`` (wander episodes
     per robot per minute), ``confusion_seconds``, ``keeper`` (:class:`KeeperSettings`),
     ``think_every``. The defaults of ``speed`` and ``confusion`` are the shipped
-    calibration's (:mod:`robocup97.calibration`).
+    calibration's (:data:`KNOBS`, :mod:`robocup97.calibration`).
     """
 
     name = "RMIT Raiders"
+    knobs = KNOBS
     positions = ("keeper", "swarmer", "swarmer", "swarmer", "swarmer")
     colours = ((0, 51, 153), (230, 0, 0))
     holonomic = True
@@ -143,8 +157,8 @@ class RmitRaiders(BrainTeam):
 
     def __init__(
         self,
-        speed: float = default("rmit_raiders.speed"),
-        confusion: float = default("rmit_raiders.confusion"),
+        speed: float = DEFAULTS["speed"],
+        confusion: float = DEFAULTS["confusion"],
         confusion_seconds: float = 2.0,
         keeper: KeeperSettings = RMIT_KEEPER,
         think_every: int = 1,

@@ -20,16 +20,31 @@ import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.calibration import default
+from robocup97.calibration import team_defaults
 from robocup97.field import CAR, Role, VisionLink
 from robocup97.kit.actions import pws_actions, pws_primitive
 from robocup97.kit.brains import Brain, BrainTeam, check_setting
 from robocup97.kit.sightings import BALL_X, OWN, ROBOT_X, seen
 from robocup97.kit.skills import own_goal_beyond, steer_pws
+from robocup97.knobs import Knob
 from robocup97.lineup import Lineup
 from robocup97.world.drive import PWS_STOP
 
 jitcache.guard(__file__)
+
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+KNOBS = (
+    Knob(
+        "aim_cone", 0.2, 1.0, 0.5, "rad",
+        "how squarely a Bolivia robot must face the ball before it drives at it",
+    ),
+    Knob(
+        "think_every", 1, 6, 1, "frames", "frames per decision of Bolivia's on-board computers",
+        integer=True,
+    ),
+)  # fmt: skip
+#: Their defaults: the shipped calibration's values, else the priors.
+DEFAULTS = team_defaults(__name__, KNOBS)
 
 ROBOT = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
 KEEPER = dataclasses.replace(ROBOT, role=Role.GOALIE)
@@ -100,6 +115,7 @@ class SpiritOfBolivia(BrainTeam):
     """
 
     name = "The Spirit of Bolivia"
+    knobs = KNOBS
     positions = ("keeper", "forward", "forward", "forward", "forward")
     colours = ((0, 122, 51), (255, 215, 0))
     kernel = staticmethod(_think)
@@ -107,8 +123,8 @@ class SpiritOfBolivia(BrainTeam):
     def __init__(
         self,
         keeper_reach: float = 1.0,
-        aim_cone: float = default("spirit_of_bolivia.aim_cone"),
-        think_every: int = default("spirit_of_bolivia.think_every"),
+        aim_cone: float = DEFAULTS["aim_cone"],
+        think_every: int = DEFAULTS["think_every"],
     ) -> None:
         check_setting(self.name, "keeper_reach", keeper_reach, 0.0, 10.0)
         check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)

@@ -23,15 +23,32 @@ import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.calibration import default
+from robocup97.calibration import team_defaults
 from robocup97.field import CAR, Role, VisionLink
 from robocup97.kit.actions import pws_actions, pws_primitive
 from robocup97.kit.brains import Brain, BrainTeam, check_setting
 from robocup97.kit.sightings import BALL_X, seen
 from robocup97.kit.striker import Striker, striker
+from robocup97.knobs import Knob
 from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
+
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+KNOBS = (
+    Knob(
+        "aim_cone", 0.15, 0.8, 0.35, "rad",
+        "how squarely a USC forward must face its target before it drives (smaller: "
+        "straighter pushes, more time turning)",
+    ),
+    Knob(
+        "think_every", 1, 6, 1, "frames",
+        "frames per decision of USC's on-board computers (30 / think_every decisions a second)",
+        integer=True,
+    ),
+)  # fmt: skip
+#: Their defaults: the shipped calibration's values, else the priors.
+DEFAULTS = team_defaults(__name__, KNOBS)
 
 #: A converted toy truck: PWS, camera and computer on board (body numbers as the generic car's, L).
 TRUCK = dataclasses.replace(CAR, vision=VisionLink.ONBOARD)
@@ -113,10 +130,11 @@ class UscDreamteam(BrainTeam):
     Strength settings: ``keeper`` and ``defender`` (:class:`GuardSettings`), the
     forwards' ``aim_cone`` (rad: how straight they must face their target before
     driving) and ``think_every`` (frames per decision). The defaults of ``aim_cone`` and
-    ``think_every`` are the shipped calibration's (:mod:`robocup97.calibration`).
+    ``think_every`` are the shipped calibration's (:data:`KNOBS`, :mod:`robocup97.calibration`).
     """
 
     name = "USC Dreamteam"
+    knobs = KNOBS
     positions = ("keeper", "defender", "forward", "forward", "forward")
     colours = ((153, 0, 0), (255, 204, 0))
     kernel = staticmethod(_think)
@@ -125,8 +143,8 @@ class UscDreamteam(BrainTeam):
         self,
         keeper: GuardSettings = GuardSettings(reach=0.8, burst=25),
         defender: GuardSettings = GuardSettings(reach=1.6, burst=45),
-        aim_cone: float = default("usc_dreamteam.aim_cone"),
-        think_every: int = default("usc_dreamteam.think_every"),
+        aim_cone: float = DEFAULTS["aim_cone"],
+        think_every: int = DEFAULTS["think_every"],
     ) -> None:
         check_setting(self.name, "aim_cone", aim_cone, 0.01, math.pi)
         self.keeper, self.defender, self.aim_cone = keeper, defender, aim_cone

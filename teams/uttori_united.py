@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.calibration import default
+from robocup97.calibration import team_defaults
 from robocup97.field import CAR, Drive, Role, VisionLink
 from robocup97.kit.actions import holonomic, holonomic_actions
 from robocup97.kit.brains import Brain, BrainTeam, check_setting, holonomic_turn_begins, holonomic_turn_ends
@@ -31,9 +31,21 @@ from robocup97.kit.geometry import HALF_LENGTH, bearing, clip, distance, hypot, 
 from robocup97.kit.keeper import HolonomicKeeper, KeeperSettings, holonomic_keeper
 from robocup97.kit.sightings import BALL_X, seen
 from robocup97.kit.skills import attack_point, same_view, stalled
+from robocup97.knobs import Knob
 from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
+
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+KNOBS = (
+    Knob("speed", 0.4, 1.0, 0.8, "of top speed", "the speed UTTORI's omnidirectional drives run at"),
+    Knob(
+        "zone_radius", 0.6, 2.0, 1.3, "m",
+        "how far a UTTORI zone defender leaves its spot to engage the ball",
+    ),
+)  # fmt: skip
+#: Their defaults: the shipped calibration's values, else the priors.
+DEFAULTS = team_defaults(__name__, KNOBS)
 
 #: An omnidirectional-drive robot watched over a radio video link (body numbers as the generic car's, L).
 UTTORI_ROBOT = dataclasses.replace(CAR, drive=Drive.HOLONOMIC, vision=VisionLink.REMOTE)
@@ -167,6 +179,7 @@ class UttoriUnited(BrainTeam):
     """
 
     name = "UTTORI United"
+    knobs = KNOBS
     positions = ("keeper", "defender", "defender", "attacker", "attacker")
     colours = ((255, 140, 0), (0, 0, 128))
     holonomic = True
@@ -174,8 +187,8 @@ class UttoriUnited(BrainTeam):
 
     def __init__(
         self,
-        speed: float = default("uttori_united.speed"),
-        zone_radius: float = default("uttori_united.zone_radius"),
+        speed: float = DEFAULTS["speed"],
+        zone_radius: float = DEFAULTS["zone_radius"],
         keeper: KeeperSettings = UTTORI_KEEPER_SETTINGS,
         think_every: int = 1,
     ) -> None:

@@ -1,21 +1,47 @@
-"""The calibrated settings: knobs, their ranges, the shipped file and the defaults it sets."""
+"""The calibrated settings: knobs the teams declare, their ranges, the shipped file, the defaults it sets."""
 
 from __future__ import annotations
 
+import ast
 import json
+from pathlib import Path
 
 import pytest
 
+import robocup97.calibration
 from robocup97 import calibration
-from robocup97.calibration import KNOB_BY_NAME, KNOBS
+from robocup97.knobs import Knob
+from robocup97.teams import load_team, shipped_teams
+
+#: The knobs of the shipped calibration file, fitted in the first release (owner.setting).
+FITTED = {
+    "robocup97.bad_frames", "robocup97.burst_seconds", "usc_dreamteam.aim_cone", "usc_dreamteam.think_every",
+    "rmit_raiders.confusion", "rmit_raiders.speed", "uttori_united.speed", "uttori_united.zone_radius",
+    "spirit_of_bolivia.aim_cone", "spirit_of_bolivia.think_every",
+}  # fmt: skip
 
 
 def test_every_knob_has_a_meaning_a_range_and_a_prior_inside_it():
-    assert len({k.name for k in KNOBS}) == len(KNOBS)
-    for k in KNOBS:
+    knobs = calibration.knobs()
+    assert len({k.name for k in knobs}) == len(knobs)
+    assert {k.name for k in knobs} == FITTED  # the shipped teams declare the knobs the file holds
+    for k in knobs:
         assert k.low < k.high and k.low <= k.prior <= k.high, k.name
         assert len(k.meaning) > 30 and k.unit, k.name
-        assert k.owner == "robocup97" or k.owner in __import__("robocup97.teams").teams.shipped_teams()
+        assert k.owner == "robocup97" or k.owner in shipped_teams()
+
+
+def test_a_knob_declared_badly_is_refused_by_name():
+    with pytest.raises(ValueError, match=r"knob speed: expected low < high and the prior within them"):
+        Knob("speed", 0.4, 1.0, 1.5, "of top speed", "the speed the drives run at")
+    with pytest.raises(ValueError, match="Python identifier"):
+        Knob("top speed", 0.4, 1.0, 0.5, "of top speed", "the speed the drives run at")
+
+
+def test_the_calibration_names_no_team():
+    source = Path(robocup97.calibration.__file__).read_text()
+    strings = {n.value for n in ast.walk(ast.parse(source)) if isinstance(n, ast.Constant)}
+    assert not any(isinstance(s, str) and name in s for s in strings for name in shipped_teams())
 
 
 def test_values_outside_a_range_or_unknown_are_refused_by_name():
@@ -38,20 +64,31 @@ def test_a_calibration_file_is_checked(tmp_path):
 
 
 def test_the_shipped_file_sets_the_teams_and_the_noise_profile_defaults():
-    from robocup97_teams.rmit_raiders import RmitRaiders
-    from robocup97_teams.usc_dreamteam import UscDreamteam
-
     from robocup97.vision.noise import PROFILES
 
-    values = calibration.values()
-    assert calibration.shipped().keys() <= KNOB_BY_NAME.keys()
-    usc = UscDreamteam()
-    assert usc.aim_cone == values["usc_dreamteam.aim_cone"]
-    assert usc.think_every == values["usc_dreamteam.think_every"]
-    assert RmitRaiders().confusion == values["rmit_raiders.confusion"]
+    written = json.loads(calibration.data_path().read_text())["settings"]
+    assert written.keys() == FITTED
+    # Built by short name, by module:attr, and directly: the file's numbers reach every route.
+    for ref in ("usc_dreamteam", "robocup97_teams.usc_dreamteam:UscDreamteam"):
+        usc = load_team(ref)
+        assert usc.aim_cone == written["usc_dreamteam.aim_cone"]
+        assert usc.think_every == written["usc_dreamteam.think_every"]
+    from robocup97_teams.rmit_raiders import RmitRaiders
+    from robocup97_teams.uttori_united import UttoriUnited
+
+    assert RmitRaiders().confusion == written["rmit_raiders.confusion"]
+    assert UttoriUnited().zone_radius == written["uttori_united.zone_radius"]
+    assert load_team("spirit_of_bolivia").think_every == written["spirit_of_bolivia.think_every"]
     link = PROFILES["robocup97"].link
-    assert link.bad_fraction == pytest.approx(values["robocup97.bad_frames"])
-    assert link.mean_burst_frames == pytest.approx(30 * values["robocup97.burst_seconds"])
+    assert link.bad_fraction == pytest.approx(written["robocup97.bad_frames"])
+    assert link.mean_burst_frames == pytest.approx(30 * written["robocup97.burst_seconds"])
+
+
+def test_a_team_file_loaded_by_path_gets_its_calibrated_defaults_too():
+    import robocup97_teams.usc_dreamteam as module
+
+    written = json.loads(calibration.data_path().read_text())["settings"]
+    assert load_team(f"{module.__file__}:UscDreamteam").aim_cone == written["usc_dreamteam.aim_cone"]
 
 
 def test_the_link_parameters_give_the_share_and_the_spell_length_asked_for():

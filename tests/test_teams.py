@@ -6,10 +6,12 @@ import textwrap
 
 import pytest
 
+from robocup97.field import ATTACKER, GOALIE
 from robocup97.lineup import Lineup
 from robocup97.teams import Team, TeamLoadError, available_teams, check_team, load_team
 
 GOOD = """
+from robocup97.field import ATTACKER, GOALIE
 from robocup97.field import ATTACKER, GOALIE
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
@@ -140,7 +142,7 @@ def test_bad_constructor_parameters_are_a_load_error():
     ("ref", "message"),
     [
         ("", "empty"),
-        ("no_such_team", "known short names: trackies, usc_dreamteam"),
+        ("no_such_team", "known short names: lone_keeper, rmit_raiders, spirit_of_bolivia, trackies, usc"),
         ("no_such_package.module:Team", "no module named 'no_such_package.module'"),
         ("robocup97.field:NoTeam", "module 'robocup97.field' has no attribute 'NoTeam'"),
         ("robocup97.field:", "nothing after ':'"),
@@ -155,13 +157,46 @@ def test_bad_references_name_what_was_asked_and_what_exists(ref, message):
 
 
 def test_available_teams_lists_the_shipped_ones_first():
-    assert available_teams()[:5] == (
+    assert available_teams()[:6] == (
+        "lone_keeper",
+        "rmit_raiders",
+        "spirit_of_bolivia",
         "trackies",
         "usc_dreamteam",
-        "rmit_raiders",
         "uttori_united",
-        "spirit_of_bolivia",
     )
+
+
+def test_a_syntax_error_is_reported_with_the_line_as_written(tmp_path):
+    path = _write(tmp_path, "typo.py", GOOD.replace("class Spinners(Team):", "class Spinners(Team:"))
+    with pytest.raises(TeamLoadError) as info:
+        load_team(f"{path}:Spinners")
+    message = str(info.value)
+    assert "unknown" not in message and "no such team" not in message
+    assert f"syntax error in {path} line " in message and message.endswith(": class Spinners(Team:")
+
+
+def test_a_team_file_imports_a_helper_module_beside_it(tmp_path):
+    folder = tmp_path / "my_team_folder"
+    folder.mkdir()
+    (folder / "my_helpers_23.py").write_text("DIRECTION = 6\n")
+    text = "from my_helpers_23 import DIRECTION\n" + GOOD.replace(
+        "direction: int = 2", "direction: int = DIRECTION"
+    )
+    path = _write(folder, "team.py", text)
+    assert load_team(f"{path}:Spinners").direction == 6
+
+
+def test_a_team_without_a_name_is_refused():
+    class Nameless(Team):
+        def lineup(self):
+            return Lineup("x", (GOALIE,) + (ATTACKER,) * 4, ("truth",) * 5)
+
+        def act(self, observations, infos):
+            return [4] * 5
+
+    with pytest.raises(TeamLoadError, match=r"Nameless\.name must be a non-empty string, got None"):
+        load_team(Nameless())
 
 
 def test_a_policy_function_makes_a_team():

@@ -107,7 +107,7 @@ def robocup97_profile(settings: dict[str, float] | None = None) -> NoiseProfile:
     """
     from robocup97 import calibration
 
-    link = calibration.noise_settings(calibration.values(settings))
+    link = calibration.noise_settings(settings or {})
     share = link["p_bad"] / (link["p_bad"] + link["p_good"])
     return NoiseProfile(
         "robocup97",

@@ -1,24 +1,27 @@
 """Every shipped team: registered, loadable by every route, and able to play every other.
 
-The tests iterate over the registry, so a newly registered team is covered automatically.
+The tests iterate over the shipped teams' entry points, so a newly registered team is
+covered automatically.
 """
 
 from __future__ import annotations
 
 import importlib
 import itertools
+import tomllib
 from pathlib import Path
 
 import pytest
 import robocup97_teams
-from robocup97_teams.registry import SHIPPED
 
+import robocup97.teams
 from robocup97.field import Drive, Role
 from robocup97.match import Status, play_match
 from robocup97.referee import MatchRules
 from robocup97.teams import Team, load_team, shipped_teams, uses_truth
 
 SHORT = MatchRules(match_seconds=4.0)
+SHIPPED = shipped_teams()
 NAMES = tuple(SHIPPED)
 
 
@@ -26,12 +29,17 @@ def test_the_1997_field_and_the_training_opponent_are_registered():
     assert set(NAMES) == {
         "trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia", "lone_keeper",
     }  # fmt: skip
-    assert shipped_teams() == SHIPPED
+
+
+def test_the_shipped_teams_are_found_through_entry_points_as_a_users_are():
+    pyproject = tomllib.loads((Path(robocup97_teams.__file__).parent.parent / "pyproject.toml").read_text())
+    assert pyproject["project"]["entry-points"]["robocup97.teams"] == SHIPPED
+    assert not (Path(robocup97.teams.__file__).read_text().count("robocup97_teams"))  # the core names none
 
 
 def test_every_team_module_on_disk_is_registered():
     folder = Path(robocup97_teams.__file__).parent
-    modules = {p.stem for p in folder.glob("*.py") if not p.stem.startswith("_") and p.stem != "registry"}
+    modules = {p.stem for p in folder.glob("*.py") if not p.stem.startswith("_")}
     assert modules == {ref.split(":")[0].rsplit(".", 1)[1] for ref in SHIPPED.values()}
 
 

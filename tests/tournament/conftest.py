@@ -37,7 +37,7 @@ def same_tables(a, b) -> None:
 
 
 #: The shipped teams are installed (robocup97_teams); a bare checkout's tests skip what needs them.
-SHIPPED_TEAMS = importlib.util.find_spec("robocup97_teams.registry") is not None
+SHIPPED_TEAMS = importlib.util.find_spec("robocup97_teams.trackies") is not None
 WANDERERS = f"{HERE / 'wanderers.py'}:Wanderers"
 CRASHER = f"{HERE / 'wanderers.py'}:Crasher"
 ROAMERS = f"{HERE / 'wanderers.py'}:Roamers"
