@@ -237,7 +237,7 @@ def loss(matches: pd.DataFrame, schedule: Schedule, stands_for: Sequence[int]) -
 
 
 #: Modules of the package that play no part in a match (left out of :func:`fingerprint`).
-NOT_IN_PLAY = ("calibrate.py", "fidelity.py", "forensics.py", "bench")
+NOT_IN_PLAY = ("calibrate.py", "fidelity.py", "forensics", "bench")
 
 
 def fingerprint() -> str:

@@ -114,8 +114,8 @@ def test_the_search_stays_in_range_prunes_and_repeats_itself(tmp_path):
     pd.testing.assert_frame_equal(first.history, again.history)
     assert (first.history["state"] == "pruned").any() and (first.history["state"] == "complete").any()
     assert first.history["trial"].tolist() == list(range(12))
-    assert first.history.loc[0, "rmit_raiders.speed"] == calibration.KNOB_BY_NAME["rmit_raiders.speed"].prior
-    for knob in calibration.KNOBS:
+    assert first.history.loc[0, "rmit_raiders.speed"] == calibration.knob_by_name()["rmit_raiders.speed"].prior
+    for knob in calibration.knobs():
         assert knob.low <= first.settings[knob.name] <= knob.high
     assert first.loss.total <= first.prior_loss.total and first.loss.replays == 8
     assert list(first.finalists["trial"])[-1] == "priors"
@@ -133,7 +133,7 @@ def test_the_command_writes_the_same_file_twice(tmp_path):
     assert one == two
     data = calibration.read(tmp_path / "one.json")
     assert (
-        data["settings"].keys() == calibration.KNOB_BY_NAME.keys()
+        data["settings"].keys() == calibration.knob_by_name().keys()
         and data["fit"]["seed"] == calibrate.FIT_SEED
     )
     assert (tmp_path / "one" / "history.csv").read_text() == (tmp_path / "two" / "history.csv").read_text()

@@ -7,6 +7,7 @@ import pytest
 
 from robocup97 import forensics as fx
 from robocup97.field import WORLD
+from robocup97.forensics.trace import heads_into
 from robocup97.match import play_match
 from robocup97.referee import Event, EventKind, MatchRules
 
@@ -68,11 +69,11 @@ def test_analyse_keys_rows_by_fixture_and_replay(logged):
 
 
 def test_heading_into_a_goal():
-    assert fx._heads_into(-3.0, 0.0, -1.0, 0.0, -HL)
-    assert not fx._heads_into(-3.0, 0.0, 1.0, 0.0, -HL)  # going the other way
-    assert not fx._heads_into(-3.0, 0.0, -1.0, 1.0, -HL)  # wide of the post
-    assert not fx._heads_into(-3.0, 0.0, -0.1, 0.0, -HL)  # too slow
-    assert not fx._heads_into(-1.0, 0.0, -1.0, 0.0, -HL)  # stops on the carpet 2 m short of the line
+    assert heads_into(-3.0, 0.0, -1.0, 0.0, -HL)
+    assert not heads_into(-3.0, 0.0, 1.0, 0.0, -HL)  # going the other way
+    assert not heads_into(-3.0, 0.0, -1.0, 1.0, -HL)  # wide of the post
+    assert not heads_into(-3.0, 0.0, -0.1, 0.0, -HL)  # too slow
+    assert not heads_into(-1.0, 0.0, -1.0, 0.0, -HL)  # stops on the carpet 2 m short of the line
 
 
 def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):

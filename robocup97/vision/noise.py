@@ -13,7 +13,7 @@ became black and white so often" (paper, section 7). Two effects, named in profi
   shows the last one again). The long-run fraction of bad frames is
   ``p_bad / (p_bad + p_good)`` and a burst lasts ``1 / p_good`` frames on average.
 * **Lighting** (everyone): the light falls off towards the walls, down to ``1 - depth``
-  in the corners (:func:`robocup97.vision.camera.lighting_gain`); colour thresholds can
+  in the corners (:func:`robocup97.vision.renderer.lighting_gain`); colour thresholds can
   fail near the edges.
 
 The same corruption sequence drives both vision paths: the pixel path corrupts the

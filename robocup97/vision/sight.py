@@ -5,7 +5,7 @@ link's state, the last delivered frame (for repeats and for ``render()`` insets)
 lost-left/right memory of the states. It runs one of two paths, with the same noise:
 
 * ``"geometric"``: the blobs are computed analytically (:func:`geometry.all_blobs`);
-* ``"pixels"``: every camera is rendered (:func:`camera.render_stack`), corrupted, and
+* ``"pixels"``: every camera is rendered (:func:`renderer.render_stack`), corrupted, and
   tracked by the OpenCV colour tracker (:class:`tracker.ColourTracker`).
 
 All robots of the group are handled in one pass per step: on the geometric path one
@@ -27,17 +27,8 @@ from robocup97.field import Colour, Role, Side, VisionLink, World
 from robocup97.vision import geometry as g
 from robocup97.vision import noise as nz
 from robocup97.vision import states as st
-from robocup97.vision.camera import (
-    ATTACKER_CAMERA,
-    GOALIE_CAMERA,
-    PALETTE,
-    OmniCamera,
-    PerspectiveCamera,
-    Scene,
-    lighting_gain,
-    render_stack,
-    robot_table,
-)
+from robocup97.vision.camera import ATTACKER_CAMERA, GOALIE_CAMERA, PALETTE, OmniCamera, PerspectiveCamera
+from robocup97.vision.renderer import Scene, lighting_gain, render_stack, robot_table
 from robocup97.vision.tracker import BALL_CLASS, BLUE_CLASS, YELLOW_CLASS, ColourTracker
 from robocup97.world.snapshot import HEADING, Snapshot, X, Y
 
