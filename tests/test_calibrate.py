@@ -114,7 +114,8 @@ def test_the_search_stays_in_range_prunes_and_repeats_itself(tmp_path):
     pd.testing.assert_frame_equal(first.history, again.history)
     assert (first.history["state"] == "pruned").any() and (first.history["state"] == "complete").any()
     assert first.history["trial"].tolist() == list(range(12))
-    assert first.history.loc[0, "rmit_raiders.speed"] == calibration.knob_by_name()["rmit_raiders.speed"].prior
+    speed = calibration.knob_by_name()["rmit_raiders.speed"]
+    assert first.history.loc[0, "rmit_raiders.speed"] == speed.prior
     for knob in calibration.knobs():
         assert knob.low <= first.settings[knob.name] <= knob.high
     assert first.loss.total <= first.prior_loss.total and first.loss.replays == 8
