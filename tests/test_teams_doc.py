@@ -52,9 +52,10 @@ def test_the_team_class_table():
     rows = {r[0]: r for r in table("The `Team` class")}
     required = {name.split("(")[0] for name, r in rows.items() if r[1] == "yes"}
     assert required == {"name", "lineup", "act"}
-    assert Team.__abstractmethods__ == {"lineup", "act"}  # name has a default but results need a real one
+    assert Team.__abstractmethods__ == {"lineup", "act"}
+    assert "name" in Team.__annotations__ and not hasattr(Team, "name")  # no default: required
     for name in rows:
-        assert hasattr(Team, name.split("(")[0]), name
+        assert name == "name" or hasattr(Team, name.split("(")[0]), name
     assert Team.colours == ((255, 255, 255), (0, 0, 0)) and "default white and black" in rows["colours"][3]
 
 
@@ -147,7 +148,14 @@ def test_the_state_classes_table():
 
 def test_the_blob_tables_match_the_layout_and_the_normalisation():
     slots = table("The blobs vector")
-    assert [r[0] for r in slots] == ["0", "1", "2", "3, 4, 5"]
+    names = [
+        "0 (SLOT_BALL)",
+        "1 (SLOT_TARGET)",
+        "2 (SLOT_OWN)",
+        "3, 4, 5 (SLOT_ROBOTS = 3, the first of them)",
+    ]
+    assert [r[0] for r in slots] == names
+    assert (g.SLOT_BALL, g.SLOT_TARGET, g.SLOT_OWN, g.SLOT_ROBOTS) == (0, 1, 2, 3)
     assert g.SLOTS[:3] == ("ball", "target goal", "own goal") and g.N_SLOTS == 6
     fields = table("The blobs vector", nth=1)
     names = [n for r in fields for n in r[1].split(", ")]

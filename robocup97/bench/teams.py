@@ -11,14 +11,16 @@ in the same run, and reports the median of ``repeats`` runs of each, the ratio o
 two (the target: teams must not double the env-alone time, ratio < 2) and each team's
 mean ``act`` time per step inside the match (all five robots). It also times each
 shipped team's ``act`` alone, replaying observations recorded from a match, which is
-what the team itself costs without the env's cache traffic around it.
-``python -m robocup97.bench teams [--quick]``.
+what the team itself costs without the env's cache traffic around it, and so the team
+written on the kit in ``examples/kit_team.py`` (a user's team: the kit's compiled path is
+public), when the source tree is at hand. ``python -m robocup97.bench teams [--quick]``.
 """
 
 from __future__ import annotations
 
 import statistics
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -29,6 +31,8 @@ from robocup97.teams import Team, load_team, shipped_teams
 from robocup97.world.drive import action_space
 
 OPPONENTS = ("rmit_raiders", "usc_dreamteam", "uttori_united", "spirit_of_bolivia")
+#: A team written on the kit outside the package, as a user writes one (docs/teams.md).
+KIT_EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "kit_team.py"
 
 
 def env_alone_seconds(home: str, away: str, rules: MatchRules, seed: int, noise: str) -> float:
@@ -131,7 +135,8 @@ def run(quick: bool = False) -> None:
     print(f"worst match/env-alone ratio {max(ratios):.2f} (target < 2)")
     print("mean act cost per step (five robots): in the matches above | alone, replaying recorded frames")
     alone_steps = 300 if quick else 1800
-    for name in shipped_teams():
+    kit_example = [f"{KIT_EXAMPLE}:Magpies"] if KIT_EXAMPLE.is_file() else []
+    for name in [*shipped_teams(), *kit_example]:
         team_name = load_team(name).name
         in_match = statistics.median(act_cost[team_name]) if team_name in act_cost else float("nan")
         alone = act_alone_us(name, alone_steps, repeats=3 if quick else 5)
