@@ -399,7 +399,10 @@ class _TeamRefs:
         ref = self.anchor(spec)
         problem = self.check(ref)
         if problem is not None:
-            raise ScheduleError(source, f"{where}.{key}", f"unknown team {ref!r}: {problem}")
+            # A short name that does not load is unknown; a file or module reference exists
+            # but is broken: shown as written, with the loader's reason (a syntax error...).
+            what = "unknown team" if ":" not in spec else "team"
+            raise ScheduleError(source, f"{where}.{key}", f"{what} {spec!r}: {problem}")
         return ref, spec
 
 

@@ -216,3 +216,16 @@ def test_a_policy_function_makes_a_team():
     assert result.home_status is Status.OK and result.home == "Functions" and len(seeds) == 1
     with pytest.raises(ValueError, match="policy must be callable"):
         PolicyTeam(team.lineup(), policy=None)
+
+
+def test_a_schedule_naming_a_team_file_with_a_syntax_error_says_so_as_written(tmp_path):
+    from robocup97 import schedule
+    from robocup97.schedule import ScheduleError
+
+    _write(tmp_path, "typo.py", GOOD.replace("class Spinners(Team):", "class Spinners(Team:"))
+    text = '[tournament]\nname = "t"\n[[fixture]]\nhome = "typo.py:Spinners"\naway = "trackies"\n'
+    with pytest.raises(ScheduleError) as info:
+        schedule.parse(text, source=str(tmp_path / "t.toml"), base_dir=tmp_path)
+    message = str(info.value)
+    assert "team 'typo.py:Spinners'" in message and "unknown team" not in message
+    assert "syntax error in" in message and message.endswith("class Spinners(Team:")
