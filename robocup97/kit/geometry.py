@@ -40,6 +40,7 @@ def bearing(p):
 
 @njit(cache=True)
 def distance(p):
+    """Distance of a robot-frame point from the robot (m)."""
     return hypot(p[0], p[1])
 
 
@@ -51,6 +52,7 @@ def wrap(angle):
 
 @njit(cache=True)
 def clip(v, lo=-1.0, hi=1.0):
+    """``v`` within ``[lo, hi]``."""
     return lo if v < lo else hi if v > hi else v
 
 

@@ -92,6 +92,7 @@ def fix_pose(r, p):
 
 @njit(cache=True)
 def dead_reckon(r, v, lateral, w):
+    """Move record ``r``'s pose one step: forward ``v``, leftward ``lateral`` (m/s), turn ``w`` (rad/s)."""
     x, y, h = r.x, r.y, r.heading
     c, s = math.cos(h), math.sin(h)
     dt = STEP_SECONDS
