@@ -31,7 +31,7 @@ def _motor(v):
 
 
 @njit(cache=True)
-def pws_primitive(forward, turn):
+def pws_primitive(forward: float, turn: float) -> int:
     """The PWS primitive nearest to a (forward, turn) intent, each in [-1, 1].
 
     Tank steering: the left track runs at ``forward - turn``, the right at
@@ -42,19 +42,19 @@ def pws_primitive(forward, turn):
 
 
 @njit(cache=True)
-def holonomic(forward, leftward, turn):
+def holonomic(forward: float, leftward: float, turn: float) -> tuple[float, float, float]:
     """A holonomic action, each component clipped to [-1, 1]."""
     return (clip(forward), clip(leftward), clip(turn))
 
 
 @njit(cache=True)
-def pws_actions(actions):
+def pws_actions(actions: np.ndarray) -> tuple[int, int, int, int, int]:
     """A team's five primitive ids (``actions``, shape (5,)) as a tuple."""
     return actions[0], actions[1], actions[2], actions[3], actions[4]
 
 
 @njit(cache=True)
-def holonomic_actions(actions):
+def holonomic_actions(actions: np.ndarray) -> tuple[tuple[float, float, float], ...]:
     """A team's five holonomic commands (``actions``, shape (5, 3)) as a tuple of 3-tuples."""
     a = actions
     return (

@@ -155,7 +155,7 @@ CAMERA_FIELDS = C_GOALS + 2
 
 
 @njit(cache=True)
-def blob_points(blobs, cameras, mirrors, out):
+def blob_points(blobs: np.ndarray, cameras: np.ndarray, mirrors: np.ndarray, out: np.ndarray) -> None:
     """Robot-frame points (metres) of every robot's blobs: ``blobs`` (n, 6, 13) -> ``out`` (n, 18).
 
     ``cameras[k]`` describes robot k's camera (columns :data:`C_OMNI` etc.), ``mirrors[k]``
@@ -234,7 +234,9 @@ def _unscale(flat, start, k, cameras, blobs):
 
 
 @njit(cache=True)
-def observed_points(flat, cameras, mirrors, blobs, out):
+def observed_points(
+    flat: np.ndarray, cameras: np.ndarray, mirrors: np.ndarray, blobs: np.ndarray, out: np.ndarray
+) -> bool:
     """:func:`blob_points` of a team's concatenated ``blobs`` observations; False (and
     nothing computed) unless ``flat`` holds exactly one observation per robot."""
     n, per = blobs.shape[0], blobs.shape[1] * blobs.shape[2]
@@ -247,7 +249,17 @@ def observed_points(flat, cameras, mirrors, blobs, out):
 
 
 @njit(cache=True)
-def observed_points5(o0, o1, o2, o3, o4, cameras, mirrors, blobs, out):
+def observed_points5(
+    o0: np.ndarray,
+    o1: np.ndarray,
+    o2: np.ndarray,
+    o3: np.ndarray,
+    o4: np.ndarray,
+    cameras: np.ndarray,
+    mirrors: np.ndarray,
+    blobs: np.ndarray,
+    out: np.ndarray,
+) -> bool:
     """:func:`observed_points` of five robots' observations as they come: a team's usual
     call, without joining them into one array first (that costs more than the kernel)."""
     per = blobs.shape[1] * blobs.shape[2]

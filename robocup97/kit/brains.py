@@ -23,7 +23,7 @@ from robocup97 import jitcache
 from robocup97.field import RobotSpec
 from robocup97.kit.eyes import eyes_for
 from robocup97.kit.localise import advance_holonomic, fix_pose
-from robocup97.kit.sightings import OWN, POINTS, TARGET
+from robocup97.kit.sightings import OWN, POINTS, TARGET, Record
 from robocup97.teams import Team
 
 # Its kernels inline the kit's other kernels and freeze field constants.
@@ -169,7 +169,7 @@ class BrainTeam(Team):
 
 
 @njit(cache=True)
-def holonomic_turn_begins(r, p, think):
+def holonomic_turn_begins(r: Record, p: np.ndarray, think: bool) -> bool:
     """The shared start of a holonomic odometry robot's step: a kick-off re-placed it (its
     pose is unknown again); True when it decides this frame (after fixing its pose on
     what it sees). End the step with :func:`holonomic_turn_ends`."""
@@ -185,7 +185,7 @@ def holonomic_turn_begins(r, p, think):
 
 
 @njit(cache=True)
-def holonomic_turn_ends(r, action):
+def holonomic_turn_ends(r: Record, action: np.ndarray) -> None:
     """Dead-reckon the command ``action`` (forward, leftward, turn) the robot sends this frame."""
     if r.odometry:
         advance_holonomic(r, action[0], action[1], action[2])

@@ -12,7 +12,7 @@ from robocup97.field import STEP_SECONDS, RobotSpec
 from robocup97.kit.actions import holonomic
 from robocup97.kit.brains import Brain
 from robocup97.kit.geometry import HALF_GOAL, HALF_LENGTH, bearing, clip, distance, to_robot, to_world
-from robocup97.kit.sightings import BALL_X, seen
+from robocup97.kit.sightings import BALL_X, Record, seen
 from robocup97.kit.skills import clearing_point, toward
 
 # Its kernels inline the kit's other kernels and freeze field constants.
@@ -73,7 +73,7 @@ class HolonomicKeeper(Brain):
 
 
 @njit(cache=True)
-def holonomic_keeper(r, p):
+def holonomic_keeper(r: Record, p: np.ndarray) -> tuple[float, float, float]:
     """:class:`HolonomicKeeper` ``r``'s command for points row ``p``."""
     if not r.has_pose:
         return holonomic(0.0, 0.0, 1.0)

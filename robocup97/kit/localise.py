@@ -13,20 +13,31 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
 from robocup97.field import STEP_SECONDS
 from robocup97.kit.actions import MOTORS
-from robocup97.kit.geometry import GOAL_DEPTH, HALF_GOAL, HALF_LENGTH, HALF_WIDTH, distance, hypot, wrap
-from robocup97.kit.sightings import OWN, TARGET, GoalSighting, complete
+from robocup97.kit.geometry import (
+    GOAL_DEPTH,
+    HALF_GOAL,
+    HALF_LENGTH,
+    HALF_WIDTH,
+    Point,
+    Pose,
+    distance,
+    hypot,
+    wrap,
+)
+from robocup97.kit.sightings import OWN, TARGET, GoalSighting, Record, complete
 
 # Its kernels inline the kit's other kernels and freeze field constants.
 jitcache.guard(__file__)
 
 
 @njit(cache=True)
-def pose_from_posts(north, south, target):
+def pose_from_posts(north: Point, south: Point, target: bool) -> Pose:
     """The robot's (x, y, heading) in the attacking frame, from the posts of one goal.
 
     Two landmarks fix a pose in the plane: the heading is the angle between the
@@ -55,14 +66,14 @@ FIX_WEIGHT = 0.3
 
 
 @njit(cache=True)
-def on_the_field(pose):
+def on_the_field(pose: Pose) -> bool:
     """Whether a pose lies where a robot can be: on the field or in a goal box."""
     x, y, _ = pose
     return abs(x) <= HALF_LENGTH + GOAL_DEPTH and abs(y) <= HALF_WIDTH
 
 
 @njit(cache=True)
-def fix_pose(r, p):
+def fix_pose(r: Record, p: np.ndarray) -> None:
     """Odometry of brain record ``r``: take a fix from the nearer complete goal in points row
     ``p`` (its posts are the sharper landmark).
 
@@ -91,7 +102,7 @@ def fix_pose(r, p):
 
 
 @njit(cache=True)
-def dead_reckon(r, v, lateral, w):
+def dead_reckon(r: Record, v: float, lateral: float, w: float) -> None:
     """Move record ``r``'s pose one step: forward ``v``, leftward ``lateral`` (m/s), turn ``w`` (rad/s)."""
     x, y, h = r.x, r.y, r.heading
     c, s = math.cos(h), math.sin(h)
@@ -100,7 +111,7 @@ def dead_reckon(r, v, lateral, w):
 
 
 @njit(cache=True)
-def advance_pws(r, primitive):
+def advance_pws(r: Record, primitive: int) -> None:
     """Dead-reckon one step of the PWS primitive just sent."""
     if r.has_pose:
         left, right = MOTORS[primitive, 0], MOTORS[primitive, 1]
@@ -108,7 +119,7 @@ def advance_pws(r, primitive):
 
 
 @njit(cache=True)
-def advance_holonomic(r, f, lateral, turn):
+def advance_holonomic(r: Record, f: float, lateral: float, turn: float) -> None:
     """Dead-reckon one step of the holonomic command just sent."""
     if r.has_pose:
         norm = hypot(f, lateral)

@@ -22,8 +22,8 @@ from numba import njit
 
 from robocup97 import jitcache
 from robocup97.field import STEP_SECONDS
-from robocup97.kit.geometry import to_robot, to_world
-from robocup97.kit.sightings import BALL_X, OWN, TARGET, seen
+from robocup97.kit.geometry import Point, to_robot, to_world
+from robocup97.kit.sightings import BALL_X, OWN, TARGET, Record, seen
 
 # Its kernels inline the kit's other kernels and freeze field constants.
 jitcache.guard(__file__)
@@ -51,7 +51,7 @@ MEMORY_FIELDS: tuple[tuple[str, type], ...] = (
 
 
 @njit(cache=True)
-def remember(r, p):
+def remember(r: Record, p: np.ndarray) -> None:
     """Age record ``r``'s memories by one frame and note what points row ``p`` shows."""
     r.ball_age += 1
     r.target_age += 1
@@ -71,14 +71,14 @@ def remember(r, p):
 
 
 @njit(cache=True)
-def forget(r):
+def forget(r: Record) -> None:
     """Forget everything (at a kick-off the referee re-places robots and ball)."""
     r.ball_known = r.target_known = r.own_known = False
     r.ball_fixed = False
 
 
 @njit(cache=True)
-def recalled_ball(r):
+def recalled_ball(r: Record) -> Point:
     """Where the ball was last seen, in the robot's frame now: through the attacking frame
     when a pose was known then and is now, else as it was seen. (NaN, NaN) if never seen."""
     if not r.ball_known:
@@ -89,6 +89,6 @@ def recalled_ball(r):
 
 
 @njit(cache=True)
-def ball_seconds_ago(r):
+def ball_seconds_ago(r: Record) -> float:
     """Seconds since the ball was last seen (infinity if never since :func:`forget`)."""
     return r.ball_age * STEP_SECONDS if r.ball_known else math.inf

@@ -16,6 +16,7 @@ from numba import njit
 
 from robocup97 import jitcache
 from robocup97.field import GOALIE, WORLD, Side
+from robocup97.kit.geometry import Pose
 from robocup97.kit.sightings import OWN, TARGET, put_point
 from robocup97.vision.camera import OmniCamera
 from robocup97.vision.geometry import BEARING, SEEN, SLOT_OWN, SPAN
@@ -90,7 +91,7 @@ def calibrated_mirror(mirror: OmniCamera, camera_height: float) -> np.ndarray:
 
 
 @njit(cache=True)
-def along_line(u, phi, table):
+def along_line(u: float, phi: float, table: np.ndarray) -> float:
     """Position along the goal line of a mirror ``u`` m in front of it that sees its own goal's
     blob centre at field bearing ``phi``, from its calibration ``table`` (NaN outside it)."""
     nu, ny = table.shape
@@ -118,7 +119,7 @@ def _wrapped(a):
 
 
 @njit(cache=True)
-def mirror_pose(target, own, ppr, cz, table):
+def mirror_pose(target: np.ndarray, own: np.ndarray, ppr: float, cz: float, table: np.ndarray) -> Pose:
     """The goalie's pose (x, y, heading) in its attacking frame from its mirror's goal blobs.
 
     Its distance ``u`` from its goal line comes from the own goal's largest radial extent
@@ -153,7 +154,7 @@ def _to_robot(x, y, h, wx, wy):
 
 
 @njit(cache=True)
-def goals_from_pose(x, y, h, out):
+def goals_from_pose(x: float, y: float, h: float, out: np.ndarray) -> None:
     """Both goals' centres and posts in the robot frame of a robot at pose (x, y, h)."""
     half = 0.5 * _GOAL_W
     for col, gx in ((TARGET, _HALF_LENGTH), (OWN, -_HALF_LENGTH)):

@@ -11,11 +11,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numba import njit
 
 from robocup97.kit.geometry import Point
+
+#: A brain record as a kernel gets it (a row of :attr:`robocup97.kit.brains.BrainTeam.rows`:
+#: numba's record type; fields by attribute, ``r.x``).
+Record = Any
 
 #: Columns of a robot's points row: the ball (x, y); the goal it attacks and its own goal,
 #: each (centre x, y, north post x, y, south post x, y, complete); the largest robot
@@ -94,19 +99,19 @@ def points_of(views: Sequence[View], out: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
-def seen(p, col):
+def seen(p: np.ndarray, col: int) -> bool:
     """Whether the sighting at column ``col`` of points row ``p`` is in view."""
     return p[col] == p[col]
 
 
 @njit(cache=True)
-def complete(p, col):
+def complete(p: np.ndarray, col: int) -> bool:
     """Whether the goal at column ``col`` of points row ``p`` is in view with both posts."""
     return p[col] == p[col] and p[col + 6] == 1.0
 
 
 @njit(cache=True)
-def put_point(out, col, forward, leftward):
+def put_point(out: np.ndarray, col: int, forward: float, leftward: float) -> None:
     """Write a robot-frame point into columns ``col``, ``col + 1`` of points row ``out``."""
     out[col] = forward
     out[col + 1] = leftward

@@ -12,18 +12,19 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.kit.geometry import HALF_LENGTH, bearing, clip, distance, hypot, wrap
-from robocup97.kit.sightings import BALL_X, OWN, TARGET, seen
+from robocup97.kit.geometry import HALF_LENGTH, Point, bearing, clip, distance, hypot, wrap
+from robocup97.kit.sightings import BALL_X, OWN, TARGET, Record, seen
 
 # Its kernels inline the kit's other kernels and freeze field constants.
 jitcache.guard(__file__)
 
 
 @njit(cache=True)
-def steer_pws(target, aim_cone, turn_gain=2.0):
+def steer_pws(target: Point, aim_cone: float, turn_gain: float = 2.0) -> tuple[float, float]:
     """(forward, turn) that drives a PWS robot at ``target``: spin until it lies within
     ``aim_cone`` (rad) of straight ahead, then drive at it correcting the heading."""
     b = bearing(target)
@@ -34,7 +35,7 @@ def steer_pws(target, aim_cone, turn_gain=2.0):
 
 
 @njit(cache=True)
-def behind_ball(ball, goal, offset):
+def behind_ball(ball: Point, goal: Point, offset: float) -> Point:
     """The point ``offset`` m behind the ball on the line from the goal through the ball:
     standing there, a robot that drives at the ball pushes it at the goal."""
     dx, dy = goal[0] - ball[0], goal[1] - ball[1]
@@ -45,13 +46,13 @@ def behind_ball(ball, goal, offset):
 
 
 @njit(cache=True)
-def lined_up(ball, goal, tolerance):
+def lined_up(ball: Point, goal: Point, tolerance: float) -> bool:
     """True when the robot, the ball and the goal lie on one line within ``tolerance`` (rad)."""
     return abs(wrap(bearing((goal[0] - ball[0], goal[1] - ball[1])) - bearing(ball))) < tolerance
 
 
 @njit(cache=True)
-def attack_point(p, offset, tolerance):
+def attack_point(p: np.ndarray, offset: float, tolerance: float) -> Point:
     """Where an attacker should drive (points row ``p``): through the ball at the goal when
     lined up, else to the point behind the ball; at the ball itself when the goal is not
     in view. (NaN, NaN) when the ball is not in view."""
@@ -67,7 +68,7 @@ def attack_point(p, offset, tolerance):
 
 
 @njit(cache=True)
-def clearing_point(ball, distance):
+def clearing_point(ball: Point, distance: float) -> Point:
     """Where a keeper drives to clear a ball (attacking frame): ``distance`` beyond it on the
     line from the centre of its own goal through the ball. Coming from the goal side, it
     pushes the ball away from the goal."""
@@ -79,7 +80,7 @@ def clearing_point(ball, distance):
 
 
 @njit(cache=True)
-def toward(p, speed):
+def toward(p: Point, speed: float) -> tuple[float, float]:
     """A holonomic (forward, leftward) at ``speed`` towards a robot-frame point."""
     d = distance(p)
     if d == 0.0:
@@ -88,7 +89,7 @@ def toward(p, speed):
 
 
 @njit(cache=True)
-def round_the_ball(ball, own, offset, wide):
+def round_the_ball(ball: Point, own: Point, offset: float, wide: float) -> tuple[Point, bool]:
     """Where a robot that sees the ball and, beyond it, its own goal should drive (robot
     frame): to the point ``offset`` m on the own-goal side of the ball, by way of a point
     ``wide`` m beside that when the robot is not yet on that side; True when it is already
@@ -108,7 +109,7 @@ def round_the_ball(ball, own, offset, wide):
 
 
 @njit(cache=True)
-def own_goal_beyond(p):
+def own_goal_beyond(p: np.ndarray) -> bool:
     """Whether points row ``p`` shows the ball and, further away, the robot's own goal
     within 60 degrees of it: driving at the ball would push it goalwards."""
     if not (seen(p, BALL_X) and seen(p, OWN)):
@@ -118,7 +119,7 @@ def own_goal_beyond(p):
 
 
 @njit(cache=True)
-def same_view(r, p):
+def same_view(r: Record, p: np.ndarray) -> bool:
     """Whether what robot ``r`` sees (ball and both goal centres) is as in its last frame (to
     a centimetre: pixel-quantised blobs of a still scene repeat exactly); remembers it."""
     same = True
@@ -131,7 +132,7 @@ def same_view(r, p):
 
 
 @njit(cache=True)
-def stalled(r, p, moving):
+def stalled(r: Record, p: np.ndarray, moving: bool) -> bool:
     """Count the frames robot ``r``'s view (``p``) has stood still while it drove (``moving``:
     it sent a command other than stop); True when that reaches its ``stall_frames``. The
     record needs the fields ``last_view`` (4 floats), ``still`` and ``stall_frames``."""

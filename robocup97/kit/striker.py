@@ -9,7 +9,7 @@ from robocup97 import jitcache
 from robocup97.kit.actions import PRIMITIVE_IDS, pws_primitive
 from robocup97.kit.brains import Brain
 from robocup97.kit.geometry import bearing, distance, wrap
-from robocup97.kit.sightings import BALL_X, OWN, TARGET, seen
+from robocup97.kit.sightings import BALL_X, OWN, TARGET, Record, seen
 from robocup97.kit.skills import attack_point, own_goal_beyond, round_the_ball, same_view, stalled, steer_pws
 
 # Its kernels inline the kit's other kernels and freeze field constants.
@@ -90,7 +90,7 @@ class Striker(Brain):
 
 
 @njit(cache=True)
-def striker(r, p):
+def striker(r: Record, p: np.ndarray) -> int:
     """:class:`Striker` ``r``'s primitive for points row ``p``."""
     if r.backing > 0:
         r.backing -= 1
