@@ -63,7 +63,9 @@ def mirror_table(mirror: OmniCamera, camera_height: float) -> np.ndarray:
     the mirror, so the centre leans towards the nearer post (measured: read as the goal's
     centre, it put a goalie 0.3 m from a post 0.1 m from the middle). A 1997 team would
     stand its goalie on a grid of marked spots and write the bearings down; here the same
-    camera model the match uses does it, once per mirror and camera height.
+    camera model the match uses does it, once per mirror and camera height. With it the
+    goalie's position along the line is off by 0.007 m in median over 150 random poses
+    (``tests/teams/test_eyes.py``, which allows 0.1 m), against 0.23 m read as the centre.
     """
     spec = dataclasses.replace(GOALIE, camera_height=camera_height)
     sight = Sight((spec,), [0], WORLD, "clean", "geometric", mirror=mirror)
