@@ -20,6 +20,9 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
   shooter: the best of ``SHIPPED_CANDIDATES`` learners in validation matches against the
   Lone Keeper, then on validation starts).
+* ``plus``: train the ``trackies_plus`` attacker (:mod:`robocup97.learning.plus`); with
+  ``--ship`` regenerate ``teams/data/trackies_plus.npz`` bit for bit from its seed, with
+  ``--runs N`` train N seeds and report success from S1 / S2 / S3 over them.
 """
 
 from __future__ import annotations
@@ -105,6 +108,8 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
 
     baseline = None if args.no_baseline else no_lem_baseline(table, not args.quiet, match_score)
     frame = evaluate_shooting(table, args.episodes, args.seed, baseline)
+    if not args.no_plus:
+        frame = _with_plus_rows(frame, args)
     print(f"{args.table}: {table.meta.get('steps')} steps, schedule {table.meta.get('schedule')}, "
           f"gamma {table.meta.get('gamma')}, seed {table.meta.get('seed')}")  # fmt: skip
     if baseline is not None:
@@ -113,6 +118,22 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if args.csv:
         frame.to_csv(args.csv, index=False, float_format="%.6g")
     return 0
+
+
+def _with_plus_rows(frame, args: argparse.Namespace):
+    """The evaluation table with the hand-written rules and the plus model (same starts and seeds)."""
+    import pandas as pd
+
+    from robocup97.learning.baselines import hand_table
+    from robocup97.learning.evaluate import evaluate_shooting
+    from robocup97.learning.plus import evaluate_plus, load_plus
+
+    rules = evaluate_shooting(hand_table(), args.episodes, args.seed)
+    rules = rules[rules["policy"] == "learned"].assign(policy="rules")
+    parts = [frame, rules]
+    if args.plus is not None and Path(args.plus).is_file():
+        parts.append(evaluate_plus(load_plus(args.plus), args.episodes, args.seed))
+    return pd.concat(parts, ignore_index=True)
 
 
 def cmd_schedules(args: argparse.Namespace) -> int:
@@ -323,6 +344,45 @@ def cmd_ship(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_plus(args: argparse.Namespace) -> int:
+    from robocup97.atomic import can_create
+    from robocup97.learning.evaluate import format_table, t_interval
+    from robocup97.learning.plus import SHIPPED_SEED as PLUS_SEED
+    from robocup97.learning.plus import evaluate_plus, train_plus
+
+    if args.runs < 1:
+        raise ValueError(f"plus: --runs must be >= 1, got {args.runs}")
+    if args.ship and (args.runs != 1 or args.seed is not None or args.steps is not None):
+        raise ValueError(
+            "plus: --ship trains the shipped seed and budget; it takes no --runs, --seed or --steps"
+        )
+    out = Path(args.out if not args.ship else SHIPPED_DIR / "trackies_plus.npz")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.suffix != ".npz" or not can_create(out):
+        raise ValueError(f"plus: --out must name a writable .npz file, got {str(out)!r}")
+    first = PLUS_SEED if args.seed is None else args.seed
+    frames = []
+    for seed in range(first, first + args.runs):
+        model = train_plus(seed, steps=args.steps, progress=not args.quiet)
+        path = model.save(out if args.runs == 1 else out.with_name(f"{out.stem}_seed{seed}.npz"))
+        print(f"wrote {path}: seed {seed}, {model.meta['steps']:,} steps, {model.meta['cpu_seconds']} s CPU, "
+              f"sha256 {model.digest()[:16]}")  # fmt: skip
+        if args.episodes:
+            frame = evaluate_plus(model, args.episodes, args.eval_seed).assign(seed=seed)
+            print(format_table(frame))
+            frames.append(frame)
+    if len(frames) > 1:
+        import pandas as pd
+
+        every = pd.concat(frames, ignore_index=True)
+        for start, group in every.groupby("start", sort=False):
+            mean, lo, hi = t_interval(group["success"].to_numpy())
+            print(f"{start}: mean success {mean:.1%} [95 % t over {len(group)} seeds: {lo:.1%}, {hi:.1%}]")
+        if args.csv:
+            every.to_csv(args.csv, index=False, float_format="%.6g")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m robocup97.train", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -344,6 +404,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=200, help="episodes per policy and start set (>= 200)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-baseline", action="store_true", help="skip training the same-steps no-LEM table")
+    p.add_argument(
+        "--plus", default=str(SHIPPED_DIR / "trackies_plus.npz"), help="plus model of the plus rows"
+    )
+    p.add_argument("--no-plus", action="store_true", help="skip the rules and plus rows")
     p.add_argument("--csv", default=None, help="also write the table as CSV")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_evaluate)
@@ -412,6 +476,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--shoot-only", action="store_true", help="only the shooting table")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_ship)
+
+    p = sub.add_parser(
+        "plus", help="train the trackies_plus attacker (--ship: the shipped model, bit for bit)"
+    )
+    p.add_argument(
+        "--ship", action="store_true", help="regenerate teams/data/trackies_plus.npz from its seed"
+    )
+    p.add_argument("--seed", type=int, default=None, help="first training seed (default the shipped 1997)")
+    p.add_argument("--steps", type=int, default=None, help="training steps (default the shipped budget)")
+    p.add_argument("--runs", type=int, default=1, help="models, seeds --seed on (intervals over seeds)")
+    p.add_argument("--out", default="results/learning/plus.npz", help="model file (.npz)")
+    p.add_argument("--episodes", type=int, default=400, help="evaluation episodes per start set (0: none)")
+    _eval_seed_option(p)
+    p.add_argument("--csv", default=None, help="with --runs > 1: one row per seed and start set")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_plus)
     return parser
 
 
