@@ -6,7 +6,8 @@ The four attackers play the learned plus model (:mod:`robocup97.learning.plus`) 
 nothing else: each frame the attacker's ``blobs`` observation and its own memory make the
 plus state (:func:`robocup97.learning.plus.senses.plus_state`, the very function the
 training world calls), and the greedy held-primitive choice on the model
-(:func:`robocup97.learning.plus.learner.choose`) is the action. No search reflex, no
+(:func:`robocup97.learning.plus.learner.choose`) is the action (both in one compiled call,
+:func:`~robocup97.learning.plus.learner.act_on_blobs`). No search reflex, no
 override: a lost ball is found because finding it was learnt. At a kick-off each
 attacker forgets what it saw and held (the referee re-placed everybody).
 """
@@ -20,10 +21,11 @@ from robocup97_teams.trackies import GOALIE_RULES, GoalieRules, RuleGoalie, eyes
 
 from robocup97.field import ATTACKER, GOALIE
 from robocup97.learning.plus import PlusModel, load_plus
-from robocup97.learning.plus.learner import CONTROL_SIZE, choose, reset_control
-from robocup97.learning.plus.senses import fresh_memory, pixel_blobs, plus_state
+from robocup97.learning.plus.learner import CONTROL_SIZE, act_on_blobs, reset_control
+from robocup97.learning.plus.senses import BLOB_DIVISORS, fresh_memory
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
+from robocup97.vision.observe import BLOBS_SIZE
 
 #: The shipped model (``python -m robocup97.train plus --ship`` regenerates it).
 MODEL = Path(__file__).resolve().parent / "data" / "trackies_plus.npz"
@@ -39,6 +41,8 @@ class PlusAttacker:
         self.control = np.zeros(CONTROL_SIZE, dtype=np.int64)
         self.out = np.zeros(5, dtype=np.int64)
         self.rng = np.random.default_rng(0)
+        # Compile (or load from numba's cache) the kernels now, not in a timed act().
+        self.act(np.zeros(BLOBS_SIZE, dtype=np.float32), {})
         self.restart()
 
     def restart(self) -> None:
@@ -49,9 +53,13 @@ class PlusAttacker:
     def act(self, observation: np.ndarray, info: dict) -> int:
         if info.get("events") and kickoff_in(info):
             self.restart()
-        state = plus_state(pixel_blobs(observation), self.memory, self.out)
-        primitive, _ = choose(self.values, state, self.control, self.max_hold, 0.0, self.rng)
-        return int(primitive)
+        values = np.asarray(observation, dtype=np.float32)
+        if values.shape != (BLOBS_SIZE,):
+            raise ValueError(
+                f"a plus attacker reads a blobs observation of {BLOBS_SIZE} values, got {values.shape}"
+            )
+        return int(act_on_blobs(values, BLOB_DIVISORS, self.memory, self.control, self.out, self.values,
+                                self.max_hold, self.rng))  # fmt: skip
 
 
 class TrackiesPlus(Team):

@@ -5,7 +5,9 @@ clean link against the Lone Keeper (one rule-based goalie, the other four robots
 standing still at their kick-off spots), one match per seed; the figure is the
 Trackies' goals a match, mean and 95 % t-interval over the seeds, beside the own goals
 and the goals against, for the team as shipped, with shooting only, and with the
-shooting table alone (no search reflex: what the shipped table was selected on). This is an
+shooting table alone (no search reflex: what the shipped table was selected on), and
+``trackies_plus`` (attackers that play only what they learnt, :mod:`robocup97.learning.plus`;
+target: its interval's lower end >= 2 goals a match too). This is an
 example command with a target (at least 3 goals a match on average over 10 seeds), not
 a speed benchmark and not a test.
 ``python -m robocup97.bench attackers [--quick]``.
@@ -78,6 +80,14 @@ def match_score(table: QTable, seeds: tuple[int, ...] = VALIDATION_SEEDS) -> flo
     return statistics.fmean(row["scored"] for row in attacker_goals(seeds, trackies=team))
 
 
+def goals_summary(rows: list[dict]) -> tuple[float, float, float]:
+    """Mean goals scored a match over ``rows`` (of :func:`attacker_goals`) and its 95 % t interval."""
+    scored = [row["scored"] for row in rows]
+    mean, n = statistics.fmean(scored), len(scored)
+    half = t95(n) * statistics.stdev(scored) / math.sqrt(n) if n > 1 else math.nan
+    return mean, mean - half, mean + half
+
+
 def run(quick: bool = False) -> None:
     from robocup97_teams.trackies import Trackies
 
@@ -86,6 +96,7 @@ def run(quick: bool = False) -> None:
     # The 1997 configuration (shooting, and shoot-and-avoid while a robot is in view), then
     # section 4's shooter alone: the standing robots are "opponents" to the avoiding table.
     configurations = (
+        ("trackies_plus: learned attackers, no reflex", "trackies_plus"),
         ("as shipped", "trackies"),
         ("shooting only", Trackies(avoid_table=None)),
         ("the shooting table alone, no search", Trackies(avoid_table=None, search_after=None)),
@@ -99,12 +110,9 @@ def run(quick: bool = False) -> None:
                 f"(own goals for {row['own_goals_for']}, against {row['against']}), "
                 f"scorers {', '.join(row['scorers']) or '-'}"
             )
-        scored = [row["scored"] for row in rows]
-        mean = statistics.fmean(scored)
-        n = len(scored)
-        half = t95(n) * statistics.stdev(scored) / math.sqrt(n) if n > 1 else math.nan
+        mean, lo, hi = goals_summary(rows)
         print(
             f"Trackies ({label}) v Lone Keeper, clean link, {len(rows)} matches of {minutes:g} min: "
-            f"{mean:.2f} goals a match [95 % CI {mean - half:.2f}, {mean + half:.2f}] "
+            f"{mean:.2f} goals a match [95 % CI {lo:.2f}, {hi:.2f}] "
             f"(target >= {TARGET_GOALS:g} a 10-min match); {time.perf_counter() - start:.0f} s"
         )

@@ -25,6 +25,7 @@ NAMES = tuple(SHIPPED)
 def test_the_1997_field_and_the_training_opponent_are_registered():
     assert set(NAMES) == {
         "trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia", "lone_keeper",
+        "trackies_plus",
     }  # fmt: skip
     assert shipped_teams() == SHIPPED
 
@@ -96,8 +97,8 @@ def test_same_seed_same_match(name):
     assert (a.log.pws_actions == b.log.pws_actions).all()
 
 
-# The scripted 1997 teams (BrainTeam) take think_every; the Trackies and the Lone Keeper do not.
-@pytest.mark.parametrize("name", [n for n in NAMES if n not in ("trackies", "lone_keeper")])
+# The scripted 1997 teams (BrainTeam) take think_every; the Trackies (plus too) and the Lone Keeper do not.
+@pytest.mark.parametrize("name", [n for n in NAMES if n not in ("trackies", "trackies_plus", "lone_keeper")])
 def test_think_every_holds_each_decision(name):
     rules = MatchRules(match_seconds=2.0)
     result = play_match(load_team(name, think_every=3), "spirit_of_bolivia", seed=2, rules=rules, record=True)

@@ -56,8 +56,8 @@ __all__ = [
 ]
 
 #: The shipped model's seed and training budget (steps of 33 ms).
-SHIPPED_SEED: int = 1997
-SHIPPED_STEPS: int = 2_000_000
+SHIPPED_SEED: int = 1
+SHIPPED_STEPS: int = 20_000_000
 #: Steps per call of the numba loop (progress and chunking; the result does not depend on it).
 CHUNK_STEPS: int = 1_000_000
 
@@ -66,7 +66,7 @@ CHUNK_STEPS: int = 1_000_000
 class PlusSettings:
     """How ``trackies_plus`` learns (all L: ours)."""
 
-    gamma: float = 0.9
+    gamma: float = 0.8
     alpha: float = 0.1
     epsilon: float = 0.1
     trace_decay: float = 0.9
@@ -77,6 +77,9 @@ class PlusSettings:
     #: How often an episode starts anywhere, from S1, S2, S3 (relative weights).
     start_weights: tuple[float, float, float, float] = (0.4, 0.2, 0.2, 0.2)
     decided_shots: bool = True
+    #: alpha and epsilon fall linearly, chunk by chunk (:data:`CHUNK_STEPS`), to this share
+    #: of their values at the end of training (1: constant): the greedy policy settles.
+    anneal_to: float = 0.1
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.gamma < 1.0 or not 0.0 < self.alpha <= 1.0 or not 0.0 <= self.epsilon <= 1.0:
@@ -85,6 +88,8 @@ class PlusSettings:
             raise ValueError(
                 f"PlusSettings: start_weights must be 4 weights >= 0, not all 0; got {self.start_weights}"
             )
+        if not 0.0 < self.anneal_to <= 1.0:
+            raise ValueError(f"PlusSettings: anneal_to must be in (0, 1], got {self.anneal_to}")
         if min(self.max_hold_steps, self.set_steps, self.anywhere_steps) < 1:
             raise ValueError("PlusSettings: max_hold_steps, set_steps and anywhere_steps must be >= 1")
 
@@ -153,9 +158,10 @@ def train_plus(
     done = 0
     while done < steps:
         todo = min(CHUNK_STEPS, steps - done)
+        scale = 1.0 - (1.0 - settings.anneal_to) * done / steps
         g, e = train_loop(
             q, params, rng, *carry, todo, weights, settings.set_steps, settings.anywhere_steps,
-            settings.alpha, settings.gamma, settings.trace_decay, settings.epsilon,
+            settings.alpha * scale, settings.gamma, settings.trace_decay, settings.epsilon * scale,
             settings.max_hold_steps, settings.decided_shots,
         )  # fmt: skip
         goals, episodes, done = goals + g, episodes + e, done + todo
@@ -170,12 +176,20 @@ def train_plus(
     return PlusModel(q, meta)
 
 
-def play_plus(model: PlusModel, start_set: int, episodes: int, seed: int, episode_steps: int = 450):
+def play_plus(
+    model: PlusModel,
+    start_set: int,
+    episodes: int,
+    seed: int,
+    episode_steps: int = 450,
+    start_seed: int | None = None,
+):
     """(scored?, steps) of ``episodes`` greedy episodes from ``start_set`` (ANYWHERE, S1, S2, S3).
 
     Starts and tie-breaks come from two streams spawned from ``seed``, as in
     :func:`robocup97.learning.evaluate.play`: the plus model meets the starts every
-    other policy meets.
+    other policy meets. ``start_seed`` instead draws the starts from
+    ``numpy.random.default_rng(start_seed)`` (as a test that places one start itself does).
     """
     seed = check_seed(seed)
     if isinstance(episodes, bool) or not isinstance(episodes, int | np.integer) or episodes < 1:
@@ -183,6 +197,8 @@ def play_plus(model: PlusModel, start_set: int, episodes: int, seed: int, episod
     if start_set not in (ANYWHERE, S1, S2, S3):
         raise ValueError(f"start_set must be one of {(ANYWHERE, S1, S2, S3)}, got {start_set!r}")
     start_rng, policy_rng = (np.random.default_rng(s) for s in np.random.SeedSequence(seed).spawn(2))
+    if start_seed is not None:
+        start_rng = np.random.default_rng(check_seed(start_seed))
     return play_loop(
         model.values, train_params(), start_rng, policy_rng, start_set, int(episodes),
         model.settings.max_hold_steps, int(episode_steps),

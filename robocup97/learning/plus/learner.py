@@ -90,6 +90,20 @@ def reset_control(control):
 
 
 @njit(cache=True)
+def act_on_blobs(observation, divisors, memory, control, out, q, max_hold, rng):
+    """A match attacker's greedy primitive from its ``blobs`` observation (78 normalised
+    values; ``divisors`` undo the normalisation, :func:`~robocup97.learning.plus.senses.pixel_blobs`):
+    :func:`~robocup97.learning.plus.senses.plus_state` then :func:`choose`, in one compiled call."""
+    blobs = np.empty((g.N_SLOTS, g.BLOB_SIZE))
+    for slot in range(g.N_SLOTS):
+        for f in range(g.BLOB_SIZE):
+            blobs[slot, f] = observation[slot * g.BLOB_SIZE + f] * divisors[f]
+    s = plus_state(blobs, memory, out)
+    a, _ = choose(q, s, control, max_hold, 0.0, rng)
+    return a
+
+
+@njit(cache=True)
 def _observe(robot, ball, blobs, memory, out):
     world_blobs(robot, ball, TARGET_SIGN, blobs)
     return plus_state(blobs[0], memory, out)

@@ -150,7 +150,8 @@ def _blob_divisors() -> np.ndarray:
     return div
 
 
-_DIVISORS = _blob_divisors()
+#: What each field of an attacker's ``blobs`` observation was divided by.
+BLOB_DIVISORS = _blob_divisors()
 
 
 def pixel_blobs(observation: np.ndarray) -> np.ndarray:
@@ -160,4 +161,4 @@ def pixel_blobs(observation: np.ndarray) -> np.ndarray:
         raise ValueError(
             f"a blobs observation has {g.N_SLOTS * g.BLOB_SIZE} values, got shape {values.shape}"
         )
-    return values.reshape(g.N_SLOTS, g.BLOB_SIZE) * _DIVISORS
+    return values.reshape(g.N_SLOTS, g.BLOB_SIZE) * BLOB_DIVISORS
