@@ -357,7 +357,8 @@ def cmd_plus(args: argparse.Namespace) -> int:
             "plus: --ship trains the shipped seed and budget; it takes no --runs, --seed or --steps"
         )
     out = Path(args.out if not args.ship else SHIPPED_DIR / "trackies_plus.npz")
-    out.parent.mkdir(parents=True, exist_ok=True)
+    if out.suffix == ".npz":
+        out.parent.mkdir(parents=True, exist_ok=True)
     if out.suffix != ".npz" or not can_create(out):
         raise ValueError(f"plus: --out must name a writable .npz file, got {str(out)!r}")
     first = PLUS_SEED if args.seed is None else args.seed

@@ -220,3 +220,19 @@ def test_a_model_learnt_in_the_training_world_scores_in_the_full_env():
     print(f"plus: {goals}/{N_STARTS}, untrained: {untrained}/{N_STARTS}")
     assert goals >= N_STARTS // 2
     assert goals > untrained
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["plus", "--ship", "--seed", "3"], "--ship trains the shipped seed"),
+        (["plus", "--out", "model.txt"], "must name a writable .npz file"),
+        (["plus", "--runs", "0"], "--runs must be >= 1"),
+    ],
+)
+def test_the_plus_command_refuses_bad_options_before_training(argv, message, capsys, tmp_path, monkeypatch):
+    from robocup97.train import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    assert message in capsys.readouterr().err
