@@ -227,5 +227,7 @@ def test_a_team_module_that_exits_as_it_is_imported_is_refused_not_obeyed(tmp_pa
     )
     with pytest.raises(schedule.ScheduleError) as caught:
         run(str(path))
-    assert str(caught.value).startswith(f"{path}: fixture[0].home: unknown team ")
-    assert str(caught.value).endswith("loading it, the process exited with status 0")
+    # A file reference is named as written (never "unknown team": the file exists).
+    assert str(caught.value) == (
+        f"{path}: fixture[0].home: team 'quitter.py:Quitter': loading it, the process exited with status 0"
+    )
