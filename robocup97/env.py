@@ -443,13 +443,21 @@ def _holonomic(action: Any, agent: str) -> Sequence[float]:
     return value
 
 
-def parallel_env(**kwargs: Any) -> RoboCup97Env:
+def parallel_env(observation: str | None = None, **kwargs: Any) -> RoboCup97Env:
+    if observation is not None:
+        for side in ("home", "away"):
+            if kwargs.get(side) is not None:
+                raise ValueError(f"parallel_env: give observation= or a {side} Lineup, not both")
+            kwargs[side] = Lineup.uniform(side, observation=observation)
     return RoboCup97Env(**kwargs)
 
 
 # help(robocup97.parallel_env) shows the whole card, as help() of the class does.
 parallel_env.__doc__ = (
     "Build a :class:`RoboCup97Env` (PettingZoo Parallel API) from its keyword arguments.\n\n"
+    "``observation``: the mode of all ten robots (``truth``, the default, ``state``,\n"
+    "``blobs`` or ``pixels``), e.g. ``parallel_env(observation=\"state\")``; for a mode per\n"
+    "robot pass line-ups: ``home=Lineup(\"me\", robots, (\"blobs\",) + (\"state\",) * 4)``.\n\n"
     + inspect.cleandoc(RoboCup97Env.__doc__ or "")
 )
 

@@ -17,6 +17,9 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
   hand-written rules (does Q-learning keep a better policy once it has one?).
 * ``shoot-avoid``: section 5's coordination from a shooting table; ``keeper``: compare
   the shooting-only and the shoot-and-avoid policies against the goal-keeping opponent.
+* ``baselines``: the baselines table: every learner (random, the rules, the paper's Q + LEM,
+  PPO, your own ``--entrant``) trained from several seeds and judged on the same tasks
+  (docs/baselines.md).
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
   shooter: the best of ``SHIPPED_CANDIDATES`` learners in validation matches against the
   Lone Keeper, then on validation starts).
@@ -323,6 +326,40 @@ def cmd_ship(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_baselines(args: argparse.Namespace) -> int:
+    from robocup97.atomic import can_create
+    from robocup97.learning import benchmark as bm
+
+    protocol = bm.QUICK if args.quick else bm.Protocol()
+    if args.seeds is not None:
+        if args.seeds < 1:
+            raise ValueError(f"baselines: --seeds must be >= 1, got {args.seeds}")
+        protocol = replace(protocol, seeds=tuple(range(1, 1 + args.seeds)))
+    for option, path, suffix in (("--csv", args.csv, ".csv"), ("--figure", args.figure, ".png")):
+        if path is not None and (not path.endswith(suffix) or not can_create(path)):
+            raise ValueError(
+                f"baselines: {option} must name a {suffix} file that can be written, got {path!r}"
+            )
+    if args.doc is not None and not Path(args.doc).is_file():
+        raise ValueError(f"baselines: --doc {args.doc!r} is not a file")
+    extra = tuple(bm.load_entrant(ref) for ref in args.entrant)
+    entrants = bm.select(args.policies, extra)
+    frame = bm.run_baselines(entrants, protocol, progress=None if args.quiet else print)
+    print(bm.format_markdown(frame))
+    if args.csv:
+        frame.to_csv(args.csv, index=False, float_format="%.6g")
+        print(f"wrote {args.csv}")
+    if args.figure:
+        print(f"wrote {bm.plot(frame, args.figure)}")
+    if args.doc:
+        options = [("--quick", args.quick), (f"--seeds {args.seeds}", args.seeds is not None),
+                   (f"--policies {' '.join(args.policies or ())}", args.policies),
+                   (" ".join(f"--entrant {e}" for e in args.entrant), args.entrant)]  # fmt: skip
+        command = " ".join(["python -m robocup97.train baselines", *(text for text, on in options if on)])
+        print(f"wrote {bm.write_doc(frame, args.doc, command)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m robocup97.train", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -406,6 +443,18 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--eval-seeds", type=int, default=10)
     p.add_argument("--episodes", type=int, default=200)
     p.set_defaults(func=cmd_keeper)
+
+    p = sub.add_parser("baselines", help="train and evaluate every learner on the same tasks (the table)")
+    p.add_argument("--quick", action="store_true", help="a smoke run: 2 seeds, tiny budgets, 20 s matches")
+    p.add_argument("--seeds", type=int, default=None, help="training seeds 1..N of each learner (default 3)")
+    p.add_argument("--policies", nargs="+", default=None, help="rows to run (default: all, --entrant's too)")
+    p.add_argument("--entrant", action="append", default=[],
+                   help="your row: module:attr or file.py:attr naming an Entrant (repeatable)")  # fmt: skip
+    p.add_argument("--csv", default=None, help="the tidy table: one row per policy, task and training seed")
+    p.add_argument("--figure", default=None, help="a .png of every task's means and intervals")
+    p.add_argument("--doc", default=None, help="fill the tables of this Markdown file (docs/baselines.md)")
+    p.add_argument("--quiet", action="store_true")
+    p.set_defaults(func=cmd_baselines)
 
     p = sub.add_parser("ship", help="regenerate the shipped tables in teams/data with their fixed seed")
     p.add_argument("--out", default=str(SHIPPED_DIR))

@@ -275,6 +275,11 @@ class DrivenEnv(Resimulated, ParallelEnv):
             for t, team in enumerate(self.teams)
         ]
         self._specs = dict(zip(everyone, self.env.specs))
+        # The global state leaves the benched robots out (they take no part, 10 km away):
+        # the ball, then each robot on the field in world order, named in ``state_robots``.
+        self.state_robots = tuple(a for a in everyone if a not in self.bench)
+        self._state_rows = np.array([everyone.index(a) for a in self.state_robots], dtype=np.int64)
+        self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.state_robots),), dtype=np.float64)
         self._still = {a: _still_action(self._specs[a]) for a in self.bench}
         self.agents: list[str] = []
         self.faults: list[TeamFault] = []
@@ -412,7 +417,15 @@ class DrivenEnv(Resimulated, ParallelEnv):
         return self.env.render()
 
     def state(self) -> np.ndarray:
-        return self.env.state()
+        """Global state (``state_space``): the ball (x, y, vx, vy), then (x, y, heading, vx, vy,
+        omega) of each robot of ``state_robots`` (every robot but the benched), heading
+        wrapped to [-pi, pi)."""
+        physics = self.env.physics
+        if physics is None:
+            raise RuntimeError("DrivenEnv: call reset() before state()")
+        robots = physics.robots[self._state_rows].copy()
+        robots[:, 2] = (robots[:, 2] + math.pi) % (2.0 * math.pi) - math.pi
+        return np.concatenate([physics.ball, robots.ravel()])
 
     def close(self) -> None:
         self.env.close()

@@ -3,7 +3,9 @@
 =============================  ==============================================================
 id                             env
 =============================  ==============================================================
-``robocup97/Match-v0``         one robot of a full match (:func:`robocup97.rl.single.match_env`)
+``robocup97/Match-v0``         one robot of a full match (:func:`robocup97.rl.single.match_env`);
+                               it observes in ``state`` by default (the mode its teammates'
+                               line-up, the Trackies', gives ``home_1``): pass ``observation=``
 ``robocup97/Shoot-v0``         the ``shoot`` scenario (:mod:`robocup97.rl.scenarios`)
 ``robocup97/ShootKeeper-v0``   the ``shoot_keeper`` scenario
 =============================  ==============================================================
@@ -11,7 +13,8 @@ id                             env
 Keywords given to ``gymnasium.make`` go to the factory (``observation=``, ``noise=``,
 ``start_sets=``, ...). Episodes end by the env's own rules (time limit, goal), so no
 Gymnasium ``TimeLimit`` is added. ``gymnasium.make("robocup97.rl:robocup97/Shoot-v0")``
-imports robocup97.rl itself.
+imports robocup97.rl itself. Every id's infos have the same keys
+(:data:`robocup97.rl.single.INFO_DEFAULTS`).
 """
 
 from __future__ import annotations

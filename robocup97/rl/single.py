@@ -19,6 +19,11 @@ import gymnasium as gym
 from robocup97.copying import ActionLog, Resimulated
 from robocup97.env import RoboCup97Env
 from robocup97.rl.driven import DrivenEnv
+from robocup97.vision.observe import StateObservation
+
+#: Every Gymnasium id's infos hold these keys (numbers only), whichever robots see through
+#: cameras and whether a team plays: the driven env's own keys, then these where it has none.
+INFO_DEFAULTS: dict[str, Any] = {**StateObservation.info_defaults, "team_fault": False}
 
 
 class SingleRobotEnv(Resimulated, gym.Env):
@@ -26,7 +31,10 @@ class SingleRobotEnv(Resimulated, gym.Env):
 
     Observation and action spaces, rewards, termination (a goal under
     ``first_goal_ends``) and truncation (full time, or a forfeited team under
-    ``on_fault="forfeit"``) and infos are those of its agent in the driven env. Keyword
+    ``on_fault="forfeit"``) are those of its agent in the driven env; so are its infos, with
+    every key of :data:`INFO_DEFAULTS` added where the driven env has none (no camera on
+    the field: no frame keys; no team: no ``team_fault``), so every id's infos have the
+    same keys. Keyword
     arguments are :class:`~robocup97.rl.driven.DrivenEnv`'s; ``learners`` must name one
     robot. Copies and pickles re-simulate, as every robocup97 env does.
     """
@@ -51,12 +59,12 @@ class SingleRobotEnv(Resimulated, gym.Env):
         observations, infos = self.driven.reset(seed=seed, options=options)
         if seed is not None:
             self._np_random_seed = seed
-        return observations[self.agent], infos[self.agent]
+        return observations[self.agent], INFO_DEFAULTS | infos[self.agent]
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
         obs, rewards, terminations, truncations, infos = self.driven.step({self.agent: action})
         a = self.agent
-        return obs[a], rewards[a], terminations[a], truncations[a], infos[a]
+        return obs[a], rewards[a], terminations[a], truncations[a], INFO_DEFAULTS | infos[a]
 
     def render(self) -> Any:
         return self.driven.render()
@@ -104,7 +112,8 @@ def match_env(
 
     ``robot``: the learner's agent name; ``teammates``, ``opponents``: team references
     (or :class:`~robocup97.teams.Team` s) for its side and the other; ``observation``: the
-    learner's mode (default: what the teammates' line-up gives that robot). Other
+    learner's mode (default: what the teammates' line-up gives that robot: ``state`` for
+    a Trackies attacker such as the default ``home_1``, ``blobs`` for its goalie). Other
     keywords go to :class:`~robocup97.rl.driven.DrivenEnv`.
     """
     side = robot.split("_", 1)[0]
