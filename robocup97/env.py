@@ -456,8 +456,8 @@ def parallel_env(observation: str | None = None, **kwargs: Any) -> RoboCup97Env:
 parallel_env.__doc__ = (
     "Build a :class:`RoboCup97Env` (PettingZoo Parallel API) from its keyword arguments.\n\n"
     "``observation``: the mode of all ten robots (``truth``, the default, ``state``,\n"
-    "``blobs`` or ``pixels``), e.g. ``parallel_env(observation=\"state\")``; for a mode per\n"
-    "robot pass line-ups: ``home=Lineup(\"me\", robots, (\"blobs\",) + (\"state\",) * 4)``.\n\n"
+    '``blobs`` or ``pixels``), e.g. ``parallel_env(observation="state")``; for a mode per\n'
+    'robot pass line-ups: ``home=Lineup("me", robots, ("blobs",) + ("state",) * 4)``.\n\n'
     + inspect.cleandoc(RoboCup97Env.__doc__ or "")
 )
 
