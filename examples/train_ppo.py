@@ -5,7 +5,8 @@
     python examples/train_ppo.py --minutes 2 --eval 50   # a quick look
 
 1. **Train** on the ``shoot`` scenario (one attacker, the ball, an empty goal; starts
-   drawn as LEM draws S1, S2 and S3; 15 s or the first goal), ``truth`` observations,
+   drawn as LEM draws S1, S2 and S3; 15 s or the first goal), ``blobs`` observations
+   (the colour tracker's regions, what the paper's robots saw),
    with the optional reward shaping of :mod:`robocup97.rl.shaping` (ball progress toward
    the goal, touches) and each primitive held for four frames (SuperSuit's frame skip).
    The vector env is PettingZoo's SB3 tutorial recipe, unchanged:
@@ -18,7 +19,7 @@
 3. **Play**: the policy drives the four attackers of a team (its goalie stands still:
    it learnt to shoot, not to keep) in a short tournament against shipped teams. The
    policy was trained alone on the field, so the team shows it the other robots as it
-   saw them in training (benched); it uses ``truth`` and is marked so in the results.
+   saw them in training (benched).
 """
 
 from __future__ import annotations
@@ -195,8 +196,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"random: scored from {rand}/{n} starts ({100 * rand / n:.1f} %), mean time to goal {rand_time:.1f} s"
     )
-    ratio = ppo / rand if rand else float("inf")
-    print(f"PPO / random: {ratio:.1f}x")
+    if rand:
+        print(f"PPO / random: {ppo / rand:.1f}x")
+    else:
+        print(f"PPO / random: random scored from no start (PPO from {ppo})")
     tournament(
         shooter_team(model),
         ["spirit_of_bolivia", "usc_dreamteam", "rmit_raiders"],

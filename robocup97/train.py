@@ -363,9 +363,14 @@ def cmd_baselines(args: argparse.Namespace) -> int:
             )
     if args.doc is not None and not Path(args.doc).is_file():
         raise ValueError(f"baselines: --doc {args.doc!r} is not a file")
-    extra = tuple(bm.load_entrant(ref) for ref in args.entrant)
-    entrants = bm.select(args.policies, extra)
-    frame = bm.run_baselines(entrants, protocol, progress=None if args.quiet else print)
+    if args.from_csv is not None:
+        import pandas as pd
+
+        frame = pd.concat([pd.read_csv(path, dtype={"training_seed": "Int64"}) for path in args.from_csv])
+    else:
+        extra = tuple(bm.load_entrant(ref) for ref in args.entrant)
+        entrants = bm.select(args.policies, extra)
+        frame = bm.run_baselines(entrants, protocol, progress=None if args.quiet else print)
     print(bm.format_markdown(frame))
     if args.csv:
         frame.to_csv(args.csv, index=False, float_format="%.6g")
@@ -517,6 +522,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", default=None, help="the tidy table: one row per policy, task and training seed")
     p.add_argument("--figure", default=None, help="a .png of every task's means and intervals")
     p.add_argument("--doc", default=None, help="fill the tables of this Markdown file (docs/baselines.md)")
+    p.add_argument("--from-csv", nargs="+", default=None, help="no runs: the tables of these --csv files")
     p.add_argument("--quiet", action="store_true")
     p.set_defaults(func=cmd_baselines)
 

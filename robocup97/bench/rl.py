@@ -7,6 +7,12 @@ a match): the env alone through the Parallel API; SuperSuit's recipe
 process (``num_cpus=0``) and in two worker processes (``num_cpus=2``, each env pickled
 into its worker). An agent-step is one robot's step: a 5 v 5 env step is ten. Needs the
 ``rl`` extra (``pip install -e ".[rl]"``) for the vector envs.
+
+Then the ``shoot`` task three ways, CPU time on one core, random primitives: the pymunk
+scenario env alone (one agent, a primitive a step), and the vectorised training world
+(:mod:`robocup97.rl.vector`, :data:`VECTOR_WORLDS` worlds a call, a decision held until the
+state changes) bare and through its Stable-Baselines3 ``VecEnv``; env-steps are 33 ms world
+steps (target: >= 100,000 a second on one core for the vectorised world).
 """
 
 from __future__ import annotations
@@ -23,6 +29,9 @@ from robocup97.field import ATTACKER, GOALIE
 ROBOTS = (GOALIE,) + (ATTACKER,) * 4
 AGENTS = 10
 VECTOR_ENVS = 2
+#: Worlds a call of the vectorised training world in this benchmark.
+VECTOR_WORLDS = 64
+SHOOT_TARGET = 100_000
 
 
 def make_env(mode: str) -> robocup97.RoboCup97Env:
@@ -62,6 +71,41 @@ def vector_env(mode: str, steps: int, seed: int, num_cpus: int) -> float:
     finally:
         vec.close()
     return (steps - 1) * VECTOR_ENVS * AGENTS / elapsed
+
+
+def shoot_pymunk(steps: int, seed: int) -> float:
+    """Env-steps per CPU second of the pymunk ``shoot`` scenario (``state``), random primitives."""
+    from robocup97.rl import scenario_env
+
+    env = scenario_env("shoot", observation="state")
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    done = 0
+    start = time.process_time()
+    while done < steps:
+        if not env.agents:
+            env.reset()
+        env.step({"home_1": int(rng.integers(9))})
+        done += 1
+    return steps / (time.process_time() - start)
+
+
+def shoot_vector(decisions: int, seed: int, sb3: bool) -> tuple[float, float]:
+    """(world steps, decisions) per CPU second of the vectorised training world, random primitives."""
+    from robocup97.rl.vector import ShootVector, sb3_vec_env
+
+    vector = ShootVector(VECTOR_WORLDS)
+    env = sb3_vec_env(vector, seed) if sb3 else vector
+    env.reset() if sb3 else env.reset(seed)
+    rng = np.random.default_rng(seed)
+    calls = max(decisions // VECTOR_WORLDS, 1)
+    plan = rng.integers(0, 9, size=(calls, VECTOR_WORLDS))
+    first = vector.world_steps
+    start = time.process_time()
+    for row in plan:
+        env.step(row)
+    cpu = time.process_time() - start
+    return (vector.world_steps - first) / cpu, calls * VECTOR_WORLDS / cpu
 
 
 def copy_cost(mode: str, played: int, seed: int = 0) -> tuple[float, int, float, float]:
@@ -106,6 +150,20 @@ def run(quick: bool = False) -> None:
             print(
                 f"  {mode:<6} SuperSuit {VECTOR_ENVS} envs, {label:<20} {rate:9.0f} {ratio:5.2f} x env alone"
             )
+    print("the shoot task, CPU time on one core, random primitives (env-steps = 33 ms world steps)")
+    shoot_pymunk(100, 0)
+    pymunk = statistics.median(shoot_pymunk(steps, r) for r in range(repeats))
+    print(f"  pymunk shoot scenario, env alone               {pymunk:9.0f} env-steps/s")
+    shoot_vector(VECTOR_WORLDS, 0, False)  # compile and load kernels outside the clock
+    for sb3, label in ((False, "bare"), (True, "as an SB3 VecEnv")):
+        if sb3 and supersuit is None:
+            continue
+        runs = [shoot_vector(20 * steps, r, sb3) for r in range(repeats)]
+        world = statistics.median(r[0] for r in runs)
+        decisions = statistics.median(r[1] for r in runs)
+        print(f"  vectorised training world ({VECTOR_WORLDS} worlds), {label:<17} {world:9.0f} env-steps/s "
+              f"({world / pymunk:5.1f} x pymunk; target >= {SHOOT_TARGET:,}: "
+              f"{'met' if world >= SHOOT_TARGET else 'NOT met'}), {decisions:7.0f} decisions/s")  # fmt: skip
     print("copies (pickle round trip: the copy replays the episode so far)")
     for mode in ("truth", "state"):
         for played in (300, 600 if quick else 9000):

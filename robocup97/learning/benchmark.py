@@ -77,8 +77,8 @@ class Protocol:
     seeds: tuple[int, ...] = (1, 2, 3)
     episodes: int = 400
     keeper_episodes: int = 400
-    lone_keeper_matches: int = 4
-    opponent_matches: int = 2
+    lone_keeper_matches: int = 3
+    opponent_matches: int = 1
     match_seconds: float = 600.0
     #: Train on each entrant's quick budget instead of its full one.
     quick: bool = False
@@ -108,8 +108,9 @@ class Policy(TypingProtocol):
     def shoot(self, start_set: int, episodes: int, seed: int) -> np.ndarray:
         """Scored? per episode from ``start_set`` (start seed ``seed``)."""
 
-    def keeper(self, episodes: int, seed: int) -> np.ndarray:
-        """Scored? per episode against the training world's keeper (generator seed ``seed``)."""
+    def keeper(self, episodes: int, seed: int) -> np.ndarray | None:
+        """Scored? per episode against the training world's keeper (generator seed ``seed``),
+        or None where the policy has no way to play it (its row then shows no value)."""
 
     def team(self) -> Any:
         """A Team (or team reference) playing the policy in a full match."""
@@ -213,6 +214,38 @@ def _train_paper(seed: int, steps: int) -> Policy:
     return _timed(lambda: train_shooting(steps, seed, "lem").table, steps)
 
 
+@dataclass
+class PlusPolicy:
+    """``trackies_plus``'s learned attacker (:mod:`robocup97.learning.plus`): its own states,
+    so its own play in the training world and its own team; it offers no keeper episodes."""
+
+    model: Any
+    env_steps: int = 0
+    wall_seconds: float = 0.0
+    cpu_seconds: float = 0.0
+
+    def shoot(self, start_set: int, episodes: int, seed: int) -> np.ndarray:
+        from robocup97.learning.plus import play_plus
+
+        return play_plus(self.model, start_set, episodes, seed)[0]
+
+    def keeper(self, episodes: int, seed: int) -> None:
+        return None
+
+    def team(self) -> Any:
+        from robocup97.learning.plus import plus_team
+
+        return plus_team(self.model)
+
+
+def _train_plus(seed: int, steps: int) -> Policy:
+    from robocup97.learning.plus import train_plus
+
+    wall, cpu = time.perf_counter(), time.process_time()
+    model = train_plus(seed, steps=steps)
+    return PlusPolicy(model, steps, time.perf_counter() - wall, time.process_time() - cpu)
+
+
 def _train_ppo(train: Callable[[int, int], Any]) -> Callable[[int, int], Policy]:
     def run(seed: int, decisions: int) -> Policy:
         r = train(seed, decisions)
@@ -233,6 +266,12 @@ def _ppo_pymunk(seed: int, decisions: int) -> Any:
     return train_ppo_pymunk(seed, decisions)
 
 
+def _plus_budget() -> int:
+    from robocup97.learning.plus import SHIPPED_STEPS
+
+    return SHIPPED_STEPS
+
+
 #: The shipped entrants, in the table's order (``python -m robocup97.train baselines``).
 ENTRANTS: tuple[Entrant, ...] = (
     Entrant("random", _train_random, learned=False, env="-",
@@ -243,6 +282,8 @@ ENTRANTS: tuple[Entrant, ...] = (
             about="the shipped Q + LEM table (best of ten learners of 6 M steps, train ship)"),
     Entrant("paper", _train_paper, env="training world", budget=6_000_000, quick_budget=100_000,
             about="the paper's Q(lambda) + LEM, one learner a seed, nothing selected"),
+    Entrant("plus", _train_plus, env="training world", budget=_plus_budget(), quick_budget=100_000,
+            about="trackies_plus: Q(lambda) on the plus states (robocup97.learning.plus)"),
     Entrant("ppo", _train_ppo(_ppo_vector), env="vector training world", budget=300_000,
             quick_budget=1_024, budget_unit="decisions",
             about="SB3 PPO on the paper's states, primitives held until the state changes"),
@@ -272,12 +313,17 @@ def _goals(policy: Policy, opponent: str, seeds: Sequence[int], seconds: float) 
     return np.array(goals, dtype=float)
 
 
-def evaluate_policy(policy: Policy, protocol: Protocol) -> list[dict]:
+def evaluate_policy(policy: Policy, protocol: Protocol, match_factor: int = 1) -> list[dict]:
     """One row per task: ``task``, ``value`` (a success rate or goals a match),
-    ``evaluations`` (episodes or matches) and ``value_sd`` (over them)."""
+    ``evaluations`` (episodes or matches) and ``value_sd`` (over them). ``match_factor``
+    multiplies the matches (a row without training seeds plays as many as a learned row's
+    seeds together, on the same match seeds first)."""
     rows = []
 
-    def add(task: str, values: np.ndarray) -> None:
+    def add(task: str, values: np.ndarray | None) -> None:
+        if values is None:
+            rows.append({"task": task, "value": math.nan, "evaluations": 0, "value_sd": math.nan})
+            return
         values = np.asarray(values, dtype=float)
         sd = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
         rows.append({"task": task, "value": float(values.mean()), "evaluations": len(values), "value_sd": sd})
@@ -286,7 +332,9 @@ def evaluate_policy(policy: Policy, protocol: Protocol) -> list[dict]:
         add(task, policy.shoot(code, protocol.episodes, SHOOT_SEED + k))
     add("shoot_keeper", policy.keeper(protocol.keeper_episodes, KEEPER_SEED))
     for j, opponent in enumerate((LONE_KEEPER, *table1_opponents())):
-        n = protocol.lone_keeper_matches if opponent == LONE_KEEPER else protocol.opponent_matches
+        n = match_factor * (
+            protocol.lone_keeper_matches if opponent == LONE_KEEPER else protocol.opponent_matches
+        )
         seeds = range(MATCH_SEED + 100 * j, MATCH_SEED + 100 * j + n)
         add(f"goals_{opponent}", _goals(policy, opponent, seeds, protocol.match_seconds))
     return rows
@@ -309,7 +357,7 @@ def run_baselines(
             load = os.getloadavg()[0]
             started = time.perf_counter()
             policy = entrant.train(seed, steps)
-            for row in evaluate_policy(policy, protocol):
+            for row in evaluate_policy(policy, protocol, 1 if entrant.learned else len(protocol.seeds)):
                 rows.append({
                     "policy": entrant.name, **row, "training_seed": seed if entrant.learned else pd.NA,
                     "learned": entrant.learned, "env": entrant.env, "budget": steps,
@@ -332,7 +380,9 @@ def summarise(frame: pd.DataFrame) -> pd.DataFrame:
     for (name, task), group in frame.groupby(["policy", "task"], sort=False):
         values = group["value"].to_numpy(dtype=float)
         n_eval = int(group["evaluations"].sum())
-        if len(group) >= 2:
+        if n_eval == 0:
+            mean = lo = hi = math.nan
+        elif len(group) >= 2:
             mean = float(values.mean())
             half = t95(len(values)) * float(values.std(ddof=1)) / math.sqrt(len(values))
             lo, hi = mean - half, mean + half
@@ -381,6 +431,8 @@ def format_markdown(frame: pd.DataFrame) -> str:
 
 
 def _cell(task: str, row: pd.Series) -> str:
+    if math.isnan(row["mean"]):
+        return "-"
     if task.startswith("shoot"):
         return f"{row['mean']:.1%} [{row.lo:.1%}, {row.hi:.1%}]".replace("%", " %")
     if math.isnan(row.hi):

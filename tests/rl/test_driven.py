@@ -235,3 +235,26 @@ def test_a_team_that_breaks_the_protocol_makes_the_copy_fail_loudly():
         env.step(dict.fromkeys(env.agents, 4))
     with pytest.raises(RuntimeError, match="not deterministic"):
         copy.deepcopy(env)
+
+
+def test_the_state_leaves_benched_robots_out_and_lies_in_its_space():
+    # shoot: home_1 and the ball on the field, the other nine benched 10 km away.
+    bench = [f"home_{k}" for k in (0, 2, 3, 4)] + [f"away_{k}" for k in range(5)]
+    env = DrivenEnv(home=TRUTH, away=TRUTH, learners=["home_1"], bench=bench, rules=SHORT)
+    env.reset(seed=3)
+    assert env.state_robots == ("home_1",)
+    assert env.state_space.shape == (4 + 6,)
+    for _ in range(40):
+        env.step({"home_1": 2})  # spin on the spot: the heading winds up past pi
+    state = env.state()
+    assert env.state_space.contains(state)
+    robot = env.env.physics.robots[1]
+    np.testing.assert_array_equal(state[:4], env.env.physics.ball)
+    np.testing.assert_allclose(state[4:6], robot[:2])
+    assert -np.pi <= state[6] < np.pi and np.isclose(np.cos(state[6]), np.cos(robot[2]))
+
+
+def test_a_team_and_its_opponents_are_all_in_the_state():
+    env = opponent_env("spirit_of_bolivia", rules=SHORT)
+    env.reset(seed=0)
+    assert len(env.state_robots) == 10 and env.state_space.contains(env.state())

@@ -67,3 +67,21 @@ def test_a_copy_continues_exactly_and_keeps_its_spec(copier):
         action = int(rng.integers(9))
         assert_same(env.step(action), twin.step(action))
     assert twin.unwrapped.state_hash() == env.unwrapped.state_hash()
+
+
+def test_every_id_gives_the_same_info_keys():
+    keys = set()
+    for env_id in ("robocup97/Match-v0", "robocup97/Shoot-v0", "robocup97/ShootKeeper-v0"):
+        env = gym.make(env_id)
+        _, info = env.reset(seed=0)
+        _, *_, step_info = env.step(env.action_space.sample())
+        assert set(info) == set(step_info)
+        keys.add(frozenset(info))
+        env.close()
+    assert keys == {frozenset({"step", "half", "kickoff", "goals_for", "goals_against", "frame_corrupted",
+                               "frame_kind", "corrupted_frames", "team_fault"})}  # fmt: skip
+
+
+def test_match_v0_observes_the_paper_states_by_default():
+    env = gym.make("robocup97/Match-v0")
+    assert env.observation_space.nvec.tolist() == [360, 12, 30, 12, 2]
