@@ -313,11 +313,9 @@ def _goals(policy: Policy, opponent: str, seeds: Sequence[int], seconds: float) 
     return np.array(goals, dtype=float)
 
 
-def evaluate_policy(policy: Policy, protocol: Protocol, match_factor: int = 1) -> list[dict]:
+def evaluate_policy(policy: Policy, protocol: Protocol) -> list[dict]:
     """One row per task: ``task``, ``value`` (a success rate or goals a match),
-    ``evaluations`` (episodes or matches) and ``value_sd`` (over them). ``match_factor``
-    multiplies the matches (a row without training seeds plays as many as a learned row's
-    seeds together, on the same match seeds first)."""
+    ``evaluations`` (episodes or matches) and ``value_sd`` (over them)."""
     rows = []
 
     def add(task: str, values: np.ndarray | None) -> None:
@@ -332,9 +330,7 @@ def evaluate_policy(policy: Policy, protocol: Protocol, match_factor: int = 1) -
         add(task, policy.shoot(code, protocol.episodes, SHOOT_SEED + k))
     add("shoot_keeper", policy.keeper(protocol.keeper_episodes, KEEPER_SEED))
     for j, opponent in enumerate((LONE_KEEPER, *table1_opponents())):
-        n = match_factor * (
-            protocol.lone_keeper_matches if opponent == LONE_KEEPER else protocol.opponent_matches
-        )
+        n = protocol.lone_keeper_matches if opponent == LONE_KEEPER else protocol.opponent_matches
         seeds = range(MATCH_SEED + 100 * j, MATCH_SEED + 100 * j + n)
         add(f"goals_{opponent}", _goals(policy, opponent, seeds, protocol.match_seconds))
     return rows
@@ -357,7 +353,7 @@ def run_baselines(
             load = os.getloadavg()[0]
             started = time.perf_counter()
             policy = entrant.train(seed, steps)
-            for row in evaluate_policy(policy, protocol, 1 if entrant.learned else len(protocol.seeds)):
+            for row in evaluate_policy(policy, protocol):
                 rows.append({
                     "policy": entrant.name, **row, "training_seed": seed if entrant.learned else pd.NA,
                     "learned": entrant.learned, "env": entrant.env, "budget": steps,
