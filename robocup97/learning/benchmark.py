@@ -414,13 +414,13 @@ def format_markdown(frame: pd.DataFrame) -> str:
     order = list(dict.fromkeys(frame["task"]))
     lines = ["| policy | " + " | ".join(order) + " |", "|---" * (len(order) + 1) + "|"]
     for name, group in summary.groupby("policy", sort=False):
-        cells = group.set_index("task").loc[order]
+        cells = group.set_index("task").reindex(order)  # a task a row has no value for shows "-"
         fmt = [_cell(task, row) for task, row in cells.iterrows()]
         lines.append(f"| `{name}` | " + " | ".join(fmt) + " |")
     lines += ["", "| policy | trains on | seeds | budget | env steps a seed | training min a seed "
               "(wall / CPU) | load |", "|---|---|---|---|---|---|---|"]  # fmt: skip
     for row in costs(frame).itertuples():
-        budget = f"{row.budget:,} {row.unit}" if row.unit else "-"
+        budget = f"{row.budget:,} {row.unit}" if isinstance(row.unit, str) and row.unit else "-"
         lines.append(f"| `{row.policy}` | {row.env} | {row.seeds} | {budget} | {row.env_steps:,.0f} | "
                      f"{row.train_wall_min:.2f} / {row.train_cpu_min:.2f} | {row.load:.1f} |")  # fmt: skip
     return "\n".join(lines)
@@ -470,9 +470,10 @@ def plot(frame: pd.DataFrame, path: str | Path) -> Path:
         math.ceil(len(order) / columns), columns, figsize=(12, 3.0 * math.ceil(len(order) / columns))
     )
     for ax, task in zip(np.ravel(axes), order):
-        rows = summary[summary["task"] == task].set_index("policy").loc[names]
+        rows = summary[summary["task"] == task].set_index("policy").reindex(names)
         err = np.vstack([rows["mean"] - rows["lo"], rows["hi"] - rows["mean"]])
-        ax.bar(range(len(names)), rows["mean"], yerr=np.nan_to_num(err), capsize=3, color="#4c72b0")
+        err = np.clip(np.nan_to_num(err), 0.0, None)  # rounding may leave -1e-19
+        ax.bar(range(len(names)), rows["mean"], yerr=err, capsize=3, color="#4c72b0")
         ax.set_xticks(range(len(names)), names, rotation=30, ha="right", fontsize=8)
         ax.set_title(task, fontsize=10)
         ax.set_ylabel("success" if task.startswith("shoot") else "goals a match", fontsize=8)
