@@ -142,7 +142,10 @@ def test_bad_constructor_parameters_are_a_load_error():
     ("ref", "message"),
     [
         ("", "empty"),
-        ("no_such_team", "known short names: lone_keeper, rmit_raiders, spirit_of_bolivia, trackies, usc"),
+        (
+            "no_such_team",
+            "known short names: lone_keeper, rmit_raiders, spirit_of_bolivia, trackies, trackies_plus, usc",
+        ),
         ("no_such_package.module:Team", "no module named 'no_such_package.module'"),
         ("robocup97.field:NoTeam", "module 'robocup97.field' has no attribute 'NoTeam'"),
         ("robocup97.field:", "nothing after ':'"),
@@ -157,11 +160,12 @@ def test_bad_references_name_what_was_asked_and_what_exists(ref, message):
 
 
 def test_available_teams_lists_the_shipped_ones_first():
-    assert available_teams()[:6] == (
+    assert available_teams()[:7] == (
         "lone_keeper",
         "rmit_raiders",
         "spirit_of_bolivia",
         "trackies",
+        "trackies_plus",
         "usc_dreamteam",
         "uttori_united",
     )
