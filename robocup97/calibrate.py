@@ -307,6 +307,9 @@ class Evaluator:
             out=folder,
             play=self.play(settings),
             command=["robocup97.calibrate", name],
+            # Without a cluster the search plays its trials in this process: a supervised match
+            # process would cost an interpreter start for each of the search's many short runs.
+            isolate=self.client is not None,
         )
         self.matches_played += res.played
         return loss(res.matches, self.schedule, self.stands_for), res.matches
