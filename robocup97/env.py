@@ -201,6 +201,7 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.specs),), dtype=np.float64)
         self._commands = np.zeros((len(self.specs), 3))
         self._half_starts = self.rules.half_starts()
+        self._half_steps = self.rules.match_steps / self.rules.halves
         self.np_random: np.random.Generator | None = None
         self.physics: Physics | None = None
         self._viewer: Any = None
@@ -322,18 +323,18 @@ class RoboCup97Env(Resimulated, ParallelEnv):
 
     def snapshot(self) -> Snapshot:
         """A detached copy of the world now (what vision and observations read)."""
-        half_start = self._half_starts[self.referee.half]
-        half_len = self.rules.match_steps / self.rules.halves
-        return Snapshot(
-            step=self._step,
-            time=self._step * STEP_SECONDS,
-            ball=self.physics.ball.copy(),
-            robots=self.physics.robots.copy(),
-            team=self.team,
-            specs=self.specs,
-            attacks=self.referee.attacks,
-            half_fraction=(self._step - half_start) / half_len,
-            world=self.world,
+        referee, physics = self.referee, self.physics
+        step = self._step
+        return Snapshot.of_step(
+            step,
+            step * STEP_SECONDS,
+            physics.ball.copy(),
+            physics.robots.copy(),
+            self.team,
+            self.specs,
+            referee.attacks,
+            (step - self._half_starts[referee.half]) / self._half_steps,
+            self.world,
         )
 
     def _after_reset(self, name: str) -> None:

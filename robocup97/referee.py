@@ -193,14 +193,12 @@ class Referee:
         #: The match is over before full time (a goal under ``rules.first_goal_ends``).
         self.ended = False
         self.half = 0
+        #: The goals (home, away) attack now: changes only at half-time.
+        self.attacks: tuple[Side, Side] = self.rules.attacks(0)
         self.events: list[Event] = []
         self.distance = np.zeros(len(self.specs))
         self.touches = np.zeros(len(self.specs), dtype=np.int64)
         self.shots = np.zeros(len(self.specs), dtype=np.int64)
-
-    @property
-    def attacks(self) -> tuple[Side, Side]:
-        return self.rules.attacks(self.half)
 
     def start(self, physics: Physics, rng: np.random.Generator) -> list[Event]:
         """Start the match: clear counters and kick off (home team)."""
@@ -242,6 +240,7 @@ class Referee:
             events.append(self._restart(step, physics))
         if step in self._half_times and not self.ended:
             self.half += 1
+            self.attacks = self.rules.attacks(self.half)
             events.append(self._event(step, EventKind.HALF_TIME))
             # The side that did not kick off the first half kicks off the next (L).
             events.append(self._kickoff(physics, step, self.half % 2))

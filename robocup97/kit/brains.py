@@ -13,6 +13,7 @@ which can differ from CPython's in the last bit).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any, ClassVar
 
@@ -93,7 +94,16 @@ def brain_dtype(brains: Sequence[Brain]) -> np.dtype:
     for name, kind, *shape in BRAIN_FIELDS + tuple(f for b in brains for f in b.fields):
         if fields.setdefault(name, (kind, *shape)) != (kind, *shape):
             raise ValueError(f"brain record field {name!r} declared with two types")
-    return np.dtype([(name, *spec) for name, spec in fields.items()], align=True)
+    return _record_type(tuple((name, *spec) for name, spec in fields.items()))
+
+
+@functools.cache
+def _record_type(fields: tuple[tuple[Any, ...], ...]) -> np.dtype:
+    # One dtype object per layout, shared by every team built in the process: numba's
+    # dispatcher finds a record array's compiled type by its dtype, and a dtype that is
+    # only equal (a new team's) costs a field-by-field comparison at every call (measured:
+    # 6.1 us a call of the goalie's kernel against 1.1 us for the identical object).
+    return np.dtype(list(fields), align=True)
 
 
 class BrainTeam(Team):

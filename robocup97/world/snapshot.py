@@ -39,6 +39,29 @@ class Snapshot:
     half_fraction: float = 0.0
     world: World = WORLD
 
+    @classmethod
+    def of_step(
+        cls,
+        step: int,
+        time: float,
+        ball: np.ndarray,
+        robots: np.ndarray,
+        team: np.ndarray,
+        specs: tuple[RobotSpec, ...],
+        attacks: tuple[Side, Side],
+        half_fraction: float,
+        world: World,
+    ) -> Snapshot:
+        """The same snapshot as the constructor's, every field given, built the way the env
+        builds one a step: the frozen dataclass's ``__init__`` sets each field through
+        ``object.__setattr__`` (measured: 4.2 us against 1.6 us for nine fields)."""
+        snapshot = object.__new__(cls)
+        vars(snapshot).update(
+            step=step, time=time, ball=ball, robots=robots, team=team, specs=specs, attacks=attacks,
+            half_fraction=half_fraction, world=world,
+        )  # fmt: skip
+        return snapshot
+
     def target_goal(self, robot: int) -> Side:
         """The goal robot ``robot`` attacks."""
         return self.attacks[int(self.team[robot])]
