@@ -207,6 +207,17 @@ class Physics:
         self._velocities = np.zeros((len(self._ids), write.float_stride))
         self._write_buffer = batch.Buffer()
         self._write_buffer.set_float_buf(self._velocities)
+        # What the velocity kernel reads besides the step's commands and bodies, as three
+        # arrays (a compiled call's cost grows with its arguments: 15 of them cost ~3 us more):
+        # each robot's drive (PWS flag, max speed, track, max turn rate), the ball's rolling
+        # (decay a step, rest speed, top speed), and the records' layout (see _prepare_velocities).
+        d, ball = self.drive, self.world.ball
+        drive = [d.is_pws, d.max_speed, d.track, d.max_turn_rate]
+        self._drive_table = np.column_stack(drive).astype(np.float64)
+        self._rolling = np.array([self._decay, ball.rest_speed, ball.max_speed])
+        self._layout = np.concatenate(
+            [self._velocity_columns, self._write_order, [self._ball_row], self._control_rows]
+        ).astype(np.intp)
         # pymunk.batch's get/set and Space.step, each a native call bound once: their Python
         # wrappers build a request struct a call, and Space.step's bookkeeping (bodies added
         # or removed inside a step, new bodies' mass checks) has nothing to do in a space
@@ -252,12 +263,9 @@ class Physics:
         robot's heading), the ball loses speed to rolling resistance, and pymunk takes
         ``world.substeps`` equal substeps.
         """
-        d, ball = self.drive, self.world.ball
         _prepare_velocities(
-            commands, d.is_pws, d.max_speed, d.track, d.max_turn_rate, self.robots[:, 2], self._raw,
-            self._velocity_columns, self._control_rows, self._ball_row, self._decay, ball.rest_speed,
-            ball.max_speed, self._write_order, self._velocities,
-        )  # fmt: skip
+            commands, self._drive_table, self.robots, self._raw, self._layout, self._rolling, self._velocities
+        )
         floats = self._write_buffer._float_arr
         floats.num = 0  # pymunk.batch.set_space_bodies: the records are read from the start
         cp, space = pymunk.cp, self._space_ptr
@@ -301,22 +309,25 @@ def _unpack(raw, ids, expected_ids, robot_rows, robot_columns, ball_row, ball_co
 
 
 @njit(cache=True)
-def _prepare_velocities(
-    commands, is_pws, max_speed, track, max_turn_rate, heading, raw, velocity_columns, control_rows,
-    ball_row, decay, rest_speed, ball_max_speed, write_order, out,
-):  # fmt: skip
+def _prepare_velocities(commands, drive, robots, raw, layout, rolling, out):
     """The velocity records written before a step: every body keeps its velocity, the
     control bodies take their robot's drive target in the world frame, and the ball
-    rolls (exponential decay, rest threshold, speed cap)."""
+    rolls (exponential decay, rest threshold, speed cap).
+
+    ``layout``: the read records' velocity columns (vx, vy, omega), the write records'
+    order of those three, the ball's row, then each robot's control body row.
+    """
+    velocity_columns, write_order, ball_row, control_rows = layout[0:3], layout[3:6], layout[6], layout[7:]
+    decay, rest_speed, ball_max_speed = rolling[0], rolling[1], rolling[2]
     for b in range(out.shape[0]):
         for j in range(3):
             out[b, j] = raw[b, velocity_columns[write_order[j]]]
     v = np.empty(3)
     for i in range(len(control_rows)):
-        forward, left, turn = target_velocity(
-            commands[i], is_pws[i], max_speed[i], track[i], max_turn_rate[i]
-        )
-        c, s = math.cos(heading[i]), math.sin(heading[i])
+        pws, max_speed, track, max_turn = drive[i, 0] > 0.5, drive[i, 1], drive[i, 2], drive[i, 3]
+        forward, left, turn = target_velocity(commands[i], pws, max_speed, track, max_turn)
+        heading = robots[i, 2]
+        c, s = math.cos(heading), math.sin(heading)
         v[0], v[1], v[2] = c * forward - s * left, s * forward + c * left, turn
         for j in range(3):
             out[control_rows[i], j] = v[write_order[j]]

@@ -226,3 +226,33 @@ def test_a_ball_that_glances_off_a_wing_and_comes_back_is_two_touches():
         away = np.array(p.ball[:2]) - (x0, y0)
         assert np.hypot(*away) > 0.5 and np.dot(away, p.ball[2:4]) > 0
     assert counts == [1, 1] and p.last_touch == 0
+
+
+def test_the_batched_read_holds_what_pymunk_holds_after_steps():
+    physics = lone_robot()
+    commands = np.zeros((10, 3))
+    commands[0, :2] = PWS_PRIMITIVES[2]  # spin left: the heading winds past pi
+    commands[3, :2] = PWS_PRIMITIVES[8]
+    physics.place_ball(-0.3, -0.5, 1.5, 0.4)
+    for _ in range(40):
+        physics.step(commands)
+    for i, body in enumerate(physics.bodies):
+        wrapped = (body.angle + math.pi) % (2 * math.pi) - math.pi
+        expected = [body.position.x, body.position.y, wrapped, body.velocity.x, body.velocity.y]
+        assert physics.robots[i, :5].tolist() == expected
+        assert physics.robots[i, 5] == body.angular_velocity
+    ball = physics.ball_body
+    assert physics.ball.tolist() == [ball.position.x, ball.position.y, ball.velocity.x, ball.velocity.y]
+
+
+def test_a_body_order_pymunk_changed_is_refused_not_mixed_up():
+    physics = lone_robot()
+    ball, shapes = physics.ball_body, list(physics.ball_body.shapes)
+    physics.space.remove(ball, *shapes)
+    physics.space.add(ball, *shapes)  # the ball now comes last in pymunk's body order
+    try:
+        physics.read()
+    except RuntimeError as exc:
+        assert "body order" in str(exc)
+    else:
+        raise AssertionError("a reordered space was read")
