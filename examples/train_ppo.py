@@ -150,8 +150,8 @@ def tournament(team: PolicyTeam, opponents: list[str], seconds: float, replays: 
     """Each opponent once per replay, ``seconds`` a match, through robocup97.tournament.run."""
     from robocup97.match import play_match
     from robocup97.referee import MatchRules
-    from robocup97.schedule import Fixture, MatchSettings, Schedule
     from robocup97.tournament import run, summary
+    from robocup97.tournament.schedule import Fixture, MatchSettings, Schedule
 
     fixtures = tuple(Fixture(k, "ppo", opp, stage="PPO example") for k, opp in enumerate(opponents))
     settings = MatchSettings(match_seconds=seconds)

@@ -1,4 +1,4 @@
-"""The calibrated settings: the knobs ``python -m robocup97.calibrate`` fits, and the shipped values.
+"""The calibrated settings: the knobs ``python -m robocup97.study.calibrate`` fits, and the shipped values.
 
 A *knob* (:class:`robocup97.knobs.Knob`) is one named setting with a physical or tactical
 meaning, a plausible range the search cannot leave, and a *prior*: the value set by hand
@@ -11,7 +11,7 @@ a user's own team) the same way.
 
 The fitted values live in one file shipped with the package,
 ``robocup97/data/calibration.json`` (:data:`DATA_FILE`), written by
-:mod:`robocup97.calibrate`, under ``<entry point name>.<setting>``. The ``robocup97``
+:mod:`robocup97.study.calibrate`, under ``<entry point name>.<setting>``. The ``robocup97``
 noise profile takes its defaults from it (:func:`default`), and a team module from
 :func:`team_defaults`, which reads only that team's knobs; a knob the file does not name
 keeps its prior. The file is read once per process and checked: an unknown knob or a

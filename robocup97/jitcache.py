@@ -5,14 +5,17 @@ function it calls (and inlines) from another file does: a cached training loop w
 on using yesterday's vision kernels or physics. :func:`guard` is called at the import
 of such a module (before any of its kernels runs): it hashes the sources the kernels
 depend on and, if they differ from the hash recorded beside the cache, deletes that
-module's cache files so numba compiles afresh.
+module's cache files so numba compiles afresh. The stamp also holds the name the module
+was imported under: numba's cached kernels name the module that compiled them, so one file
+imported under two names (a team file loaded by path, then by module name) would load
+kernels that ask for a module that is not there.
 """
 
 from __future__ import annotations
 
 import hashlib
-import math
-from collections.abc import Callable, Sequence
+import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent  # robocup97/
@@ -37,14 +40,18 @@ def _dependency_hash(extra: Sequence[Path]) -> str:
     return digest.hexdigest()
 
 
-def guard(module_file: str, extra: Sequence[str | Path] = ()) -> None:
-    """Drop the numba cache of ``module_file`` if any source it may inline has changed:
-    the package's kernel rooms, plus ``extra`` files (a team's own skill modules, say)."""
+def guard(module_file: str, extra: Sequence[str | Path] = (), module: str | None = None) -> None:
+    """Drop the numba cache of ``module_file`` if any source it may inline has changed
+    (the package's kernel rooms, plus ``extra`` files: a team's own skill modules, say) or
+    if it was last compiled under another module name. ``module``: the name this import
+    gives the file (default: the caller's ``__name__``, as ``guard(__file__)`` at import is)."""
+    if module is None:
+        module = sys._getframe(1).f_globals.get("__name__", "")
     path = Path(module_file).resolve()
     cache = path.parent / "__pycache__"
     stamp = cache / f"{path.stem}.numba-deps"
     try:
-        current = _dependency_hash([Path(p) for p in extra])
+        current = f"{module}\n{_dependency_hash([Path(p) for p in extra])}"
         if stamp.is_file() and stamp.read_text() == current:
             return
         for suffix in ("nbi", "nbc"):
@@ -55,95 +62,3 @@ def guard(module_file: str, extra: Sequence[str | Path] = ()) -> None:
     except OSError:
         # A read-only install: numba then caches elsewhere or not at all; nothing to guard.
         return
-
-
-# --- the first run: compile once, and say so --------------------------------------------
-
-#: Kernels every match runs (env, physics, referee, the vision frame): when one of them has
-#: no usable cache entry the kernels are compiled this run.
-SENTINELS: tuple[tuple[str, str], ...] = (
-    ("robocup97.env", "_pws_commands"),
-    ("robocup97.world.physics", "_prepare_velocities"),
-    ("robocup97.referee", "_drive_on"),
-    ("robocup97.vision.sight", "_geometric_frame"),
-)
-#: Length (s) of the warm-up match of each pairing: enough steps to reach the kernels of
-#: the teams' and the env's usual paths (kick-off, play, the link's noise).
-WARM_UP_SECONDS = 2.0
-#: A first run's compile time in units of the probe kernel's compile time measured just
-#: before it (scaling a probe timed now lets the estimate follow the machine and its load).
-#: From ``python -m robocup97.bench coldstart`` on the 2-core build machine: 440 (60 s
-#: matches, load 12) and 579 (the main job, load 19-25) probe compiles.
-COMPILE_PER_PROBE = 500.0
-
-
-def needs_compiling() -> bool:
-    """Whether any :data:`SENTINELS` kernel lacks a fresh entry in numba's on-disk cache."""
-    import importlib
-
-    for module, name in SENTINELS:
-        kernel = getattr(importlib.import_module(module), name)
-        try:
-            # numba has no public query; its index is empty when missing or stale.
-            if not kernel._cache._cache_file._load_index():
-                return True
-        except (AttributeError, OSError, EOFError, ValueError):
-            return True  # an unknown numba or an unreadable cache: assume it compiles
-    return False
-
-
-def _probe_seconds() -> float:
-    """Seconds this machine takes now to compile a small kernel (never cached)."""
-    import time
-
-    from numba import njit
-
-    def probe(x, n):
-        total = 0.0
-        for k in range(n):
-            total += math.sin(x * k) / (1.0 + k)
-        return total
-
-    start = time.perf_counter()
-    njit(cache=False)(probe)(0.5, 3)
-    return time.perf_counter() - start
-
-
-def warm_up(
-    schedule: object = "robocup97", vision: str | None = None, announce: Callable[[str], None] | None = None
-) -> float:
-    """Before a run's matches start: if the kernels are not compiled yet, say so in one line
-    (with an estimate) and compile them here, once, by playing a short match of each of the
-    ``schedule``'s fixtures (a :class:`~robocup97.schedule.Schedule` or what
-    :func:`~robocup97.schedule.load` takes; ``vision`` overrides its path), so that worker
-    processes then load them from the cache instead of each compiling the same kernels.
-    Returns the seconds spent (0 when every kernel is cached). ``announce`` takes the line
-    (default: stderr)."""
-    import sys
-    import time
-
-    from robocup97.match import play_match
-    from robocup97.referee import MatchRules
-    from robocup97.schedule import Schedule, load
-
-    try:
-        plan = schedule if isinstance(schedule, Schedule) else load(schedule)
-    except Exception:  # the run itself reports a bad schedule, in its own words
-        return 0.0
-    if not needs_compiling():
-        return 0.0
-    start = time.perf_counter()
-    estimate = COMPILE_PER_PROBE * _probe_seconds()
-    say = announce or (lambda line: print(line, file=sys.stderr, flush=True))
-    say(
-        f"robocup97: compiling the numba kernels for their first run (about {estimate:.0f} s here; "
-        "later runs load them from the cache)"
-    )
-    rules = MatchRules(match_seconds=WARM_UP_SECONDS, halves=plan.settings.halves)
-    path = vision or plan.settings.vision
-    for home, away in dict.fromkeys((f.home, f.away) for f in plan.fixtures):
-        try:
-            play_match(home, away, seed=0, rules=rules, noise=plan.settings.noise, vision_path=path)
-        except Exception:  # a team that cannot play is reported by the run itself
-            continue
-    return time.perf_counter() - start

@@ -3,7 +3,7 @@
 A :class:`Knob` names a constructor keyword, says what it means and in which unit, the
 range a search may not leave and the value set by hand (the *prior*). A team lists its
 knobs in :attr:`robocup97.teams.Team.knobs`; :mod:`robocup97.calibration` finds them
-through the team's entry point, fits them (``python -m robocup97.calibrate``) and keeps
+through the team's entry point, fits them (``python -m robocup97.study.calibrate``) and keeps
 the fitted values under ``<entry point name>.<setting>``.
 """
 

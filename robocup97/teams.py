@@ -84,6 +84,7 @@ from typing import Any, ClassVar
 
 from robocup97.knobs import Knob
 from robocup97.lineup import TEAM_SIZE, Lineup
+from robocup97.observations import available_modes
 
 #: Entry-point group under which distributions (robocup97 itself too) register teams.
 ENTRY_POINT_GROUP = "robocup97.teams"
@@ -118,7 +119,7 @@ class Team(ABC):
     #: Marker colours (primary, secondary) for drawings; the 1997 robots themselves are black.
     colours: ClassVar[tuple[RGB, RGB]] = ((255, 255, 255), (0, 0, 0))
     #: What each robot plays (robots 0-4, e.g. ``("keeper", "defender", ...)``), for
-    #: analyses such as :mod:`robocup97.forensics`; None: not said.
+    #: analyses such as :mod:`robocup97.study.forensics`; None: not said.
     positions: ClassVar[tuple[str, ...] | None] = None
     #: The tunable settings (constructor keywords) a calibration may fit: each its meaning,
     #: unit, range and prior (:class:`robocup97.knobs.Knob`). Found by
@@ -245,7 +246,6 @@ def check_team(team: Any, reference: str | None = None) -> Team:
         )
     if len(lineup.robots) != TEAM_SIZE:  # Lineup checks this too; kept for duck-typed look-alikes
         raise TeamLoadError(ref, f"line-up has {len(lineup.robots)} robots; expected {TEAM_SIZE}")
-    from robocup97.observations import available_modes
 
     for k, mode in enumerate(lineup.observations):
         if mode not in available_modes():

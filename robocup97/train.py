@@ -107,7 +107,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     from robocup97.learning.trainer import SHOOTING_SPACE
 
     table = load_table(args.table, state_space=SHOOTING_SPACE)
-    from robocup97.bench.attackers import match_score
+    from robocup97.study.attackers import match_score
 
     baseline = None if args.no_baseline else no_lem_baseline(table, not args.quiet, match_score)
     frame = evaluate_shooting(table, args.episodes, args.seed, baseline)
@@ -305,10 +305,10 @@ def _keeper_table(frame) -> str:
 
 
 def cmd_ship(args: argparse.Namespace) -> int:
-    from robocup97.bench.attackers import match_score
     from robocup97.learning.coordination import train_shoot_avoid
     from robocup97.learning.evaluate import train_selected
     from robocup97.learning.qtable import save_table
+    from robocup97.study.attackers import match_score
 
     out = Path(args.out)
     seeds = tuple(range(SHIPPED_SEED, SHIPPED_SEED + SHIPPED_CANDIDATES))

@@ -33,7 +33,7 @@ from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
 
-#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.study.calibrate``).
 KNOBS = (
     Knob(
         "confusion", 0.0, 8.0, 2.0, "per robot per minute",

@@ -32,7 +32,7 @@ from robocup97.world.drive import PWS_STOP
 
 jitcache.guard(__file__)
 
-#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.study.calibrate``).
 KNOBS = (
     Knob(
         "aim_cone", 0.2, 1.0, 0.5, "rad",

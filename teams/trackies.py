@@ -480,7 +480,7 @@ class Trackies(Team):
     """
 
     name = "Trackies"
-    #: What each robot plays (robots 0-4), for analyses such as :mod:`robocup97.forensics`.
+    #: What each robot plays (robots 0-4), for analyses such as :mod:`robocup97.study.forensics`.
     positions = ("goalie", "attacker", "attacker", "attacker", "attacker")
     colours = ((255, 255, 255), (200, 0, 0))
 

@@ -34,7 +34,7 @@ from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
 
-#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.study.calibrate``).
 KNOBS = (
     Knob(
         "aim_cone", 0.15, 0.8, 0.35, "rad",

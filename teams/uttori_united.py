@@ -36,7 +36,7 @@ from robocup97.lineup import Lineup
 
 jitcache.guard(__file__)
 
-#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.calibrate``).
+#: The settings :mod:`robocup97.calibration` may fit (``python -m robocup97.study.calibrate``).
 KNOBS = (
     Knob("speed", 0.4, 1.0, 0.8, "of top speed", "the speed UTTORI's omnidirectional drives run at"),
     Knob(

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import ast
 import importlib
+import subprocess
+import sys
 from pathlib import Path
 
 import robocup97_teams
@@ -129,55 +131,49 @@ def test_every_module_whose_cached_kernels_use_another_file_guards_its_cache():
     assert not unguarded, "modules to guard with robocup97.jitcache.guard(__file__): " + "; ".join(unguarded)
 
 
-# --- the first run ----------------------------------------------------------------------
+# --- one file, two importing names -------------------------------------------------------
+
+KERNELS = """
+from numba import njit
+
+from robocup97 import jitcache
+
+jitcache.guard(__file__)
 
 
-class _Index:
-    def __init__(self, entries):
-        self.entries = entries
-
-    def _load_index(self):
-        return self.entries
+@njit(cache=True)
+def inner(x):
+    return 2.0 * x
 
 
-def _with_indexes(monkeypatch, entries_of):
-    """Give each sentinel kernel a cache index of ``entries_of(name)`` entries."""
-    for module, name in jitcache.SENTINELS:
-        kernel = getattr(importlib.import_module(module), name)
-        monkeypatch.setattr(kernel._cache, "_cache_file", _Index(entries_of(name)))
+@njit(cache=True)
+def outer(x):
+    return inner(x) + 1.0
+"""
+
+#: Imports ``kern.py`` under the name in argv[1] (as the team loader imports a file by path,
+#: or by its plain module name from its folder) and calls its cached kernel.
+IMPORT_AS = """
+import importlib.util, sys
+name, path = sys.argv[1], sys.argv[2]
+spec = importlib.util.spec_from_file_location(name, path)
+module = importlib.util.module_from_spec(spec)
+sys.modules[name] = module
+spec.loader.exec_module(module)
+print(module.outer(2.0))
+"""
 
 
-def test_needs_compiling_when_any_sentinel_kernel_has_no_cache_entry(monkeypatch):
-    _with_indexes(monkeypatch, lambda name: {"signature": "entry"})
-    assert not jitcache.needs_compiling()
-    _with_indexes(monkeypatch, lambda name: {} if name == "_geometric_frame" else {"signature": "entry"})
-    assert jitcache.needs_compiling()
-
-
-def test_warm_up_does_nothing_when_every_kernel_is_cached(monkeypatch):
-    monkeypatch.setattr(jitcache, "needs_compiling", lambda: False)
-    said = []
-    assert jitcache.warm_up("robocup97", announce=said.append) == 0.0
-    assert said == []
-
-
-def test_warm_up_says_so_once_and_plays_each_pairing_of_the_schedule_briefly(monkeypatch):
-    import robocup97.match
-
-    played = []
-    monkeypatch.setattr(jitcache, "needs_compiling", lambda: True)
-    monkeypatch.setattr(jitcache, "_probe_seconds", lambda: 0.1)
-    monkeypatch.setattr(
-        robocup97.match,
-        "play_match",
-        lambda home, away, **kw: played.append((home, away, kw["rules"].match_seconds, kw["vision_path"])),
-    )
-    said = []
-    jitcache.warm_up("robocup97", vision="pixels", announce=said.append)
-    assert len(said) == 1 and "compiling" in said[0]
-    assert f"about {jitcache.COMPILE_PER_PROBE * 0.1:.0f} s" in said[0]
-    # Table 1: five fixtures, the Trackies at home in each, USC Dreamteam met twice.
-    aways = [away.rsplit(":", 1)[-1] for _, away, _, _ in played]
-    assert len(played) == 4 and len(set(aways)) == 4
-    assert {seconds for *_, seconds, _ in played} == {jitcache.WARM_UP_SECONDS}
-    assert {path for *_, path in played} == {"pixels"}
+def test_a_file_imported_under_another_name_does_not_load_the_other_names_cache(tmp_path):
+    # numba's cached kernels name the module that compiled them: the same file imported
+    # later under another name (a team file loaded by path, then by module name) must not
+    # load them (before the stamp held the name: ModuleNotFoundError: 'robocup97_user_team_...').
+    path = tmp_path / "kern.py"
+    path.write_text(KERNELS)
+    for name in ("robocup97_user_team_kern_0", "kern", "robocup97_user_team_kern_0"):
+        done = subprocess.run(
+            [sys.executable, "-c", IMPORT_AS, name, str(path)], capture_output=True, text=True, timeout=300
+        )
+        assert done.returncode == 0 and done.stdout.split() == ["5.0"], (name, done.stderr[-400:])
+    stamp = (tmp_path / "__pycache__" / "kern.numba-deps").read_text()
+    assert "robocup97_user_team_kern_0" in stamp  # the last importing name is the stamp's

@@ -223,8 +223,8 @@ def test_a_policy_function_makes_a_team():
 
 
 def test_a_schedule_naming_a_team_file_with_a_syntax_error_says_so_as_written(tmp_path):
-    from robocup97 import schedule
-    from robocup97.schedule import ScheduleError
+    from robocup97.tournament import schedule
+    from robocup97.tournament.schedule import ScheduleError
 
     _write(tmp_path, "typo.py", GOOD.replace("class Spinners(Team):", "class Spinners(Team:"))
     text = '[tournament]\nname = "t"\n[[fixture]]\nhome = "typo.py:Spinners"\naway = "trackies"\n'

@@ -104,7 +104,7 @@ def run(quick: bool = False, *, args: list[str] | None = None, tree: Path = _TRE
     )
     said = [line for line in first[2].splitlines() if "compiling" in line]
     print(f"  the first run said: {said[0] if said else '(nothing about compiling)'}")
-    # What calibrates robocup97.jitcache.COMPILE_PER_PROBE: the announced estimate against the
+    # What calibrates robocup97.tournament.warmup.COMPILE_PER_PROBE: the announced estimate against the
     # first run's extra wall time.
     extra = first[0] - second[0]
     estimate = re.search(r"about (\d+) s", said[0]) if said else None

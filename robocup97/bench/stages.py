@@ -150,7 +150,7 @@ def bare_replay(motion: list[Any], bare: Physics | None = None) -> float:
 
 
 def run(quick: bool = False) -> None:
-    from robocup97.schedule import load
+    from robocup97.tournament.schedule import load
 
     fixtures = [f.away for f in load("robocup97").fixtures]
     seconds = 60.0 if quick else 120.0

@@ -59,7 +59,7 @@ SHOOT_TASKS = ("shoot_S1", "shoot_S2", "shoot_S3")
 
 def table1_opponents() -> tuple[str, ...]:
     """Table 1's opponents in order of first appearance (the ``robocup97`` schedule)."""
-    from robocup97.schedule import load
+    from robocup97.tournament.schedule import load
 
     return tuple(dict.fromkeys(f.away for f in load("robocup97").fixtures))
 
@@ -300,7 +300,7 @@ def entrant_names(entrants: Sequence[Entrant] = ENTRANTS) -> tuple[str, ...]:
 def _goals(policy: Policy, opponent: str, seeds: Sequence[int], seconds: float) -> np.ndarray:
     from robocup97.match import play_match
     from robocup97.referee import MatchRules
-    from robocup97.schedule import load
+    from robocup97.tournament.schedule import load
 
     settings = load("robocup97").settings
     noise = "clean" if opponent == LONE_KEEPER else settings.noise

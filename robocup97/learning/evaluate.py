@@ -279,7 +279,7 @@ def train_selected(
 
     The validation is the training world's starts (:func:`validation_success`) and, given
     ``match_score`` (a table's mean goals a match on validation match seeds, see
-    :func:`robocup97.bench.attackers.match_score`), matches first: a learner is kept for
+    :func:`robocup97.study.attackers.match_score`), matches first: a learner is kept for
     the job it is shipped for, and the training world's validation breaks ties. The kept
     table's ``meta["selection"]`` records every candidate's seed and scores, so the choice
     can be checked and repeated (:func:`no_lem_baseline` repeats it).

@@ -33,7 +33,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=600.0, help="playing time (default: %(default)s)")
     parser.add_argument("--noise", default="robocup97", help="link noise profile (default: %(default)s)")
     parser.add_argument("--vision", default="geometric", help="vision path: geometric or pixels")
-    parser.add_argument("--record", metavar="LOG.npz", help="write the match log for robocup97.replay")
+    parser.add_argument("--record", metavar="LOG.npz", help="write the match log for robocup97.match.replay")
     parser.add_argument("--list", action="store_true", help="list the team short names and exit")
     args = parser.parse_args(argv)
     if args.list:

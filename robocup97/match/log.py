@@ -4,7 +4,7 @@ With ``record=True`` :func:`robocup97.match.play_match` returns a :class:`MatchL
 the match configuration, seed, package versions, every step's actions as compact numpy
 arrays and the env's ``state_hash()`` after ``reset`` and after every step, so the match
 can be re-simulated without the teams (:meth:`MatchLog.make_env`,
-:meth:`MatchLog.actions`) and checked hash by hash (:mod:`robocup97.replay`). Pymunk
+:meth:`MatchLog.actions`) and checked hash by hash (:mod:`robocup97.match.replay`). Pymunk
 snapshots are not exact, so a log re-simulates rather than restores.
 """
 

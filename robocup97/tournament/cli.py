@@ -18,10 +18,9 @@ import threading
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from robocup97 import jitcache
-from robocup97 import schedule as sched_mod
 from robocup97.atomic import can_create
 from robocup97.errors import OneLineParser, describe
+from robocup97.tournament import schedule as sched_mod
 from robocup97.tournament.figure import plot
 from robocup97.tournament.runner import (
     DEFAULT_SCHEDULE,
@@ -32,6 +31,7 @@ from robocup97.tournament.runner import (
 )
 from robocup97.tournament.task import MatchTask
 from robocup97.tournament.views import FORMATS, POINTS_DRAW, POINTS_WIN, format_frame, summary_view
+from robocup97.tournament.warmup import warm_up
 
 #: Forfeits the command lists one by one (the rest are counted).
 MAX_FORFEIT_LINES = 10
@@ -54,7 +54,7 @@ def _parser() -> argparse.ArgumentParser:
         description="Replay RoboCup-97 middle-size matches. With no arguments: the Trackies' five matches "
         "(the paper's Table 1) once, ten-minute 5-vs-5 matches, simulated scores beside the 1997 ones.",
         epilog=f"Shipped schedules: {', '.join(sched_mod.shipped())}. Results tables are described in "
-        "robocup97.results; docs/tournament.md has a pandas example. Exit status: "
+        "robocup97.tournament.results; docs/tournament.md has a pandas example. Exit status: "
         + "; ".join(f"{code} {meaning}" for code, meaning in EXIT_STATUSES.items())
         + ".",
     )
@@ -95,7 +95,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--logs",
         action="store_true",
-        help="keep every match's log in DIR/logs (needs --out) for python -m robocup97.replay",
+        help="keep every match's log in DIR/logs (needs --out) for python -m robocup97.match.replay",
     )
     p.add_argument("--vision", choices=sched_mod.VISION_PATHS, help="override the schedule's vision path")
     p.add_argument("--noise", help="override the schedule's noise profile (e.g. clean, robocup97)")
@@ -135,7 +135,7 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
     try:
         with stopped_by:
             if play is None and args.scheduler is None:  # compile the kernels once, before any worker
-                jitcache.warm_up(args.schedule, vision=args.vision)
+                warm_up(args.schedule, vision=args.vision)
             res = run(
                 args.schedule,
                 replays=args.replays,

@@ -4,14 +4,11 @@ over the replays, beside the 1997 result (matplotlib)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
-from robocup97.tournament.views import RESULT_WORDS, result_of_score
-
-if TYPE_CHECKING:
-    from robocup97.tournament.runner import TournamentResult
+from robocup97.tournament.views import RESULT_WORDS, TournamentResult, result_of_score
 
 
 def plot(res: TournamentResult, path: str | Path | None = None) -> Any:

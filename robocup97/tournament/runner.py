@@ -2,7 +2,7 @@
 
 :func:`run` builds one :class:`~robocup97.tournament.task.MatchTask` per fixture and
 replay, takes the finished ones from the results folder (if any), plays the rest and
-returns a :class:`TournamentResult` with the three tables of :mod:`robocup97.results`.
+returns a :class:`TournamentResult` with the three tables of :mod:`robocup97.tournament.results`.
 
 Determinism: the match of fixture ``f`` in replay ``r`` is seeded from
 ``numpy.random.SeedSequence(root_seed, spawn_key=(f, r))`` and nothing else, so the
@@ -15,23 +15,20 @@ from __future__ import annotations
 import time
 from collections import deque
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
 from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 from tqdm import tqdm
 
-from robocup97 import results as res_mod
-from robocup97 import schedule as sched_mod
 from robocup97.errors import describe
 from robocup97.match.isolate import POLL_S, ChildDied, MatchProcess, adopt, release
-from robocup97.schedule import Schedule
-from robocup97.tournament import views
+from robocup97.tournament import results as res_mod
+from robocup97.tournament import schedule as sched_mod
 from robocup97.tournament.cluster import NotPlayed, check_address, connect, execute_dask
 from robocup97.tournament.cluster import SchedulerError as SchedulerError  # re-exported: run() raises it
+from robocup97.tournament.schedule import Schedule
 from robocup97.tournament.store import IDENTITY_KEYS, ResultsFolder, make_manifest
 from robocup97.tournament.task import (
     LogNotWritten,
@@ -40,6 +37,7 @@ from robocup97.tournament.task import (
     match_seed,
     play_task,
 )
+from robocup97.tournament.views import TournamentResult
 
 #: The schedule run when none is named.
 DEFAULT_SCHEDULE = "robocup97"
@@ -61,35 +59,6 @@ class RunStopped(RuntimeError):
                 f"{saved} of {total} matches are saved in {out}: run the same command again to play the rest"
             )
         super().__init__(f"{reason}; {kept}")
-
-
-@dataclass
-class TournamentResult:
-    """A finished run: the schedule, the three tables and the views printed by the CLI."""
-
-    schedule: Schedule
-    root_seed: int
-    replays: int
-    matches: pd.DataFrame
-    events: pd.DataFrame
-    robots: pd.DataFrame
-    out: Path | None = None
-    #: Matches played by this call (the rest came from the results folder).
-    played: int = 0
-    elapsed: float = 0.0
-    extra: dict[str, Any] = field(default_factory=dict)
-
-    def table1(self, replay: int = 0) -> pd.DataFrame:
-        """One replay of the schedule in the shape of the paper's Table 1 (home team first)."""
-        return views.table1(self, replay)
-
-    def summary(self) -> pd.DataFrame:
-        """Per fixture over all replays: W/D/L %, goals for/against with 95% intervals, own goals, 1997."""
-        return views.summary(self)
-
-    def standings(self) -> pd.DataFrame:
-        """The league table over every match played: points, goals, forfeits per team."""
-        return views.standings(self)
 
 
 def _check_count(name: str, value: Any, minimum: int) -> int:
@@ -126,7 +95,7 @@ def run(
     ``out``: a results folder (written atomically; an existing folder of the same run is
     resumed: only missing matches are played; see :mod:`robocup97.tournament.store`).
     ``vision``, ``noise``, ``match_seconds``: override the schedule's settings. ``logs``:
-    keep each match's log under ``out/logs/`` for :mod:`robocup97.replay`. ``progress``: a
+    keep each match's log under ``out/logs/`` for :mod:`robocup97.match.replay`. ``progress``: a
     progress bar on stderr (``None``: only when stderr is a terminal). ``play``: the
     function playing one :class:`MatchTask` (default :func:`play_match_default`; must be
     picklable by reference: it runs in the match processes). ``isolate``: play every match in

@@ -38,7 +38,9 @@ import pandas as pd
 
 from robocup97.atomic import TEMP_PREFIX, atomic_write, atomic_write_json
 from robocup97.errors import describe
-from robocup97.results import (
+from robocup97.match import MatchLog, MatchLogError
+from robocup97.teams import shipped_teams
+from robocup97.tournament.results import (
     AGENTS,
     EVENT_KINDS,
     FORFEITS,
@@ -49,7 +51,7 @@ from robocup97.results import (
     TABLES,
     record_problem,
 )
-from robocup97.schedule import Schedule
+from robocup97.tournament.schedule import Schedule
 from robocup97.tournament.task import MatchTask
 
 try:  # POSIX; elsewhere a folder is not locked against a second run
@@ -144,8 +146,6 @@ def team_sources(refs: Sequence[str]) -> dict[str, str | None]:
         path: str | None = where if where.endswith(".py") else None
         if path is None:
             if ":" not in ref:  # a short name: the module the registry names
-                from robocup97.teams import shipped_teams
-
                 where = shipped_teams().get(ref, "").rpartition(":")[0]
             try:
                 spec = importlib.util.find_spec(where) if where else None
@@ -567,8 +567,6 @@ def _check_stamp(root: Path, fmt: str) -> None:
 
 def _whole_log(path: str) -> bool:
     """Whether a match log is there and reads back whole."""
-    from robocup97.match import MatchLog, MatchLogError
-
     try:
         MatchLog.load(path)
     except (OSError, MatchLogError):

@@ -2,7 +2,7 @@
 
 A :class:`MatchTask` is plain data (picklable for worker processes and Dask); a worker
 plays it with :func:`play_task` and returns a *record*, a JSON-able dict that
-:func:`robocup97.results.tables` turns into table rows and the results folder keeps
+:func:`robocup97.tournament.results.tables` turns into table rows and the results folder keeps
 (:mod:`robocup97.tournament.store`).
 """
 
@@ -12,16 +12,17 @@ import time
 import traceback
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from robocup97.errors import describe
-from robocup97.results import RECORD_FORMAT, SIDES
-from robocup97.schedule import MatchSettings
-
-if TYPE_CHECKING:
-    from robocup97.match.isolate import Death
+from robocup97.match import isolate, play_match
+from robocup97.match.isolate import Death, marker
+from robocup97.referee import MatchRules
+from robocup97.teams import TeamLoadError
+from robocup97.tournament.results import RECORD_FORMAT, SIDES
+from robocup97.tournament.schedule import MatchSettings
 
 
 class LogNotWritten(OSError):
@@ -61,9 +62,6 @@ def match_seed(root_seed: int, fixture: int, replay: int) -> int:
 def play_match_default(task: MatchTask, **options: Any) -> Any:
     """Play ``task`` with the match room's :func:`robocup97.match.play_match` (``options``: more of
     its keywords, e.g. ``overage_s``; ``functools.partial`` of this is a picklable ``play``)."""
-    from robocup97.match import play_match
-    from robocup97.referee import MatchRules
-
     s = task.settings
     return play_match(
         task.home,
@@ -78,14 +76,12 @@ def play_match_default(task: MatchTask, **options: Any) -> Any:
 
 
 def play_task(task: MatchTask, play: Callable[[MatchTask], Any] | None = None) -> dict[str, Any]:
-    """Play one match and return its record (a JSON-able dict, see :mod:`robocup97.results`).
+    """Play one match and return its record (a JSON-able dict, see :mod:`robocup97.tournament.results`).
 
     A fault the match room does not turn into a team status (for example a team that
     cannot even be built) still gives a record: both teams ERROR, the match forfeited
     by both, 0-0, with the traceback kept. The tournament goes on.
     """
-    from robocup97.match.isolate import marker
-
     start, cpu_start = time.perf_counter(), time.process_time()
     try:
         result = (play or play_match_default)(task)
@@ -115,8 +111,6 @@ def play_task_supervised(task: MatchTask, play: Callable[[MatchTask], Any] | Non
     A team that kills or hangs the match process forfeits (:func:`death_record`); a death
     that no team is to blame for raises :class:`~robocup97.match.isolate.ChildDied`.
     """
-    from robocup97.match import isolate
-
     start = time.perf_counter()
     try:
         return isolate.call(play_task, task, play)
@@ -168,8 +162,6 @@ def death_record(task: MatchTask, death: Death, wall_time: float) -> dict[str, A
 
 def _side_of(task: MatchTask, exc: BaseException) -> str | None:
     """The side whose team reference a :class:`~robocup97.teams.TeamLoadError` names, if one."""
-    from robocup97.teams import TeamLoadError
-
     if not isinstance(exc, TeamLoadError) or task.home == task.away:
         return None
     return "home" if exc.reference == task.home else "away" if exc.reference == task.away else None

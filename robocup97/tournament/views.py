@@ -1,26 +1,54 @@
-"""Views of a finished run: the paper's Table 1 shape, the per-fixture summary over replays,
-the league standings, and the text forms the command prints.
+"""A finished run and its views: :class:`TournamentResult`, the paper's Table 1 shape, the
+per-fixture summary over replays, the league standings, and the text forms the command prints.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 import math
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pandas as pd
 
-from robocup97.results import SIDES
-from robocup97.schedule import Fixture
-
-if TYPE_CHECKING:
-    from robocup97.tournament.runner import TournamentResult
+from robocup97.tournament.results import SIDES
+from robocup97.tournament.schedule import Fixture, Schedule
 
 #: Bootstrap resamples of each summary interval.
 BOOTSTRAP_RESAMPLES = 2000
 #: spawn_key component of the summary's bootstrap generator (apart from any match seed's replay index).
 SUMMARY_STREAM = 2**32
+
+
+@dataclass
+class TournamentResult:
+    """A finished run: the schedule, the three tables and the views printed by the CLI."""
+
+    schedule: Schedule
+    root_seed: int
+    replays: int
+    matches: pd.DataFrame
+    events: pd.DataFrame
+    robots: pd.DataFrame
+    out: Path | None = None
+    #: Matches played by this call (the rest came from the results folder).
+    played: int = 0
+    elapsed: float = 0.0
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def table1(self, replay: int = 0) -> pd.DataFrame:
+        """One replay of the schedule in the shape of the paper's Table 1 (home team first)."""
+        return table1(self, replay)
+
+    def summary(self) -> pd.DataFrame:
+        """Per fixture over all replays: W/D/L %, goals for/against with 95% intervals, own goals, 1997."""
+        return summary(self)
+
+    def standings(self) -> pd.DataFrame:
+        """The league table over every match played: points, goals, forfeits per team."""
+        return standings(self)
 
 
 def _fixture(res: TournamentResult, index: int) -> Fixture:

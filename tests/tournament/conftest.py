@@ -20,7 +20,7 @@ def no_team_check(ref: str) -> None:
 
 @pytest.fixture
 def short_schedule():
-    from robocup97 import schedule
+    from robocup97.tournament import schedule
 
     return schedule.load("robocup97", team_check=no_team_check).with_settings(match_seconds=4.0)
 
@@ -29,7 +29,7 @@ def same_tables(a, b) -> None:
     """Two runs' tables are equal, timing columns aside."""
     import pandas as pd
 
-    from robocup97 import results
+    from robocup97.tournament import results
 
     pd.testing.assert_frame_equal(results.reproducible(a.matches), results.reproducible(b.matches))
     pd.testing.assert_frame_equal(a.events, b.events)

@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
-from robocup97 import results
+from robocup97.tournament import read_tables
 
 
 @pytest.mark.skipif(not SHIPPED_TEAMS, reason="the shipped teams have not landed yet")
@@ -68,7 +68,7 @@ def test_cli_formats_summary_and_no_progress_bar_off_a_terminal(tmp_path):
     as_csv = _cli(str(path), "--replays", "2", "--format", "csv", "--seed", "3", "--out", str(tmp_path / "o"))
     summary = pd.read_csv(pd.io.common.StringIO(as_csv.stdout))
     assert summary["forfeits"].tolist() == [2, 0] and summary["replays"].tolist() == [2, 2]
-    tables = results.read_tables(tmp_path / "o")
+    tables = read_tables(tmp_path / "o")
     assert len(tables["matches"]) == 4 and len(tables["robots"]) == 40
     as_json = _cli(str(path), "--format", "json", "--match-seconds", "1")
     assert as_json.returncode == 0 and '"simulated":"0-0"' in as_json.stdout.replace(" ", "")
@@ -281,4 +281,4 @@ def test_a_plot_that_fails_after_the_run_exits_3_and_keeps_the_results(tmp_path,
     err = capsys.readouterr().err
     _one_error_line(err, f"--plot {png}: ")
     assert "No space left on device" in err and "the results are complete" in err
-    assert not png.exists() and len(results.read_tables(out)["matches"]) == 2
+    assert not png.exists() and len(read_tables(out)["matches"]) == 2

@@ -11,8 +11,8 @@ import fakeplay
 import pytest
 from conftest import HERE, SHIPPED_TEAMS, USER_SCHEDULE, same_tables
 
-from robocup97 import replay, schedule
-from robocup97.tournament import run
+from robocup97.match import replay
+from robocup97.tournament import run, schedule
 from robocup97.tournament.runner import RunStopped
 
 
@@ -59,7 +59,7 @@ def test_the_runners_logs_replay_hash_for_hash(tmp_path, user_schedule):
     report = replay.replay(logged)
     assert report.ok and report.steps == 90 and report.checked == 91
     proc = subprocess.run(
-        [sys.executable, "-m", "robocup97.replay", str(logged)], capture_output=True, text=True
+        [sys.executable, "-m", "robocup97.match.replay", str(logged)], capture_output=True, text=True
     )
     assert proc.returncode == 0 and "OK, 91 state hashes match" in proc.stdout
 

@@ -5,8 +5,7 @@ from __future__ import annotations
 import fakeplay
 from conftest import no_team_check
 
-from robocup97 import schedule
-from robocup97.tournament import plot, run
+from robocup97.tournament import plot, run, schedule
 
 
 def test_plot_writes_a_png(tmp_path, short_schedule):

@@ -13,9 +13,8 @@ import fakeplay
 import pytest
 from conftest import HERE, no_team_check, same_tables
 
-from robocup97 import results, schedule
 from robocup97.atomic import atomic_write
-from robocup97.tournament import run
+from robocup97.tournament import read_tables, run, schedule
 from robocup97.tournament.runner import RunStopped
 from robocup97.tournament.store import ResultsFolder
 
@@ -69,7 +68,7 @@ import sys
 sys.path.insert(0, {here!r})
 import fakeplay
 from conftest import no_team_check
-from robocup97 import schedule
+from robocup97.tournament import schedule
 from robocup97.atomic import atomic_write
 from robocup97.tournament import run
 from robocup97.tournament.runner import RunStopped
@@ -100,7 +99,7 @@ def test_resume_after_sigkill_finishes_only_what_is_missing(tmp_path, short_sche
     uninterrupted = run(short_schedule, replays=4, seed=21, play=fakeplay.fake_play)
     same_tables(resumed, uninterrupted)
     assert not resumed.matches.duplicated(["fixture", "replay"]).any()
-    same_tables(resumed, type(resumed)(resumed.schedule, 21, 4, **results.read_tables(out)))
+    same_tables(resumed, type(resumed)(resumed.schedule, 21, 4, **read_tables(out)))
     # The matches played on resume were saved, not only tabled: nothing is left to play.
     assert len(list((out / "records").glob("f*.json"))) == 20
     assert run(short_schedule, replays=4, seed=21, out=out, play=fakeplay.fake_play).played == 0
@@ -161,7 +160,7 @@ def test_tables_that_cannot_be_written_leave_every_record_saved(tmp_path, short_
         run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
     monkeypatch.undo()
     again = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
-    assert again.played == 0 and results.read_tables(tmp_path)["matches"].shape[0] == 10
+    assert again.played == 0 and read_tables(tmp_path)["matches"].shape[0] == 10
 
 
 def test_a_worker_that_dies_stops_the_run_and_keeps_what_was_saved(tmp_path, short_schedule):

@@ -13,8 +13,7 @@ import pytest
 import rogues
 from conftest import HERE, WANDERERS
 
-from robocup97 import schedule
-from robocup97.tournament import run
+from robocup97.tournament import run, schedule
 
 ROGUES = HERE / "rogues.py"
 ROAMERS = f"{HERE / 'wanderers.py'}:Roamers"

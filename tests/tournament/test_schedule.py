@@ -4,8 +4,8 @@ import datetime as dt
 
 import pytest
 
-from robocup97 import schedule
-from robocup97.schedule import ScheduleError
+from robocup97.tournament import schedule
+from robocup97.tournament.schedule import ScheduleError
 
 GOOD = """
 [tournament]

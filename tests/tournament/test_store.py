@@ -15,11 +15,10 @@ import pandas as pd
 import pytest
 from conftest import same_tables, snapshot
 
-from robocup97 import results
-from robocup97.tournament import match_seed, run
+from robocup97.tournament import match_seed, results, run
 from robocup97.tournament.runner import RunStopped
 from robocup97.tournament.store import ResultsFolder, ResultsFolderError, read_tables
-from tests.test_results import make_record
+from tests.tournament.test_results import make_record
 
 
 def test_out_folder_tables_manifest_and_noop_resume(tmp_path, short_schedule):
@@ -227,7 +226,7 @@ import resource, sys
 sys.path.insert(0, {here!r})
 import fakeplay
 from conftest import no_team_check
-from robocup97 import schedule
+from robocup97.tournament import schedule
 from robocup97.tournament import cli
 s = {schedule!r}
 resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))  # files above this cannot be written

@@ -7,8 +7,7 @@ import numpy as np
 import pytest
 from conftest import no_team_check
 
-from robocup97 import schedule
-from robocup97.tournament import format_frame, run, summary_view
+from robocup97.tournament import format_frame, run, schedule, summary_view
 
 
 def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):

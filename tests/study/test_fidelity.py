@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from robocup97 import fidelity
+from robocup97.study import fidelity
 
 
 def _runs(home_goals):
@@ -117,7 +117,7 @@ _SCORES = {
 
 
 def _table1_run():
-    from robocup97 import schedule
+    from robocup97.tournament import schedule
 
     sched = schedule.load("robocup97")
     rows = []

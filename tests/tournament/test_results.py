@@ -8,8 +8,8 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from robocup97 import results
-from robocup97.tournament.store import ResultsFolder
+from robocup97.tournament import results
+from robocup97.tournament.store import ResultsFolder, read_tables
 
 
 def make_record(fixture, replay, **kw):
@@ -82,7 +82,7 @@ def test_tables_are_typed_sorted_and_survive_parquet(tmp_path):
     assert len(r) == 30
     folder = ResultsFolder(tmp_path)
     folder.write_tables(t)
-    back = results.read_tables(tmp_path)
+    back = read_tables(tmp_path)
     for name in t:
         pd.testing.assert_frame_equal(back[name], t[name])
         assert (tmp_path / f"{name}.csv").exists()
@@ -97,19 +97,14 @@ def test_every_column_has_its_documented_dtype():
             assert got == {c: d for c, (d, _) in columns.items()}, name
 
 
-def test_the_moved_store_names_are_importable_where_the_docs_name_them():
-    from robocup97 import atomic
-    from robocup97.results import ResultsFolder, ResultsFolderError, atomic_write_text, read_tables
+def test_the_tables_reader_is_on_the_tournament_face_and_results_re_exports_nothing():
+    # The results module is below the store (the store imports it); it names no store name.
+    import robocup97.tournament
     from robocup97.tournament import store
 
-    assert (ResultsFolder, ResultsFolderError, read_tables) == (
-        store.ResultsFolder,
-        store.ResultsFolderError,
-        store.read_tables,
-    )
-    assert atomic_write_text is atomic.atomic_write_text
-    with pytest.raises(AttributeError, match="no attribute 'nothing'"):
-        results.nothing  # noqa: B018
+    assert robocup97.tournament.read_tables is store.read_tables
+    for moved in ("read_tables", "ResultsFolder", "atomic_write_text"):
+        assert not hasattr(results, moved), moved
 
 
 def test_home_and_away_names_share_one_category_set():
@@ -138,7 +133,7 @@ def test_own_goals_are_credited_to_the_side_they_count_for():
     assert (m["home_own_goals"].iloc[0], m["away_own_goals"].iloc[0]) == (0, 2)
 
 
-DOCS = Path(__file__).resolve().parents[1] / "docs" / "tournament.md"
+DOCS = Path(__file__).resolve().parents[2] / "docs" / "tournament.md"
 
 
 def _documented(table: str) -> dict[str, tuple[str, str]]:

@@ -9,11 +9,10 @@ import cv2
 import numpy as np
 import pytest
 
-from robocup97 import replay
-from robocup97.match import MatchLog, play_match
+from robocup97.match import MatchLog, play_match, replay
 
-from .files import damaged
-from .match.players import SHORT, Pusher
+from ..files import damaged
+from .players import SHORT, Pusher
 
 
 @pytest.fixture(scope="module")
@@ -27,7 +26,7 @@ def test_replay_checks_every_hash(logged):
     report = replay.replay(logged)
     assert report.ok and report.steps == 90 and report.checked == 91
     proc = subprocess.run(
-        [sys.executable, "-m", "robocup97.replay", str(logged)], capture_output=True, text=True
+        [sys.executable, "-m", "robocup97.match.replay", str(logged)], capture_output=True, text=True
     )
     assert proc.returncode == 0 and "OK, 91 state hashes match" in proc.stdout
 
@@ -47,7 +46,7 @@ def test_a_tampered_log_is_detected(logged, tmp_path):
     actions[20, 3] = (actions[20, 3] + 4) % 9  # robot home_3 drives differently from step 20
     bad = _tampered(log, pws_actions=actions).save(tmp_path / "bad.npz")
     proc = subprocess.run(
-        [sys.executable, "-m", "robocup97.replay", str(bad)], capture_output=True, text=True
+        [sys.executable, "-m", "robocup97.match.replay", str(bad)], capture_output=True, text=True
     )
     assert proc.returncode == 1 and f"{bad}: DIVERGED after step 20: " in proc.stdout
     assert "(21 hashes matched before)" in proc.stdout  # the reset and steps 0-19
@@ -56,7 +55,9 @@ def test_a_tampered_log_is_detected(logged, tmp_path):
     assert report.expected == log.hashes[21] and report.got != report.expected
     (tmp_path / "junk.npz").write_bytes(b"not a log")
     proc = subprocess.run(
-        [sys.executable, "-m", "robocup97.replay", str(tmp_path / "junk.npz")], capture_output=True, text=True
+        [sys.executable, "-m", "robocup97.match.replay", str(tmp_path / "junk.npz")],
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 2 and "not a robocup97 match log" in proc.stderr
 
@@ -86,7 +87,7 @@ def test_a_damaged_log_gives_one_line_and_exit_2(logged, tmp_path, capsys):
         assert captured.err.startswith(f"error: {path}: could not be read"), what
     path.write_bytes(logged.read_bytes()[:1000])  # and as a command: exit 2, not a traceback's 1
     proc = subprocess.run(
-        [sys.executable, "-m", "robocup97.replay", str(path)], capture_output=True, text=True
+        [sys.executable, "-m", "robocup97.match.replay", str(path)], capture_output=True, text=True
     )
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "could not be read" in proc.stderr
 
@@ -94,7 +95,7 @@ def test_a_damaged_log_gives_one_line_and_exit_2(logged, tmp_path, capsys):
 FSIZE_REPLAY = """
 import resource, sys
 resource.setrlimit(resource.RLIMIT_FSIZE, (20_000, 20_000))  # a disk that fills after 20 kB
-from robocup97 import replay
+from robocup97.match import replay
 raise SystemExit(replay.main([{log!r}, "--video", {video!r}]))
 """
 
@@ -109,7 +110,7 @@ def test_a_video_onto_a_full_disk_is_an_error_not_success(logged, tmp_path):
     assert proc.stderr.count("\n") == 1
 
 
-@pytest.mark.parametrize("command", ["robocup97.replay", "robocup97.match", "robocup97.tournament"])
+@pytest.mark.parametrize("command", ["robocup97.match.replay", "robocup97.match", "robocup97.tournament"])
 def test_a_bad_option_is_one_line(command):
     proc = subprocess.run(
         [sys.executable, "-m", command, "x", "--no-such-option"], capture_output=True, text=True, timeout=120

@@ -1,4 +1,4 @@
-"""``python -m robocup97.fidelity``: how well the calibrated release replays RoboCup-97, on unseen seeds.
+"""``python -m robocup97.study.fidelity``: how well the calibrated release replays RoboCup-97 (unseen seeds).
 
 It measures, with the shipped calibration (:mod:`robocup97.calibration`), on a root seed
 other than the calibration's:
@@ -14,7 +14,7 @@ other than the calibration's:
    >= 100 for the record): RMIT Raiders win at most 20 % of their matches, USC Dreamteam
    lose at most 25 % of theirs (95 % bootstrap intervals over replays).
 4. **Styles**: ``--style-replays`` replays of Table 1 are logged and re-simulated
-   (:mod:`robocup97.forensics`): touches, metres driven and where on the field each
+   (:mod:`robocup97.study.forensics`): touches, metres driven and where on the field each
    position spends its time, checked against what each team's docstring says it does
    (:data:`STYLE_CHECKS`).
 
@@ -43,8 +43,14 @@ import numpy as np
 import pandas as pd
 
 from robocup97 import calibration
+from robocup97.atomic import atomic_write_text
+from robocup97.study import forensics
+from robocup97.study.calibrate import SettingsPlay
+from robocup97.tournament import format_frame, run
+from robocup97.tournament import plot as plot_summary
+from robocup97.tournament.store import read_tables
 
-#: The root seed of the report (the calibration fits with :data:`robocup97.calibrate.FIT_SEED`).
+#: The root seed of the report (the calibration fits with :data:`robocup97.study.calibrate.FIT_SEED`).
 REPORT_SEED = 1997
 #: Bootstrap resamples of every interval.
 RESAMPLES = 2000
@@ -261,7 +267,7 @@ STYLE_CHECKS: tuple[tuple[str, str, str, float, float], ...] = (
 
 
 def style_checks(style: pd.DataFrame) -> list[Check]:
-    """:data:`STYLE_CHECKS` on a :meth:`robocup97.forensics.Forensics.style` table."""
+    """:data:`STYLE_CHECKS` on a :meth:`robocup97.study.forensics.Forensics.style` table."""
     out = []
     for team, position, column, lo, hi in STYLE_CHECKS:
         if (team, position) not in style.index:
@@ -341,8 +347,6 @@ class Report:
     notes: list[str] = field(default_factory=list)
 
     def markdown(self) -> str:
-        from robocup97.tournament import format_frame
-
         parts = [f"Root seed {self.seed}; " + "; ".join(self.notes) + "."]
         for section, checks in self.checks.items():
             if not checks:
@@ -384,10 +388,6 @@ def measure(
 
     ``before_replays``: replays of the priors' Table 1 (default ``replays``; given, it implies
     ``before``)."""
-    from robocup97 import forensics
-    from robocup97.calibrate import SettingsPlay
-    from robocup97.tournament import run
-
     if before_replays is not None and (
         isinstance(before_replays, bool) or not isinstance(before_replays, int) or before_replays < 1
     ):
@@ -419,8 +419,6 @@ def measure(
     report.checks["Table 1 (section 3 targets)"] = checks
     report.tables["Table 1, calibrated"] = table
     if plot is not None:
-        from robocup97.tournament import plot as plot_summary
-
         plot_summary(after, plot)
     runs = {"after": after}
     if before or before_replays is not None:
@@ -441,8 +439,6 @@ def measure(
         report.notes.append(f"'before': every knob at its prior (replays of Table 1: {n_before})")
     if before_from is not None:
         from types import SimpleNamespace
-
-        from robocup97.tournament.store import read_tables
 
         earlier = read_tables(before_from)["matches"]
         label = f"before ({Path(before_from).name})"
@@ -494,8 +490,6 @@ def draw_figures(runs: Mapping[str, Any], folder: Path) -> list[Path]:
 
 def update_doc(doc: Path, report: Report) -> None:
     """Rewrite the generated part of ``doc`` (between :data:`BEGIN` and :data:`END`)."""
-    from robocup97.atomic import atomic_write_text
-
     text = doc.read_text(encoding="utf-8") if doc.is_file() else f"{BEGIN}\n{END}\n"
     if BEGIN not in text or END not in text:
         raise ValueError(f"{str(doc)!r}: no {BEGIN} ... {END} block to rewrite")
@@ -507,7 +501,7 @@ def update_doc(doc: Path, report: Report) -> None:
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="python -m robocup97.fidelity", description=__doc__.split("\n")[0])
+    p = argparse.ArgumentParser(prog="python -m robocup97.study.fidelity", description=__doc__.split("\n")[0])
     p.add_argument("--replays", type=int, default=200, help="replays of Table 1 (default 200)")
     p.add_argument("--seed", type=int, default=REPORT_SEED, help=f"root seed (default {REPORT_SEED})")
     p.add_argument(

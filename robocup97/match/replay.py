@@ -1,6 +1,6 @@
 """Replays: re-simulate a match from its log, check it step by step, and film it.
 
-``python -m robocup97.replay LOG`` reads a :class:`robocup97.match.MatchLog` (written
+``python -m robocup97.match.replay LOG`` reads a :class:`robocup97.match.MatchLog` (written
 by ``python -m robocup97.tournament --out DIR --logs`` into ``DIR/logs/``), rebuilds
 the match's env from the log's configuration, resets it with the log's seed and plays
 the logged actions, comparing ``env.state_hash()`` with the logged hash after the reset
@@ -257,7 +257,7 @@ def _check(report: ReplayReport, step: int, expected: str, got: str) -> bool:
 
 def main(argv: Sequence[str] | None = None) -> int:
     p = OneLineParser(
-        prog="python -m robocup97.replay",
+        prog="python -m robocup97.match.replay",
         description="Re-simulate a match log, check every per-step state hash, optionally write an MP4.",
         epilog="Exit status: 0 every hash matched, 1 the replay diverged (tampered log or other versions), "
         "2 the log could not be read (missing, damaged, truncated, another format) or a bad option, "

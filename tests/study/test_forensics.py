@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from robocup97 import forensics as fx
 from robocup97.field import WORLD
-from robocup97.forensics.trace import heads_into
 from robocup97.match import play_match
 from robocup97.referee import Event, EventKind, MatchRules
+from robocup97.study import forensics as fx
+from robocup97.study.forensics.trace import heads_into
 
 HL = WORLD.field.half_length
 

@@ -35,7 +35,7 @@ each other within a second with nobody else touching the ball), so a robot that 
 the ball from midfield into its own goal scores an ``open`` own goal, not a ``goal
 line`` one. (The state recorded for the goal's step is the kick-off that follows it.)
 
-``python -m robocup97.forensics DIR`` prints own goals per team, position and cause
+``python -m robocup97.study.forensics DIR`` prints own goals per team, position and cause
 per match, how the touches went and where the ball got stuck. All frames are plain
 pandas; :func:`analyse` returns them.
 """
@@ -54,7 +54,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from robocup97.forensics.trace import (
+from robocup97.match import MatchLog
+from robocup97.study.forensics.trace import (
     AFTER_STEPS,
     CAUSES,
     CROWD_RADIUS,
@@ -79,7 +80,7 @@ from robocup97.forensics.trace import (
     touches_of,
     trace,
 )
-from robocup97.match import MatchLog
+from robocup97.teams import shipped_teams
 
 __all__ = [
     "AFTER_STEPS", "CAUSES", "CROWD_RADIUS", "GOAL_AREA", "GOAL_COLUMNS", "GOAL_LINE_DEPTH", "HEADING_SPEED",
@@ -167,7 +168,7 @@ class Forensics:
         return t
 
     def report(self) -> str:
-        """The printed report of ``python -m robocup97.forensics``."""
+        """The printed report of ``python -m robocup97.study.forensics``."""
         parts = [
             f"{len(self.matches)} matches, {len(self.goals)} goals "
             f"({int(self.goals['own_goal'].sum())} own goals), {len(self.restarts)} stuck-ball restarts",
@@ -189,8 +190,6 @@ def shipped_positions() -> dict[str, tuple[str, ...]]:
     """Team name -> the ``positions`` of robots 0-4 of every shipped team that names them
     (a class attribute: no team is built)."""
     import importlib
-
-    from robocup97.teams import shipped_teams
 
     out = {}
     for reference in shipped_teams().values():
@@ -289,7 +288,9 @@ def compare(before: Forensics, after: Forensics) -> pd.DataFrame:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m robocup97.forensics", description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        prog="python -m robocup97.study.forensics", description=__doc__.split("\n")[0]
+    )
     parser.add_argument("folder", help="a results folder written with --out DIR --logs (or a folder of logs)")
     parser.add_argument("--workers", type=int, default=1, help="processes re-simulating the logs")
     parser.add_argument("--csv", metavar="DIR", help="also write touches.csv, goals.csv, restarts.csv here")

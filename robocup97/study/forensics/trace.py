@@ -1,6 +1,6 @@
 """One logged match re-simulated and read: every touch, goal, stuck-ball restart and robot's whereabouts.
 
-The tables and their columns are described in :mod:`robocup97.forensics`, which gathers
+The tables and their columns are described in :mod:`robocup97.study.forensics`, which gathers
 them over many matches.
 """
 

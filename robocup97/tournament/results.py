@@ -17,7 +17,6 @@ The results folder that keeps records and tables on disk (``--out DIR``) is
 
 from __future__ import annotations
 
-import importlib
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
@@ -339,24 +338,3 @@ def result_of(record: Mapping[str, Any]) -> str:
 def reproducible(matches: pd.DataFrame) -> pd.DataFrame:
     """The ``matches`` table without its timing columns: what two runs of one command share exactly."""
     return matches.drop(columns=["wall_time", "cpu_time"])
-
-
-# --- names that moved ---------------------------------------------------------------------------
-
-#: The atomic writers moved to robocup97.atomic and the results folder to
-#: robocup97.tournament.store; both stay importable from here, where the docs name them.
-_MOVED = {
-    "atomic_write": "robocup97.atomic",
-    "atomic_write_text": "robocup97.atomic",
-    "atomic_write_json": "robocup97.atomic",
-    "ResultsFolder": "robocup97.tournament.store",
-    "ResultsFolderError": "robocup97.tournament.store",
-    "read_tables": "robocup97.tournament.store",
-}
-
-
-def __getattr__(name: str) -> Any:
-    # Looked up on first use: robocup97.tournament.store imports this module.
-    if name in _MOVED:
-        return getattr(importlib.import_module(_MOVED[name]), name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -10,9 +10,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from robocup97 import calibrate, calibration
+from robocup97 import calibration
 from robocup97.field import STEP_SECONDS
-from robocup97.schedule import load
+from robocup97.study import calibrate
+from robocup97.tournament.schedule import load
 
 
 def test_table1_has_four_distinct_fixtures_and_usc_stands_twice():
@@ -64,8 +65,8 @@ def test_the_loss_is_the_nll_of_the_1997_scores_plus_the_aggregate_penalties():
 
 
 def test_settings_play_plays_the_link_it_is_given_and_keeps_clean_clean():
-    from robocup97.schedule import MatchSettings
     from robocup97.tournament import MatchTask, match_seed
+    from robocup97.tournament.schedule import MatchSettings
     from robocup97.vision import noise
 
     noisy = calibrate.SettingsPlay.of({"robocup97.bad_frames": 0.3, "robocup97.burst_seconds": 0.2})

@@ -1,4 +1,4 @@
-"""``python -m robocup97.calibrate``: fit the knobs to the paper's Table 1 and ship the result.
+"""``python -m robocup97.study.calibrate``: fit the knobs to the paper's Table 1 and ship the result.
 
 The knobs (:func:`robocup97.calibration.knobs`: the ``robocup97`` link's share of spoilt
 frames and spell length, and each scripted team's strength settings, each inside a
@@ -49,9 +49,18 @@ from typing import Any
 
 import numpy as np
 import pandas as pd
+import robocup97_teams
 
-from robocup97 import calibration
-from robocup97.schedule import Fixture, Schedule
+import robocup97
+from robocup97 import __version__, calibration
+from robocup97.atomic import atomic_write_text
+from robocup97.match import play_match
+from robocup97.referee import MatchRules
+from robocup97.teams import load_team
+from robocup97.tournament import run
+from robocup97.tournament import schedule as sched_mod
+from robocup97.tournament.schedule import Fixture, Schedule
+from robocup97.vision import noise
 
 #: The default budget: Optuna trials and replays of a finalist. 16 and 16 are what the
 #: shipped calibration was fitted with (704 ten-minute matches, 29.4 min on the 2-core build
@@ -62,7 +71,7 @@ FINAL_REPLAYS: int = 16
 #: The schedule the calibration fits: the paper's Table 1.
 SCHEDULE = "robocup97"
 #: The root seed of the match seeds the fit plays (the report uses another: see
-#: :mod:`robocup97.fidelity`).
+#: :mod:`robocup97.study.fidelity`).
 FIT_SEED = 7
 #: Pseudo-count of the Poisson fit in a smoothed score probability.
 KAPPA = 1.0
@@ -100,7 +109,6 @@ class SettingsPlay:
         """The profile to play instead of ``name`` (registered in this process)."""
         if name != "robocup97":
             return name
-        from robocup97.vision import noise
 
         values = dict(self.settings)
         base = noise.robocup97_profile(values)
@@ -108,10 +116,6 @@ class SettingsPlay:
         return noise.register(replace(base, name=PROFILE_PREFIX + digest))
 
     def __call__(self, task: Any) -> Any:
-        from robocup97.match import play_match
-        from robocup97.referee import MatchRules
-        from robocup97.teams import load_team
-
         values = dict(self.settings)
         # Each team built with the knobs it declares (none for a team that declares none).
         teams = [load_team(ref, **calibration.team_settings(ref, values)) for ref in (task.home, task.away)]
@@ -237,17 +241,13 @@ def loss(matches: pd.DataFrame, schedule: Schedule, stands_for: Sequence[int]) -
 
 
 #: Modules of the package that play no part in a match (left out of :func:`fingerprint`).
-NOT_IN_PLAY = ("calibrate.py", "fidelity.py", "forensics", "bench")
+NOT_IN_PLAY = ("study", "bench")
 
 
 def fingerprint() -> str:
     """A digest of the code and data that make a match (the package, the shipped teams and
     their tables; not the analysis and reporting modules :data:`NOT_IN_PLAY`), so a
     results folder is never resumed across changes to play."""
-    import robocup97_teams
-
-    import robocup97
-
     digest = hashlib.sha256()
     for root in (Path(robocup97.__file__).parent, Path(robocup97_teams.__file__).parent):
         for path in sorted(root.rglob("*")):
@@ -276,8 +276,6 @@ class Evaluator:
         schedule: str | Path | Schedule = SCHEDULE,
         play: Callable[[Mapping[str, float]], Any] | None = None,
     ) -> None:
-        from robocup97 import schedule as sched_mod
-
         full = schedule if isinstance(schedule, Schedule) else sched_mod.load(schedule)
         full = full.with_settings(match_seconds=match_seconds)
         self.schedule = full
@@ -288,9 +286,6 @@ class Evaluator:
         self.matches_played = 0
 
     def __call__(self, name: str, settings: Mapping[str, float], replays: int) -> tuple[Loss, pd.DataFrame]:
-        from robocup97.atomic import atomic_write_text
-        from robocup97.tournament import run
-
         folder = self.root / name
         # The knobs stay beside the results folder, which holds only the runner's files.
         knobs = self.root / f"{name}.knobs.json"
@@ -306,7 +301,7 @@ class Evaluator:
             scheduler=self.client,
             out=folder,
             play=self.play(settings),
-            command=["robocup97.calibrate", name],
+            command=["robocup97.study.calibrate", name],
             # Without a cluster the search plays its trials in this process: a supervised match
             # process would cost an interpreter start for each of the search's many short runs.
             isolate=self.client is not None,
@@ -433,21 +428,17 @@ def _loss_row(result: Loss) -> dict[str, Any]:
 
 def trackies_tables() -> dict[str, str]:
     """sha256 of each shipped Trackies Q-table: what the calibration was fitted against."""
-    import robocup97_teams
-
     data = Path(robocup97_teams.__file__).parent / "data"
     return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(data.glob("*.npz"))}
 
 
 def calibration_file(found: Search, args: Mapping[str, Any]) -> dict[str, Any]:
     """The contents of the shipped calibration file (no clock, no host: reruns give the same file)."""
-    from robocup97 import __version__
-
     return {
         "format": calibration.FORMAT,
-        "about": "Knob values fitted to the paper's Table 1 by python -m robocup97.calibrate "
+        "about": "Knob values fitted to the paper's Table 1 by python -m robocup97.study.calibrate "
         "(see robocup97.calibration and docs/fidelity.md).",
-        "command": "python -m robocup97.calibrate " + " ".join(f"--{k} {v}" for k, v in args.items()),
+        "command": "python -m robocup97.study.calibrate " + " ".join(f"--{k} {v}" for k, v in args.items()),
         "fit": dict(args),
         "robocup97": __version__,
         "trackies_tables": trackies_tables(),
@@ -458,8 +449,6 @@ def calibration_file(found: Search, args: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def write_json(path: Path, data: Mapping[str, Any]) -> None:
-    from robocup97.atomic import atomic_write_text
-
     atomic_write_text(path, json.dumps(data, indent=2, sort_keys=False) + "\n")
 
 
@@ -468,7 +457,7 @@ def write_json(path: Path, data: Mapping[str, Any]) -> None:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
-        prog="python -m robocup97.calibrate", description=__doc__.split("\n")[0].split(": ", 1)[1]
+        prog="python -m robocup97.study.calibrate", description=__doc__.split("\n")[0].split(": ", 1)[1]
     )
     p.add_argument("--seed", type=int, default=FIT_SEED, help=f"root seed of the fit (default {FIT_SEED})")
     p.add_argument("--trials", type=int, default=TRIALS, help=f"Optuna trials (default {TRIALS})")

@@ -51,7 +51,10 @@ from typing import Any
 
 from robocup97.errors import describe
 from robocup97.field import MATCH_SECONDS, STEP_SECONDS
+from robocup97.match import isolate
 from robocup97.match.play import MAX_MATCH_SECONDS
+from robocup97.teams import load_team
+from robocup97.vision import noise
 
 #: The package holding the shipped schedules.
 SHIPPED_PACKAGE = "robocup97_tournaments"
@@ -274,8 +277,6 @@ def default_team_check(supervised: bool = False) -> Callable[[str], str | None]:
     def check(ref: str) -> str | None:
         if ref not in verdicts:
             if supervised:
-                from robocup97.match import isolate
-
                 try:
                     verdicts[ref], name = isolate.call(team_verdict, ref)
                 except isolate.ChildDied as exc:
@@ -292,8 +293,6 @@ def default_team_check(supervised: bool = False) -> Callable[[str], str | None]:
 
 def team_verdict(ref: str) -> tuple[str | None, str | None]:
     """``(None, the team's name)`` if ``ref`` loads, else ``(why not, None)``; the team is closed."""
-    from robocup97.teams import load_team  # the teams room owns the registry and the routes
-
     try:
         team = load_team(ref)
     except (Exception, SystemExit) as exc:  # a team module may call sys.exit() as it loads
@@ -370,10 +369,6 @@ def _settings(raw: Mapping[str, Any], source: str) -> MatchSettings:
 
 def noise_profiles() -> tuple[str, ...]:
     """The transmission-noise profiles the vision room defines (or the two the issue names)."""
-    try:
-        from robocup97.vision import noise
-    except ImportError:
-        return DEFAULT_NOISE_PROFILES
     names = getattr(noise, "PROFILES", None)
     return tuple(names) if names else DEFAULT_NOISE_PROFILES
 
