@@ -82,6 +82,7 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
+from robocup97.field import VisionLink
 from robocup97.knobs import Knob
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.observations import available_modes
@@ -147,8 +148,9 @@ class Team(ABC):
     def marks(self) -> tuple[str, ...]:
         """Notes that results must carry about this team, e.g. ``("stand-in attackers",)``.
 
-        A team whose line-up uses the privileged ``truth`` mode is marked by the match
-        itself; this is for anything else a reader of the results must know.
+        A team whose line-up uses the privileged ``truth`` mode, or a camera on board, is
+        marked by the match itself (:func:`lineup_marks`); this is for anything else a reader
+        of the results must know.
         """
         return ()
 
@@ -195,6 +197,19 @@ class PolicyTeam(Team):
 def uses_truth(lineup: Lineup) -> bool:
     """True if any robot of the line-up observes the privileged ``truth`` mode."""
     return "truth" in lineup.observations
+
+
+#: The results' mark of a line-up with a camera on board (:attr:`VisionLink.ONBOARD`): its
+#: frames never cross the noisy 1997 radio link, which is worth a lot (issue 23: 11-0 on
+#: board against 8-2 over the link for one team), so a reader of a table must see it.
+ONBOARD_MARK = "onboard"
+
+
+def lineup_marks(lineup: Lineup) -> tuple[str, ...]:
+    """The marks a line-up's own choices put on the results, beside the team's
+    :attr:`Team.marks` (``truth`` is marked from :func:`uses_truth`): :data:`ONBOARD_MARK`
+    when any robot sees on board."""
+    return (ONBOARD_MARK,) if any(spec.vision is VisionLink.ONBOARD for spec in lineup.robots) else ()
 
 
 # --- checking ----------------------------------------------------------------------------

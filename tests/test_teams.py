@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
 import textwrap
 
 import pytest
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import ATTACKER, GOALIE, VisionLink
 from robocup97.lineup import Lineup
-from robocup97.teams import Team, TeamLoadError, available_teams, check_team, load_team
+from robocup97.teams import (
+    ONBOARD_MARK,
+    Team,
+    TeamLoadError,
+    available_teams,
+    check_team,
+    lineup_marks,
+    load_team,
+)
 
 GOOD = """
 from robocup97.field import ATTACKER, GOALIE
@@ -233,3 +242,21 @@ def test_a_schedule_naming_a_team_file_with_a_syntax_error_says_so_as_written(tm
     message = str(info.value)
     assert "team 'typo.py:Spinners'" in message and "unknown team" not in message
     assert "syntax error in" in message and message.endswith("class Spinners(Team:")
+
+
+def test_a_line_up_with_a_camera_on_board_is_marked_and_one_over_the_link_is_not():
+    remote = (GOALIE,) + (ATTACKER,) * 4
+    assert GOALIE.vision is VisionLink.REMOTE and ATTACKER.vision is VisionLink.REMOTE
+    assert lineup_marks(Lineup("r", remote, ("blobs",) * 5)) == ()
+    one = (*remote[:4], dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD))
+    assert lineup_marks(Lineup("o", one, ("blobs",) * 5)) == (ONBOARD_MARK,) == ("onboard",)
+
+
+@pytest.mark.parametrize(
+    "name", ["trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia"]
+)
+def test_the_1997_teams_on_board_are_marked(name):
+    # docs/teams.md's team table, after the paper: USC, RMIT and Bolivia carry their cameras
+    # on board; the Trackies and UTTORI send theirs over the radio link.
+    on_board = name in ("usc_dreamteam", "rmit_raiders", "spirit_of_bolivia")
+    assert lineup_marks(load_team(name).lineup()) == (("onboard",) if on_board else ())

@@ -29,7 +29,7 @@ from robocup97.match.guard import DEFAULT_OVERAGE_S, DEFAULT_STEP_BUDGET_S, Guar
 from robocup97.match.isolate import DOING, SETUP_LIMIT_S, marker
 from robocup97.match.log import Recorder, lineup_to_dict, rules_to_dict
 from robocup97.match.result import SIDES, MatchResult
-from robocup97.teams import Team, TeamLoadError, load_team, uses_truth
+from robocup97.teams import Team, TeamLoadError, lineup_marks, load_team, uses_truth
 
 if TYPE_CHECKING:
     from robocup97.referee import MatchRules
@@ -302,6 +302,7 @@ def _play(
         robots=robots,
         steps=steps,
         truth=(uses_truth(lineups[0]), uses_truth(lineups[1])),
+        marks=(lineup_marks(lineups[0]), lineup_marks(lineups[1])),
         log=log,
     )
 
@@ -326,6 +327,7 @@ def _result(
     robots: list[dict[str, Any]] | None = None,
     steps: int = 0,
     truth: tuple[bool, bool] = (False, False),
+    marks: tuple[tuple[str, ...], tuple[str, ...]] = ((), ()),
     log: Any = None,
 ) -> MatchResult:
     """The :class:`MatchResult`, with the forfeit rule applied to the guards' statuses."""
@@ -350,8 +352,8 @@ def _result(
         wall_time=time.perf_counter() - started,
         home_uses_truth=truth[0],
         away_uses_truth=truth[1],
-        home_marks=tuple(teams[0].marks),
-        away_marks=tuple(teams[1].marks),
+        home_marks=(*teams[0].marks, *marks[0]),
+        away_marks=(*teams[1].marks, *marks[1]),
         home_act_seconds=guards[0].act_seconds,
         away_act_seconds=guards[1].act_seconds,
         noise=noise,

@@ -84,7 +84,8 @@ MATCH_COLUMNS: dict[str, tuple[str, str]] = {
     "away_name": ("category", "the away team's own name"),
     "home_marks": (
         "string",
-        "marks on the home team's play, comma-separated (e.g. truth: privileged observations)",
+        "marks on the home team's play, comma-separated (truth: privileged observations; onboard: "
+        "a camera on board, off the radio link)",
     ),
     "away_marks": ("string", "marks on the away team's play"),
     "home_goals": ("int16", "goals credited to the home team (own goals by the away team included)"),

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import ATTACKER, GOALIE, VisionLink
 from robocup97.match import MatchResult, Status, play_match
 from robocup97.referee import Event
 from robocup97.teams import TeamLoadError
@@ -118,3 +120,9 @@ def test_budget_arguments_are_checked():
         play_match(Pusher(), Pusher(), seed=0, rules=SHORT, step_budget_s=0)
     with pytest.raises(ValueError, match="overage_s"):
         play_match(Pusher(), Pusher(), seed=0, rules=SHORT, overage_s=-1)
+
+
+def test_a_team_with_a_camera_on_board_is_marked_in_the_result():
+    on_board = (GOALIE,) + (dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD),) * 4
+    result = play_match(Pusher(on_board), Pusher(), seed=3, rules=SHORT, noise="clean")
+    assert result.home_marks == ("onboard",) and result.away_marks == ()
