@@ -305,6 +305,13 @@ def _import_file(reference: str, path_text: str) -> Any:
     if not path.is_file():
         raise TeamLoadError(reference, f"no such file {str(path)!r}")
     path = path.resolve()
+    # As a script's folder is for the script: helper modules beside the team file import by
+    # name. At the end, so that a helper never shadows an installed module.
+    if str(path.parent) not in sys.path:
+        sys.path.append(str(path.parent))
+    known = _importable_name(path)
+    if known is not None:  # one file, one module: the module route's (and its numba cache's)
+        return _import_module(reference, known)
     # A stable, collision-free module name: two user files both called team.py must not
     # replace each other in sys.modules.
     digest = hashlib.sha1(str(path).encode()).hexdigest()[:12]
@@ -316,10 +323,6 @@ def _import_file(reference: str, path_text: str) -> Any:
         raise TeamLoadError(reference, f"{str(path)!r} is not an importable Python file")
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
-    # As a script's folder is for the script: helper modules beside the team file import by
-    # name. At the end, so that a helper never shadows an installed module.
-    if str(path.parent) not in sys.path:
-        sys.path.append(str(path.parent))
     try:
         spec.loader.exec_module(module)
     except SyntaxError as exc:
@@ -329,6 +332,22 @@ def _import_file(reference: str, path_text: str) -> Any:
         del sys.modules[module_name]
         raise TeamLoadError(reference, f"importing {str(path)!r} raised {exc!r}") from exc
     return module
+
+
+def _importable_name(path: Path) -> str | None:
+    """The module name that already leads to the file ``path``: a registered team's module,
+    or the file's stem from its folder on ``sys.path``; None when none does (a second
+    ``team.py``). numba's cached kernels name the module that compiled them, so a file
+    imported under a name of its own would leave kernels no other process can load."""
+    names = [ep.value.partition(":")[0] for ep in entry_point_teams().values()]
+    for name in [*names, path.stem] if path.stem.isidentifier() else names:
+        try:
+            spec = importlib.util.find_spec(name)
+        except (ImportError, ValueError):  # a registered package that no longer imports
+            continue
+        if spec is not None and spec.origin and Path(spec.origin).resolve() == path:
+            return name
+    return None
 
 
 def _import_module(reference: str, module_name: str) -> Any:

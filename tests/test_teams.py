@@ -62,6 +62,18 @@ def test_a_file_reference_loads_a_class_a_factory_and_an_instance(tmp_path):
     assert load_team(f"{path}:Spinners", direction=8).direction == 8
 
 
+def test_a_file_and_its_module_name_load_one_module(tmp_path):
+    # One file, one module (and one numba cache, whose kernels name their module): the path
+    # route takes the name that already leads to the file.
+    path = _write(tmp_path, "one_route.py", GOOD)
+    by_path = load_team(f"{path}:Spinners")
+    assert type(by_path).__module__ == "one_route"
+    assert type(load_team("one_route:Spinners")) is type(by_path)
+    import robocup97_teams.usc_dreamteam as usc
+
+    assert type(load_team(f"{usc.__file__}:UscDreamteam")) is usc.UscDreamteam
+
+
 def test_two_user_files_of_one_name_do_not_collide(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
