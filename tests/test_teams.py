@@ -2,13 +2,22 @@
 
 from __future__ import annotations
 
+import dataclasses
 import textwrap
 
 import pytest
 
-from robocup97.field import ATTACKER, GOALIE
+from robocup97.field import ATTACKER, GOALIE, VisionLink
 from robocup97.lineup import Lineup
-from robocup97.teams import Team, TeamLoadError, available_teams, check_team, load_team
+from robocup97.teams import (
+    ONBOARD_MARK,
+    Team,
+    TeamLoadError,
+    available_teams,
+    check_team,
+    lineup_marks,
+    load_team,
+)
 
 GOOD = """
 from robocup97.field import ATTACKER, GOALIE
@@ -51,6 +60,18 @@ def test_a_file_reference_loads_a_class_a_factory_and_an_instance(tmp_path):
     assert load_team(f"{path}:make").direction == 6
     assert load_team(f"{path}:INSTANCE").direction == 2
     assert load_team(f"{path}:Spinners", direction=8).direction == 8
+
+
+def test_a_file_and_its_module_name_load_one_module(tmp_path):
+    # One file, one module (and one numba cache, whose kernels name their module): the path
+    # route takes the name that already leads to the file.
+    path = _write(tmp_path, "one_route.py", GOOD)
+    by_path = load_team(f"{path}:Spinners")
+    assert type(by_path).__module__ == "one_route"
+    assert type(load_team("one_route:Spinners")) is type(by_path)
+    import robocup97_teams.usc_dreamteam as usc
+
+    assert type(load_team(f"{usc.__file__}:UscDreamteam")) is usc.UscDreamteam
 
 
 def test_two_user_files_of_one_name_do_not_collide(tmp_path):
@@ -223,8 +244,8 @@ def test_a_policy_function_makes_a_team():
 
 
 def test_a_schedule_naming_a_team_file_with_a_syntax_error_says_so_as_written(tmp_path):
-    from robocup97 import schedule
-    from robocup97.schedule import ScheduleError
+    from robocup97.tournament import schedule
+    from robocup97.tournament.schedule import ScheduleError
 
     _write(tmp_path, "typo.py", GOOD.replace("class Spinners(Team):", "class Spinners(Team:"))
     text = '[tournament]\nname = "t"\n[[fixture]]\nhome = "typo.py:Spinners"\naway = "trackies"\n'
@@ -233,3 +254,21 @@ def test_a_schedule_naming_a_team_file_with_a_syntax_error_says_so_as_written(tm
     message = str(info.value)
     assert "team 'typo.py:Spinners'" in message and "unknown team" not in message
     assert "syntax error in" in message and message.endswith("class Spinners(Team:")
+
+
+def test_a_line_up_with_a_camera_on_board_is_marked_and_one_over_the_link_is_not():
+    remote = (GOALIE,) + (ATTACKER,) * 4
+    assert GOALIE.vision is VisionLink.REMOTE and ATTACKER.vision is VisionLink.REMOTE
+    assert lineup_marks(Lineup("r", remote, ("blobs",) * 5)) == ()
+    one = (*remote[:4], dataclasses.replace(ATTACKER, vision=VisionLink.ONBOARD))
+    assert lineup_marks(Lineup("o", one, ("blobs",) * 5)) == (ONBOARD_MARK,) == ("onboard",)
+
+
+@pytest.mark.parametrize(
+    "name", ["trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia"]
+)
+def test_the_1997_teams_on_board_are_marked(name):
+    # docs/teams.md's team table, after the paper: USC, RMIT and Bolivia carry their cameras
+    # on board; the Trackies and UTTORI send theirs over the radio link.
+    on_board = name in ("usc_dreamteam", "rmit_raiders", "spirit_of_bolivia")
+    assert lineup_marks(load_team(name).lineup()) == (("onboard",) if on_board else ())
