@@ -138,18 +138,19 @@ def _full_disk_after(count, monkeypatch):
 
 
 def test_a_full_disk_stops_the_run_and_keeps_what_was_saved(tmp_path, short_schedule, monkeypatch):
+    # In this process: the parent writes the records, whichever process played the match.
     _full_disk_after(3, monkeypatch)
     with pytest.raises(RunStopped) as caught:
-        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play, isolate=False)
     assert str(caught.value) == (
         f"could not write {tmp_path}/records/f0003-r00000.json (OSError: No space left on device); "
         f"3 of 10 matches are saved in {tmp_path}: run the same command again to play the rest"
     )
     assert _saved(tmp_path) == {"f0000-r00000.json", "f0001-r00000.json", "f0002-r00000.json"}  # no temp file
     monkeypatch.undo()  # space freed
-    resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    resumed = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play, isolate=False)
     assert resumed.played == 7
-    same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play))
+    same_tables(resumed, run(short_schedule, replays=2, seed=5, play=fakeplay.fake_play, isolate=False))
 
 
 def test_tables_that_cannot_be_written_leave_every_record_saved(tmp_path, short_schedule, monkeypatch):
@@ -158,9 +159,9 @@ def test_tables_that_cannot_be_written_leave_every_record_saved(tmp_path, short_
 
     monkeypatch.setattr(ResultsFolder, "write_tables", no_space)
     with pytest.raises(RunStopped, match=r"the tables could not be written .*; 10 of 10 matches are saved"):
-        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+        run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play, isolate=False)
     monkeypatch.undo()
-    again = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play)
+    again = run(short_schedule, replays=2, seed=5, out=tmp_path, play=fakeplay.fake_play, isolate=False)
     assert again.played == 0 and results.read_tables(tmp_path)["matches"].shape[0] == 10
 
 

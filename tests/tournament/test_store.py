@@ -58,7 +58,12 @@ def test_results_folder_refuses_another_runs_folder(tmp_path):
 
 
 def _run(schedule, out, **kw):
-    return run(schedule, **({"replays": 2, "seed": 9, "out": out, "play": fakeplay.fake_play} | kw))
+    # In this process: the folder, not the match processes, is what these tests are about
+    # (a supervised process costs an interpreter start a run; test_runner and
+    # test_end_to_end run the store through them).
+    return run(
+        schedule, **({"replays": 2, "seed": 9, "out": out, "play": fakeplay.fake_play, "isolate": False} | kw)
+    )
 
 
 def test_a_corrupt_manifest_names_the_file_and_what_to_do(tmp_path, short_schedule):
@@ -230,6 +235,9 @@ from conftest import no_team_check
 from robocup97 import schedule
 from robocup97.tournament import cli
 s = {schedule!r}
+from robocup97.teams import load_team
+for name in ("trackies", "usc_dreamteam", "rmit_raiders", "uttori_united", "spirit_of_bolivia"):
+    load_team(name)  # built once before the disk fills: a clean clone writes their kernels' cache
 resource.setrlimit(resource.RLIMIT_FSIZE, ({limit}, {limit}))  # files above this cannot be written
 args = [s, "--out", {out!r}, "--match-seconds", "4", "--no-progress"]
 raise SystemExit(cli.main(args, play=fakeplay.fake_play))

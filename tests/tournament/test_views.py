@@ -1,4 +1,8 @@
-"""The views of a run: Table 1, the summary over replays, the standings."""
+"""The views of a run: Table 1, the summary over replays, the standings.
+
+The runs play their fake matches in this process (``isolate=False``): the views, not the
+match processes, are under test here.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +16,7 @@ from robocup97.tournament import format_frame, run, summary_view
 
 
 def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):
-    res = run(short_schedule, seed=2, play=fakeplay.fake_play)
+    res = run(short_schedule, seed=2, play=fakeplay.fake_play, isolate=False)
     t = res.table1()
     assert len(t) == 5
     assert t["1997"].tolist() == ["1-0", "2-2", "1-0", "0-0", "0-1"]
@@ -26,7 +30,7 @@ def test_table1_has_the_1997_column_and_marks_own_goals(short_schedule):
 
 
 def test_summary_over_replays(short_schedule):
-    res = run(short_schedule, replays=12, seed=4, play=fakeplay.fake_play)
+    res = run(short_schedule, replays=12, seed=4, play=fakeplay.fake_play, isolate=False)
     s = res.summary()
     assert len(s) == 5 and (s["replays"] == 12).all()
     assert np.allclose(s["win %"] + s["draw %"] + s["loss %"], 100.0)
@@ -49,7 +53,7 @@ def test_standings_apply_the_forfeit_rule_and_the_three_point_win():
         '[tournament]\nname="t"\n[settings]\nmatch_seconds=2.0\n[round_robin]\nteams=["a","crasher","b"]\nlegs=2\n',
         team_check=no_team_check,
     )
-    res = run(s, replays=3, seed=8, play=fakeplay.fake_play)
+    res = run(s, replays=3, seed=8, play=fakeplay.fake_play, isolate=False)
     table = res.standings().set_index("team")
     assert table.loc["crasher", "forfeits"] == 12 and table.loc["crasher", "lost"] == 12  # 4 fixtures x 3
     assert table.loc["crasher", "points"] == 0
@@ -67,7 +71,7 @@ def test_league_summaries_name_the_home_team_of_every_fixture():
         '[tournament]\nname="t"\n[settings]\nmatch_seconds=2.0\n[round_robin]\nteams=["a","b","bolivia"]\n',
         team_check=no_team_check,
     )
-    view = summary_view(run(league, replays=3, seed=1, play=fakeplay.fake_play).summary())
+    view = summary_view(run(league, replays=3, seed=1, play=fakeplay.fake_play, isolate=False).summary())
     pairs = [["a", "b"], ["a", "bolivia"], ["b", "bolivia"]]
     assert [list(p) for p in zip(view["team"], view["opponent"], strict=True)] == pairs
     text = format_frame(view, "text").splitlines()
