@@ -82,8 +82,10 @@ from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
+from robocup97.field import VisionLink
 from robocup97.knobs import Knob
 from robocup97.lineup import TEAM_SIZE, Lineup
+from robocup97.observations import available_modes
 
 #: Entry-point group under which distributions (robocup97 itself too) register teams.
 ENTRY_POINT_GROUP = "robocup97.teams"
@@ -118,7 +120,7 @@ class Team(ABC):
     #: Marker colours (primary, secondary) for drawings; the 1997 robots themselves are black.
     colours: ClassVar[tuple[RGB, RGB]] = ((255, 255, 255), (0, 0, 0))
     #: What each robot plays (robots 0-4, e.g. ``("keeper", "defender", ...)``), for
-    #: analyses such as :mod:`robocup97.forensics`; None: not said.
+    #: analyses such as :mod:`robocup97.study.forensics`; None: not said.
     positions: ClassVar[tuple[str, ...] | None] = None
     #: The tunable settings (constructor keywords) a calibration may fit: each its meaning,
     #: unit, range and prior (:class:`robocup97.knobs.Knob`). Found by
@@ -146,8 +148,9 @@ class Team(ABC):
     def marks(self) -> tuple[str, ...]:
         """Notes that results must carry about this team, e.g. ``("stand-in attackers",)``.
 
-        A team whose line-up uses the privileged ``truth`` mode is marked by the match
-        itself; this is for anything else a reader of the results must know.
+        A team whose line-up uses the privileged ``truth`` mode, or a camera on board, is
+        marked by the match itself (:func:`lineup_marks`); this is for anything else a reader
+        of the results must know.
         """
         return ()
 
@@ -194,6 +197,19 @@ class PolicyTeam(Team):
 def uses_truth(lineup: Lineup) -> bool:
     """True if any robot of the line-up observes the privileged ``truth`` mode."""
     return "truth" in lineup.observations
+
+
+#: The results' mark of a line-up with a camera on board (:attr:`VisionLink.ONBOARD`): its
+#: frames never cross the noisy 1997 radio link, which is worth a lot (issue 23: 11-0 on
+#: board against 8-2 over the link for one team), so a reader of a table must see it.
+ONBOARD_MARK = "onboard"
+
+
+def lineup_marks(lineup: Lineup) -> tuple[str, ...]:
+    """The marks a line-up's own choices put on the results, beside the team's
+    :attr:`Team.marks` (``truth`` is marked from :func:`uses_truth`): :data:`ONBOARD_MARK`
+    when any robot sees on board."""
+    return (ONBOARD_MARK,) if any(spec.vision is VisionLink.ONBOARD for spec in lineup.robots) else ()
 
 
 # --- checking ----------------------------------------------------------------------------
@@ -245,7 +261,6 @@ def check_team(team: Any, reference: str | None = None) -> Team:
         )
     if len(lineup.robots) != TEAM_SIZE:  # Lineup checks this too; kept for duck-typed look-alikes
         raise TeamLoadError(ref, f"line-up has {len(lineup.robots)} robots; expected {TEAM_SIZE}")
-    from robocup97.observations import available_modes
 
     for k, mode in enumerate(lineup.observations):
         if mode not in available_modes():
@@ -290,6 +305,13 @@ def _import_file(reference: str, path_text: str) -> Any:
     if not path.is_file():
         raise TeamLoadError(reference, f"no such file {str(path)!r}")
     path = path.resolve()
+    # As a script's folder is for the script: helper modules beside the team file import by
+    # name. At the end, so that a helper never shadows an installed module.
+    if str(path.parent) not in sys.path:
+        sys.path.append(str(path.parent))
+    known = _importable_name(path)
+    if known is not None:  # one file, one module: the module route's (and its numba cache's)
+        return _import_module(reference, known)
     # A stable, collision-free module name: two user files both called team.py must not
     # replace each other in sys.modules.
     digest = hashlib.sha1(str(path).encode()).hexdigest()[:12]
@@ -301,10 +323,6 @@ def _import_file(reference: str, path_text: str) -> Any:
         raise TeamLoadError(reference, f"{str(path)!r} is not an importable Python file")
     module = importlib.util.module_from_spec(spec)
     sys.modules[module_name] = module
-    # As a script's folder is for the script: helper modules beside the team file import by
-    # name. At the end, so that a helper never shadows an installed module.
-    if str(path.parent) not in sys.path:
-        sys.path.append(str(path.parent))
     try:
         spec.loader.exec_module(module)
     except SyntaxError as exc:
@@ -314,6 +332,22 @@ def _import_file(reference: str, path_text: str) -> Any:
         del sys.modules[module_name]
         raise TeamLoadError(reference, f"importing {str(path)!r} raised {exc!r}") from exc
     return module
+
+
+def _importable_name(path: Path) -> str | None:
+    """The module name that already leads to the file ``path``: a registered team's module,
+    or the file's stem from its folder on ``sys.path``; None when none does (a second
+    ``team.py``). numba's cached kernels name the module that compiled them, so a file
+    imported under a name of its own would leave kernels no other process can load."""
+    names = [ep.value.partition(":")[0] for ep in entry_point_teams().values()]
+    for name in [*names, path.stem] if path.stem.isidentifier() else names:
+        try:
+            spec = importlib.util.find_spec(name)
+        except (ImportError, ValueError):  # a registered package that no longer imports
+            continue
+        if spec is not None and spec.origin and Path(spec.origin).resolve() == path:
+            return name
+    return None
 
 
 def _import_module(reference: str, module_name: str) -> Any:
