@@ -76,19 +76,21 @@ def warm_up(
     processes then load them from the cache instead of each compiling the same kernels.
     Returns the seconds spent (0 when every kernel is cached). ``announce`` takes the line
     (default: stderr)."""
-    try:
-        plan = schedule if isinstance(schedule, Schedule) else load(schedule)
-    except Exception:  # the run itself reports a bad schedule, in its own words
-        return 0.0
     if not needs_compiling():
         return 0.0
     start = time.perf_counter()
     estimate = COMPILE_PER_PROBE * _probe_seconds()
     say = announce or (lambda line: print(line, file=sys.stderr, flush=True))
+    # Said before the schedule is loaded: loading builds its teams, which compiles their kernels
+    # (on a clean clone most of the wait; announced after it, the line came too late to help).
     say(
         f"robocup97: compiling the numba kernels for their first run (about {estimate:.0f} s here; "
         "later runs load them from the cache)"
     )
+    try:
+        plan = schedule if isinstance(schedule, Schedule) else load(schedule)
+    except Exception:  # the run itself reports a bad schedule, in its own words
+        return time.perf_counter() - start
     rules = MatchRules(match_seconds=WARM_UP_SECONDS, halves=plan.settings.halves)
     path = vision or plan.settings.vision
     for home, away in dict.fromkeys((f.home, f.away) for f in plan.fixtures):

@@ -56,3 +56,19 @@ def test_warm_up_says_so_once_and_plays_each_pairing_of_the_schedule_briefly(mon
     assert len(played) == 4 and len(set(aways)) == 4
     assert {seconds for *_, seconds, _ in played} == {warmup.WARM_UP_SECONDS}
     assert {path for *_, path in played} == {"pixels"}
+
+
+def test_the_line_comes_before_the_schedule_is_loaded(monkeypatch):
+    # Loading a schedule builds its teams, and building a team compiles its kernels: on a
+    # clean clone that is most of the wait, so the line must come first.
+    order = []
+
+    def load(schedule):
+        order.append("load")
+        raise ValueError("a bad schedule")  # the run reports it in its own words
+
+    monkeypatch.setattr(warmup, "needs_compiling", lambda: True)
+    monkeypatch.setattr(warmup, "_probe_seconds", lambda: 0.1)
+    monkeypatch.setattr(warmup, "load", load)
+    warmup.warm_up("robocup97", announce=lambda line: order.append("said"))
+    assert order == ["said", "load"]
