@@ -23,7 +23,7 @@ Subcommands (``python -m robocup97.train <command> --help`` for every option):
 * ``ship``: regenerate every table shipped in ``teams/data/`` with its fixed seeds (the
   shooter: the best of ``SHIPPED_CANDIDATES`` learners in validation matches against the
   Lone Keeper, then on validation starts).
-* ``plus``: train the ``trackies_plus`` attacker (:mod:`robocup97.learning.plus`); with
+* ``plus``: train the ``trackies_plus`` attacker (PPO, :mod:`robocup97.learning.plus`); with
   ``--ship`` regenerate ``teams/data/trackies_plus.npz`` bit for bit from its seed, with
   ``--runs N`` train N seeds and report success from S1 / S2 / S3 over them.
 """
@@ -394,9 +394,9 @@ def cmd_plus(args: argparse.Namespace) -> int:
 
     if args.runs < 1:
         raise ValueError(f"plus: --runs must be >= 1, got {args.runs}")
-    if args.ship and (args.runs != 1 or args.seed is not None or args.steps is not None):
+    if args.ship and (args.runs != 1 or args.seed is not None or args.decisions is not None):
         raise ValueError(
-            "plus: --ship trains the shipped seed and budget; it takes no --runs, --seed or --steps"
+            "plus: --ship trains the shipped seed and budget; it takes no --runs, --seed or --decisions"
         )
     out = Path(args.out if not args.ship else SHIPPED_DIR / "trackies_plus.npz")
     if out.suffix == ".npz":
@@ -406,10 +406,10 @@ def cmd_plus(args: argparse.Namespace) -> int:
     first = PLUS_SEED if args.seed is None else args.seed
     frames = []
     for seed in range(first, first + args.runs):
-        model = train_plus(seed, steps=args.steps, progress=not args.quiet)
+        model = train_plus(seed, decisions=args.decisions, progress=not args.quiet)
         path = model.save(out if args.runs == 1 else out.with_name(f"{out.stem}_seed{seed}.npz"))
-        print(f"wrote {path}: seed {seed}, {model.meta['steps']:,} steps, {model.meta['cpu_seconds']} s CPU, "
-              f"sha256 {model.digest()[:16]}")  # fmt: skip
+        print(f"wrote {path}: seed {seed}, {model.meta['decisions']:,} decisions, "
+              f"{model.meta['cpu_seconds']} s CPU, sha256 {model.digest()[:16]}")  # fmt: skip
         if args.episodes:
             frame = evaluate_plus(model, args.episodes, args.eval_seed).assign(seed=seed)
             print(format_table(frame))
@@ -539,8 +539,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--ship", action="store_true", help="regenerate teams/data/trackies_plus.npz from its seed"
     )
-    p.add_argument("--seed", type=int, default=None, help="first training seed (default the shipped 1997)")
-    p.add_argument("--steps", type=int, default=None, help="training steps (default the shipped budget)")
+    p.add_argument("--seed", type=int, default=None, help="first training seed (default the shipped 1)")
+    p.add_argument("--decisions", type=int, default=None, help="PPO decisions (default the shipped budget)")
     p.add_argument("--runs", type=int, default=1, help="models, seeds --seed on (intervals over seeds)")
     p.add_argument("--out", default="results/learning/plus.npz", help="model file (.npz)")
     p.add_argument("--episodes", type=int, default=400, help="evaluation episodes per start set (0: none)")

@@ -2,12 +2,13 @@
 
 Same bodies, cameras, video link, nine primitives and goal reward as the Trackies; robot 0
 is the Trackies' rule-based mirror goalie (:class:`robocup97_teams.trackies.RuleGoalie`).
-The four attackers play the learned plus model (:mod:`robocup97.learning.plus`) and
-nothing else: each frame the attacker's ``blobs`` observation and its own memory make the
-plus state (:func:`robocup97.learning.plus.senses.plus_state`, the very function the
-training world calls), and the greedy held-primitive choice on the model
-(:func:`robocup97.learning.plus.learner.choose`) is the action (both in one compiled call,
-:func:`~robocup97.learning.plus.learner.act_on_blobs`). No search reflex, no
+The four attackers play the learned plus model (:mod:`robocup97.learning.plus`, PPO's
+policy as a table over the plus states) and nothing else: each frame the attacker's
+``blobs`` observation and its own memory make the plus state
+(:func:`robocup97.learning.plus.senses.plus_state`, the very function the training world
+calls), and the held decision rule on the model
+(:func:`robocup97.learning.plus.learner.choose`, the rule of training) is the action
+(both in one compiled call, :func:`~robocup97.learning.plus.learner.act_on_blobs`). No search reflex, no
 override: a lost ball is found because finding it was learnt. At a kick-off each
 attacker forgets what it saw and held (the referee re-placed everybody).
 """
@@ -22,7 +23,7 @@ from robocup97_teams.trackies import GOALIE_RULES, GoalieRules, RuleGoalie
 from robocup97.field import ATTACKER, GOALIE
 from robocup97.kit.brains import kickoff_in
 from robocup97.kit.eyes import eyes_for
-from robocup97.learning.plus import PlusModel, load_plus
+from robocup97.learning.plus import SAMPLED, PlusModel, load_plus
 from robocup97.learning.plus.learner import CONTROL_SIZE, act_on_blobs, reset_control
 from robocup97.learning.plus.senses import BLOB_DIVISORS, fresh_memory
 from robocup97.lineup import Lineup
@@ -34,11 +35,11 @@ MODEL = Path(__file__).resolve().parent / "data" / "trackies_plus.npz"
 
 
 class PlusAttacker:
-    """One attacker: its vision memory, its held primitive and its tie-break stream."""
+    """One attacker: its vision memory, its held primitive and its decision stream (draws, tie-breaks)."""
 
-    def __init__(self, model: PlusModel) -> None:
+    def __init__(self, model: PlusModel, sample: bool = SAMPLED) -> None:
         self.values = np.ascontiguousarray(model.values)
-        self.max_hold = model.settings.max_hold_steps
+        self.max_hold, self.sample = model.settings.max_hold_steps, bool(sample)
         self.memory = fresh_memory()
         self.control = np.zeros(CONTROL_SIZE, dtype=np.int64)
         self.out = np.zeros(5, dtype=np.int64)
@@ -61,21 +62,24 @@ class PlusAttacker:
                 f"a plus attacker reads a blobs observation of {BLOBS_SIZE} values, got {values.shape}"
             )
         return int(act_on_blobs(values, BLOB_DIVISORS, self.memory, self.control, self.out, self.values,
-                                self.max_hold, self.rng))  # fmt: skip
+                                self.max_hold, self.sample, self.rng))  # fmt: skip
 
 
 class TrackiesPlus(Team):
     """Robot 0 the Trackies' rule-based goalie, robots 1-4 plus attackers.
 
     ``model``: a :class:`~robocup97.learning.plus.PlusModel`, or None for the shipped
-    ``teams/data/trackies_plus.npz``; ``goalie``: the goalie's :class:`GoalieRules`.
+    ``teams/data/trackies_plus.npz``; ``goalie``: the goalie's :class:`GoalieRules`;
+    ``sample``: how the attackers decide (:data:`robocup97.learning.plus.SAMPLED`).
     """
 
     name = "Trackies+"
     positions = ("goalie", "attacker", "attacker", "attacker", "attacker")
     colours = ((255, 255, 255), (0, 120, 200))
 
-    def __init__(self, model: PlusModel | None = None, goalie: GoalieRules = GOALIE_RULES) -> None:
+    def __init__(
+        self, model: PlusModel | None = None, goalie: GoalieRules = GOALIE_RULES, sample: bool = SAMPLED
+    ) -> None:
         if model is None:
             model = load_plus(MODEL)
         if not isinstance(model, PlusModel):
@@ -85,7 +89,7 @@ class TrackiesPlus(Team):
         self.model = model
         self.goalie = RuleGoalie(goalie)
         self.goalie_eyes = eyes_for("blobs", (GOALIE,))
-        self.attackers = [PlusAttacker(model) for _ in range(4)]
+        self.attackers = [PlusAttacker(model, sample) for _ in range(4)]
 
     def lineup(self) -> Lineup:
         return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) * 5)

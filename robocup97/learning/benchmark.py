@@ -238,12 +238,12 @@ class PlusPolicy:
         return plus_team(self.model)
 
 
-def _train_plus(seed: int, steps: int) -> Policy:
+def _train_plus(seed: int, decisions: int) -> Policy:
     from robocup97.learning.plus import train_plus
 
     wall, cpu = time.perf_counter(), time.process_time()
-    model = train_plus(seed, steps=steps)
-    return PlusPolicy(model, steps, time.perf_counter() - wall, time.process_time() - cpu)
+    model = train_plus(seed, decisions=decisions)
+    return PlusPolicy(model, model.meta["steps"], time.perf_counter() - wall, time.process_time() - cpu)
 
 
 def _train_ppo(train: Callable[[int, int], Any]) -> Callable[[int, int], Policy]:
@@ -267,9 +267,9 @@ def _ppo_pymunk(seed: int, decisions: int) -> Any:
 
 
 def _plus_budget() -> int:
-    from robocup97.learning.plus import SHIPPED_STEPS
+    from robocup97.learning.plus import SHIPPED_DECISIONS
 
-    return SHIPPED_STEPS
+    return SHIPPED_DECISIONS
 
 
 #: The shipped entrants, in the table's order (``python -m robocup97.train baselines``).
@@ -282,8 +282,9 @@ ENTRANTS: tuple[Entrant, ...] = (
             about="the shipped Q + LEM table (best of ten learners of 6 M steps, train ship)"),
     Entrant("paper", _train_paper, env="training world", budget=6_000_000, quick_budget=100_000,
             about="the paper's Q(lambda) + LEM, one learner a seed, nothing selected"),
-    Entrant("plus", _train_plus, env="training world", budget=_plus_budget(), quick_budget=100_000,
-            about="trackies_plus: Q(lambda) on the plus states (robocup97.learning.plus)"),
+    Entrant("plus", _train_plus, env="vector training world", budget=_plus_budget(), quick_budget=1_024,
+            budget_unit="decisions",
+            about="trackies_plus: SB3 PPO on the plus states, anywhere and S1-S3 (robocup97.learning.plus)"),
     Entrant("ppo", _train_ppo(_ppo_vector), env="vector training world", budget=300_000,
             quick_budget=1_024, budget_unit="decisions",
             about="SB3 PPO on the paper's states, primitives held until the state changes"),

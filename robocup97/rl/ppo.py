@@ -53,27 +53,34 @@ class PpoRun:
     cpu_seconds: float
 
 
-def policy_table(model: Any, env: str, seed: int, decisions: int, env_steps: int) -> QTable:
-    """The policy's action probabilities in each of the 360 shooting states, as a table."""
+def action_probabilities(model: Any, obs: np.ndarray) -> np.ndarray:
+    """The policy's action probabilities (float64, one row an observation) for ``obs``."""
     import torch
 
-    from robocup97.rl.vector import observations
-
-    obs = observations(np.arange(st.SHOOTING_STATES))
     with torch.no_grad():
         tensor, _ = model.policy.obs_to_tensor(obs)
         probs = model.policy.get_distribution(tensor).distribution.probs.cpu().numpy()
-    values = np.asarray(probs, dtype=np.float64).reshape(st.SHOOTING_STATES, N_ACTIONS)
+    return np.asarray(probs, dtype=np.float64).reshape(len(obs), N_ACTIONS)
+
+
+def policy_table(model: Any, env: str, seed: int, decisions: int, env_steps: int) -> QTable:
+    """The policy's action probabilities in each of the 360 shooting states, as a table."""
+    from robocup97.rl.vector import observations
+
+    values = action_probabilities(model, observations(np.arange(st.SHOOTING_STATES)))
     meta = make_meta(SHOOTING_SPACE, values, gamma=PPO_SETTINGS["gamma"], steps=env_steps, seed=seed,
                      task="shoot", policy="ppo", env=env, decisions=decisions)  # fmt: skip
     return QTable(values, meta)
 
 
-def _ppo(env: Any, seed: int) -> Any:
+def make_ppo(env: Any, seed: int) -> Any:
+    """SB3 PPO with :data:`PPO_SETTINGS` on ``env``, seeded, on one deterministic torch thread
+    (the same seed and env give the same learner bit for bit; the machine is shared)."""
     import torch
     from stable_baselines3 import PPO
 
-    torch.set_num_threads(1)  # one core for the learner; the machine is shared
+    torch.set_num_threads(1)
+    torch.use_deterministic_algorithms(True)
     return PPO("MlpPolicy", env, seed=seed, verbose=0, **PPO_SETTINGS)
 
 
@@ -84,7 +91,7 @@ def train_ppo_vector(seed: int, decisions: int) -> PpoRun:
     seed = check_seed(seed)
     vector = ShootVector(VECTOR_WORLDS)
     wall, cpu = time.perf_counter(), time.process_time()
-    model = _ppo(sb3_vec_env(vector, seed), seed).learn(decisions)
+    model = make_ppo(sb3_vec_env(vector, seed), seed).learn(decisions)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     table = policy_table(model, "vector training world", seed, model.num_timesteps, vector.world_steps)
     return PpoRun(table, model.num_timesteps, vector.world_steps, wall, cpu)
@@ -106,7 +113,7 @@ def train_ppo_pymunk(seed: int, decisions: int) -> PpoRun:
     # give (docs/rl.md, "Throughput for learners").
     env = VecMonitor(ss.concat_vec_envs_v1(env, PYMUNK_ENVS, num_cpus=0, base_class="stable_baselines3"))
     wall, cpu = time.perf_counter(), time.process_time()
-    model = _ppo(env, seed).learn(decisions)
+    model = make_ppo(env, seed).learn(decisions)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     env.close()
     steps = model.num_timesteps * PYMUNK_HOLD

@@ -112,6 +112,16 @@ def vector_step(
     return total
 
 
+def primitive_ids(owner: str, actions: Any, n_envs: int) -> np.ndarray:
+    """``actions`` as ``n_envs`` int64 primitive ids (ValueError naming ``owner`` otherwise)."""
+    acts = np.asarray(actions).reshape(-1)
+    if acts.shape[0] != n_envs or not np.issubdtype(acts.dtype, np.integer):
+        raise ValueError(f"{owner}: actions must be {n_envs} primitive ids, got {actions!r}")
+    if acts.min() < 0 or acts.max() >= N_ACTIONS:
+        raise ValueError(f"{owner}: a primitive id must be in [0, {N_ACTIONS}), got {acts.tolist()}")
+    return acts.astype(np.int64)
+
+
 def observations(states: np.ndarray) -> np.ndarray:
     """``state``-mode observations ``(n, 5)`` of shooting-state ids: alone on the field,
     nobody is in view (opponent unseen) and nothing is occluded."""
@@ -184,14 +194,10 @@ class ShootVector:
     def step(self, actions: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         if self._rng is None:
             raise RuntimeError("ShootVector: call reset() before step()")
-        acts = np.asarray(actions).reshape(-1)
-        if acts.shape[0] != self.n_envs or not np.issubdtype(acts.dtype, np.integer):
-            raise ValueError(f"ShootVector: actions must be {self.n_envs} primitive ids, got {actions!r}")
-        if acts.min() < 0 or acts.max() >= N_ACTIONS:
-            raise ValueError(f"ShootVector: a primitive id must be in [0, {N_ACTIONS}), got {acts.tolist()}")
+        acts = primitive_ids("ShootVector", actions, self.n_envs)
         s = self.settings
         self.world_steps += vector_step(
-            self._robots, self._balls, self._memory, self._states, self._clocks, acts.astype(np.int64),
+            self._robots, self._balls, self._memory, self._states, self._clocks, acts,
             self._sets, self._params, self._rng, s.max_hold_steps, s.episode_steps, self._rewards,
             self._terminated, self._truncated, self._final, self.last_held,
         )  # fmt: skip

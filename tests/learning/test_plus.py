@@ -1,5 +1,5 @@
-"""trackies_plus's learner: its states from hand-built blobs, its held choice, bit-for-bit training,
-its files, and a model learnt in the training world scoring in the full pymunk env."""
+"""trackies_plus's learner: its states from hand-built blobs, its held decisions, bit-for-bit PPO
+training, its files, and a model learnt in the training world scoring in the full pymunk env."""
 
 from __future__ import annotations
 
@@ -11,14 +11,14 @@ from robocup97.field import ATTACKER
 from robocup97.learning.lem import S2
 from robocup97.learning.plus import (
     DEFAULT_PLUS,
+    SHIPPED_DECISIONS,
     SHIPPED_SEED,
-    SHIPPED_STEPS,
     PlusModel,
     load_plus,
     play_plus,
     train_plus,
 )
-from robocup97.learning.plus.learner import CONTROL_SIZE, choose, reset_control
+from robocup97.learning.plus.learner import CONTROL_SIZE, choose, decide, reset_control
 from robocup97.learning.plus.senses import (
     BALL_PLUS,
     PLUS_STATES,
@@ -93,34 +93,49 @@ def test_an_unseen_ball_remembers_how_long_ago_and_whether_it_was_at_the_plate()
 
 
 def test_the_held_choice_keeps_a_primitive_until_the_state_changes_or_it_times_out():
-    q = np.zeros((3, 9))
-    q[0, 7], q[0, 2], q[1, 3] = 1.0, 0.5, 1.0
+    policy = np.full((3, 9), 0.05)
+    policy[0, 7], policy[1, 3] = 0.6, 0.6
     control, rng = np.zeros(CONTROL_SIZE, dtype=np.int64), np.random.default_rng(0)
     reset_control(control)
-    assert choose(q, 0, control, 5, 0.0, rng) == (7, True)
-    assert [choose(q, 0, control, 5, 0.0, rng) for _ in range(4)] == [(7, False)] * 4
-    # Held 5 steps in state 0: the best primitive not yet tried in this visit.
-    assert choose(q, 0, control, 5, 0.0, rng) == (2, True)
-    assert choose(q, 1, control, 5, 0.0, rng) == (3, True)
-    # Back in state 0 it decides afresh: the timed-out primitive is allowed again.
-    assert choose(q, 0, control, 5, 0.0, rng) == (7, True)
+    assert choose(policy, 0, control, 5, False, rng) == (7, True)
+    assert [choose(policy, 0, control, 5, False, rng) for _ in range(4)] == [(7, False)] * 4
+    # Held 5 steps in state 0: decided afresh (the most likely primitive again).
+    assert choose(policy, 0, control, 5, False, rng) == (7, True)
+    # A new state is a new decision at once.
+    assert choose(policy, 1, control, 5, False, rng) == (3, True)
+    assert choose(policy, 1, control, 5, False, rng) == (3, False)
 
 
-GOLDEN_SHORT = "e3710aeefe26c641"
+def test_a_sampled_decision_follows_the_probabilities_and_argmax_breaks_ties_at_random():
+    rng = np.random.default_rng(1)
+    row = np.zeros(9)
+    row[2], row[5] = 0.25, 0.75
+    draws = np.array([decide(row, True, rng) for _ in range(4000)])
+    assert set(draws.tolist()) == {2, 5}
+    # Binomial(4000, 0.25): sd 27.4, so 1000 +- 110 is over four sd wide.
+    assert abs((draws == 2).sum() - 1000) < 110
+    assert {decide(row, False, rng) for _ in range(50)} == {5}
+    tie = np.zeros(9)
+    tie[1] = tie[8] = 0.5
+    assert {decide(tie, False, rng) for _ in range(50)} == {1, 8}
+
+
+GOLDEN_SHORT = "752cf2a1920c0825"
 
 
 def test_training_is_bit_for_bit_from_its_seed():
-    first, again = train_plus(5, steps=30_000), train_plus(5, steps=30_000)
+    first, again = train_plus(5, decisions=4_096), train_plus(5, decisions=4_096)
     assert first.digest() == again.digest()
     assert np.array_equal(first.values, again.values)
-    assert train_plus(6, steps=30_000).digest() != first.digest()
-    # The short version of `python -m robocup97.train plus --ship`: a changed state, loop,
-    # update or draw changes this hash.
+    assert train_plus(6, decisions=4_096).digest() != first.digest()
+    # The short version of `python -m robocup97.train plus --ship`: a changed state, world,
+    # PPO setting or draw changes this hash.
     assert first.digest()[:16] == GOLDEN_SHORT
 
 
 def test_models_round_trip_and_bad_files_are_refused_with_the_reason(tmp_path):
-    model = train_plus(1, steps=2_000)
+    model = train_plus(1, decisions=2_048)
+    assert model.meta["decisions"] == 2_048 and model.meta["learner"].startswith("PPO")
     loaded = load_plus(model.save(tmp_path / "m.npz"))
     assert np.array_equal(loaded.values, model.values) and loaded.settings == DEFAULT_PLUS
     with pytest.raises(TableError, match="no such"):
@@ -130,13 +145,16 @@ def test_models_round_trip_and_bad_files_are_refused_with_the_reason(tmp_path):
         load_plus(paper)
     with pytest.raises(TableError, match="values"):
         PlusModel(np.zeros((360, 9)))
-    with pytest.raises(ValueError, match="steps"):
-        train_plus(1, steps=0)
+    with pytest.raises(TableError, match="action probabilities"):
+        PlusModel(np.zeros_like(model.values))
+    with pytest.raises(ValueError, match="decisions"):
+        train_plus(1, decisions=0)
 
 
 def test_the_shipped_model_is_the_documented_seed_and_budget():
     model = load_plus(MODEL)
-    assert model.meta["seed"] == SHIPPED_SEED and model.meta["steps"] == SHIPPED_STEPS
+    # PPO learns in whole rollouts of 16 worlds x 128 decisions.
+    assert model.meta["seed"] == SHIPPED_SEED and 0 <= model.meta["decisions"] - SHIPPED_DECISIONS < 2_048
     assert model.settings == DEFAULT_PLUS
 
 
@@ -215,8 +233,9 @@ def test_a_model_learnt_in_the_training_world_scores_in_the_full_env():
     starts = _scoring_starts(model, S2, N_STARTS)
     assert len(starts) == N_STARTS
     goals = _goals_in_env(model, starts, seed=5)
-    # The same starts with an all-zero model: every decision a random primitive.
-    untrained = _goals_in_env(PlusModel(np.zeros_like(model.values), model.meta), starts, seed=5)
+    # The same starts with a uniform model: every decision a random primitive.
+    uniform = np.full_like(model.values, 1.0 / model.values.shape[1])
+    untrained = _goals_in_env(PlusModel(uniform, model.meta), starts, seed=5)
     print(f"plus: {goals}/{N_STARTS}, untrained: {untrained}/{N_STARTS}")
     assert goals >= N_STARTS // 2
     assert goals > untrained

@@ -52,6 +52,35 @@ def test_every_attacker_action_is_the_models_choice_with_no_reflex(primitive):
     assert seen == {primitive}
 
 
+def _actions(team: TrackiesPlus, seed: int, frames: int = 40) -> list[list[int]]:
+    env = parallel_env(home=team.lineup(), noise="clean")
+    obs, infos = env.reset(seed=1)
+    team.reset(seed)
+    home = [f"home_{k}" for k in range(5)]
+    played = []
+    for _ in range(frames):
+        actions = team.act([obs[a] for a in home], [infos[a] for a in home])
+        played.append([int(x) for x in actions[1:]])
+        obs, _, _, _, infos = env.step(
+            {agent: 4 for agent in env.agents} | dict(zip(home, actions, strict=True))
+        )
+    env.close()
+    return played
+
+
+def test_sampled_decisions_come_from_the_teams_own_seeded_generator():
+    shipped = load_plus(MODEL)
+    uniform = PlusModel(np.full_like(shipped.values, 1.0 / 9.0), shipped.meta)
+    # Every primitive equally likely: what is drawn is the team seed's doing, and only its.
+    first, again = (
+        _actions(TrackiesPlus(uniform, sample=True), 7),
+        _actions(TrackiesPlus(uniform, sample=True), 7),
+    )
+    assert first == again
+    assert _actions(TrackiesPlus(uniform, sample=True), 8) != first
+    assert len({a for frame in first for a in frame}) > 3
+
+
 def test_a_kickoff_makes_each_attacker_forget_what_it_saw():
     team = TrackiesPlus()
     attacker = team.attackers[0]

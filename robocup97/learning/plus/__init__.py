@@ -1,14 +1,21 @@
 """``trackies_plus``: a learned attacker beyond the paper, with no hand-written reflex at match time.
 
+The learner is Stable-Baselines3's PPO on the plus states (:mod:`robocup97.learning.plus.senses`:
+the paper's substates, plus a receding ball and a memory of where and how long ago the
+ball was seen), trained in the vectorised numba training world
+(:mod:`robocup97.learning.plus.vector`) from anywhere on the field and from S1 / S2 / S3.
+Alone on the field the plus state is all the robot knows, so the trained policy *is* a
+table of action probabilities over the 1,080 plus states: that table is the model, and
+it plays training's evaluation and matches through one decision rule
+(:func:`robocup97.learning.plus.learner.choose`).
+
 The public names (stable):
 
-* :func:`train_plus` ``(seed, *, steps=None) -> PlusModel``: Watkins's Q(lambda) in the
-  numba training world on the plus states (:mod:`robocup97.learning.plus.senses`: the
-  paper's substates, plus a receding ball and a memory of where and how long ago the ball
-  was seen), episodes from S1 / S2 / S3 and from anywhere; ``steps=None`` is the shipped
-  budget (:data:`SHIPPED_STEPS`). Deterministic bit for bit from ``seed``.
-* :class:`PlusModel` (``values``, ``meta``, :meth:`PlusModel.save`) and
-  :func:`load_plus` ``(path) -> PlusModel`` (validated; :class:`~robocup97.learning.qtable.TableError`
+* :func:`train_plus` ``(seed, *, decisions=None) -> PlusModel``: PPO for ``decisions``
+  decisions (None: the shipped budget, :data:`SHIPPED_DECISIONS`). Deterministic bit for
+  bit from ``seed`` (one torch thread, deterministic algorithms, every draw seeded).
+* :class:`PlusModel` (``values``, ``meta``, :meth:`PlusModel.save`, :meth:`PlusModel.digest`)
+  and :func:`load_plus` ``(path) -> PlusModel`` (validated; :class:`~robocup97.learning.qtable.TableError`
   names the file and the problem).
 * :func:`play_plus` ``(model, start_set, episodes, seed)``: the ``plus`` policy of
   ``python -m robocup97.train evaluate`` (the same starts, rows and intervals as the
@@ -29,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from robocup97.learning.lem import ANYWHERE, S1, S2, S3
-from robocup97.learning.plus.learner import new_carry, play_loop, train_loop
+from robocup97.learning.plus.learner import play_loop
 from robocup97.learning.plus.senses import PLUS_SPACE, PLUS_STATES
 from robocup97.learning.qlearning import N_ACTIONS
 from robocup97.learning.qtable import QTable, TableError, load_table, make_meta, save_table
@@ -44,8 +51,9 @@ if TYPE_CHECKING:
 __all__ = [
     "PLUS_SPACE",
     "PLUS_STATES",
+    "SAMPLED",
+    "SHIPPED_DECISIONS",
     "SHIPPED_SEED",
-    "SHIPPED_STEPS",
     "PlusModel",
     "PlusSettings",
     "evaluate_plus",
@@ -55,43 +63,38 @@ __all__ = [
     "train_plus",
 ]
 
-#: The shipped model's seed and training budget (steps of 33 ms).
+#: The shipped model's training seed (fixed before any seed was trained) and budget (PPO decisions).
 SHIPPED_SEED: int = 1
-SHIPPED_STEPS: int = 20_000_000
-#: Steps per call of the numba loop (progress and chunking; the result does not depend on it).
-CHUNK_STEPS: int = 1_000_000
+SHIPPED_DECISIONS: int = 1_000_000
+#: How a plus model plays (evaluation and matches): each decision drawn from the state's
+#: probabilities with the robot's own generator (True), or its most likely primitive.
+#: Chosen on validation starts and matches (docs/learning.md, "Beyond the paper").
+SAMPLED: bool = True
 
 
 @dataclass(frozen=True)
 class PlusSettings:
-    """How ``trackies_plus`` learns (all L: ours)."""
+    """The plus task's episodes and how a model plays (all L: ours; PPO's own settings are
+    :data:`robocup97.rl.ppo.PPO_SETTINGS`)."""
 
-    gamma: float = 0.8
-    alpha: float = 0.1
-    epsilon: float = 0.1
-    trace_decay: float = 0.9
     max_hold_steps: int = 90
     #: Episode length from S1 / S2 / S3 (15 s, as the paper's) and from anywhere (60 s).
     set_steps: int = 450
     anywhere_steps: int = 1800
     #: How often an episode starts anywhere, from S1, S2, S3 (relative weights).
     start_weights: tuple[float, float, float, float] = (0.4, 0.2, 0.2, 0.2)
-    decided_shots: bool = True
-    #: alpha and epsilon fall linearly, chunk by chunk (:data:`CHUNK_STEPS`), to this share
-    #: of their values at the end of training (1: constant): the greedy policy settles.
-    anneal_to: float = 0.1
+    #: Worlds stepped together in training.
+    worlds: int = 16
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.gamma < 1.0 or not 0.0 < self.alpha <= 1.0 or not 0.0 <= self.epsilon <= 1.0:
-            raise ValueError(f"PlusSettings: gamma in [0, 1), alpha in (0, 1], epsilon in [0, 1]; got {self}")
         if len(self.start_weights) != 4 or min(self.start_weights) < 0.0 or sum(self.start_weights) <= 0.0:
             raise ValueError(
                 f"PlusSettings: start_weights must be 4 weights >= 0, not all 0; got {self.start_weights}"
             )
-        if not 0.0 < self.anneal_to <= 1.0:
-            raise ValueError(f"PlusSettings: anneal_to must be in (0, 1], got {self.anneal_to}")
-        if min(self.max_hold_steps, self.set_steps, self.anywhere_steps) < 1:
-            raise ValueError("PlusSettings: max_hold_steps, set_steps and anywhere_steps must be >= 1")
+        if min(self.max_hold_steps, self.set_steps, self.anywhere_steps, self.worlds) < 1:
+            raise ValueError(
+                "PlusSettings: max_hold_steps, set_steps, anywhere_steps and worlds must be >= 1"
+            )
 
 
 DEFAULT_PLUS = PlusSettings()
@@ -99,7 +102,7 @@ DEFAULT_PLUS = PlusSettings()
 
 @dataclass
 class PlusModel:
-    """A learned ``trackies_plus`` attacker: Q-values over the plus states and their metadata."""
+    """A learned ``trackies_plus`` attacker: action probabilities over the plus states, and metadata."""
 
     values: np.ndarray
     meta: dict = field(default_factory=dict)
@@ -107,13 +110,17 @@ class PlusModel:
     def __post_init__(self) -> None:
         if self.values.shape != (PLUS_STATES, N_ACTIONS):
             raise TableError(f"a plus model has {(PLUS_STATES, N_ACTIONS)} values, got {self.values.shape}")
+        if (self.values < 0.0).any() or not np.allclose(self.values.sum(axis=1), 1.0, atol=1e-4):
+            raise TableError("a plus model's rows must be action probabilities (>= 0, summing to 1)")
 
     @property
     def settings(self) -> PlusSettings:
-        saved = self.meta.get("settings", {})
-        return PlusSettings(
-            **{**saved, "start_weights": tuple(saved.get("start_weights", DEFAULT_PLUS.start_weights))}
-        )
+        saved = dict(self.meta.get("settings", {}))
+        known = PlusSettings.__dataclass_fields__
+        saved = {k: v for k, v in saved.items() if k in known}
+        if "start_weights" in saved:
+            saved["start_weights"] = tuple(saved["start_weights"])
+        return PlusSettings(**saved)
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the model (``.npz``, atomically) and return its path."""
@@ -129,51 +136,48 @@ class PlusModel:
 def load_plus(path: str | os.PathLike) -> PlusModel:
     """Read and validate a plus model file (raises TableError naming the file and the problem)."""
     table = load_table(path, state_space=PLUS_SPACE, n_states=PLUS_STATES)
-    return PlusModel(table.values, table.meta)
+    try:
+        return PlusModel(table.values, table.meta)
+    except TableError as err:
+        raise TableError(f"{path}: {err}") from None
 
 
 def train_plus(
     seed: int,
     *,
-    steps: int | None = None,
+    decisions: int | None = None,
     settings: PlusSettings = DEFAULT_PLUS,
     progress: bool = False,
 ) -> PlusModel:
-    """Learn a plus attacker for ``steps`` steps (None: :data:`SHIPPED_STEPS`) from ``seed``.
+    """PPO on the plus task for ``decisions`` decisions (None: :data:`SHIPPED_DECISIONS`) from ``seed``.
 
-    Every random draw comes from ``numpy.random.default_rng(seed)``: the same arguments
-    give the same values, bit for bit.
+    The worlds' starts come from ``numpy.random.default_rng(seed)``, PPO's draws from
+    SB3's seeding with ``seed`` on one deterministic torch thread: the same arguments give
+    the same values, bit for bit. Needs the ``rl`` extra.
     """
+    from robocup97.learning.plus.vector import ALL_OBSERVATIONS, PlusVector
+    from robocup97.rl.ppo import PPO_SETTINGS, action_probabilities, make_ppo
+    from robocup97.rl.vector import sb3_vec_env
+
     seed = check_seed(seed)
-    steps = SHIPPED_STEPS if steps is None else steps
-    if isinstance(steps, bool) or not isinstance(steps, int | np.integer) or steps < 1:
-        raise ValueError(f"steps must be an int >= 1, got {steps!r}")
-    params = train_params()
-    q = np.zeros((PLUS_STATES, N_ACTIONS))
-    rng = np.random.default_rng(seed)
-    carry = new_carry(PLUS_STATES)
-    weights = np.array(settings.start_weights, dtype=np.float64)
-    goals = episodes = 0
+    decisions = SHIPPED_DECISIONS if decisions is None else decisions
+    if isinstance(decisions, bool) or not isinstance(decisions, int | np.integer) or decisions < 1:
+        raise ValueError(f"decisions must be an int >= 1, got {decisions!r}")
+    vector = PlusVector(settings.worlds, settings)
     start = time.process_time()
-    done = 0
-    while done < steps:
-        todo = min(CHUNK_STEPS, steps - done)
-        scale = 1.0 - (1.0 - settings.anneal_to) * done / steps
-        g, e = train_loop(
-            q, params, rng, *carry, todo, weights, settings.set_steps, settings.anywhere_steps,
-            settings.alpha * scale, settings.gamma, settings.trace_decay, settings.epsilon * scale,
-            settings.max_hold_steps, settings.decided_shots,
-        )  # fmt: skip
-        goals, episodes, done = goals + g, episodes + e, done + todo
-        if progress:
-            print(f"  plus seed {seed}: {done:,} steps, {goals:,} goals in {episodes:,} episodes", flush=True)
+    model = make_ppo(sb3_vec_env(vector, seed), seed)
+    model.learn(int(decisions), progress_bar=False)
+    if progress:
+        print(f"  plus seed {seed}: {model.num_timesteps:,} decisions, {vector.world_steps:,} world steps",
+              flush=True)  # fmt: skip
+    values = action_probabilities(model, ALL_OBSERVATIONS)
     meta = make_meta(
-        PLUS_SPACE, q, gamma=settings.gamma, steps=int(steps), seed=seed, task="shoot", policy="plus",
-        settings={**asdict(settings), "start_weights": list(settings.start_weights)},
-        training_goals=int(goals), training_episodes=int(episodes),
+        PLUS_SPACE, values, gamma=PPO_SETTINGS["gamma"], steps=vector.world_steps, seed=seed, task="shoot",
+        policy="plus", learner="PPO (stable-baselines3)", decisions=int(model.num_timesteps),
+        settings={**asdict(settings), "start_weights": list(settings.start_weights)}, ppo=PPO_SETTINGS,
         cpu_seconds=round(time.process_time() - start, 1),
     )  # fmt: skip
-    return PlusModel(q, meta)
+    return PlusModel(values, meta)
 
 
 def play_plus(
@@ -183,13 +187,15 @@ def play_plus(
     seed: int,
     episode_steps: int = 450,
     start_seed: int | None = None,
+    sample: bool = SAMPLED,
 ):
-    """(scored?, steps) of ``episodes`` greedy episodes from ``start_set`` (ANYWHERE, S1, S2, S3).
+    """(scored?, steps) of ``episodes`` episodes from ``start_set`` (ANYWHERE, S1, S2, S3).
 
-    Starts and tie-breaks come from two streams spawned from ``seed``, as in
+    Starts and decisions (draws, tie-breaks) come from two streams spawned from ``seed``, as in
     :func:`robocup97.learning.evaluate.play`: the plus model meets the starts every
     other policy meets. ``start_seed`` instead draws the starts from
     ``numpy.random.default_rng(start_seed)`` (as a test that places one start itself does).
+    ``sample``: see :data:`SAMPLED`.
     """
     seed = check_seed(seed)
     if isinstance(episodes, bool) or not isinstance(episodes, int | np.integer) or episodes < 1:
@@ -201,7 +207,7 @@ def play_plus(
         start_rng = np.random.default_rng(check_seed(start_seed))
     return play_loop(
         model.values, train_params(), start_rng, policy_rng, start_set, int(episodes),
-        model.settings.max_hold_steps, int(episode_steps),
+        model.settings.max_hold_steps, int(episode_steps), bool(sample),
     )  # fmt: skip
 
 

@@ -1,0 +1,80 @@
+"""The plus task's vectorised env (PPO's training ground): held decisions, episode limits and
+start sets, its observations, determinism and refusals."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from robocup97.learning.plus import PlusSettings
+from robocup97.learning.plus.senses import BALL_SEEN_STATES, PLUS_STATES
+from robocup97.learning.plus.vector import ALL_OBSERVATIONS, OBSERVATION_SPACE, PlusVector, observations
+from robocup97.world.drive import PWS_STOP
+
+S1_ONLY = PlusSettings(start_weights=(0.0, 1.0, 0.0, 0.0), max_hold_steps=30, set_steps=120)
+
+
+def test_a_robot_standing_still_before_a_ball_holds_each_decision_to_the_limit_and_times_out():
+    # An S1 start has the ball in view and at rest: standing still, the plus state never
+    # changes, so each decision lasts max_hold steps and an episode set_steps / max_hold decisions.
+    # (Seed 2: no start has the ball touching the robot, which would nudge it as it stops.)
+    vector = PlusVector(3, S1_ONLY)
+    first = vector.reset(seed=2)
+    assert (first[:, 0] < 2 * BALL_SEEN_STATES).all()  # a seen ball
+    for decision in range(1, 5):
+        obs, rewards, terminated, truncated, final = vector.step(np.full(3, PWS_STOP))
+        assert (vector.last_held == 30).all()
+        assert not terminated.any() and not rewards.any()
+        assert truncated.all() == (decision == 4)
+    assert vector.world_steps == 3 * 120
+    np.testing.assert_array_equal(final, first)
+    assert not np.array_equal(obs, first)  # the next episode starts elsewhere
+
+
+def test_an_episode_from_anywhere_lasts_its_own_limit():
+    settings = PlusSettings(start_weights=(1.0, 0.0, 0.0, 0.0), max_hold_steps=50, anywhere_steps=200)
+    vector = PlusVector(2, settings)
+    vector.reset(seed=4)
+    clock, ends = 0, []
+    while not ends:
+        _, _, terminated, truncated, _ = vector.step(np.full(2, PWS_STOP))
+        clock += int(vector.last_held[0])
+        if terminated[0] or truncated[0]:
+            ends.append(clock)
+    # Standing still nobody scores: world 0 runs out of time at exactly 200 steps.
+    assert ends == [200]
+
+
+def test_observations_split_a_plus_state_into_ball_situation_and_goal_substate():
+    np.testing.assert_array_equal(
+        observations(np.array([0, 31, PLUS_STATES - 1])), [[0, 0], [1, 1], [35, 29]]
+    )
+    assert ALL_OBSERVATIONS.shape == (PLUS_STATES, 2)
+    assert all(OBSERVATION_SPACE.contains(o) for o in ALL_OBSERVATIONS)
+
+
+def test_the_same_seed_gives_the_same_episodes():
+    runs = []
+    for _ in range(2):
+        vector = PlusVector(4)
+        trace = [vector.reset(seed=11)]
+        for k in range(30):
+            trace.append(vector.step(np.arange(4) + k % 5)[0])
+        runs.append(np.stack(trace))
+    np.testing.assert_array_equal(runs[0], runs[1])
+    assert not np.array_equal(PlusVector(4).reset(seed=12), runs[0][0])
+
+
+def test_bad_actions_and_settings_are_named():
+    vector = PlusVector(2)
+    with pytest.raises(RuntimeError, match="reset"):
+        vector.step([0, 0])
+    vector.reset(seed=0)
+    with pytest.raises(ValueError, match="2 primitive ids"):
+        vector.step([0, 0, 0])
+    with pytest.raises(ValueError, match=r"\[0, 9\)"):
+        vector.step([0, 9])
+    with pytest.raises(ValueError, match="n_envs"):
+        PlusVector(0)
+    with pytest.raises(ValueError, match="start_weights"):
+        PlusSettings(start_weights=(0.0, 0.0, 0.0, 0.0))
