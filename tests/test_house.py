@@ -37,6 +37,11 @@ NOT_YET: dict[tuple[str, str], str] = {
     ("robocup97.learning.benchmark", "robocup97.train"): "a tool in the learning room (study/ is its place)",
     ("robocup97.learning.benchmark", "robocup97.tournament.schedule"): "likewise",
     ("robocup97.learning.benchmark", "robocup97.rl.ppo"): "likewise",
+    # trackies_plus learns with the rl room's PPO on its vector worlds (merged beside the
+    # move): a learner above both rooms, its place is rl/ or a room of its own over them.
+    ("robocup97.learning.plus", "robocup97.rl.ppo"): "trackies_plus's PPO learner (rl/ is its place)",
+    ("robocup97.learning.plus", "robocup97.rl.vector"): "likewise",
+    ("robocup97.learning.plus.vector", "robocup97.rl.vector"): "likewise",
 }
 #: Modules whose function-level imports of the project stay for now: their rooms' engineers
 #: own them (match, vision, learning, rl, bench, train), or the import defers a heavy library

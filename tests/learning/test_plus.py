@@ -121,16 +121,31 @@ def test_a_sampled_decision_follows_the_probabilities_and_argmax_breaks_ties_at_
 
 
 GOLDEN_SHORT = "752cf2a1920c0825"
+#: Where GOLDEN_SHORT was taken: torch's float kernels differ with its version and with the
+#: CPU's vector instructions, so another pair may round PPO's updates differently.
+GOLDEN_ON = ("2.13.0+cpu", "AVX2")
+
+
+def _short_run(seed: int):
+    return train_plus(seed, decisions=4_096)
 
 
 def test_training_is_bit_for_bit_from_its_seed():
-    first, again = train_plus(5, decisions=4_096), train_plus(5, decisions=4_096)
+    first, again = _short_run(5), _short_run(5)
     assert first.digest() == again.digest()
     assert np.array_equal(first.values, again.values)
-    assert train_plus(6, decisions=4_096).digest() != first.digest()
+    assert _short_run(6).digest() != first.digest()
+
+
+def test_a_short_training_run_is_the_golden_one():
+    import torch
+
+    here = (torch.__version__, torch.backends.cpu.get_cpu_capability())
+    if here != GOLDEN_ON:
+        pytest.skip(f"the golden hash was taken with torch/CPU {GOLDEN_ON}, this is {here}")
     # The short version of `python -m robocup97.train plus --ship`: a changed state, world,
     # PPO setting or draw changes this hash.
-    assert first.digest()[:16] == GOLDEN_SHORT
+    assert _short_run(5).digest()[:16] == GOLDEN_SHORT
 
 
 def test_models_round_trip_and_bad_files_are_refused_with_the_reason(tmp_path):
