@@ -3,6 +3,8 @@ training, its files, and a model learnt in the training world scoring in the ful
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 import pytest
 
@@ -36,6 +38,11 @@ from robocup97.world.drive import PWS_STOP
 from tests.learning.test_transfer import EPISODE_STEPS, N_STARTS, _parking
 
 MODEL = pytest.importorskip("robocup97_teams.trackies_plus").MODEL
+#: Training is PPO (Stable-Baselines3 and torch): the ``rl`` extra, not the ``test`` one.
+needs_rl = pytest.mark.skipif(
+    importlib.util.find_spec("stable_baselines3") is None,
+    reason='trains with PPO: needs the rl extra (pip install -e ".[rl]")',
+)
 GOAL_UNSEEN = 27
 #: Ball substates of the paper: centre large = 1 * 3 + 2, left small = 0 * 3 + 0.
 CENTRE_LARGE, LEFT_SMALL = 5, 0
@@ -130,13 +137,18 @@ def _short_run(seed: int):
     return train_plus(seed, decisions=4_096)
 
 
+@needs_rl
 def test_training_is_bit_for_bit_from_its_seed():
     first, again = _short_run(5), _short_run(5)
     assert first.digest() == again.digest()
     assert np.array_equal(first.values, again.values)
     assert _short_run(6).digest() != first.digest()
+    assert first.meta["decisions"] == 4_096 and first.meta["learner"].startswith("PPO")
+    with pytest.raises(ValueError, match="decisions"):
+        train_plus(1, decisions=0)
 
 
+@needs_rl
 def test_a_short_training_run_is_the_golden_one():
     import torch
 
@@ -149,10 +161,10 @@ def test_a_short_training_run_is_the_golden_one():
 
 
 def test_models_round_trip_and_bad_files_are_refused_with_the_reason(tmp_path):
-    model = train_plus(1, decisions=2_048)
-    assert model.meta["decisions"] == 2_048 and model.meta["learner"].startswith("PPO")
+    model = load_plus(MODEL)
     loaded = load_plus(model.save(tmp_path / "m.npz"))
     assert np.array_equal(loaded.values, model.values) and loaded.settings == DEFAULT_PLUS
+    assert loaded.digest() == model.digest()
     with pytest.raises(TableError, match="no such"):
         load_plus(tmp_path / "missing.npz")
     paper = MODEL.parent / "trackies_shoot.npz"
@@ -162,8 +174,6 @@ def test_models_round_trip_and_bad_files_are_refused_with_the_reason(tmp_path):
         PlusModel(np.zeros((360, 9)))
     with pytest.raises(TableError, match="action probabilities"):
         PlusModel(np.zeros_like(model.values))
-    with pytest.raises(ValueError, match="decisions"):
-        train_plus(1, decisions=0)
 
 
 def test_the_shipped_model_is_the_documented_seed_and_budget():
