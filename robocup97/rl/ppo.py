@@ -73,15 +73,26 @@ def policy_table(model: Any, env: str, seed: int, decisions: int, env_steps: int
     return QTable(values, meta)
 
 
-def make_ppo(env: Any, seed: int) -> Any:
+def make_ppo(env: Any, seed: int, *, env_seeded: bool = False) -> Any:
     """SB3 PPO with :data:`PPO_SETTINGS` on ``env``, seeded, on one deterministic torch thread
-    (the same seed and env give the same learner bit for bit; the machine is shared)."""
+    (the same seed and env give the same learner bit for bit; the machine is shared).
+
+    ``env_seeded``: the env was reset with its seed already and cannot be seeded again
+    (SuperSuit's concatenated envs have no ``seed``); SB3's seeding is then done here, the
+    same as SB3 does it but for the env."""
     import torch
     from stable_baselines3 import PPO
+    from stable_baselines3.common.utils import set_random_seed
 
     torch.set_num_threads(1)
     torch.use_deterministic_algorithms(True)
-    return PPO("MlpPolicy", env, seed=seed, verbose=0, **PPO_SETTINGS)
+    if not env_seeded:
+        return PPO("MlpPolicy", env, seed=seed, verbose=0, **PPO_SETTINGS)
+    set_random_seed(seed)
+    model = PPO("MlpPolicy", env, verbose=0, **PPO_SETTINGS)
+    model.seed = seed
+    model.action_space.seed(seed)
+    return model
 
 
 def train_ppo_vector(seed: int, decisions: int) -> PpoRun:
@@ -113,7 +124,7 @@ def train_ppo_pymunk(seed: int, decisions: int) -> PpoRun:
     # give (docs/rl.md, "Throughput for learners").
     env = VecMonitor(ss.concat_vec_envs_v1(env, PYMUNK_ENVS, num_cpus=0, base_class="stable_baselines3"))
     wall, cpu = time.perf_counter(), time.process_time()
-    model = make_ppo(env, seed).learn(decisions)
+    model = make_ppo(env, seed, env_seeded=True).learn(decisions)
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     env.close()
     steps = model.num_timesteps * PYMUNK_HOLD
