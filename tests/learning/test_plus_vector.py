@@ -10,6 +10,10 @@ from robocup97.learning.plus import PlusSettings
 from robocup97.learning.plus.senses import BALL_SEEN_STATES, PLUS_STATES
 from robocup97.learning.plus.vector import ALL_OBSERVATIONS, OBSERVATION_SPACE, PlusVector, observations
 from robocup97.world.drive import PWS_STOP
+from tests.rl.vector_contract import (
+    check_bad_actions_and_sizes_are_named,
+    check_the_same_seed_gives_the_same_episodes,
+)
 
 S1_ONLY = PlusSettings(start_weights=(0.0, 1.0, 0.0, 0.0), max_hold_steps=30, set_steps=120)
 
@@ -54,27 +58,10 @@ def test_observations_split_a_plus_state_into_ball_situation_and_goal_substate()
 
 
 def test_the_same_seed_gives_the_same_episodes():
-    runs = []
-    for _ in range(2):
-        vector = PlusVector(4)
-        trace = [vector.reset(seed=11)]
-        for k in range(30):
-            trace.append(vector.step(np.arange(4) + k % 5)[0])
-        runs.append(np.stack(trace))
-    np.testing.assert_array_equal(runs[0], runs[1])
-    assert not np.array_equal(PlusVector(4).reset(seed=12), runs[0][0])
+    check_the_same_seed_gives_the_same_episodes(PlusVector)
 
 
 def test_bad_actions_and_settings_are_named():
-    vector = PlusVector(2)
-    with pytest.raises(RuntimeError, match="reset"):
-        vector.step([0, 0])
-    vector.reset(seed=0)
-    with pytest.raises(ValueError, match="2 primitive ids"):
-        vector.step([0, 0, 0])
-    with pytest.raises(ValueError, match=r"\[0, 9\)"):
-        vector.step([0, 9])
-    with pytest.raises(ValueError, match="n_envs"):
-        PlusVector(0)
+    check_bad_actions_and_sizes_are_named(PlusVector)
     with pytest.raises(ValueError, match="start_weights"):
         PlusSettings(start_weights=(0.0, 0.0, 0.0, 0.0))

@@ -13,6 +13,10 @@ from robocup97.learning.qtable import make_meta
 from robocup97.rl import scenario_env
 from robocup97.rl.vector import OBSERVATION_SPACE, ShootVector, observations
 from robocup97.world.drive import PWS_STOP
+from tests.rl.vector_contract import (
+    check_bad_actions_and_sizes_are_named,
+    check_the_same_seed_gives_the_same_episodes,
+)
 
 
 def test_a_robot_standing_still_holds_each_decision_to_the_limit_and_times_out():
@@ -41,31 +45,13 @@ def test_observations_are_the_state_mode_of_a_robot_alone_on_the_field():
 
 
 def test_the_same_seed_gives_the_same_episodes():
-    runs = []
-    for _ in range(2):
-        vector = ShootVector(4)
-        trace = [vector.reset(seed=11)]
-        for k in range(30):
-            trace.append(vector.step(np.arange(4) + k % 5)[0])
-        runs.append(np.stack(trace))
-    np.testing.assert_array_equal(runs[0], runs[1])
-    other = ShootVector(4).reset(seed=12)
-    assert not np.array_equal(other, runs[0][0])
+    check_the_same_seed_gives_the_same_episodes(ShootVector)
 
 
 def test_bad_actions_and_settings_are_named():
-    vector = ShootVector(2)
-    with pytest.raises(RuntimeError, match="reset"):
-        vector.step([0, 0])
-    vector.reset(seed=0)
-    with pytest.raises(ValueError, match="2 primitive ids"):
-        vector.step([0, 0, 0])
-    with pytest.raises(ValueError, match=r"\[0, 9\)"):
-        vector.step([0, 9])
+    check_bad_actions_and_sizes_are_named(ShootVector)
     with pytest.raises(ValueError, match="start_sets"):
         ShootVector(2, start_sets=(7,))
-    with pytest.raises(ValueError, match="n_envs"):
-        ShootVector(0)
 
 
 def _learn_on_the_vector(decisions: int, seed: int) -> np.ndarray:
