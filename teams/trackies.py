@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 from numba import njit
+from robocup97_teams._attackers import ATTACKER_MEMORY, LearnedAttacker, StandInShooter, decide  # noqa: F401 (the stand-in, re-exported)
 
 from robocup97 import jitcache
 from robocup97.field import ATTACKER, GOALIE, STEP_SECONDS
@@ -34,20 +35,10 @@ from robocup97.kit.geometry import HALF_GOAL, HALF_LENGTH, clip, hypot, to_robot
 from robocup97.kit.localise import advance_pws, fix_pose
 from robocup97.kit.sightings import BALL_X, OWN, POINTS, complete, seen
 from robocup97.kit.skills import clearing_point, steer_pws
+from robocup97.learning.policy import MEMORY
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
-from robocup97.vision.states import (
-    BALL_LOST_RIGHT,
-    BALL_UNSEEN,
-    CENTRE,
-    GOAL_STATES,
-    GOAL_UNSEEN,
-    LARGE,
-    LEFT,
-    OPP_UNSEEN,
-    RIGHT,
-)
-from robocup97.world.drive import PWS_FORWARD, PWS_STOP
+from robocup97.world.drive import PWS_STOP
 
 jitcache.guard(__file__)
 
@@ -100,8 +91,6 @@ GOALIE_RULES = GoalieRules()
 #: their frames (docs/fidelity.md). A ball that vanished at the plate does not count while
 #: the robot pushes straight on (a blind dribble).
 SEARCH_AFTER = 2.0
-#: The ball substate "centre, large": at the plate (robocup97.vision.states numbering).
-BALL_AT_PLATE = CENTRE * 3 + LARGE
 #: Aim cones of a clearance and of the drive back to the line.
 CLEAR_CONE, RETURN_CONE = math.radians(25.0), math.radians(30.0)
 _COUNTS = ("clear_steps", "blind_hold")
@@ -330,126 +319,10 @@ def _target_y(r, has_ball, ball, line_x):
     return clip(target, -HALF_GOAL, HALF_GOAL)
 
 
-#: A ``state`` observation with nothing in view (robocup97.vision.states numbering).
-NOTHING_IN_VIEW = np.array([BALL_UNSEEN * GOAL_STATES + GOAL_UNSEEN, BALL_UNSEEN, GOAL_UNSEEN, OPP_UNSEEN, 0])
 #: Where the learning room writes the trained tables (``python -m robocup97.train``).
 DATA = Path(__file__).resolve().parent / "data"
 SHOOT_TABLE = "trackies_shoot.npz"
 AVOID_TABLE = "trackies_avoid.npz"
-
-
-class StandInShooter:
-    """A hand-written stand-in for the learned shooting policy, used only while
-    ``teams/data/`` holds no trained table (results then carry the mark
-    ``"stand-in attackers"``). It reads the same discrete state and answers with one
-    primitive per state, so it holds each primitive until the state changes too:
-
-    * ball in the centre third: both motors forward (push it); if the goal is seen to
-      one side, arc towards that side on one track;
-    * ball to the left (right): arc left (right) on one track, or spin when it is near;
-    * ball lost into the left (right): spin left (right); ball unseen: spin left;
-    * an opponent large and centred ahead of a ball not yet near: arc round it.
-    """
-
-    def reset(self, rng: object) -> None:
-        pass
-
-    def act(self, state_id: int, ball: int, goal: int, opponent: int) -> int:
-        if ball < BALL_UNSEEN:
-            side, size = divmod(ball, 3)
-            if side == CENTRE:
-                goal_side = goal // 9 if goal < GOAL_UNSEEN else CENTRE
-                blocked = opponent < OPP_UNSEEN and opponent // 3 == CENTRE and opponent % 3 == LARGE
-                if blocked and size != LARGE:
-                    return pws_primitive(1.0, 0.5)  # an opponent in the way: arc round it
-                turn = {LEFT: 0.5, CENTRE: 0.0, RIGHT: -0.5}[goal_side] if size == LARGE else 0.0
-                return pws_primitive(1.0, turn)
-            turn = 1.0 if side == LEFT else -1.0
-            return pws_primitive(0.0 if size == LARGE else 1.0, turn if size == LARGE else 0.5 * turn)
-        if ball == BALL_LOST_RIGHT:
-            return pws_primitive(0.0, -1.0)
-        return pws_primitive(0.0, 1.0)
-
-
-class LearnedAttacker:
-    """An attacker driven by Q-tables through the learning room's held-primitive controllers:
-    the shooting table, and the shoot-and-avoid table when an opponent is in view (if one is
-    shipped). ``state`` observations: ``[state_id, ball_sub, goal_sub, opponent_sub, occluded]``."""
-
-    def __init__(self, shoot: object | None, avoid: object | None, search_frames: int | None = None) -> None:
-        from robocup97.learning.policy import HeldPrimitiveController
-
-        #: Frames without the ball in view after which the robot turns on the spot to look
-        #: for it (towards the side it was lost into), or None for the table alone.
-        self.search_frames = search_frames
-        self.unseen_frames = 0
-        self.last_seen_ball = BALL_UNSEEN
-
-        self.stand_in = StandInShooter() if shoot is None else None
-        self.shoot = HeldPrimitiveController(shoot) if shoot is not None else None
-        self.avoid = None
-        if avoid is not None:
-            from robocup97.learning.policy import ShootAvoidController
-
-            self.avoid = ShootAvoidController(avoid)
-            # Compile (or load from numba's cache) its kernels now, not in the first timed act().
-            self.avoid.combined_state(NOTHING_IN_VIEW)
-            self.avoid.reset()
-        self.avoiding = False
-
-    def reset(self, rng: np.random.Generator | None) -> None:
-        for controller in (self.shoot, self.avoid):
-            if controller is not None:
-                if rng is not None:
-                    # Ties (an unvisited row is all ties) go to this robot's stream, as in
-                    # training and evaluation: the lowest id would reverse in every state
-                    # the training never met.
-                    controller.rng = rng
-                controller.reset()
-        self.avoiding = False
-        self.unseen_frames = 0
-        self.last_seen_ball = BALL_UNSEEN
-
-    def act(self, observation: np.ndarray, info: dict) -> int:
-        if info.get("events") and kickoff_in(info):
-            self.reset(None)
-        state_id, ball, goal, opponent, _ = observation.tolist()
-        if self.stand_in is not None:
-            return self.stand_in.act(state_id, ball, goal, opponent)
-        if self.search_frames is None:
-            return self._tables(observation, state_id, opponent)
-        if ball < BALL_UNSEEN:
-            if self.unseen_frames > self.search_frames:
-                self.reset(None)  # found it: back to the tables, deciding afresh
-            self.unseen_frames = 0
-            self.last_seen_ball = ball
-            return self._tables(observation, state_id, opponent)
-        if self.unseen_frames > self.search_frames:
-            return pws_primitive(0.0, -1.0 if ball == BALL_LOST_RIGHT else 1.0)
-        action = self._tables(observation, state_id, opponent)
-        # A ball that vanished at the plate (last seen large in the centre) is presumed
-        # there while the robot pushes straight on: a blind dribble is not a lost ball.
-        if not (self.last_seen_ball == BALL_AT_PLATE and action == PWS_FORWARD):
-            self.unseen_frames += 1
-        return action
-
-    def _tables(self, observation: np.ndarray, state_id: int, opponent: int) -> int:
-        avoiding = self.avoid is not None and opponent < OPP_UNSEEN
-        if avoiding != self.avoiding:
-            # Switching behaviour is a state change: the new controller decides afresh
-            # (its memory of where the ball was last seen is kept).
-            if avoiding:
-                last_seen = self.avoid.last_seen_ball
-                self.avoid.reset()
-                self.avoid.last_seen_ball = last_seen
-            else:
-                self.shoot.reset()
-            self.avoiding = avoiding
-        if avoiding:
-            return self.avoid.act(observation)
-        if self.avoid is not None:
-            self.avoid.combined_state(observation)  # keep its last-seen-ball memory current
-        return self.shoot.act(state_id)
 
 
 def _table(name: str, state_space: str, data: Path) -> object | None:
@@ -511,7 +384,12 @@ class Trackies(Team):
         self.goalie = RuleGoalie(goalie)
         self.goalie_eyes = eyes_for("blobs", (GOALIE,))
         frames = None if search_after is None else round(search_after / STEP_SECONDS)
-        self.attackers = [LearnedAttacker(shoot, avoid, frames) for _ in range(4)]
+        # The attackers' records, one row each, so that one compiled call decides for all four.
+        self._rows, self._memory = np.zeros(4, ATTACKER_MEMORY), np.zeros((4, 2), MEMORY)
+        self.attackers = [
+            LearnedAttacker(shoot, avoid, frames, self._rows[k : k + 1], self._memory[k : k + 1])
+            for k in range(4)
+        ]
 
     def lineup(self) -> Lineup:
         return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
@@ -524,9 +402,20 @@ class Trackies(Team):
 
     def act(self, observations, infos):
         actions = [self.goalie.step(self.goalie_eyes.points(observations[:1]), infos[0])]
-        for attacker, observation, info in zip(self.attackers, observations[1:], infos[1:], strict=True):
-            actions.append(attacker.act(observation, info))
-        return actions
+        try:
+            states = np.array(observations[1:]) if self.learned else None
+        except ValueError:  # rows of different lengths
+            states = None
+        if states is None or states.dtype != np.int64 or states.shape != (4, 5):
+            # The stand-in, or observations that are not the env's: robot by robot, each checked.
+            for attacker, observation, info in zip(self.attackers, observations[1:], infos[1:], strict=True):
+                actions.append(attacker.act(observation, info))
+            return actions
+        kickoffs = 0
+        for k, info in enumerate(infos[1:]):
+            if info.get("events") and kickoff_in(info):
+                kickoffs |= 1 << k
+        return actions + decide(self.attackers, self._rows, self._memory, states, kickoffs)
 
     @property
     def marks(self) -> tuple[str, ...]:

@@ -32,10 +32,11 @@ This is the interface the Trackies team builds on; it stays stable.
 
 from __future__ import annotations
 
-import functools
-
 import numpy as np
+from numba import njit
 
+from robocup97.learning.coordination import combined_state as _combined_id
+from robocup97.learning.coordination import extended_ball
 from robocup97.learning.qtable import QTable, TableError, load_table
 from robocup97.learning.senses import BALL_STATES, BALL_VISIBLE, GOAL_STATES, OPPONENT_STATES
 from robocup97.world.drive import PWS_PRIMITIVES, PWS_STOP
@@ -48,16 +49,41 @@ DEFAULT_MAX_HOLD_STEPS = 90
 _BITS = 1 << np.arange(len(PWS_PRIMITIVES))
 _ALL_TRIED = (1 << len(PWS_PRIMITIVES)) - 1
 _INT64 = np.dtype(np.int64)
+#: A controller's memory, one record the compiled decision (:func:`decision`) reads and
+#: writes: a team can keep its robots' records in one array and decide for all in one call.
+MEMORY = np.dtype(
+    [
+        ("state", np.int64),
+        ("primitive", np.int64),
+        ("held", np.int64),
+        ("tried", np.int64),  # bit mask of the primitives timed out in this visit of the state
+        ("max_hold", np.int64),
+        ("draws", np.bool_),  # ties go to a generator (Python's), not to the lowest id
+        ("last_seen_ball", np.int64),  # ShootAvoidController's memory
+    ],
+    align=True,
+)
+#: What :func:`decision` answers when Python must choose (:meth:`HeldPrimitiveController._greedy`):
+#: a tie to draw from the generator, or a row holding a NaN (whose error Python raises).
+UNDECIDED = -1
+#: What :func:`shoot_avoid_id` answers for a substate outside its range.
+OUT_OF_RANGE = -1
 
 
 class HeldPrimitiveController:
-    """One robot's greedy policy over a Q-table, holding each primitive until the state changes."""
+    """One robot's greedy policy over a Q-table, holding each primitive until the state changes.
+
+    Its memory (:attr:`state`, :attr:`primitive`, :attr:`held`, :attr:`tried`) is a
+    :data:`MEMORY` record: ``memory`` (a length-1 array, e.g. one row of a team's array)
+    or its own.
+    """
 
     def __init__(
         self,
         table: QTable,
         rng: np.random.Generator | None = None,
         max_hold_steps: int | None = None,
+        memory: np.ndarray | None = None,
     ) -> None:
         if not isinstance(table, QTable):
             raise TypeError(f"table must be a QTable (see load_table), got {type(table).__name__}")
@@ -65,27 +91,53 @@ class HeldPrimitiveController:
             raise TableError(
                 f"table has {table.n_actions} actions, expected {len(PWS_PRIMITIVES)} PWS primitives"
             )
-        if rng is not None and not isinstance(rng, np.random.Generator):
-            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+        if memory is None:
+            memory = np.zeros(1, MEMORY)
+        elif not (isinstance(memory, np.ndarray) and memory.dtype == MEMORY and memory.shape == (1,)):
+            raise TypeError("memory must be a length-1 array of robocup97.learning.policy.MEMORY records")
+        self.memory = memory
+        self.record = memory[0]  # a view: what the compiled calls read and write
         self.table = table
         self.rng = rng
         settings = table.meta.get("settings", {})
         hold = max_hold_steps if max_hold_steps is not None else settings.get("max_hold_steps")
         self.max_hold_steps = int(hold) if hold is not None else DEFAULT_MAX_HOLD_STEPS
-        if self.max_hold_steps < 1:
-            raise ValueError(f"max_hold_steps must be >= 1, got {self.max_hold_steps}")
         self.reset()
 
     @property
     def n_states(self) -> int:
         return self.table.n_states
 
+    @property
+    def rng(self) -> np.random.Generator | None:
+        return self._rng
+
+    @rng.setter
+    def rng(self, rng: np.random.Generator | None) -> None:
+        if rng is not None and not isinstance(rng, np.random.Generator):
+            raise TypeError(f"rng must be a numpy.random.Generator or None, got {type(rng).__name__}")
+        self._rng = rng
+        self.record["draws"] = rng is not None
+
+    @property
+    def max_hold_steps(self) -> int:
+        return int(self.record["max_hold"])
+
+    @max_hold_steps.setter
+    def max_hold_steps(self, steps: int) -> None:
+        if steps < 1:
+            raise ValueError(f"max_hold_steps must be >= 1, got {steps}")
+        self.record["max_hold"] = steps
+
+    # The record's fields, as the attributes they were before they moved into it.
+    state = property(lambda self: _get(self, "state"), lambda self, v: _put(self, "state", v))
+    primitive = property(lambda self: _get(self, "primitive"), lambda self, v: _put(self, "primitive", v))
+    held = property(lambda self: _get(self, "held"), lambda self, v: _put(self, "held", v))
+    tried = property(lambda self: _get(self, "tried"), lambda self, v: _put(self, "tried", v))
+
     def reset(self) -> None:
         """Forget the held primitive (call at every kick-off)."""
-        self.state = -1
-        self.primitive = PWS_STOP
-        self.held = 0
-        self.tried = 0  # bit mask of the primitives timed out in this visit of the state
+        forget(self.record)
 
     def act(self, state_id: int) -> int:
         """The primitive to drive now, given this step's discrete state id."""
@@ -93,21 +145,15 @@ class HeldPrimitiveController:
 
     def _act(self, state: int) -> int:
         """:meth:`act` for a state id already known to be valid."""
-        self.held += 1
-        if state != self.state:
-            self.state = state
-            self.tried = 0
-            self.primitive = self._greedy(state)
-            self.held = 0
-        elif self.held >= self.max_hold_steps:
-            # Held this long without changing the state: try the best primitive not yet
-            # tried in this visit, so a greedy robot cannot stay stuck (e.g. at a wall).
-            self.tried |= 1 << self.primitive
-            if self.tried == _ALL_TRIED:
-                self.tried = 1 << self.primitive
-            self.primitive = self._greedy(state, self.tried)
-            self.held = 0
-        return self.primitive
+        primitive = decision(self.record, self.table.values, state)
+        return primitive if primitive != UNDECIDED else self.settle()
+
+    def settle(self) -> int:
+        """The choice :func:`decision` left to Python (a tie to draw, or a NaN row), held from now."""
+        record = self.record
+        primitive = self._greedy(int(record["state"]), int(record["tried"]))
+        record["primitive"], record["held"] = primitive, 0
+        return primitive
 
     def _check_state(self, state_id: int) -> int:
         if type(state_id) is int:  # the usual case, checked first because act() runs every step
@@ -142,6 +188,54 @@ class HeldPrimitiveController:
         return int(best[self.rng.integers(len(best))])
 
 
+def _get(controller: HeldPrimitiveController, name: str) -> int:
+    return int(controller.record[name])
+
+
+def _put(controller: HeldPrimitiveController, name: str, value: int) -> None:
+    controller.record[name] = value
+
+
+@njit(cache=True)
+def forget(m):
+    """:meth:`HeldPrimitiveController.reset` of the :data:`MEMORY` record ``m``: no state,
+    no primitive held, no ball seen."""
+    m.state, m.primitive, m.held, m.tried, m.last_seen_ball = -1, PWS_STOP, 0, 0, -1
+
+
+@njit(cache=True)
+def decision(m, values, state):
+    """:meth:`HeldPrimitiveController.act` of the :data:`MEMORY` record ``m`` for a valid
+    ``state`` of ``values`` (the Q-table): the primitive to drive, or :data:`UNDECIDED` when
+    the greedy choice is a tie for the generator or meets a NaN (then ``m`` holds the state
+    and the mask to choose with, and the controller's ``settle`` chooses and holds it)."""
+    m.held += 1
+    if state != m.state:
+        m.state, m.tried = state, 0
+    elif m.held >= m.max_hold:
+        # Held this long without changing the state: try the best primitive not yet
+        # tried in this visit, so a greedy robot cannot stay stuck (e.g. at a wall).
+        m.tried |= 1 << m.primitive
+        if m.tried == _ALL_TRIED:
+            m.tried = 1 << m.primitive
+    else:
+        return m.primitive
+    # The masked row's best, as numpy's argmax gives it (masked entries count as -inf).
+    best, top, ties = 0, -np.inf, 0
+    for a in range(values.shape[1]):
+        v = -np.inf if m.tried & (1 << a) else values[state, a]
+        if v != v:
+            return UNDECIDED
+        if v > top or a == 0:
+            best, top, ties = a, v, 1
+        elif v == top:
+            ties += 1
+    if ties > 1 and m.draws:
+        return UNDECIDED
+    m.primitive, m.held = best, 0
+    return best
+
+
 class ShootAvoidController(HeldPrimitiveController):
     """The shoot-and-avoid policy of section 5 over the combined state space.
 
@@ -158,6 +252,7 @@ class ShootAvoidController(HeldPrimitiveController):
         table: QTable,
         rng: np.random.Generator | None = None,
         max_hold_steps: int | None = None,
+        memory: np.ndarray | None = None,
     ) -> None:
         from robocup97.learning.coordination import SHOOT_AVOID_SPACE, SHOOT_AVOID_STATES
 
@@ -166,51 +261,18 @@ class ShootAvoidController(HeldPrimitiveController):
                 f"a shoot-and-avoid table needs {SHOOT_AVOID_STATES} states ({SHOOT_AVOID_SPACE!r}), "
                 f"got {table.n_states} ({table.state_space!r})"
             )
-        super().__init__(table, rng, max_hold_steps)
-        self._extended, self._combined = _state_tables()
+        super().__init__(table, rng, max_hold_steps, memory)
 
-    def reset(self) -> None:
-        super().reset()
-        self.last_seen_ball = -1
+    last_seen_ball = property(
+        lambda self: _get(self, "last_seen_ball"), lambda self, v: _put(self, "last_seen_ball", v)
+    )
 
     def combined_state(self, observation) -> int:
         """The combined state id of this frame (updates the last-seen-ball memory)."""
-        # The env's own vector (int64, 1-D): its tolist() already is the ints that converting
-        # each value makes, for a fraction of the cost.
-        fast = type(observation) is np.ndarray and observation.dtype is _INT64 and observation.ndim == 1
-        try:
-            values = observation.tolist() if fast else (int(v) for v in observation)
-            _, ball, goal, opponent, occluded = values
-        except (TypeError, ValueError):
-            raise ValueError(
-                "observation must be the state-mode vector [shooting_id, ball_sub, goal_sub, opponent_sub, "
-                f"occluded], got {observation!r}"
-            ) from None
-        if not (
-            0 <= ball < BALL_STATES
-            and 0 <= goal < GOAL_STATES
-            and 0 <= opponent < OPPONENT_STATES
-            and 0 <= occluded < 2
-        ):
-            limits = (
-                ("ball_sub", ball, BALL_STATES),
-                ("goal_sub", goal, GOAL_STATES),
-                ("opponent_sub", opponent, OPPONENT_STATES),
-                ("occluded", occluded, 2),
-            )
-            for name, value, n in limits:
-                if not 0 <= value < n:
-                    raise ValueError(f"{name} {value} is outside [0, {n})")
-        if ball < BALL_VISIBLE:
-            self.last_seen_ball = ball
-        last = self.last_seen_ball
-        if -1 <= last < BALL_VISIBLE:
-            ball_ext = self._extended[occluded][last + 1][ball]
-        else:  # a memory set from outside: the kernel itself decides
-            from robocup97.learning.coordination import extended_ball
-
-            ball_ext = int(extended_ball(ball, bool(occluded), last))
-        return self._combined[ball_ext][goal][opponent]
+        state = shoot_avoid_id(self.record, as_state_vector(observation))
+        if state == OUT_OF_RANGE:
+            raise_out_of_range(observation)
+        return state
 
     def act(self, observation) -> int:  # type: ignore[override]
         """The primitive to drive now, given this step's ``state`` observation vector."""
@@ -218,25 +280,49 @@ class ShootAvoidController(HeldPrimitiveController):
         return self._act(self.combined_state(observation))
 
 
-@functools.cache
-def _state_tables() -> tuple[list, list]:
-    """Look-up tables of the coordination kernels, made once by calling them on every input.
+def as_state_vector(observation) -> np.ndarray:
+    """``observation`` as the int64 vector ``[shooting_id, ball_sub, goal_sub, opponent_sub,
+    occluded]`` (the env's own passes through), or a ValueError naming the expected form."""
+    if type(observation) is np.ndarray and observation.dtype is _INT64 and observation.shape == (5,):
+        return observation
+    try:
+        values = [int(v) for v in observation]
+        if len(values) == 5:
+            return np.array(values, dtype=np.int64)
+    except (TypeError, ValueError, OverflowError):
+        pass
+    raise ValueError(
+        "observation must be the state-mode vector [shooting_id, ball_sub, goal_sub, opponent_sub, "
+        f"occluded], got {observation!r}"
+    )
 
-    ``extended[occluded][last_seen + 1][ball]`` is
-    :func:`~robocup97.learning.coordination.extended_ball` (``last_seen`` in
-    ``[-1, BALL_VISIBLE)``) and ``combined[ball_ext][goal][opponent]`` is
-    :func:`~robocup97.learning.coordination.combined_state`, both as Python ints: indexing
-    nested lists costs far less per step than two compiled calls.
-    """
-    from robocup97.learning.coordination import BALL_EXTENDED, combined_state, extended_ball
 
-    memories = range(-1, BALL_VISIBLE)
-    extended = [
-        [[int(extended_ball(b, bool(occ), last)) for b in range(BALL_STATES)] for last in memories]
-        for occ in range(2)
-    ]
-    combined = [
-        [[int(combined_state(e, g, o)) for o in range(OPPONENT_STATES)] for g in range(GOAL_STATES)]
-        for e in range(BALL_EXTENDED)
-    ]
-    return extended, combined
+def raise_out_of_range(observation) -> None:
+    """The ValueError naming the first substate of a state vector outside its range."""
+    _, ball, goal, opponent, occluded = as_state_vector(observation).tolist()
+    limits = (
+        ("ball_sub", ball, BALL_STATES),
+        ("goal_sub", goal, GOAL_STATES),
+        ("opponent_sub", opponent, OPPONENT_STATES),
+        ("occluded", occluded, 2),
+    )
+    for name, value, n in limits:
+        if not 0 <= value < n:
+            raise ValueError(f"{name} {value} is outside [0, {n})")
+
+
+@njit(cache=True)
+def shoot_avoid_id(m, observation):
+    """:meth:`ShootAvoidController.combined_state` of the :data:`MEMORY` record ``m`` for a
+    state vector: the combined id (``m``'s last-seen ball updated), or :data:`OUT_OF_RANGE`."""
+    ball, goal, opponent, occluded = observation[1], observation[2], observation[3], observation[4]
+    if not (
+        0 <= ball < BALL_STATES
+        and 0 <= goal < GOAL_STATES
+        and 0 <= opponent < OPPONENT_STATES
+        and 0 <= occluded < 2
+    ):
+        return OUT_OF_RANGE
+    if ball < BALL_VISIBLE:
+        m.last_seen_ball = ball
+    return _combined_id(extended_ball(ball, occluded != 0, m.last_seen_ball), goal, opponent)

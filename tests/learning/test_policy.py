@@ -99,3 +99,56 @@ def test_an_unvisited_row_is_searched_at_random_not_by_the_lowest_id():
     robot = HeldPrimitiveController(_table(values, max_hold=3), rng=np.random.default_rng(5))
     picks = {robot.act(s % 2) for s in range(200)}
     assert len(picks) > 4
+
+
+def test_the_compiled_choice_is_numpy_argmax_of_the_masked_row_and_ties_go_to_the_generator():
+    # The reference is numpy on the row with the tried primitives struck off (-inf), which
+    # is the rule the docstring states: the first of the best without a generator, a draw
+    # among all the best with one (an unmasked -inf ties with the masked ones, as in numpy).
+    from robocup97.learning.policy import MEMORY, UNDECIDED, decision
+
+    rng = np.random.default_rng(9)
+    rows = list(rng.integers(0, 3, (300, 9)).astype(float))  # small ints: many ties
+    rows += [np.full(9, -np.inf), np.r_[np.full(8, -np.inf), 0.0]]
+    values = np.array(rows)
+    for draws in (False, True):
+        for state, row in enumerate(values):
+            for tried in (0, 0b1, 0b100000001, 0b011111110):
+                memory = np.zeros(1, MEMORY)
+                m = memory[0]
+                m["state"], m["primitive"], m["tried"], m["max_hold"], m["draws"] = state, 8, tried, 1, draws
+                m["held"] = 0  # held once more reaches max_hold: strike off primitive 8 too
+                masked = np.where((1 << np.arange(9)) & (tried | 1 << 8), -np.inf, row)
+                best = np.flatnonzero(masked == masked.max())
+                got = decision(m, values, state)
+                if draws and len(best) > 1:
+                    assert got == UNDECIDED and m["tried"] == (tried | 1 << 8)
+                else:
+                    assert got == int(np.argmax(masked)) == m["primitive"] and m["held"] == 0
+
+
+def test_a_nan_in_the_row_is_an_error_with_or_without_a_generator():
+    values = np.zeros((360, 9))
+    values[3, 4] = np.nan
+    values[2, 1] = 1.0
+    for rng in (None, np.random.default_rng(0)):
+        robot = HeldPrimitiveController(_table(values), rng=rng)
+        assert robot.act(2) == 1
+        with pytest.raises((IndexError, ValueError)):  # no action is best: numpy's own errors
+            robot.act(3)
+
+
+def test_a_controller_keeps_its_memory_in_the_record_it_is_given():
+    from robocup97.learning.policy import MEMORY
+
+    values = np.zeros((360, 9))
+    values[5, 6] = 1.0
+    team = np.zeros(3, MEMORY)
+    robot = HeldPrimitiveController(_table(values, max_hold=7), memory=team[1:2])
+    assert robot.act(5) == 6
+    assert team[1]["state"] == 5 and team[1]["primitive"] == 6 and team[1]["max_hold"] == 7
+    assert team[0]["state"] == 0 and team[2]["state"] == 0  # the neighbours untouched
+    team[1]["primitive"] = 2  # and it reads the record back: it holds what the record says
+    assert robot.primitive == 2 and robot.act(5) == 2
+    with pytest.raises(TypeError, match="MEMORY"):
+        HeldPrimitiveController(_table(values), memory=np.zeros(2, MEMORY))
