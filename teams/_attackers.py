@@ -98,6 +98,7 @@ ATTACKER_MEMORY = np.dtype(
     ],
     align=True,
 )
+_INT64 = np.dtype(np.int64)
 #: :func:`_attackers_act`'s answers for an observation outside the state space.
 _BAD_SUBSTATE, _BAD_STATE = -2, -3
 #: The search: spinning on the spot towards where the ball was lost.
@@ -159,35 +160,48 @@ class LearnedAttacker:
             state_id, ball, goal, opponent, _ = observation.tolist()
             return self.stand_in.act(state_id, ball, goal, opponent)
         kickoff = int(bool(info.get("events")) and kickoff_in(info))
-        return decide((self,), self.row, self.memory, as_state_vector(observation)[None], kickoff)[0]
+        return decide((self,), self.row, self.memory, (observation,), kickoff)[0]
 
 
 def decide(
     attackers: Sequence[LearnedAttacker],
     rows: np.ndarray,
     memory: np.ndarray,
-    observations: np.ndarray,
+    observations: Sequence[np.ndarray],
     kickoffs: int,
 ) -> list[int]:
     """The learned ``attackers``' primitives (Python ints) in one compiled call: their
-    records are ``rows[k]`` and ``memory[k]``, their ``state`` observations the int64 rows of
-    ``observations``; bit k of ``kickoffs`` is set when a kick-off re-placed robot k. They
-    play the first one's tables (a team's attackers share them), read now, as a controller
-    reads its table at every decision."""
+    records are ``rows[k]`` and ``memory[k]``, their ``state`` observations
+    ``observations[k]``; bit k of ``kickoffs`` is set when a kick-off re-placed robot k.
+    They play the first one's tables (a team's attackers share them), read now, as a
+    controller reads its table at every decision. Observations that are not int64 state
+    vectors are converted and checked robot by robot (a clear error for a bad one)."""
     first = attackers[0]
     shoot = first.shoot.table.values
     avoid = first.avoid.table.values if first.avoid is not None else shoot  # (unused then)
     actions = np.empty(len(attackers), dtype=np.int64)
-    stop = _attackers_act(rows, memory, observations, kickoffs, shoot, avoid, actions)
+    stop = -1
+    if len(observations) == 4 and _vectors(observations):
+        o0, o1, o2, o3 = observations
+        stop = _four_act(rows, memory, o0, o1, o2, o3, kickoffs, shoot, avoid, actions)
+    if stop < 0:
+        observations = np.array([as_state_vector(o) for o in observations])
+        stop = _attackers_act(rows, memory, observations, kickoffs, shoot, avoid, actions)
     out = actions.tolist()
-    for k in range(stop):
-        if out[k] == UNDECIDED:  # a tie to draw from the robot's generator (or a NaN row)
-            attacker = attackers[k]
-            controller = attacker.avoid if attacker.avoiding else attacker.shoot
-            out[k] = _after_tables(attacker.record, controller.settle())
+    if UNDECIDED in out:  # a tie to draw from the robot's generator (or a NaN row)
+        for k in range(stop):
+            if out[k] == UNDECIDED:
+                attacker = attackers[k]
+                controller = attacker.avoid if attacker.avoiding else attacker.shoot
+                out[k] = _after_tables(attacker.record, controller.settle())
     if stop < len(attackers):
         _refuse(attackers[stop], observations[stop], out[stop])
     return out
+
+
+def _vectors(observations: Sequence[np.ndarray]) -> bool:
+    """True if every observation is a 1-D int64 array, what the compiled call is compiled for."""
+    return all(type(o) is np.ndarray and o.dtype is _INT64 and o.ndim == 1 for o in observations)
 
 
 def _refuse(attacker: LearnedAttacker, observation: np.ndarray, code: int) -> None:
@@ -216,6 +230,18 @@ def _attackers_act(rows, memory, observations, kickoffs, shoot, avoid, actions):
         if action < UNDECIDED:
             return k
     return rows.shape[0]
+
+
+@njit(cache=True)
+def _four_act(rows, memory, o0, o1, o2, o3, kickoffs, shoot, avoid, actions):
+    """:func:`_attackers_act` for a team's four attackers, their vectors one argument each
+    (stacking them here costs less than in Python); -1 if one is not five long."""
+    observations = np.empty((4, 5), np.int64)
+    for k, observation in enumerate((o0, o1, o2, o3)):
+        if observation.shape[0] != 5:
+            return -1
+        observations[k] = observation
+    return _attackers_act(rows, memory, observations, kickoffs, shoot, avoid, actions)
 
 
 @njit(cache=True)

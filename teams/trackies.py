@@ -402,20 +402,15 @@ class Trackies(Team):
 
     def act(self, observations, infos):
         actions = [self.goalie.step(self.goalie_eyes.points(observations[:1]), infos[0])]
-        try:
-            states = np.array(observations[1:]) if self.learned else None
-        except ValueError:  # rows of different lengths
-            states = None
-        if states is None or states.dtype != np.int64 or states.shape != (4, 5):
-            # The stand-in, or observations that are not the env's: robot by robot, each checked.
-            for attacker, observation, info in zip(self.attackers, observations[1:], infos[1:], strict=True):
-                actions.append(attacker.act(observation, info))
-            return actions
+        if not self.learned:
+            return actions + [
+                a.act(o, i) for a, o, i in zip(self.attackers, observations[1:], infos[1:], strict=True)
+            ]
         kickoffs = 0
         for k, info in enumerate(infos[1:]):
             if info.get("events") and kickoff_in(info):
                 kickoffs |= 1 << k
-        return actions + decide(self.attackers, self._rows, self._memory, states, kickoffs)
+        return actions + decide(self.attackers, self._rows, self._memory, observations[1:], kickoffs)
 
     @property
     def marks(self) -> tuple[str, ...]:
