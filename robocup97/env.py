@@ -168,6 +168,7 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self._pws_agents = [(i, a) for i, a in enumerate(self.possible_agents) if pws[i]]
         self._holonomic_agents = [(i, a) for i, a in enumerate(self.possible_agents) if not pws[i]]
         self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
+        self._pws_names = tuple(a for _, a in self._pws_agents)
         self._holonomic_rows = np.array([i for i, _ in self._holonomic_agents], dtype=np.intp)
         self.action_spaces = {a: _labelled_action_space(s) for a, s in zip(self.possible_agents, self.specs)}
         self._log = ActionLog(
@@ -201,7 +202,9 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self.state_space = spaces.Box(-20.0, 20.0, shape=(4 + 6 * len(self.specs),), dtype=np.float64)
         self._commands = np.zeros((len(self.specs), 3))
         self._half_starts = self.rules.half_starts()
-        self._half_steps = self.rules.match_steps / self.rules.halves
+        self._match_steps = self.rules.match_steps  # (a property: worked out once, not every step)
+        self._half_steps = self._match_steps / self.rules.halves
+        self._sides = (tuple(self.possible_agents[:TEAM_SIZE]), tuple(self.possible_agents[TEAM_SIZE:]))
         self.np_random: np.random.Generator | None = None
         self.physics: Physics | None = None
         self._viewer: Any = None
@@ -250,10 +253,10 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         snapshot = self.snapshot()
         observations, infos = self._observe(snapshot, events)
         diff = float(home_goals - away_goals)
-        rewards = dict.fromkeys(self.possible_agents[:TEAM_SIZE], diff)
-        rewards.update(dict.fromkeys(self.possible_agents[TEAM_SIZE:], -diff))
+        rewards = dict.fromkeys(self._sides[0], diff)
+        rewards.update(dict.fromkeys(self._sides[1], -diff))
         ended = self.referee.ended  # a goal ended it (rules.first_goal_ends)
-        over = self._step >= self.rules.match_steps and not ended
+        over = self._step >= self._match_steps and not ended
         terminations = dict.fromkeys(self.possible_agents, ended)
         truncations = dict.fromkeys(self.possible_agents, over)
         if over or ended:
@@ -265,29 +268,38 @@ class RoboCup97Env(Resimulated, ParallelEnv):
     def _set_commands(self, actions: Mapping[str, Any]) -> None:
         if type(actions) is not dict and not isinstance(actions, Mapping):
             raise ActionError("<all>", actions, "a dict from agent name to action")
-        if actions.keys() != self.action_spaces.keys():
-            missing = [a for a in self.possible_agents if a not in actions]
-            unknown = [a for a in actions if a not in self.action_spaces]
-            if unknown:
-                raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
-            raise ActionError(missing[0], None, "an action for every robot (missing)")
+        if type(actions) is not dict or len(actions) != len(self.action_spaces) or self._holonomic_agents:
+            self._check_agents(actions)  # else the look-ups below check the names of a dict of the right size
+        try:
+            values = [actions[agent] for agent in self._pws_names]
+        except KeyError:
+            self._check_agents(actions)
+            raise
         # The checked primitives go straight into this step's row of the action log (kept for
         # copies); the row counts only once every action is valid.
         log = self._log
-        primitives = log.primitives[log.steps]
-        for k, (_, agent) in enumerate(self._pws_agents):
-            action = actions[agent]
+        for k, action in enumerate(values):
             # Plain ints take the fast path; numpy ints and 0-d integer arrays are checked
             # fully. bool is an int subclass but no primitive.
             if type(action) is not int or not 0 <= action < 9:
-                action = _primitive(action, agent)
-            primitives[k] = action
+                values[k] = _primitive(action, self._pws_names[k])
+        primitives = log.primitives[log.steps]
+        primitives[:] = values
         if self._holonomic_agents:  # all rows in one numpy assignment
             held = [_holonomic(actions[a], a) for _, a in self._holonomic_agents]
             self._commands[self._holonomic_rows] = held
             log.holonomic[log.steps] = self._commands[self._holonomic_rows]
         _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
         log.steps += 1
+
+    def _check_agents(self, actions: Mapping[str, Any]) -> None:
+        """An ActionError unless ``actions`` holds exactly one action for every agent."""
+        if actions.keys() != self.action_spaces.keys():
+            missing = [a for a in self.possible_agents if a not in actions]
+            unknown = [a for a in actions if a not in self.action_spaces]
+            if unknown:
+                raise ActionError(str(unknown[0]), actions[unknown[0]], f"agents from {self.possible_agents}")
+            raise ActionError(missing[0], None, "an action for every robot (missing)")
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
         obs: list[Any] = [None] * len(self.specs)
@@ -301,11 +313,33 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         step, half, d = self._step, self.referee.half, self._info_defaults
         # Each side's base dict, written out: one dict each (the hot path of every step). Five
         # keys, so a truth agent's dict keeps CPython's smallest table (time = step / 30).
-        home = {**d, "step": step, "half": half, "kickoff": kickoff, "goals_for": h, "goals_against": a}
-        away = {**d, "step": step, "half": half, "kickoff": kickoff, "goals_for": a, "goals_against": h}
-        if self.info_mode == "rich":  # the score dict is shared within a step
-            rich = {"time": snapshot.time, "score": {"home": h, "away": a}, "events": tuple(events)}
-            home, away = home | rich, away | rich
+        rich = (
+            {
+                "time": snapshot.time,
+                "score": {"home": h, "away": a},
+                "events": tuple(events),
+            }  # one score dict a step
+            if self.info_mode == "rich"
+            else {}
+        )
+        home = {
+            **d,
+            "step": step,
+            "half": half,
+            "kickoff": kickoff,
+            "goals_for": h,
+            "goals_against": a,
+            **rich,
+        }
+        away = {
+            **d,
+            "step": step,
+            "half": half,
+            "kickoff": kickoff,
+            "goals_for": a,
+            "goals_against": h,
+            **rich,
+        }
         # One dict per agent.
         sides = (home, away)
         infos = {agent: sides[t] | entry for agent, t, entry in zip(self.possible_agents, self._teams, extra)}

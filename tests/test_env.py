@@ -140,6 +140,13 @@ def test_missing_and_unknown_agents(env):
     actions["home_4"], actions["referee"] = 4, 4
     with pytest.raises(ActionError, match="referee"):
         env.step(actions)
+    # The right number of actions, one of them under a wrong name (and a bad action after
+    # it): the name is what is wrong first, and nothing counts as a step.
+    del actions["away_1"]
+    actions["away_4"] = "fast"
+    with pytest.raises(ActionError, match="referee"):
+        env.step(actions)
+    assert env._step == 0 and env._log.steps == 0
 
 
 @pytest.mark.parametrize(

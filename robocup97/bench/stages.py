@@ -10,8 +10,9 @@ the match's own CPU time is measured in a separate, untimed play of the same fix
 Stages: ``vision`` (the shared sight's compiled frame for all ten cameras),
 ``observations`` (the rest of the observation modes and the info dicts), ``physics``
 (the drive commands, pymunk's substeps and the batched state exchange), ``actions``
-(the env's action checks), ``snapshot``, ``referee``, and ``teams`` (both teams' ``act``
-through their guards); ``loop`` is the rest (the match loop, the env's reward dicts).
+(the env's action checks), ``snapshot``, ``referee``, ``trackies`` (the Trackies' own
+``act``: the goalie's rules and the four learned attackers) and ``teams`` (the opponent's
+``act`` and both guards); ``loop`` is the rest (the match loop, the env's reward dicts).
 """
 
 from __future__ import annotations
@@ -40,9 +41,10 @@ TIMED: tuple[tuple[str, str, str, str], ...] = (
     ("snapshot", "robocup97.env", "RoboCup97Env", "snapshot"),
     ("referee", "robocup97.referee", "Referee", "judge"),
     ("teams", "robocup97.match.guard", "Guard", "act"),
+    ("trackies", "robocup97_teams.trackies", "Trackies", "act"),
 )
 #: Stages timed inside another stage's call (subtracted from it).
-INSIDE = {"vision": "observations"}
+INSIDE = {"vision": "observations", "trackies": "teams"}
 
 
 @contextlib.contextmanager

@@ -28,6 +28,12 @@ This is the interface the Trackies team builds on; it stays stable.
   of section 5 (see :mod:`robocup97.learning.coordination`): give it the shooting
   state id and the opponent substate each step; it tracks the "ball occluded" memory
   itself.
+* The decision is compiled: a controller's memory is one :data:`MEMORY` record (its own,
+  or a row of a team's array passed as ``memory``), and :func:`decision` and
+  :func:`shoot_avoid_id` are numba functions over such a record, so a team can decide
+  for all its robots in one compiled call (the Trackies do). A tie for the generator is
+  left to Python (:meth:`HeldPrimitiveController.settle`), which draws exactly as
+  before: the same draws, in the same order, from the same generator.
 """
 
 from __future__ import annotations
