@@ -201,7 +201,11 @@ def decide(
 
 def _vectors(observations: Sequence[np.ndarray]) -> bool:
     """True if every observation is a 1-D int64 array, what the compiled call is compiled for."""
-    return all(type(o) is np.ndarray and o.dtype is _INT64 and o.ndim == 1 for o in observations)
+    # (``is`` first: the env's arrays carry numpy's own int64 dtype; an unpickled one is only equal)
+    return all(
+        type(o) is np.ndarray and o.ndim == 1 and (o.dtype is _INT64 or o.dtype == _INT64)
+        for o in observations
+    )
 
 
 def _refuse(attacker: LearnedAttacker, observation: np.ndarray, code: int) -> None:
