@@ -170,6 +170,10 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self._pws_rows = np.array([i for i, _ in self._pws_agents], dtype=np.intp)
         self._pws_names = tuple(a for _, a in self._pws_agents)
         self._holonomic_rows = np.array([i for i, _ in self._holonomic_agents], dtype=np.intp)
+        rows = self._holonomic_rows
+        # A team's holonomic robots are consecutive rows: a slice takes and writes them for less.
+        consecutive = len(rows) > 0 and bool((np.diff(rows) == 1).all())
+        self._holonomic_take = slice(int(rows[0]), int(rows[-1]) + 1) if consecutive else rows
         self.action_spaces = {a: _labelled_action_space(s) for a, s in zip(self.possible_agents, self.specs)}
         self._log = ActionLog(
             [a for _, a in self._pws_agents], [a for _, a in self._holonomic_agents], self.rules.match_steps
@@ -287,8 +291,8 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         primitives[:] = values
         if self._holonomic_agents:  # all rows in one numpy assignment
             held = [_holonomic(actions[a], a) for _, a in self._holonomic_agents]
-            self._commands[self._holonomic_rows] = held
-            log.holonomic[log.steps] = self._commands[self._holonomic_rows]
+            self._commands[self._holonomic_take] = held
+            log.holonomic[log.steps] = self._commands[self._holonomic_take]
         _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
         log.steps += 1
 
