@@ -41,6 +41,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from robocup97 import jitcache
 from robocup97.learning.coordination import combined_state as _combined_id
 from robocup97.learning.coordination import extended_ball
 from robocup97.learning.qtable import QTable, TableError, load_table
@@ -48,6 +49,8 @@ from robocup97.learning.senses import BALL_STATES, BALL_VISIBLE, GOAL_STATES, OP
 from robocup97.world.drive import PWS_PRIMITIVES, PWS_STOP
 
 __all__ = ["HeldPrimitiveController", "QTable", "ShootAvoidController", "TableError", "load_table"]
+
+jitcache.guard(__file__)  # the kernels inline coordination's and the drive's constants and functions
 
 #: Re-decide after this many steps in one state when the table does not say (3 s).
 DEFAULT_MAX_HOLD_STEPS = 90
