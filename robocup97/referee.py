@@ -1,5 +1,15 @@
 """The referee: match clock, kick-offs, goals and own goals, the stuck-ball rule, events.
 
+**How a goal is credited** (as football credits it): the goal counts for the team that
+attacks the goal the ball went into, and is *scored* by the robot whose touch sent it
+in. A defender's touch of a ball that was already going into its goal (:func:`heads_into`,
+just before the touch) does not take the goal over: a keeper who gets a hand to a shot
+that goes in concedes the shooter's goal. So an *own goal* is a goal whose scorer is a
+defender: its touch sent in a ball that was not already going in. The last toucher is
+kept beside it (``Event.last_touch``, ``Event.last_touch_own_goal``), the convention
+this referee counted by before: it credits a keeper's touch of a goal-bound shot as an
+own goal.
+
 Pure match logic over the world: it reads the physics' numpy views and its last-touch
 record, and re-places bodies through :class:`~robocup97.world.physics.Physics` at
 kick-offs and restarts. Rules the 1997 sources leave open are settings of
@@ -34,8 +44,10 @@ class EventKind(StrEnum):
 @dataclass(frozen=True)
 class Event:
     """Something the referee saw. For a goal, ``team`` is the side credited with it and
-    ``robot`` the agent that touched the ball last (an opponent of ``team`` if
-    ``own_goal``). For a kick-off, ``team`` kicks off; for a restart, ``team`` is None."""
+    ``robot`` the scorer, as football credits it (module docstring; an opponent of
+    ``team`` if ``own_goal``); ``last_touch`` is the agent that touched the ball last and
+    ``last_touch_own_goal`` whether that robot defends the goal. For a kick-off, ``team``
+    kicks off; for a restart, ``team`` is None."""
 
     step: int
     time: float
@@ -43,6 +55,8 @@ class Event:
     team: str | None = None
     robot: str | None = None
     own_goal: bool = False
+    last_touch: str | None = None
+    last_touch_own_goal: bool = False
 
 
 @dataclass(frozen=True)
@@ -66,6 +80,11 @@ class MatchRules:
     #: A touch counts as a shot when the ball then heads into the mouth of the goal the
     #: toucher attacks at no less than this speed (m/s) (L).
     shot_speed: float = 0.5
+    #: A ball at least this fast (m/s) that rolls far enough to cross a goal line between
+    #: the posts is going in (:func:`heads_into`): a defender's touch of it then does not
+    #: take the goal over from the shooter (L: the slowest ball that still reaches the
+    #: line is a judgement call; 0.3 m/s rolls 0.6 m on the carpet).
+    heading_speed: float = 0.3
     #: Random offset (m) of kick-off positions, so seeded replays differ (L).
     kickoff_jitter: float = 0.05
     #: The first goal ends the match (sudden death), as the training scenarios'
@@ -79,6 +98,7 @@ class MatchRules:
             "stuck_radius": self.stuck_radius > 0,
             "stuck_clearance": self.stuck_clearance >= 0,
             "shot_speed": self.shot_speed >= 0,
+            "heading_speed": self.heading_speed >= 0,
             "kickoff_jitter": 0 <= self.kickoff_jitter <= 0.5,
         }
         for name, ok in checks.items():
@@ -105,6 +125,21 @@ class MatchRules:
         if self.swap_sides and half % 2 == 1:
             home_defends = home_defends.other
         return (home_defends.other, home_defends)
+
+
+def heads_into(
+    x: float, y: float, vx: float, vy: float, goal_x: float, min_speed: float, world: World = WORLD
+) -> bool:
+    """Whether a ball at (x, y) rolling at (vx, vy) is going into the goal on the line
+    x = ``goal_x``: on its way there, at least ``min_speed`` fast, crossing the line inside
+    the mouth, and fast enough to roll that far on the carpet (a ball at speed v rolls
+    v / rolling_decay metres before it stops)."""
+    speed = math.hypot(vx, vy)
+    if speed < min_speed or (goal_x - x) * vx <= 0:
+        return False
+    path = abs(goal_x - x) / abs(vx) * speed
+    half_mouth = world.field.goal_width / 2
+    return abs(y + vy * (goal_x - x) / vx) < half_mouth and speed / world.ball.rolling_decay >= path
 
 
 #: ``formation(kicking_team, attacks, specs, team, world, rng) -> poses (N, 3)``, or
@@ -183,6 +218,9 @@ class Referee:
         self._stuck_steps = max(1, round(rules.stuck_seconds / STEP_SECONDS))
         self._margin = np.array([s.radius for s in specs])
         self._prev_xy = np.zeros((len(specs), 2))
+        # The ball (x, y, vx, vy) after the last step, and before the step of the last touch.
+        self._ball_last = np.zeros(4)
+        self._ball_before = np.zeros(4)
         # A goal: the whole ball past the goal line, between the posts.
         self._goal_line = world.field.half_length + world.ball.radius
         self._half_mouth = world.field.goal_width / 2
@@ -199,6 +237,8 @@ class Referee:
         self.distance = np.zeros(len(self.specs))
         self.touches = np.zeros(len(self.specs), dtype=np.int64)
         self.shots = np.zeros(len(self.specs), dtype=np.int64)
+        #: The robot a goal would be credited to now (module docstring), or -1.
+        self.scorer = -1
 
     def start(self, physics: Physics, rng: np.random.Generator) -> list[Event]:
         """Start the match: clear counters and kick off (home team)."""
@@ -217,8 +257,8 @@ class Referee:
         for i, (x, y, h) in enumerate(poses):
             physics.place_robot(i, float(x), float(y), float(h))
         physics.place_ball(*(float(v) for v in ball))
-        physics.last_touch = -1
-        self._prev_xy[:] = physics.robots[:, :2]
+        physics.last_touch = self.scorer = -1
+        self._placed(physics)
         self._anchor, self._anchor_step = (float(ball[0]), float(ball[1])), step
         return self._event(step, EventKind.KICKOFF, team=TEAM_NAMES[kicking_team])
 
@@ -229,7 +269,15 @@ class Referee:
         """
         events: list[Event] = []
         goals = [0, 0]
-        if _drive_on(physics.robots, self._prev_xy, self.distance, physics.touches):
+        if _drive_on(
+            physics.robots,
+            self._prev_xy,
+            self.distance,
+            physics.touches,
+            physics.ball,
+            self._ball_last,
+            self._ball_before,
+        ):
             self._count_touches(physics)
         bx, by = physics.ball[0].item(), physics.ball[1].item()
         if abs(bx) > self._goal_line and abs(by) < self._half_mouth:
@@ -248,9 +296,15 @@ class Referee:
             events.append(self._event(step, EventKind.FULL_TIME))
         return events, (goals[0], goals[1])
 
+    def _placed(self, physics: Physics) -> None:
+        """Bodies were re-placed: the next step starts from here."""
+        self._prev_xy[:] = physics.robots[:, :2]
+        self._ball_last[:] = physics.ball[:4]
+
     def _count_touches(self, physics: Physics) -> None:
         touched = np.flatnonzero(physics.touches)
         self.touches[touched] += physics.touches[touched]
+        self._take_over(physics.last_touch)
         vx, vy = physics.ball[2], physics.ball[3]
         if math.hypot(vx, vy) < self.rules.shot_speed:
             return
@@ -264,19 +318,31 @@ class Referee:
             if abs(y_at_line) < field.goal_width / 2:
                 self.shots[i] += 1
 
+    def _take_over(self, toucher: int) -> None:
+        """``toucher`` touched the ball last this step: it becomes the scorer unless it
+        defends the goal the scorer's team attacks and the ball was already going in."""
+        scorer = self.scorer
+        if scorer >= 0 and self.team[toucher] != self.team[scorer]:
+            goal_x = self.attacks[int(self.team[scorer])].sign * self.world.field.half_length
+            x, y, vx, vy = self._ball_before.tolist()
+            if heads_into(x, y, vx, vy, goal_x, self.rules.heading_speed, self.world):
+                return
+        self.scorer = toucher
+
     def _goal(self, step: int, physics: Physics, goal: Side, goals: list[int]) -> list[Event]:
-        # The team that attacks this goal is credited, whoever touched the ball last.
+        # The team that attacks this goal is credited, whoever scored it.
         credited = HOME if self.attacks[HOME] is goal else AWAY
-        toucher = physics.last_touch
-        own_goal = toucher >= 0 and int(self.team[toucher]) != credited
+        toucher, scorer = physics.last_touch, self.scorer
         goals[credited] += 1
         self.score[credited] += 1
         event = self._event(
             step,
             EventKind.GOAL,
             team=TEAM_NAMES[credited],
-            robot=self.agents[toucher] if toucher >= 0 else None,
-            own_goal=own_goal,
+            robot=self.agents[scorer] if scorer >= 0 else None,
+            own_goal=scorer >= 0 and int(self.team[scorer]) != credited,
+            last_touch=self.agents[toucher] if toucher >= 0 else None,
+            last_touch_own_goal=toucher >= 0 and int(self.team[toucher]) != credited,
         )
         if self.rules.first_goal_ends:
             self.ended = True
@@ -300,14 +366,15 @@ class Referee:
             if not inside_field(self.world.field, np.array([nx]), np.array([ny]), self._margin[i : i + 1])[0]:
                 nx, ny = sx - dx / d * clearance, sy - dy / d * clearance
             physics.place_robot(i, nx, ny, float(h))
-        self._prev_xy[:] = physics.robots[:, :2]
+        self._placed(physics)
         self._anchor, self._anchor_step = (float(sx), float(sy)), step
         return self._event(step, EventKind.STUCK_RESTART)
 
 
 @njit(cache=True)
-def _drive_on(robots, prev_xy, distance, touches):
-    """Add each robot's path this step to ``distance`` and remember where it is; whether any
+def _drive_on(robots, prev_xy, distance, touches, ball, ball_last, ball_before):
+    """Add each robot's path this step to ``distance`` and remember where it is, and the
+    ball (``ball_last``; into ``ball_before`` the ball before a step with a touch); whether any
     robot touched the ball (one compiled pass instead of a few numpy calls a step)."""
     for i in range(robots.shape[0]):
         dx, dy = robots[i, 0] - prev_xy[i, 0], robots[i, 1] - prev_xy[i, 1]
@@ -316,4 +383,8 @@ def _drive_on(robots, prev_xy, distance, touches):
     touched = 0
     for i in range(touches.shape[0]):
         touched += touches[i]
+    for k in range(4):
+        if touched > 0:
+            ball_before[k] = ball_last[k]
+        ball_last[k] = ball[k]
     return touched > 0

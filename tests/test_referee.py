@@ -7,15 +7,16 @@ import pytest
 
 import robocup97
 from robocup97.field import WORLD, Role, Side
-from robocup97.referee import EventKind, MatchRules, StandardKickoff
+from robocup97.referee import EventKind, MatchRules, StandardKickoff, heads_into
 
 STOP = {f"{side}_{k}": 4 for side in ("home", "away") for k in range(5)}
 
 
 def roll_ball(env, x, y, vx, vy, touched_by=-1, steps=60):
-    """Put the ball somewhere moving; optionally mark who touched it last."""
+    """Put the ball somewhere moving; optionally mark who touched it last (and so sent it
+    on its way: the scorer, as the referee credits it)."""
     env.physics.place_ball(x, y, vx, vy)
-    env.physics.last_touch = touched_by
+    env.physics.last_touch = env.referee.scorer = touched_by
     events = []
     for _ in range(steps):
         _, rewards, *_rest, infos = env.step(STOP)
@@ -51,7 +52,43 @@ def test_own_goal_is_recorded_and_credited_to_the_other_side(env):
     events, _rewards = roll_ball(env, -WORLD.field.half_length + 0.8, 0.1, -3.0, 0.0, touched_by=2)
     goal = next(e for e in events if e.kind is EventKind.GOAL)
     assert goal.own_goal and goal.team == "away" and goal.robot == "home_2"
+    assert goal.last_touch_own_goal and goal.last_touch == "home_2"
     assert env.score == {"home": 0, "away": 1}
+
+
+HL = WORLD.field.half_length
+
+
+def test_heading_into_a_goal():
+    # Goal line x = -4.11, mouth |y| < 0.75, the ball rolls v / rolling_decay metres.
+    assert heads_into(-3.0, 0.0, -1.0, 0.0, -HL, 0.3)
+    assert not heads_into(-3.0, 0.0, 1.0, 0.0, -HL, 0.3)  # going the other way
+    assert not heads_into(-3.0, 0.0, -1.0, 1.0, -HL, 0.3)  # crosses the line at y = 1.11, wide
+    assert heads_into(-3.0, 0.0, -1.0, 0.6, -HL, 0.3)  # crosses at y = 0.67, inside the post
+    assert not heads_into(-3.0, 0.0, -0.1, 0.0, -HL, 0.3)  # too slow
+    assert not heads_into(-3.0, 0.0, -1.0, 0.0, -HL, 1.5)  # slower than the rule's minimum
+    assert not heads_into(-1.0, 0.0, -1.0, 0.0, -HL, 0.3)  # stops on the carpet 2 m short of the line
+
+
+def test_a_deflected_shot_that_was_going_in_is_the_shooters_goal():
+    """away_1's shot rolls at 3 m/s into the blue goal (home's in the first half) and clips
+    home_2 standing beside its path on the way: the last touch is home_2's, an own goal by
+    the last touch, but football credits the goal to away_1."""
+    env = robocup97.parallel_env(rules=MatchRules(match_seconds=60.0), info_mode="rich")
+    env.reset(seed=0)
+    p, index = env.physics, env.possible_agents.index
+    for i in range(10):
+        p.place_robot(i, -1.0 + 0.4 * i, 2.0 if i % 2 else -2.0, 0.0)
+    p.place_robot(index("home_2"), -HL + 0.7, 0.32, math.pi / 2)  # its flank 0.1 m into the path
+    p.place_ball(-1.5, 0.0, -3.0, 0.0)
+    p.last_touch = env.referee.scorer = index("away_1")
+    goals = []
+    for _ in range(60):
+        *_, infos = env.step(STOP)
+        goals += [e for e in infos["home_0"]["events"] if e.kind is EventKind.GOAL]
+    assert len(goals) == 1 and goals[0].team == "away"
+    assert (goals[0].last_touch, goals[0].last_touch_own_goal) == ("home_2", True)  # it did touch it
+    assert (goals[0].robot, goals[0].own_goal) == ("away_1", False)
 
 
 @pytest.mark.parametrize("first, last, own_goal", [("away_1", "home_2", True), ("home_2", "away_1", False)])

@@ -35,7 +35,7 @@ FORFEITS: tuple[str, ...] = ("none", "home", "away", "both")
 TEAM_SIZE = 5
 #: Version of the per-match record (:mod:`robocup97.tournament.task` writes it, the results
 #: folder keeps it); 2 added the team names and the references as written.
-RECORD_FORMAT = 2
+RECORD_FORMAT = 3
 #: Keys every record has (what :func:`tables` reads; ``date``, ``stage``, ``error`` and
 #: ``cpu_time`` may be absent or null).
 RECORD_KEYS: tuple[str, ...] = (
@@ -53,6 +53,8 @@ RECORD_KEYS: tuple[str, ...] = (
     "away_goals",
     "home_own_goals",
     "away_own_goals",
+    "home_own_goals_last_touch",
+    "away_own_goals_last_touch",
     "home_status",
     "away_status",
     "forfeit",
@@ -90,8 +92,14 @@ MATCH_COLUMNS: dict[str, tuple[str, str]] = {
     "away_marks": ("string", "marks on the away team's play"),
     "home_goals": ("int16", "goals credited to the home team (own goals by the away team included)"),
     "away_goals": ("int16", "goals credited to the away team"),
-    "home_own_goals": ("int16", "of home_goals, those the away team put into its own goal"),
-    "away_own_goals": ("int16", "of away_goals, those the home team put into its own goal"),
+    "home_own_goals": (
+        "int16",
+        "of home_goals, the away team's own goals as football credits them (the referee's rule: a "
+        "deflected shot that was going in is the shooter's goal)",
+    ),
+    "away_own_goals": ("int16", "of away_goals, the home team's own goals as football credits them"),
+    "home_own_goals_last_touch": ("int16", "of home_goals, those an away robot touched last"),
+    "away_own_goals_last_touch": ("int16", "of away_goals, those a home robot touched last"),
     "result": ("category", "W / D / L from the home team's side, after the forfeit rule (a forfeit loses)"),
     "home_status": ("category", "OK / ERROR / INVALID / TIMEOUT"),
     "away_status": ("category", "OK / ERROR / INVALID / TIMEOUT"),
@@ -116,8 +124,10 @@ EVENT_COLUMNS: dict[str, tuple[str, str]] = {
     ),
     "team": ("category", "that team's own name (as matches.home_name); NA if none"),
     "team_spec": ("category", "that team's reference as written in the schedule; NA if none"),
-    "robot": ("category", "agent name (home_0 .. away_4) of the robot involved: for a goal the last toucher"),
-    "own_goal": ("bool", "a goal that the robot put into its own team's goal"),
+    "robot": ("category", "agent name (home_0 .. away_4) of the robot involved: for a goal the scorer"),
+    "own_goal": ("bool", "a goal whose scorer defends that goal (football's own goal)"),
+    "last_touch": ("category", "for a goal, the agent that touched the ball last; NA otherwise"),
+    "last_touch_own_goal": ("bool", "a goal that the last toucher put into its own team's goal"),
 }
 ROBOT_COLUMNS: dict[str, tuple[str, str]] = {
     "fixture": ("int32", "fixture index"),
@@ -160,8 +170,11 @@ _RECORD_FIELDS: dict[str, tuple[Any, str]] = {
     "seed": (lambda x: _is_int(x, 0, 2**63 - 1), "an int >= 0"),
     "home_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
     "away_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
-    "home_own_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
-    "away_own_goals": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}"),
+    **{
+        f"{side}_own_goals{convention}": (lambda x: _is_int(x, 0, _INT16), f"a goal count, an int 0-{_INT16}")
+        for side in SIDES
+        for convention in ("", "_last_touch")
+    },
     "home_status": (lambda x: x in STATUSES, f"one of {', '.join(STATUSES)}"),
     "away_status": (lambda x: x in STATUSES, f"one of {', '.join(STATUSES)}"),
     "forfeit": (lambda x: x in FORFEITS, f"one of {', '.join(FORFEITS)}"),
@@ -184,6 +197,8 @@ _EVENT_FIELDS: dict[str, tuple[Any, str]] = {
     "team": (lambda x: x is None or x in SIDES, "home, away or null"),
     "robot": (lambda x: x is None or x in AGENTS, "an agent name or null"),
     "own_goal": (lambda x: isinstance(x, bool), "true or false"),
+    "last_touch": (lambda x: x is None or x in AGENTS, "an agent name or null"),
+    "last_touch_own_goal": (lambda x: isinstance(x, bool), "true or false"),
 }
 _ROBOT_FIELDS: dict[str, tuple[Any, str]] = {
     "robot": (lambda x: x in AGENTS, "an agent name (home_0 .. away_4)"),
@@ -215,16 +230,24 @@ def record_problem(record: Mapping[str, Any]) -> str | None:
                 return f"{where}[{k}] is {item!r}; expected an object"
             for key, (ok, expected) in fields.items():
                 if key not in item and where:
-                    if key in ("frames_corrupted", "team", "robot", "own_goal"):
+                    if key in (
+                        "frames_corrupted",
+                        "team",
+                        "robot",
+                        "own_goal",
+                        "last_touch",
+                        "last_touch_own_goal",
+                    ):
                         continue  # optional in an entry
                     return f"{where}[{k}] lacks {key}"
                 if not ok(item.get(key)):
                     name = f"{where}[{k}].{key}" if where else key
                     return f"{name} is {item.get(key)!r}; expected {expected}"
     for side in SIDES:
-        own, goals = record[f"{side}_own_goals"], record[f"{side}_goals"]
-        if own > goals:
-            return f"{side}_own_goals ({own}) exceeds {side}_goals ({goals})"
+        for key in (f"{side}_own_goals", f"{side}_own_goals_last_touch"):
+            own, goals = record[key], record[f"{side}_goals"]
+            if own > goals:
+                return f"{key} ({own}) exceeds {side}_goals ({goals})"
     return None
 
 
@@ -262,8 +285,15 @@ def tables(
         "away": _categorical((r["away"] for r in recs), teams),
         "home_goals": np.array([r["home_goals"] for r in recs], dtype="int16"),
         "away_goals": np.array([r["away_goals"] for r in recs], dtype="int16"),
-        "home_own_goals": np.array([r["home_own_goals"] for r in recs], dtype="int16"),
-        "away_own_goals": np.array([r["away_own_goals"] for r in recs], dtype="int16"),
+        **{
+            key: np.array([r[key] for r in recs], dtype="int16")
+            for key in (
+                "home_own_goals",
+                "away_own_goals",
+                "home_own_goals_last_touch",
+                "away_own_goals_last_touch",
+            )
+        },
         "home_name": _categorical((r["home_name"] for r in recs), names),
         "away_name": _categorical((r["away_name"] for r in recs), names),
         "home_marks": pd.array([",".join(r["home_marks"]) for r in recs], dtype="string"),
@@ -299,6 +329,10 @@ def tables(
             "team_spec": _categorical((of_side(r, e.get("team"), "") for r, e in ev_rows), teams),
             "robot": _categorical((e.get("robot") for _, e in ev_rows), AGENTS),
             "own_goal": np.array([bool(e.get("own_goal")) for _, e in ev_rows], dtype="bool"),
+            "last_touch": _categorical((e.get("last_touch") for _, e in ev_rows), AGENTS),
+            "last_touch_own_goal": np.array(
+                [bool(e.get("last_touch_own_goal")) for _, e in ev_rows], dtype="bool"
+            ),
         }
     )
 

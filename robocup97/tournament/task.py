@@ -184,6 +184,8 @@ def _event_dict(e: Any) -> dict[str, Any]:
         "team": None if e.team is None else str(_value(e.team)),
         "robot": e.robot,
         "own_goal": bool(e.own_goal),
+        "last_touch": e.last_touch,
+        "last_touch_own_goal": bool(e.last_touch_own_goal),
     }
 
 
@@ -223,6 +225,8 @@ def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -
             "away_goals": 0,
             "home_own_goals": 0,
             "away_own_goals": 0,
+            "home_own_goals_last_touch": 0,
+            "away_own_goals_last_touch": 0,
             "home_status": "ERROR",
             "away_status": "ERROR",
             "forfeit": "both",
@@ -236,9 +240,10 @@ def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -
     events = [_event_dict(e) for e in result.events]
     robots = [_robot_dict(r) for r in result.robots]
     steps = int(result.steps)
-    own = {
-        s: sum(1 for e in events if e["kind"] == "goal" and e["team"] == s and e["own_goal"]) for s in SIDES
-    }
+    own, own_last_touch = (
+        {s: sum(1 for e in events if e["kind"] == "goal" and e["team"] == s and e[key]) for s in SIDES}
+        for key in ("own_goal", "last_touch_own_goal")
+    )
     dropout = {
         s: float(np.mean([b["frames_corrupted"] for b in robots if b["robot"].startswith(f"{s}_")] or [0]))
         / max(steps, 1)
@@ -257,6 +262,8 @@ def _record(task: MatchTask, result: Any, wall_time: float, crash: str | None) -
         "away_goals": int(result.away_goals),
         "home_own_goals": own["home"],
         "away_own_goals": own["away"],
+        "home_own_goals_last_touch": own_last_touch["home"],
+        "away_own_goals_last_touch": own_last_touch["away"],
         "home_status": str(_value(result.home_status)),
         "away_status": str(_value(result.away_status)),
         "forfeit": result.forfeit or "none",

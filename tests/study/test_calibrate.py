@@ -12,6 +12,7 @@ import pytest
 
 from robocup97 import calibration
 from robocup97.field import STEP_SECONDS
+from robocup97.referee import Event
 from robocup97.study import calibrate
 from robocup97.tournament.schedule import load
 
@@ -94,9 +95,9 @@ class FakePlay:
         goals = rng.poisson(self.rates)
         own = int(rng.random() < 0.4) * int(goals[0] > 0)
         steps = task.settings.match_steps
-        events = [SimpleNamespace(step=1 + k, time=STEP_SECONDS, kind="goal", team=side, robot=f"{side}_1",
-                                  own_goal=bool(k < own and side == "home"))
-                  for side, n in (("home", goals[0]), ("away", goals[1])) for k in range(n)]  # fmt: skip
+        events = [Event(1 + k, STEP_SECONDS, "goal", side, f"{side}_1", o, f"{side}_1", o)
+                  for side, n in (("home", goals[0]), ("away", goals[1])) for k in range(n)
+                  for o in [k < own and side == "home"]]  # fmt: skip
         robots = [{"agent": f"{s}_{k}", "role": "attacker", "distance": 0.0, "touches": 0, "shots": 0}
                   for s in ("home", "away") for k in range(5)]  # fmt: skip
         return SimpleNamespace(home="T", away="O", home_goals=int(goals[0]), away_goals=int(goals[1]),

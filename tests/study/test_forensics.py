@@ -9,7 +9,6 @@ from robocup97.field import WORLD
 from robocup97.match import play_match
 from robocup97.referee import Event, EventKind, MatchRules
 from robocup97.study import forensics as fx
-from robocup97.study.forensics.trace import heads_into
 
 HL = WORLD.field.half_length
 
@@ -63,7 +62,8 @@ def test_analyse_keys_rows_by_fixture_and_replay(logged):
         {"fixture": 2, "replay": 1, "home": "Trackies", "away": "RMIT Raiders"}
     ]
     assert len(f.goals) == result.home_goals + result.away_goals
-    assert "own goals per match" in f.report()
+    assert "own goals by the last touch, per match played" in f.report()
+    assert "own goals as credited (football), per match played" in f.report()
     p = f.presence
     assert len(p) == 10 and np.allclose(p.filter(like=" %").sum(axis=1), 100.0)
     goalie = p[p["robot"] == "home_0"].iloc[0]
@@ -73,14 +73,6 @@ def test_analyse_keys_rows_by_fixture_and_replay(logged):
     assert (p["distance"] > 0).all() and (p["distance"] < 40 * 0.9 + 1).all()  # no faster than top speed
     with pytest.raises(ValueError, match="no match logs"):
         fx.analyse(path.parent.parent)
-
-
-def test_heading_into_a_goal():
-    assert heads_into(-3.0, 0.0, -1.0, 0.0, -HL)
-    assert not heads_into(-3.0, 0.0, 1.0, 0.0, -HL)  # going the other way
-    assert not heads_into(-3.0, 0.0, -1.0, 1.0, -HL)  # wide of the post
-    assert not heads_into(-3.0, 0.0, -0.1, 0.0, -HL)  # too slow
-    assert not heads_into(-1.0, 0.0, -1.0, 0.0, -HL)  # stops on the carpet 2 m short of the line
 
 
 def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
@@ -99,7 +91,10 @@ def _synthetic(ball_before, toucher_xy, others_xy, crowd_at_goal=False):
     touches = np.zeros((n + 1, 10), dtype=np.int16)
     touches[5, 1] = 1
     signs = np.tile(np.array([1, -1], dtype=np.int8), (n + 1, 1))
-    goal = Event(15, 0.5, EventKind.GOAL, team="away", robot="home_1", own_goal=True)
+    goal = Event(
+        15, 0.5, EventKind.GOAL, team="away", robot="home_1", own_goal=True, last_touch="home_1",
+        last_touch_own_goal=True,
+    )  # fmt: skip
     agents = tuple(f"{s}_{k}" for s in ("home", "away") for k in range(5))
     return fx.Trace(
         None, ball, robots, touches, signs, [goal], agents, ("Home", "Away"), ("goalie",) + ("attacker",) * 9
@@ -124,7 +119,7 @@ def test_goal_causes(ball_before, toucher, others, cause):
     touches = fx.touches_of(t)
     goals = fx.goals_of(t, touches)
     assert goals["cause"].tolist() == [cause]
-    assert goals["own_goal"].tolist() == [True] and goals["position"].tolist() == ["attacker"]
+    assert goals["last_touch_own_goal"].tolist() == [True] and goals["position"].tolist() == ["attacker"]
     if cause == "open":
         assert touches["approach"].iloc[0] < 10  # pushing straight at its own goal
 
@@ -174,7 +169,10 @@ def test_a_goals_cause_from_the_crowd_and_the_distance_at_its_touch(ball_x, ball
         [_touch("away_3", 50, 0.0, 0.0, 5), _touch("home_2", 90, ball_x, ball_y, crowd)],
         columns=list(fx.TOUCH_COLUMNS),
     )
-    goal = SimpleNamespace(kind="goal", step=100, time=50.0, team="home", robot="home_2", own_goal=False)
+    goal = SimpleNamespace(
+        kind="goal", step=100, time=50.0, team="home", robot="home_2", own_goal=False, last_touch="home_2",
+        last_touch_own_goal=False,
+    )  # fmt: skip
     table = fx.goal_table([goal], touches)
     assert table["cause"].tolist() == [cause] and table["crowd"].tolist() == [crowd]
     assert table["touch_step"].tolist() == [90] and table["seconds"].tolist() == pytest.approx([10 / 30])
@@ -205,7 +203,10 @@ def test_a_goal_is_judged_where_the_scorers_possession_began(steps, between, sta
         [_touch(robot, s, HL - 2.0 + 0.01 * s, 0.0, 0, prev) for (s, robot), prev in zip(rows, previous)],
         columns=list(fx.TOUCH_COLUMNS),
     )
-    goal = SimpleNamespace(kind="goal", step=80, time=40.0, team="home", robot="home_2", own_goal=False)
+    goal = SimpleNamespace(
+        kind="goal", step=80, time=40.0, team="home", robot="home_2", own_goal=False, last_touch="home_2",
+        last_touch_own_goal=False,
+    )  # fmt: skip
     table = fx.goal_table([goal], touches)
     assert table["touch_step"].tolist() == [start]
     assert table["seconds"].tolist() == pytest.approx([(80 - start) / 30])

@@ -13,6 +13,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from robocup97.field import STEP_SECONDS
+from robocup97.referee import Event
 
 
 def fake_play(task):
@@ -21,27 +22,25 @@ def fake_play(task):
     rng = np.random.default_rng(task.seed)
     steps = task.settings.match_steps
     goals = {"home": 0, "away": 0}
-    events = [SimpleNamespace(step=0, time=0.0, kind="kickoff", team="home", robot=None, own_goal=False)]
+    events = [Event(step=0, time=0.0, kind="kickoff", team="home")]
     for step in sorted(rng.integers(1, steps, size=rng.poisson(2.0)).tolist()):
         team = "home" if rng.random() < 0.5 else "away"
         own = bool(rng.random() < 0.2)
         scorer_side = ({"home": "away", "away": "home"}[team]) if own else team
         goals[team] += 1
         events.append(
-            SimpleNamespace(
+            Event(
                 step=step,
                 time=step * STEP_SECONDS,
                 kind="goal",
                 team=team,
-                robot=f"{scorer_side}_{int(rng.integers(5))}",
+                robot=(scorer := f"{scorer_side}_{int(rng.integers(5))}"),
                 own_goal=own,
+                last_touch=scorer,
+                last_touch_own_goal=own,
             )
         )
-    events.append(
-        SimpleNamespace(
-            step=steps, time=steps * STEP_SECONDS, kind="full_time", team=None, robot=None, own_goal=False
-        )
-    )
+    events.append(Event(step=steps, time=steps * STEP_SECONDS, kind="full_time"))
     robots = [
         {
             "agent": f"{'home' if k < 5 else 'away'}_{k % 5}",

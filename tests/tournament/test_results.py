@@ -14,7 +14,7 @@ from robocup97.tournament.store import ResultsFolder, read_tables
 
 def make_record(fixture, replay, **kw):
     rec = {
-        "format": 2,
+        "format": results.RECORD_FORMAT,
         "fixture": fixture,
         "replay": replay,
         "seed": 7,
@@ -30,6 +30,8 @@ def make_record(fixture, replay, **kw):
         "away_goals": 1,
         "home_own_goals": 1,
         "away_own_goals": 0,
+        "home_own_goals_last_touch": 1,
+        "away_own_goals_last_touch": 0,
         "home_status": "OK",
         "away_status": "OK",
         "forfeit": "none",

@@ -93,7 +93,7 @@ def test_a_corrupt_manifest_names_the_file_and_what_to_do(tmp_path, short_schedu
             "a damaged match record (it lacks home_goals)",
         ),
         (
-            lambda text: text.replace('"format": 2', '"format": 1'),
+            lambda text: text.replace(f'"format": {results.RECORD_FORMAT}', '"format": 1'),
             "a match record of format 1, from another robocup97",
         ),
     ],

@@ -7,6 +7,7 @@ from types import SimpleNamespace
 import fakeplay
 import numpy as np
 
+from robocup97.referee import Event
 from robocup97.tournament import MatchTask, match_seed, play_task, run
 
 
@@ -20,7 +21,9 @@ def test_match_seeds_come_from_seedsequence_keyed_by_fixture_and_replay():
 
 
 def _goal(step, team, robot, own_goal):
-    return SimpleNamespace(step=step, time=step / 30, kind="goal", team=team, robot=robot, own_goal=own_goal)
+    return Event(
+        step, step / 30, "goal", team, robot, own_goal, last_touch=robot, last_touch_own_goal=own_goal
+    )
 
 
 def test_a_record_credits_own_goals_to_the_side_they_count_for(short_schedule):

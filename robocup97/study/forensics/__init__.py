@@ -9,8 +9,9 @@ From the trace come four tables, one row per
 * **touch** (:data:`TOUCH_COLUMNS`): a robot starting to touch the ball, with where it
   happened in the toucher's attacking frame, how the robot came at the ball and where
   the ball went;
-* **goal** (:data:`GOAL_COLUMNS`): the scorer's (last toucher's) last touch, how long
-  before the goal, and its *cause*;
+* **goal** (:data:`GOAL_COLUMNS`): the last toucher's last touch, how long before the
+  goal, and its *cause*, with the scorer the referee credits beside it
+  (:mod:`robocup97.referee`: a deflected shot is the shooter's goal);
 * **restart** (:data:`RESTART_COLUMNS`): where the referee found the ball stuck and who
   was pinning it;
 * **robot** (:func:`presence_of`): where on the field it spent the match, how far it drove.
@@ -29,7 +30,7 @@ A goal's cause is, first match wins:
 * ``open``: anything else; for an own goal, the toucher drove the ball into its own
   goal in open play, which no real team did on purpose.
 
-Each is judged at the start of the scorer's last *possession* (:func:`possession`: its
+Each is judged at the start of the last toucher's last *possession* (:func:`possession`: its
 last contact that began before the goal's step, and the contacts before it that followed
 each other within a second with nobody else touching the ball), so a robot that dribbles
 the ball from midfield into its own goal scores an ``open`` own goal, not a ``goal
@@ -106,9 +107,12 @@ class Forensics:
         """Matches played per team name."""
         return pd.concat([self.matches["home"], self.matches["away"]]).value_counts().rename("matches")
 
-    def own_goals(self) -> pd.DataFrame:
-        """Own goals per match played, by team, position and cause (columns: causes and all)."""
-        own = self.goals.loc[self.goals["own_goal"].astype(bool)]
+    def own_goals(self, column: str = "last_touch_own_goal") -> pd.DataFrame:
+        """Own goals per match played, by the last toucher's team, position and cause
+        (columns: causes and all). ``column`` names the convention: the last toucher's own
+        goals (default: what physically happened, deflections included) or ``own_goal``,
+        the referee's credit (a deflected shot is the shooter's goal)."""
+        own = self.goals.loc[self.goals[column].astype(bool)]
         causes = list(CAUSES)
         table = (
             own.groupby(["team", "position", "cause"]).size().unstack("cause", fill_value=0)
@@ -121,8 +125,8 @@ class Forensics:
         return table.div(games.reindex(table.index.get_level_values("team")).to_numpy(), axis=0).round(3)
 
     def goal_causes(self) -> pd.DataFrame:
-        """All goals by cause and own goal or not, as counts and per match."""
-        t = self.goals.groupby(["own_goal", "cause"]).size().rename("goals").to_frame()
+        """All goals by cause and whether the last toucher defended the goal, as counts and per match."""
+        t = self.goals.groupby(["last_touch_own_goal", "cause"]).size().rename("goals").to_frame()
         t["per match"] = (t["goals"] / len(self.matches)).round(3)
         return t
 
@@ -171,9 +175,13 @@ class Forensics:
         """The printed report of ``python -m robocup97.study.forensics``."""
         parts = [
             f"{len(self.matches)} matches, {len(self.goals)} goals "
-            f"({int(self.goals['own_goal'].sum())} own goals), {len(self.restarts)} stuck-ball restarts",
-            "\nown goals per match played, by team, position and cause:",
+            f"({int(self.goals['own_goal'].sum())} own goals as credited, "
+            f"{int(self.goals['last_touch_own_goal'].sum())} by the last touch), "
+            f"{len(self.restarts)} stuck-ball restarts",
+            "\nown goals by the last touch, per match played, by team, position and cause:",
             self.own_goals().to_string(),
+            "\nown goals as credited (football), per match played:",
+            self.own_goals("own_goal").to_string(),
             "\nall goals by cause:",
             self.goal_causes().to_string(),
             "\ntouches by team and position:",
@@ -256,13 +264,15 @@ def analyse(paths: str | Path | Iterable[str | Path], workers: int = 1) -> Foren
 
 
 def totals(f: Forensics) -> dict[str, float]:
-    """Per match: goals, own goals, own goals from open play, stuck-ball restarts."""
+    """Per match: goals, own goals (by the last touch, and as credited), own goals from open
+    play, stuck-ball restarts."""
     n = max(len(f.matches), 1)
-    own = f.goals.loc[f.goals["own_goal"].astype(bool)]
+    own = f.goals.loc[f.goals["last_touch_own_goal"].astype(bool)]
     return {
         "matches": len(f.matches),
         "goals/match": len(f.goals) / n,
         "own goals/match": len(own) / n,
+        "credited own goals/match": float(f.goals["own_goal"].sum()) / n,
         "open own goals/match": float((own["cause"] == "open").sum()) / n,
         "restarts/match": len(f.restarts) / n,
     }
@@ -279,6 +289,7 @@ def compare(before: Forensics, after: Forensics) -> pd.DataFrame:
     table = pd.DataFrame(columns).fillna(0.0)
     t = {name: totals(f) for name, f in (("before", before), ("after", after))}
     for label, key in (("own goals per match", "own goals/match"), ("goals per match", "goals/match"),
+                       ("credited own goals per match", "credited own goals/match"),
                        ("restarts per match", "restarts/match")):  # fmt: skip
         row = {f"own goals {n}": t[n][key] for n in t} | {f"open {n}": np.nan for n in t}
         if key == "own goals/match":

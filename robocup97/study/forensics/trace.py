@@ -16,6 +16,7 @@ import pandas as pd
 
 from robocup97.field import STEP_SECONDS, WORLD
 from robocup97.match import MatchLog
+from robocup97.referee import MatchRules, heads_into
 
 _FIELD = WORLD.field
 HALF_LENGTH, HALF_WIDTH, HALF_GOAL = _FIELD.half_length, _FIELD.half_width, _FIELD.goal_width / 2.0
@@ -34,8 +35,8 @@ POSSESSION_GAP = 30
 #: A ball this near the goal line (m, centre to line) in front of the mouth is on the goal line.
 GOAL_LINE_DEPTH = 0.25
 #: A ball faster than this (m/s) that rolls far enough to cross a goal line inside the mouth
-#: heads into that goal.
-HEADING_SPEED = 0.3
+#: heads into that goal: the referee's rule (:func:`robocup97.referee.heads_into`).
+HEADING_SPEED = MatchRules.heading_speed
 #: Where the ball went after a touch: its velocity this many steps after the touch began
 #: (0.17 s: long enough for the push to show, short enough that little else happened).
 AFTER_STEPS = 5
@@ -71,7 +72,9 @@ GOAL_COLUMNS = {
     "step": "control step of the goal",
     "minute": "match minute (1 for the first 60 s)",
     "credited": "home / away: the side credited",
-    "own_goal": "the last toucher put the ball into its own goal",
+    "own_goal": "an own goal as the referee credits it (football: the scorer defends the goal)",
+    "last_touch_own_goal": "the last toucher put the ball into its own goal",
+    "scorer": "agent name of the scorer the referee credits (empty if nobody touched the ball)",
     "robot": "agent name of the last toucher (empty if nobody touched the ball)",
     "team": "the last toucher's team name",
     "position": "the last toucher's position",
@@ -160,17 +163,6 @@ def trace(log: MatchLog) -> Trace:
     )  # fmt: skip
 
 
-def heads_into(x: float, y: float, vx: float, vy: float, goal_x: float) -> bool:
-    """Whether a ball at (x, y) rolling at (vx, vy) reaches the line x = goal_x inside the
-    mouth: on its way there, and fast enough to roll that far on the carpet (a ball at
-    speed v rolls v / rolling_decay metres before it stops)."""
-    speed = math.hypot(vx, vy)
-    if speed < HEADING_SPEED or (goal_x - x) * vx <= 0:
-        return False
-    path = abs(goal_x - x) / abs(vx) * speed
-    return abs(y + vy * (goal_x - x) / vx) < HALF_GOAL and speed / WORLD.ball.rolling_decay >= path
-
-
 def _zone(own_line_distance: float) -> str:
     if own_line_distance < GOAL_AREA:
         return ZONES[0]
@@ -226,9 +218,9 @@ def touches_of(t: Trace, positions: dict[str, Sequence[str]] | None = None) -> p
                 "approach": _angle(bx - rx, by - ry, -HALF_LENGTH - bx, -by),
                 "crowd": int(near.sum() - near[i]),
                 "previous": previous,
-                "before_own": heads_into(*pb, -HALF_LENGTH),
-                "after_own": heads_into(*pa, -HALF_LENGTH),
-                "after_target": heads_into(*pa, HALF_LENGTH),
+                "before_own": heads_into(*pb, -HALF_LENGTH, HEADING_SPEED),
+                "after_own": heads_into(*pa, -HALF_LENGTH, HEADING_SPEED),
+                "after_target": heads_into(*pa, HALF_LENGTH, HEADING_SPEED),
                 "after_vx": pa[2],
             }
         )
@@ -255,7 +247,8 @@ def possession(mine: pd.DataFrame) -> pd.Series:
 
 def goal_table(events: Iterable[Any], touches: pd.DataFrame) -> pd.DataFrame:
     """:data:`GOAL_COLUMNS` for the goal events among ``events`` (kind, step, time, team,
-    robot, own_goal) from the match's touch table."""
+    robot, own_goal, last_touch, last_touch_own_goal) from the match's touch table. The
+    cause is the last toucher's: what physically put the ball in."""
     rows = []
     for e in events:
         if str(getattr(e.kind, "value", e.kind)) != "goal":
@@ -265,15 +258,18 @@ def goal_table(events: Iterable[Any], touches: pd.DataFrame) -> pd.DataFrame:
             "minute": int(e.time // 60) + 1,
             "credited": str(e.team),
             "own_goal": bool(e.own_goal),
-            "robot": e.robot or "",
+            "last_touch_own_goal": bool(e.last_touch_own_goal),
+            "scorer": e.robot or "",
+            "robot": e.last_touch or "",
         }
-        mine = touches[(touches["robot"] == e.robot) & (touches["step"] < e.step)] if e.robot else touches[:0]
+        toucher = e.last_touch
+        mine = touches[(touches["robot"] == toucher) & (touches["step"] < e.step)] if toucher else touches[:0]
         if len(mine):
             first = possession(mine)
-            goal_is_own = bool(e.own_goal)
+            goal_is_own = bool(e.last_touch_own_goal)
             # The goal the ball went into, from the toucher's point of view.
             if goal_is_own:
-                deflected = bool(first["before_own"]) and first["previous"] != e.robot
+                deflected = bool(first["before_own"]) and first["previous"] != toucher
                 line = first["ball_x"] + HALF_LENGTH
             else:
                 deflected = False  # a deflection into the opponents' goal is still a goal for
