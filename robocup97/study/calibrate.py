@@ -9,8 +9,9 @@ seeded replays of Table 1 (:func:`loss`):
   distribution of each fixture, each probability smoothed towards a Poisson fit of the
   same replays (:func:`score_probability`: ``(count + KAPPA * poisson) / (replays +
   KAPPA)``, so a score never seen in a few replays is unlikely, not impossible), plus
-* **penalties for the aggregate targets** of a Table 1 (five matches): own goals 15-45 %
-  of all goals, the Trackies' own goals for (opponents' own goals) 1-4, all goals 4-11.
+* **penalties for the aggregate targets** of a Table 1 (five matches): own goals 20-38 %
+  of all goals (as the referee credits them), the Trackies' own goals for (opponents' own
+  goals) 1.5-3, all goals 5.5-8.5.
   A value outside its band costs ``PENALTY * (distance / band width) ** 2``.
 
 Common random numbers: every trial plays the same match seeds (the tournament's
@@ -79,9 +80,9 @@ KAPPA = 1.0
 PENALTY = 5.0
 #: The aggregate targets of a Table 1 (five matches): name -> (low, high).
 TARGETS: dict[str, tuple[float, float]] = {
-    "own goal share": (0.15, 0.45),
-    "Trackies own goals for": (1.0, 4.0),
-    "goals": (4.0, 11.0),
+    "own goal share": (0.20, 0.38),
+    "Trackies own goals for": (1.5, 3.0),
+    "goals": (5.5, 8.5),
 }
 #: The team whose own goals for the second target counts (the home team of Table 1).
 TRACKIES = "trackies"

@@ -4,15 +4,21 @@ It measures, with the shipped calibration (:mod:`robocup97.calibration`), on a r
 other than the calibration's:
 
 1. **Table 1 targets** over ``--replays`` (>= 200 for the record) replays: per fixture
-   P(1997 result) >= 20 %, the 1997 goal difference inside the simulated central 90 %,
-   P(1997 score) >= 5 %; over a Table 1 (five matches) own goals 15-45 % of all goals,
-   the Trackies' own goals for 1-4 and all goals 4-11.
+   P(1997 result) >= 25 %, the 1997 goal difference inside the simulated central 80 %,
+   P(1997 score) >= 8 %; over a Table 1 (five matches) all goals 5.5-8.5, own goals
+   20-38 % of all goals, the Trackies' own goals for 1.5-3 and the Trackies goalie's own
+   goals at most 0.3. Own goals are counted as the referee credits them, as football does
+   (:mod:`robocup97.referee`: a deflected shot that was going in is the shooter's goal);
+   the last-touch count is reported beside them. 1997's own record ("two of four goals
+   were own goals by USC") was a human's call of who put the ball in, which is the
+   football rule; nothing says a keeper's touch of a shot was counted against it.
 2. **The paper's cause** (never fitted): the same replays with a clean link give the
-   Trackies at least 1.5 times as many goals for, with a 95 % paired bootstrap interval
-   of the ratio above 1.
+   Trackies at least 1.5 times as many goals for, the low end of the 95 % paired bootstrap
+   interval of the ratio at least 1.2.
 3. **The rest of 1997** (never fitted): the shipped round robin (``--round-robin-replays``,
-   >= 100 for the record): RMIT Raiders win at most 20 % of their matches, USC Dreamteam
-   lose at most 25 % of theirs (95 % bootstrap intervals over replays).
+   >= 100 for the record): RMIT Raiders win at most 15 % of their matches, USC Dreamteam
+   lose at most 20 % of theirs (95 % bootstrap intervals over replays), and the Trackies
+   and USC (1997's joint champions) are the top two on points.
 4. **Styles**: ``--style-replays`` replays of Table 1 are logged and re-simulated
    (:mod:`robocup97.study.forensics`): touches, metres driven and where on the field each
    position spends its time, checked against what each team's docstring says it does
@@ -45,13 +51,27 @@ import pandas as pd
 from robocup97 import calibration
 from robocup97.atomic import atomic_write_text
 from robocup97.study import forensics
-from robocup97.study.calibrate import SettingsPlay
+from robocup97.study.calibrate import TARGETS, SettingsPlay
 from robocup97.tournament import format_frame, run
 from robocup97.tournament import plot as plot_summary
 from robocup97.tournament.store import read_tables
 
-#: The root seed of the report (the calibration fits with :data:`robocup97.study.calibrate.FIT_SEED`).
-REPORT_SEED = 1997
+#: The root seed of the report (the calibration fits with :data:`robocup97.study.calibrate.FIT_SEED`;
+#: 1997 was the report seed of the release before the goal-credit rule, and the seed the
+#: mechanism work looked at is 2024, so the record uses a seed neither saw).
+REPORT_SEED = 2027
+#: Per-fixture targets: P(1997 result) and P(1997 score) at least these, and the 1997 goal
+#: difference inside this central share of the simulated ones.
+P_RESULT, P_SCORE, CENTRAL = 0.25, 0.08, 0.80
+#: The Trackies goalie's own goals per Table 1 (five matches) at most this (1997: none known).
+GOALIE_OWN_GOALS = 0.3
+#: The paper's cause: clean link / 1997 link goals for at least this, the interval's low end
+#: at least :data:`CLEAN_LOW`.
+CLEAN_RATIO, CLEAN_LOW = 1.5, 1.2
+#: The round robin: RMIT win at most, USC lose at most this share of their matches; these
+#: teams are the top two on points.
+RMIT_WIN, USC_LOSE = 0.15, 0.20
+TOP_TWO = ("Trackies", "USC Dreamteam")
 #: Bootstrap resamples of every interval.
 RESAMPLES = 2000
 #: Figures' score grid: 0 .. MAX_GOALS goals a side (more are drawn in the last row/column).
@@ -126,18 +146,31 @@ def fixture_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
         result = np.where(gd > 0, "W", np.where(gd < 0, "L", "D"))
         p_result = float((result == p.result).mean())
         p_score = float(((gf == p.home_goals) & (ga == p.away_goals)).mean())
-        lo, hi = np.quantile(gd, [0.05, 0.95])
+        lo, hi = np.quantile(gd, [(1 - CENTRAL) / 2, (1 + CENTRAL) / 2])
         name = f"{f.away} ({p.score})"
+        central = f"{100 * CENTRAL:.0f} %"
         checks += [
-            Check(f"{name}: P(1997 result)", 100 * p_result, ">= 20 %", p_result >= 0.20, fmt="{:.0f} %"),
             Check(
-                f"{name}: 1997 goal difference {actual:+d} in the central 90 %",
+                f"{name}: P(1997 result)",
+                100 * p_result,
+                f">= {100 * P_RESULT:.0f} %",
+                p_result >= P_RESULT,
+                fmt="{:.0f} %",
+            ),
+            Check(
+                f"{name}: 1997 goal difference {actual:+d} in the central {central}",
                 actual,
                 f"[{lo:+.0f}, {hi:+.0f}]",
                 lo <= actual <= hi,
                 fmt="{:+.0f}",
             ),
-            Check(f"{name}: P(1997 score)", 100 * p_score, ">= 5 %", p_score >= 0.05, fmt="{:.0f} %"),
+            Check(
+                f"{name}: P(1997 score)",
+                100 * p_score,
+                f">= {100 * P_SCORE:.0f} %",
+                p_score >= P_SCORE,
+                fmt="{:.0f} %",
+            ),
         ]
         rows.append(
             {
@@ -149,46 +182,76 @@ def fixture_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
                 "against": f"{ga.mean():.2f}",
                 "P(1997 result) %": f"{100 * p_result:.0f}",
                 "P(1997 score) %": f"{100 * p_score:.0f}",
-                "GD central 90 %": f"[{lo:+.0f}, {hi:+.0f}]",
+                f"GD central {central}": f"[{lo:+.0f}, {hi:+.0f}]",
             }
         )
-    # Aggregates of a Table 1 (five matches): per replay, then the mean over replays.
+    return checks + aggregate_checks(res), pd.DataFrame(rows)
+
+
+def goalie_own_goals(res: Any, column: str = "own_goal") -> pd.Series:
+    """The home team's goalie's own goals per replay (``column``: ``own_goal``, the referee's
+    credit, or ``last_touch_own_goal`` with the robot in ``last_touch``)."""
+    robot = "robot" if column == "own_goal" else "last_touch"
+    r, e = res.robots, res.events
+    goalies = r.loc[(r["side"] == "home") & (r["role"] == "goalie")]
+    keys = pd.MultiIndex.from_arrays([goalies["fixture"], goalies["replay"], goalies["robot"].astype(str)])
+    goals = e.loc[(e["kind"] == "goal") & e[column].astype(bool)]
+    mine = pd.MultiIndex.from_arrays([goals["fixture"], goals["replay"], goals[robot].astype(str)]).isin(keys)
+    counts = goals.loc[mine].groupby("replay").size()
+    return counts.reindex(sorted(res.matches["replay"].unique()), fill_value=0)
+
+
+def aggregate_checks(res: Any) -> list[Check]:
+    """The aggregates of a Table 1 (five matches), per replay then the mean over replays, with
+    the calibration's bands (:data:`robocup97.study.calibrate.TARGETS`). Own goals are
+    counted as the referee credits them (football's rule, :mod:`robocup97.referee`); the
+    last-touch count is reported beside them, unjudged."""
+    m = res.matches
     per = m.groupby("replay").agg(
         goals=("home_goals", "sum"),
         against=("away_goals", "sum"),
         own_for=("home_own_goals", "sum"),
         own_against=("away_own_goals", "sum"),
+        touch_for=("home_own_goals_last_touch", "sum"),
+        touch_against=("away_own_goals_last_touch", "sum"),
     )
     goals = (per["goals"] + per["against"]).to_numpy(float)
-    own = (per["own_for"] + per["own_against"]).to_numpy(float)
-    share = own.sum() / goals.sum() if goals.sum() else math.nan
     rng = _rng(res.root_seed, 1)
-    both = np.stack([own, goals], axis=1)
-    s_lo, s_hi = _bootstrap(both, lambda v: v[:, 0].sum() / v[:, 1].sum() if v[:, 1].sum() else math.nan, rng)
+
+    def share_of(own: np.ndarray) -> tuple[float, float, float]:
+        both = np.stack([own, goals], axis=1)
+        lo, hi = _bootstrap(both, lambda v: v[:, 0].sum() / v[:, 1].sum() if v[:, 1].sum() else math.nan, rng)
+        return (own.sum() / goals.sum() if goals.sum() else math.nan), lo, hi
+
+    def band(label: str, name: str, value: float, lo: float, hi: float, scale: float = 1.0) -> Check:
+        low, high = TARGETS[name]
+        target = f"{scale * low:g}-{scale * high:g}" + (" %" if scale != 1.0 else "")
+        fmt = "{:.0f} %" if scale != 1.0 else "{:.2f}"
+        return Check(label, scale * value, target, low <= value <= high, scale * lo, scale * hi, fmt)
+
+    share, s_lo, s_hi = share_of((per["own_for"] + per["own_against"]).to_numpy(float))
+    touch, t_lo, t_hi = share_of((per["touch_for"] + per["touch_against"]).to_numpy(float))
     own_for = per["own_for"].to_numpy(float)
-    o_lo, o_hi = _bootstrap(own_for, np.mean, rng)
-    g_lo, g_hi = _bootstrap(goals, np.mean, rng)
-    checks += [
+    keeper = goalie_own_goals(res).to_numpy(float)
+    keeper_touch = goalie_own_goals(res, "last_touch_own_goal").to_numpy(float)
+    checks = [
+        band("all goals, per five matches", "goals", goals.mean(), *_bootstrap(goals, np.mean, rng)),
+        band("own goals, share of all goals (as credited)", "own goal share", share, s_lo, s_hi, 100.0),
+        Check("own goal share by the last touch (not judged)", 100 * touch, "-", True, 100 * t_lo, 100 * t_hi,
+              "{:.0f} %"),
+        band("the Trackies' own goals for, per five matches", "Trackies own goals for", own_for.mean(),
+             *_bootstrap(own_for, np.mean, rng)),
         Check(
-            "own goals, share of all goals",
-            100 * share,
-            "15-45 %",
-            0.15 <= share <= 0.45,
-            100 * s_lo,
-            100 * s_hi,
-            "{:.0f} %",
+            "the Trackies goalie's own goals, per five matches",
+            keeper.mean(),
+            f"<= {GOALIE_OWN_GOALS:g}",
+            keeper.mean() <= GOALIE_OWN_GOALS,
+            *_bootstrap(keeper, np.mean, rng),
         ),
-        Check(
-            "the Trackies' own goals for, per five matches",
-            own_for.mean(),
-            "1-4",
-            1.0 <= own_for.mean() <= 4.0,
-            o_lo,
-            o_hi,
-        ),
-        Check("all goals, per five matches", goals.mean(), "4-11", 4.0 <= goals.mean() <= 11.0, g_lo, g_hi),
-    ]
-    return checks, pd.DataFrame(rows)
+        Check("the Trackies goalie's own goals by the last touch (not judged)", keeper_touch.mean(), "-",
+              True, *_bootstrap(keeper_touch, np.mean, rng)),
+    ]  # fmt: skip
+    return checks
 
 
 def clean_check(noisy: Any, clean: Any) -> Check:
@@ -205,8 +268,8 @@ def clean_check(noisy: Any, clean: Any) -> Check:
     return Check(
         "the paper's cause: Trackies' goals for, clean link / 1997 link",
         value,
-        ">= 1.5, interval above 1",
-        value >= 1.5 and lo > 1.0,
+        f">= {CLEAN_RATIO:g}, interval's low end >= {CLEAN_LOW:g}",
+        value >= CLEAN_RATIO and lo >= CLEAN_LOW,
         lo,
         hi,
         "{:.2f}",
@@ -228,7 +291,7 @@ def league_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
     per_team = pd.concat(rows, ignore_index=True)
     checks = []
     rng = _rng(res.root_seed, 3)
-    for team, what, limit in (("RMIT Raiders", "won", 0.20), ("USC Dreamteam", "lost", 0.25)):
+    for team, what, limit in (("RMIT Raiders", "won", RMIT_WIN), ("USC Dreamteam", "lost", USC_LOSE)):
         t = per_team[per_team["team"] == team]
         if t.empty:
             continue
@@ -246,7 +309,18 @@ def league_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
                 "{:.0f} %",
             )
         )
-    return checks, res.standings()
+    table = res.standings()
+    top = {str(t) for t in table.index[:2]}
+    checks.append(
+        Check(
+            f"{' and '.join(TOP_TWO)} in the top two on points",
+            len(top & set(TOP_TWO)),
+            "2 of 2",
+            top == set(TOP_TWO),
+            fmt="{:.0f} of 2",
+        )
+    )
+    return checks, table
 
 
 #: What each team's docstring says it does, as checks on :meth:`Forensics.style` (team,

@@ -59,10 +59,15 @@ def test_the_loss_is_the_nll_of_the_1997_scores_plus_the_aggregate_penalties():
     assert result.aggregates == pytest.approx(
         {"own goal share": 4 / 11, "Trackies own goals for": 4.0, "goals": 11.0}
     )
-    assert result.penalty == 0.0 and result.total == pytest.approx(result.nll)
+    # Bands: goals 5.5-8.5 (11 is 2.5 over, in band widths 2.5 / 3), the Trackies' own goals
+    # for 1.5-3 (4 is 1 over, 1 / 1.5), the share 20-38 % (36 %: inside, no penalty).
+    assert result.penalties == pytest.approx(
+        {"own goal share": 0.0, "Trackies own goals for": 5.0 * (1 / 1.5) ** 2, "goals": 5.0 * (2.5 / 3) ** 2}
+    )
+    assert result.total == pytest.approx(result.nll + result.penalty)
     quiet = calibrate.loss(_matches([(f, r, 0, 0, 0, 0) for r in range(50) for f in range(4)]), schedule,
                            stands_for)  # fmt: skip
-    assert quiet.penalties["goals"] == pytest.approx(calibrate.PENALTY * (4 / 7) ** 2)
+    assert quiet.penalties["goals"] == pytest.approx(calibrate.PENALTY * (5.5 / 3) ** 2)
 
 
 def test_settings_play_plays_the_link_it_is_given_and_keeps_clean_clean():

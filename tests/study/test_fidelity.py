@@ -58,13 +58,13 @@ def test_a_short_report_end_to_end(tmp_path):
     )
     assert "'before': every knob at its prior (replays of Table 1: 1)" in report.notes
     checks = report.checks["Table 1 (section 3 targets)"]
-    assert len(checks) == 5 * 3 + 3
+    assert len(checks) == 5 * 3 + 6  # three a fixture; goals, two shares, own goals for, the goalie twice
     # Two replays a fixture: each probability is 0, 50 or 100 %, and passes at its threshold;
     # the goal-difference checks carry the 1997 differences (1-0, 2-2, 1-0, 0-0, 0-1).
     for c in checks:
         if "P(1997 result)" in c.name or "P(1997 score)" in c.name:
             assert c.value in (0.0, 50.0, 100.0), c
-            assert c.passed == (c.value >= (20 if "result" in c.name else 5)), c
+            assert c.passed == (c.value >= (25 if "result" in c.name else 8)), c
     assert [c.value for c in checks if "goal difference" in c.name] == [1, 0, 1, 0, -1]
     never = [c.name for c in report.checks["Checks the calibration never saw"]]
     assert never[0].startswith("the paper's cause") and any("RMIT" in n for n in never)
@@ -133,9 +133,32 @@ def _table1_run():
                     # own goals: one for the Trackies in every 2-1, one for USC in the two 2-2s
                     "home_own_goals": int(f == 2),
                     "away_own_goals": int(f == 1 and replay < 2),
+                    # by the last touch, also both 0-2s of replays 7 and 8 against RMIT
+                    "home_own_goals_last_touch": int(f == 2),
+                    "away_own_goals_last_touch": int(f == 1 and replay < 2)
+                    + 2 * int(f == 0 and replay in (7, 8)),
                 }
             )
-    return SimpleNamespace(root_seed=5, schedule=sched, matches=pd.DataFrame(rows))
+    # The Trackies' (home) own goals: the two in the 2-2s are their goalie's (home_0) in
+    # replay 0, an attacker's in replay 1; the four last-touch ones against RMIT the goalie's,
+    # but shots it deflected (credited to RMIT).
+    goal = {"kind": "goal", "own_goal": True, "last_touch_own_goal": True}
+    deflected = goal | {"own_goal": False, "robot": "away_1", "last_touch": "home_0"}
+    events = pd.DataFrame(
+        [goal | {"fixture": 1, "replay": 0, "robot": "home_0", "last_touch": "home_0"},
+         goal | {"fixture": 1, "replay": 1, "robot": "home_2", "last_touch": "home_2"},
+         *(deflected | {"fixture": 0, "replay": r} for r in (7, 7, 8, 8)),
+         {"kind": "kickoff", "fixture": 0, "replay": 0, "own_goal": False, "last_touch_own_goal": False,
+          "robot": None, "last_touch": None}]
+    )  # fmt: skip
+    robots = pd.DataFrame(
+        [{"fixture": f, "replay": r, "robot": f"{side}_{k}", "side": side,
+          "role": "goalie" if k == 0 else "attacker"}
+         for f in range(5) for r in range(10) for side in ("home", "away") for k in range(5)]
+    )  # fmt: skip
+    return SimpleNamespace(
+        root_seed=5, schedule=sched, matches=pd.DataFrame(rows), events=events, robots=robots
+    )
 
 
 def test_the_per_fixture_checks_of_a_hand_made_table1():
@@ -153,25 +176,31 @@ def test_the_per_fixture_checks_of_a_hand_made_table1():
     )
     expected = {
         f"{rmit}: P(1997 result)": (40.0, True),
-        f"{rmit}: 1997 goal difference +1 in the central 90 %": (1, True),  # [-2, +1]
+        f"{rmit}: 1997 goal difference +1 in the central 80 %": (1, True),  # [-2, +1]
         f"{rmit}: P(1997 score)": (40.0, True),
         f"{usc}: P(1997 result)": (50.0, True),
-        f"{usc}: 1997 goal difference +0 in the central 90 %": (0, True),  # [0, +3]
+        f"{usc}: 1997 goal difference +0 in the central 80 %": (0, True),  # [0, +3]
         f"{usc}: P(1997 score)": (20.0, True),
         f"{uttori}: P(1997 result)": (100.0, True),
-        f"{uttori}: 1997 goal difference +1 in the central 90 %": (1, True),
+        f"{uttori}: 1997 goal difference +1 in the central 80 %": (1, True),
         f"{uttori}: P(1997 score)": (0.0, False),
         f"{usc2}: P(1997 result)": (90.0, True),
+        f"{usc2}: 1997 goal difference +0 in the central 80 %": (0, True),  # [-0.3, 0]: the 10 % quantile
         f"{usc2}: P(1997 score)": (90.0, True),
         f"{bolivia}: P(1997 result)": (100.0, True),
         f"{bolivia}: P(1997 score)": (100.0, True),
-        # goals: 10 + 29 + 30 + 3 + 10 = 82 in ten replays; own goals 10 + 2 = 12
-        "own goals, share of all goals": (100 * 12 / 82, False),  # 14.6 %: just below 15-45 %
-        "the Trackies' own goals for, per five matches": (1.0, True),
+        # goals: 10 + 29 + 30 + 3 + 10 = 82 in ten replays (8.2: inside 5.5-8.5); own goals
+        # as credited 10 + 2 = 12 (14.6 %: below 20-38 %), by the last touch 12 + 4 = 16
         "all goals, per five matches": (8.2, True),
+        "own goals, share of all goals (as credited)": (100 * 12 / 82, False),
+        "own goal share by the last touch (not judged)": (100 * 16 / 82, True),
+        "the Trackies' own goals for, per five matches": (1.0, False),  # below 1.5-3
+        # the goalie: one credited own goal in ten replays, five by the last touch
+        "the Trackies goalie's own goals, per five matches": (0.1, True),
+        "the Trackies goalie's own goals by the last touch (not judged)": (0.5, True),
     }
     for name, (value, passed) in expected.items():
         assert got[name][0] == pytest.approx(value) and got[name][1] == passed, name
     assert table["W/D/L %"].tolist() == ["40/30/30", "50/50/0", "100/0/0", "0/90/10", "0/0/100"]
-    assert table["GD central 90 %"].tolist() == ["[-2, +1]", "[+0, +3]", "[+1, +1]", "[-2, +0]", "[-1, -1]"]
+    assert table["GD central 80 %"].tolist() == ["[-2, +1]", "[+0, +3]", "[+1, +1]", "[-0, +0]", "[-1, -1]"]
     assert table["goals for"].tolist() == ["0.40", "2.20", "2.00", "0.00", "0.00"]
