@@ -87,6 +87,14 @@ class GoalieRules:
     sweep_radius: float = 0.45
     #: Steps it keeps its last action when it cannot see its own goal.
     blind_hold: int = 5
+    #: Steps without its own goal in view after which it takes itself to be in its goal,
+    #: and drives out towards the field by dead reckoning for at most ``lost_drive`` steps.
+    #: A goalie pushed back over its goal line sees nothing of the field (the camera looks
+    #: from behind the goal's plane, docs/vision.md), so without this it stood blind in the
+    #: goal for minutes while the ball was knocked in off it (docs/fidelity.md). 30 steps
+    #: is 1 s: the link's colour dropouts last 0.14 s on average (the calibrated burst).
+    lost_after: int = 30
+    lost_drive: int = 45
     #: Further than this from its line (or beyond a post), it drives straight back.
     return_distance: float = 0.35
 
@@ -104,7 +112,7 @@ SEARCH_AFTER = 2.0
 BALL_AT_PLATE = CENTRE * 3 + LARGE
 #: Aim cones of a clearance and of the drive back to the line.
 CLEAR_CONE, RETURN_CONE = math.radians(25.0), math.radians(30.0)
-_COUNTS = ("clear_steps", "blind_hold")
+_COUNTS = ("clear_steps", "blind_hold", "lost_after", "lost_drive")
 
 
 class RuleGoalie(Brain):
@@ -115,7 +123,10 @@ class RuleGoalie(Brain):
     is refused), and places the ball in the same frame. Then, in order:
 
     1. **Blind.** If its own goal is not in view (a corrupted frame), it keeps its last
-       action for up to ``blind_hold`` frames, then stops.
+       action for up to ``blind_hold`` frames, then stops. After ``lost_after`` frames it
+       takes itself to be inside its goal (pushed over the line, where its camera sees
+       nothing) and drives out towards the field by dead reckoning for up to
+       ``lost_drive`` frames, then stops until it sees its goal again.
     2. **Clear.** If the ball has stopped (slower than ``stopped_speed``) within
        ``clear_radius`` of it and at least ``clear_ahead`` further out from the goal line
        than itself, it drives through the ball towards a point ``clear_through`` beyond
@@ -202,7 +213,13 @@ def rule_goalie(r, p):
     """:class:`RuleGoalie` ``r``'s primitive for points row ``p`` (after its odometry fix)."""
     if not complete(p, OWN):
         r.blind += 1
-        return r.last_action if r.blind <= r.blind_hold else PWS_STOP
+        if r.blind <= r.blind_hold:
+            return r.last_action
+        if r.has_pose and r.lost_after < r.blind <= r.lost_after + r.lost_drive:
+            # Out of the goal: towards a point a metre into the field, by its own pose.
+            forward, turn = steer_pws(to_robot((r.x, r.y, r.heading), (r.x + 1.0, r.y)), RETURN_CONE)
+            return pws_primitive(forward, turn)
+        return PWS_STOP
     r.blind = 0
     if not r.has_pose:
         return PWS_STOP

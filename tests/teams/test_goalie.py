@@ -136,3 +136,35 @@ def test_goalie_does_not_knock_a_ball_near_it_into_its_own_goal():
             observations, _, _, _, infos = env.step(actions)
         conceded += env.score["away"]
     assert conceded <= 1, f"the goalie put {conceded} of 40 balls near it into its own goal"
+
+
+@pytest.mark.parametrize("lost_after, comes_out", [(30, True), (100_000, False)])
+def test_a_goalie_pushed_into_its_goal_drives_back_out(lost_after, comes_out):
+    """Behind its goal line the goalie's camera sees nothing (the goal is a plane seen from
+    the field side). After ``lost_after`` blind frames it drives out by dead reckoning; with
+    the rule off it stands blind in the goal, as it did for minutes in 1997 replays."""
+    from robocup97_teams.trackies import GoalieRules
+
+    team = Trackies(goalie=GoalieRules(lost_after=lost_after))
+    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
+                       noise="clean", info_mode="rich")  # fmt: skip
+    observations, infos = env.reset(seed=0)
+    team.reset(0)
+    physics = env.physics
+    for i in range(1, 10):
+        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+    physics.place_ball(2.0, 0.0)
+    goal_line = -WORLD.field.half_length
+    xs = []
+    for step in range(30 + 150):
+        if step == 30:  # it has taken its line and a fix; now it is pushed over the goal line
+            physics.place_robot(0, goal_line - 0.03, 0.1, -math.pi / 2)
+        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
+        actions = dict.fromkeys(env.agents, 4)
+        actions["home_0"] = home[0]
+        observations, _, _, _, infos = env.step(actions)
+        xs.append(float(physics.robots[0, 0]))
+    assert xs[30] < goal_line  # in the goal
+    # Out: its camera 3 cm or more in front of the goal line sees its goal whole again.
+    assert (xs[-1] > goal_line + 0.03) == comes_out, xs[-1]
+    assert comes_out or xs[-1] < goal_line
