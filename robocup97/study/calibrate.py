@@ -569,4 +569,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    # Run with ``python -m`` this file is ``__main__``, whose SettingsPlay the workers cannot
+    # unpickle (they import ``robocup97.study.calibrate``): run the importable module's main.
+    from robocup97.study import calibrate
+
+    raise SystemExit(calibrate.main())

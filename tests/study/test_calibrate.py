@@ -147,3 +147,22 @@ def test_the_command_writes_the_same_file_twice(tmp_path):
     assert (tmp_path / "one" / "history.csv").read_text() == (tmp_path / "two" / "history.csv").read_text()
     assert json.loads((tmp_path / "one" / "timing.json").read_text())["matches_played"] > 0
     assert calibrate.main(["--trials", "0"]) == 2
+
+
+def test_the_module_command_plays_its_trials_on_worker_processes(tmp_path):
+    # Run as ``python -m``, the module is ``__main__``: a SettingsPlay defined there cannot be
+    # unpickled by the workers (this failed every match of the fit once the module moved).
+    import subprocess
+    import sys
+
+    args = ["--trials", "1", "--replays", "1", "--rungs", "1", "--finalists", "1", "--final-replays", "1",
+            "--match-seconds", "1", "--workers", "2", "--out", str(tmp_path / "o"),
+            "--data", str(tmp_path / "c.json")]  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-m", "robocup97.study.calibrate", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert calibration.read(tmp_path / "c.json")["fit"]["trials"] == 1
