@@ -96,7 +96,7 @@ def test_an_own_goal_ends_it_with_minus_one():
     m = env.env
     own_x = -m.referee.attacks[0].sign * m.world.field.half_length
     m.physics.place_ball(own_x + 0.4 * np.sign(-own_x), 0.0, 3.0 * np.sign(own_x), 0.0)
-    m.physics.last_touch = 1  # home_1 touched it last
+    m.physics.last_touch = m.referee.scorer = 1  # home_1 touched it last, and sent it in
     for _ in range(30):
         _, rewards, terminations, *_ = env.step({"home_1": 4})
         if not env.agents:
