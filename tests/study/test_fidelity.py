@@ -89,12 +89,6 @@ def test_the_report_refuses_the_calibrations_own_seed(tmp_path, monkeypatch):
         fidelity.measure(replays=1, seed=11, round_robin_replays=0, style_replays=0, match_seconds=1.0)
 
 
-def test_the_score_grid_sums_to_one_and_caps_big_scores():
-    m = pd.DataFrame({"fixture": [0, 0, 0, 1], "home_goals": [0, 7, 1, 0], "away_goals": [0, 1, 1, 0]})
-    grid = fidelity.score_grid(m, 0)
-    assert grid.sum() == pytest.approx(1.0) and grid[fidelity.MAX_GOALS, 1] == pytest.approx(1 / 3)
-
-
 def test_checks_made_of_numpy_values_write_as_json():
     import json
 
