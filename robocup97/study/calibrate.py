@@ -65,8 +65,9 @@ from robocup97.vision import noise
 
 #: The default budget: Optuna trials and replays of a finalist. 16 and 16 are what the
 #: shipped calibration was fitted with (704 ten-minute matches, 29.4 min on the 2-core build
-#: machine, docs/fidelity.md), so the plain command reproduces the shipped file within the
-#: issue's hour; 40 trials and 24 final replays would take over an hour there.
+#: machine, docs/fidelity.md); 40 trials and 24 final replays would take over an hour there.
+#: The shipped file predates the goal-credit rule and the tightened bands (docs/fidelity.md,
+#: section 1b): the plain command now writes the refit measured there, not the shipped file.
 TRIALS: int = 16
 FINAL_REPLAYS: int = 16
 #: The schedule the calibration fits: the paper's Table 1.
