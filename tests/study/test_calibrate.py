@@ -12,6 +12,7 @@ import pytest
 
 from robocup97 import calibration
 from robocup97.field import STEP_SECONDS
+from robocup97.referee import Event
 from robocup97.study import calibrate
 from robocup97.tournament.schedule import load
 
@@ -58,10 +59,15 @@ def test_the_loss_is_the_nll_of_the_1997_scores_plus_the_aggregate_penalties():
     assert result.aggregates == pytest.approx(
         {"own goal share": 4 / 11, "Trackies own goals for": 4.0, "goals": 11.0}
     )
-    assert result.penalty == 0.0 and result.total == pytest.approx(result.nll)
+    # Bands: goals 5.5-8.5 (11 is 2.5 over, in band widths 2.5 / 3), the Trackies' own goals
+    # for 1.5-3 (4 is 1 over, 1 / 1.5), the share 20-38 % (36 %: inside, no penalty).
+    assert result.penalties == pytest.approx(
+        {"own goal share": 0.0, "Trackies own goals for": 5.0 * (1 / 1.5) ** 2, "goals": 5.0 * (2.5 / 3) ** 2}
+    )
+    assert result.total == pytest.approx(result.nll + result.penalty)
     quiet = calibrate.loss(_matches([(f, r, 0, 0, 0, 0) for r in range(50) for f in range(4)]), schedule,
                            stands_for)  # fmt: skip
-    assert quiet.penalties["goals"] == pytest.approx(calibrate.PENALTY * (4 / 7) ** 2)
+    assert quiet.penalties["goals"] == pytest.approx(calibrate.PENALTY * (5.5 / 3) ** 2)
 
 
 def test_settings_play_plays_the_link_it_is_given_and_keeps_clean_clean():
@@ -94,9 +100,9 @@ class FakePlay:
         goals = rng.poisson(self.rates)
         own = int(rng.random() < 0.4) * int(goals[0] > 0)
         steps = task.settings.match_steps
-        events = [SimpleNamespace(step=1 + k, time=STEP_SECONDS, kind="goal", team=side, robot=f"{side}_1",
-                                  own_goal=bool(k < own and side == "home"))
-                  for side, n in (("home", goals[0]), ("away", goals[1])) for k in range(n)]  # fmt: skip
+        events = [Event(1 + k, STEP_SECONDS, "goal", side, f"{side}_1", o, f"{side}_1", o)
+                  for side, n in (("home", goals[0]), ("away", goals[1])) for k in range(n)
+                  for o in [k < own and side == "home"]]  # fmt: skip
         robots = [{"agent": f"{s}_{k}", "role": "attacker", "distance": 0.0, "touches": 0, "shots": 0}
                   for s in ("home", "away") for k in range(5)]  # fmt: skip
         return SimpleNamespace(home="T", away="O", home_goals=int(goals[0]), away_goals=int(goals[1]),
@@ -141,3 +147,22 @@ def test_the_command_writes_the_same_file_twice(tmp_path):
     assert (tmp_path / "one" / "history.csv").read_text() == (tmp_path / "two" / "history.csv").read_text()
     assert json.loads((tmp_path / "one" / "timing.json").read_text())["matches_played"] > 0
     assert calibrate.main(["--trials", "0"]) == 2
+
+
+def test_the_module_command_plays_its_trials_on_worker_processes(tmp_path):
+    # Run as ``python -m``, the module is ``__main__``: a SettingsPlay defined there cannot be
+    # unpickled by the workers (this failed every match of the fit once the module moved).
+    import subprocess
+    import sys
+
+    args = ["--trials", "1", "--replays", "1", "--rungs", "1", "--finalists", "1", "--final-replays", "1",
+            "--match-seconds", "1", "--workers", "2", "--out", str(tmp_path / "o"),
+            "--data", str(tmp_path / "c.json")]  # fmt: skip
+    done = subprocess.run(
+        [sys.executable, "-m", "robocup97.study.calibrate", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert calibration.read(tmp_path / "c.json")["fit"]["trials"] == 1
