@@ -61,6 +61,7 @@ from robocup97.teams import load_team
 from robocup97.tournament import run
 from robocup97.tournament import schedule as sched_mod
 from robocup97.tournament.schedule import Fixture, Schedule
+from robocup97.tournament.store import ResultsFolder
 from robocup97.vision import noise
 
 #: The default budget: Optuna trials and replays of a finalist. 16 and 16 are what the
@@ -296,9 +297,13 @@ class Evaluator:
             shutil.rmtree(folder)  # another search's trial of the same name: start afresh
         self.root.mkdir(parents=True, exist_ok=True)
         atomic_write_text(knobs, wanted)
+        # A rerun of the search asks again for a trial's first rung, whose folder may already
+        # hold a later rung's replays: keep them (the runner refuses to drop them) and score
+        # the first ``replays``, the same seeds as the first time.
+        held = max((r + 1 for _, r in ResultsFolder(folder).done()), default=0)
         res = run(
             self.distinct,
-            replays=replays,
+            replays=max(replays, held),
             seed=self.seed,
             scheduler=self.client,
             out=folder,
@@ -309,7 +314,8 @@ class Evaluator:
             isolate=self.client is not None,
         )
         self.matches_played += res.played
-        return loss(res.matches, self.schedule, self.stands_for), res.matches
+        matches = res.matches[res.matches["replay"] < replays].reset_index(drop=True)
+        return loss(matches, self.schedule, self.stands_for), matches
 
 
 # --- the search ------------------------------------------------------------------------------

@@ -166,3 +166,16 @@ def test_the_module_command_plays_its_trials_on_worker_processes(tmp_path):
     )
     assert done.returncode == 0, done.stderr[-2000:]
     assert calibration.read(tmp_path / "c.json")["fit"]["trials"] == 1
+
+
+def test_the_command_run_again_into_its_folder_resumes_and_writes_the_same_file(tmp_path):
+    # With two rungs a trial's folder ends with 2 replays; the rerun asks again for its first
+    # rung (1 replay). It must reuse the saved matches, score the same first replays and play
+    # nothing new (it once failed at trial 0: "holds 2 replays' matches ... asks for 1").
+    args = ["--trials", "2", "--replays", "1", "--rungs", "2", "--finalists", "1", "--final-replays", "2",
+            "--match-seconds", "2", "--workers", "1", "--out", str(tmp_path / "o")]  # fmt: skip
+    assert calibrate.main([*args, "--data", str(tmp_path / "one.json")]) == 0
+    first = json.loads((tmp_path / "o" / "timing.json").read_text())["matches_played"]
+    assert calibrate.main([*args, "--data", str(tmp_path / "two.json")]) == 0
+    assert (tmp_path / "one.json").read_text() == (tmp_path / "two.json").read_text()
+    assert first > 0 and json.loads((tmp_path / "o" / "timing.json").read_text())["matches_played"] == 0
