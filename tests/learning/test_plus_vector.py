@@ -12,6 +12,7 @@ from robocup97.learning.plus.vector import ALL_OBSERVATIONS, OBSERVATION_SPACE, 
 from robocup97.world.drive import PWS_STOP
 from tests.rl.vector_contract import (
     check_bad_actions_and_sizes_are_named,
+    check_standing_still_holds_to_the_limit_and_times_out,
     check_the_same_seed_gives_the_same_episodes,
 )
 
@@ -22,17 +23,8 @@ def test_a_robot_standing_still_before_a_ball_holds_each_decision_to_the_limit_a
     # An S1 start has the ball in view and at rest: standing still, the plus state never
     # changes, so each decision lasts max_hold steps and an episode set_steps / max_hold decisions.
     # (Seed 2: no start has the ball touching the robot, which would nudge it as it stops.)
-    vector = PlusVector(3, S1_ONLY)
-    first = vector.reset(seed=2)
+    first = check_standing_still_holds_to_the_limit_and_times_out(PlusVector(3, S1_ONLY), seed=2)
     assert (first[:, 0] < 2 * BALL_SEEN_STATES).all()  # a seen ball
-    for decision in range(1, 5):
-        obs, rewards, terminated, truncated, final = vector.step(np.full(3, PWS_STOP))
-        assert (vector.last_held == 30).all()
-        assert not terminated.any() and not rewards.any()
-        assert truncated.all() == (decision == 4)
-    assert vector.world_steps == 3 * 120
-    np.testing.assert_array_equal(final, first)
-    assert not np.array_equal(obs, first)  # the next episode starts elsewhere
 
 
 def test_an_episode_from_anywhere_lasts_its_own_limit():

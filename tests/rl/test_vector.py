@@ -12,9 +12,9 @@ from robocup97.learning.qlearning import LearningSettings
 from robocup97.learning.qtable import make_meta
 from robocup97.rl import scenario_env
 from robocup97.rl.vector import OBSERVATION_SPACE, ShootVector, observations
-from robocup97.world.drive import PWS_STOP
 from tests.rl.vector_contract import (
     check_bad_actions_and_sizes_are_named,
+    check_standing_still_holds_to_the_limit_and_times_out,
     check_the_same_seed_gives_the_same_episodes,
 )
 
@@ -23,16 +23,7 @@ def test_a_robot_standing_still_holds_each_decision_to_the_limit_and_times_out()
     # Nothing moves, so the state never changes: every decision lasts max_hold world
     # steps and an episode of episode_steps is episode_steps / max_hold decisions.
     settings = LearningSettings(max_hold_steps=30, episode_steps=120)
-    vector = ShootVector(3, settings=settings)
-    first = vector.reset(seed=1)
-    for decision in range(1, 5):
-        obs, rewards, terminated, truncated, final = vector.step(np.full(3, PWS_STOP))
-        assert (vector.last_held == 30).all()
-        assert not terminated.any() and not rewards.any()
-        assert truncated.all() == (decision == 4)
-    assert vector.world_steps == 3 * 120
-    np.testing.assert_array_equal(final, first)  # it ended where it started
-    assert not np.array_equal(obs, first)  # and the next episode starts elsewhere
+    check_standing_still_holds_to_the_limit_and_times_out(ShootVector(3, settings=settings), seed=1)
 
 
 def test_observations_are_the_state_mode_of_a_robot_alone_on_the_field():
