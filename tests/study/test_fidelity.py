@@ -198,3 +198,24 @@ def test_the_per_fixture_checks_of_a_hand_made_table1():
     assert table["W/D/L %"].tolist() == ["40/30/30", "50/50/0", "100/0/0", "0/90/10", "0/0/100"]
     assert table["GD central 80 %"].tolist() == ["[-2, +1]", "[+0, +3]", "[+1, +1]", "[-0, +0]", "[-1, -1]"]
     assert table["goals for"].tolist() == ["0.40", "2.20", "2.00", "0.00", "0.00"]
+
+
+@pytest.mark.parametrize(
+    ("order", "met"),
+    [
+        (["USC Dreamteam", "Trackies", "RMIT Raiders"], True),
+        (["Trackies", "RMIT Raiders", "USC Dreamteam"], False),
+    ],
+)
+def test_the_top_two_on_points_are_read_off_the_standings(order, met):
+    # standings() is sorted best first and indexed by team: the check passes when its first
+    # two rows are the Trackies and USC in either order. Catches a third row counted, or the
+    # columns read instead of the index.
+    m = pd.DataFrame(
+        {"replay": [0], "home_name": ["Trackies"], "away_name": ["USC Dreamteam"], "result": ["D"]}
+    )
+    table = pd.DataFrame({"points": [9, 6, 3]}, index=pd.Index(order, name="team"))
+    res = SimpleNamespace(root_seed=1, matches=m, standings=lambda: table)
+    checks, _ = fidelity.league_checks(res)
+    top = next(c for c in checks if "top two" in c.name)
+    assert top.passed == met and top.value == (2 if met else 1)
