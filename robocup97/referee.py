@@ -4,8 +4,9 @@
 attacks the goal the ball went into, and is *scored* by the robot whose touch sent it
 in. A defender's touch of a ball that was already going into its goal (:func:`heads_into`,
 just before the touch) does not take the goal over: a keeper who gets a hand to a shot
-that goes in concedes the shooter's goal. So an *own goal* is a goal whose scorer is a
-defender: its touch sent in a ball that was not already going in. The last toucher is
+that goes in concedes the shooter's goal, or its team-mate's own goal. So an *own goal*
+is a goal whose scorer is a defender: its touch sent in a ball that was not already
+going in. The last toucher is
 kept beside it (``Event.last_touch``, ``Event.last_touch_own_goal``), the convention
 this referee counted by before: it credits a keeper's touch of a goal-bound shot as an
 own goal.
@@ -131,15 +132,17 @@ def heads_into(
     x: float, y: float, vx: float, vy: float, goal_x: float, min_speed: float, world: World = WORLD
 ) -> bool:
     """Whether a ball at (x, y) rolling at (vx, vy) is going into the goal on the line
-    x = ``goal_x``: on its way there, at least ``min_speed`` fast, crossing the line inside
-    the mouth, and fast enough to roll that far on the carpet (a ball at speed v rolls
+    x = ``goal_x``: on its way to where the goal counts (the whole ball past the line, so a
+    ball already half over it still is), at least ``min_speed`` fast, crossing inside the
+    mouth, and fast enough to roll that far on the carpet (a ball at speed v rolls
     v / rolling_decay metres before it stops)."""
     speed = math.hypot(vx, vy)
-    if speed < min_speed or (goal_x - x) * vx <= 0:
+    scoring_x = goal_x + math.copysign(world.ball.radius, goal_x)
+    if speed < min_speed or (scoring_x - x) * vx <= 0:
         return False
-    path = abs(goal_x - x) / abs(vx) * speed
+    path = abs(scoring_x - x) / abs(vx) * speed
     half_mouth = world.field.goal_width / 2
-    return abs(y + vy * (goal_x - x) / vx) < half_mouth and speed / world.ball.rolling_decay >= path
+    return abs(y + vy * (scoring_x - x) / vx) < half_mouth and speed / world.ball.rolling_decay >= path
 
 
 #: ``formation(kicking_team, attacks, specs, team, world, rng) -> poses (N, 3)``, or
@@ -319,11 +322,12 @@ class Referee:
                 self.shots[i] += 1
 
     def _take_over(self, toucher: int) -> None:
-        """``toucher`` touched the ball last this step: it becomes the scorer unless it
-        defends the goal the scorer's team attacks and the ball was already going in."""
+        """``toucher`` touched the ball last this step: it becomes the scorer unless the
+        ball was already going into the goal it defends. Whoever sent it in keeps it, an
+        opponent (the toucher concedes a goal) or a team-mate (the team-mate's own goal)."""
         scorer = self.scorer
-        if scorer >= 0 and self.team[toucher] != self.team[scorer]:
-            goal_x = self.attacks[int(self.team[scorer])].sign * self.world.field.half_length
+        if scorer >= 0 and scorer != toucher:
+            goal_x = -self.attacks[int(self.team[toucher])].sign * self.world.field.half_length
             x, y, vx, vy = self._ball_before.tolist()
             if heads_into(x, y, vx, vy, goal_x, self.rules.heading_speed, self.world):
                 return

@@ -68,12 +68,21 @@ def test_heading_into_a_goal():
     assert not heads_into(-3.0, 0.0, -0.1, 0.0, -HL, 0.3)  # too slow
     assert not heads_into(-3.0, 0.0, -1.0, 0.0, -HL, 1.5)  # slower than the rule's minimum
     assert not heads_into(-1.0, 0.0, -1.0, 0.0, -HL, 0.3)  # stops on the carpet 2 m short of the line
+    # The goal counts when the whole ball (radius 0.105) is past the line: a ball half over
+    # it, rolling in, is going in; 0.3 m/s rolls 0.6 m, enough from 0.49 m out, not from 0.5.
+    assert heads_into(-HL - 0.05, 0.0, -0.5, 0.0, -HL, 0.3)
+    assert not heads_into(-HL - 0.05, 0.0, 0.5, 0.0, -HL, 0.3)  # coming back out
+    assert heads_into(-HL + 0.49, 0.0, -0.3, 0.0, -HL, 0.3)
+    assert not heads_into(-HL + 0.5, 0.0, -0.3, 0.0, -HL, 0.3)
+    assert heads_into(HL + 0.05, 0.0, 0.5, 0.0, HL, 0.3)  # the other goal
 
 
-def test_a_deflected_shot_that_was_going_in_is_the_shooters_goal():
-    """away_1's shot rolls at 3 m/s into the blue goal (home's in the first half) and clips
-    home_2 standing beside its path on the way: the last touch is home_2's, an own goal by
-    the last touch, but football credits the goal to away_1."""
+@pytest.mark.parametrize("shooter, own_goal", [("away_1", False), ("home_1", True)])
+def test_a_deflected_shot_that_was_going_in_is_the_shooters_goal(shooter, own_goal):
+    """``shooter``'s ball rolls at 3 m/s into the blue goal (home's in the first half) and
+    clips home_2 standing beside its path on the way: the last touch is home_2's, an own
+    goal by the last touch, but football credits the goal to the shooter: away_1's goal,
+    or home_1's own goal (a team-mate's touch takes it over no more than an opponent's)."""
     env = robocup97.parallel_env(rules=MatchRules(match_seconds=60.0), info_mode="rich")
     env.reset(seed=0)
     p, index = env.physics, env.possible_agents.index
@@ -81,14 +90,14 @@ def test_a_deflected_shot_that_was_going_in_is_the_shooters_goal():
         p.place_robot(i, -1.0 + 0.4 * i, 2.0 if i % 2 else -2.0, 0.0)
     p.place_robot(index("home_2"), -HL + 0.7, 0.32, math.pi / 2)  # its flank 0.1 m into the path
     p.place_ball(-1.5, 0.0, -3.0, 0.0)
-    p.last_touch = env.referee.scorer = index("away_1")
+    p.last_touch = env.referee.scorer = index(shooter)
     goals = []
     for _ in range(60):
         *_, infos = env.step(STOP)
         goals += [e for e in infos["home_0"]["events"] if e.kind is EventKind.GOAL]
     assert len(goals) == 1 and goals[0].team == "away"
     assert (goals[0].last_touch, goals[0].last_touch_own_goal) == ("home_2", True)  # it did touch it
-    assert (goals[0].robot, goals[0].own_goal) == ("away_1", False)
+    assert (goals[0].robot, goals[0].own_goal) == (shooter, own_goal)
 
 
 @pytest.mark.parametrize("first, last, own_goal", [("away_1", "home_2", True), ("home_2", "away_1", False)])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from robocup97.field import WORLD
@@ -210,3 +211,28 @@ def test_a_goal_is_judged_where_the_scorers_possession_began(steps, between, sta
     table = fx.goal_table([goal], touches)
     assert table["touch_step"].tolist() == [start]
     assert table["seconds"].tolist() == pytest.approx([(80 - start) / 30])
+
+
+def test_credited_own_goals_are_the_scorers_and_last_touch_ones_the_toucher():
+    """home_1 (an attacker) sends the ball into its own goal; its goalie, home_0, touches it
+    on its way in. By the last touch the own goal is the goalie's; as credited, the
+    attacker's (a team-mate's touch of a ball already going in does not take it over)."""
+    touches = pd.DataFrame(
+        [
+            _touch("home_1", 5, -HL + 1.0, 0.0, 0) | {"team": "Home"},
+            _touch("home_0", 12, -HL + 0.3, 0.0, 0, "home_1", True) | {"team": "Home", "position": "goalie"},
+        ]
+    )
+    goal = Event(
+        15, 0.5, EventKind.GOAL, team="away", robot="home_1", own_goal=True, last_touch="home_0",
+        last_touch_own_goal=True,
+    )  # fmt: skip
+    goals = fx.goal_table([goal], touches)
+    assert goals[["scorer_team", "scorer_position", "team", "position"]].values.tolist() == [
+        ["Home", "attacker", "Home", "goalie"]
+    ]
+    matches = pd.DataFrame([{"fixture": 0, "replay": 0, "home": "Home", "away": "Away"}])
+    f = fx.Forensics(matches, touches, goals, pd.DataFrame(), pd.DataFrame())
+    credited, last_touch = f.own_goals("own_goal"), f.own_goals()
+    assert credited.index.tolist() == [("Home", "attacker")] and credited["all"].tolist() == [1.0]
+    assert last_touch.index.tolist() == [("Home", "goalie")] and last_touch["all"].tolist() == [1.0]

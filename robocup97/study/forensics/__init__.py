@@ -108,11 +108,15 @@ class Forensics:
         return pd.concat([self.matches["home"], self.matches["away"]]).value_counts().rename("matches")
 
     def own_goals(self, column: str = "last_touch_own_goal") -> pd.DataFrame:
-        """Own goals per match played, by the last toucher's team, position and cause
-        (columns: causes and all). ``column`` names the convention: the last toucher's own
-        goals (default: what physically happened, deflections included) or ``own_goal``,
-        the referee's credit (a deflected shot is the shooter's goal)."""
+        """Own goals per match played, by team, position and cause (columns: causes and
+        all). ``column`` names the convention: the last toucher's own goals (default: what
+        physically happened, deflections included), or ``own_goal``, the referee's credit
+        (a deflected shot is the shooter's goal), by the scorer's team and position. The
+        cause is always the last touch's: what physically put the ball in."""
         own = self.goals.loc[self.goals[column].astype(bool)]
+        if column == "own_goal":
+            own = own.drop(columns=["team", "position"])
+            own = own.rename(columns={"scorer_team": "team", "scorer_position": "position"})
         causes = list(CAUSES)
         table = (
             own.groupby(["team", "position", "cause"]).size().unstack("cause", fill_value=0)

@@ -78,6 +78,8 @@ GOAL_COLUMNS = {
     "robot": "agent name of the last toucher (empty if nobody touched the ball)",
     "team": "the last toucher's team name",
     "position": "the last toucher's position",
+    "scorer_team": "the scorer's team name",
+    "scorer_position": "the scorer's position",
     "touch_step": "step at which the last toucher's last possession began (:func:`possession`)",
     "seconds": "seconds from the start of that possession to the goal",
     "cause": "deflection / goal line / scramble / open (module docstring)",
@@ -262,6 +264,9 @@ def goal_table(events: Iterable[Any], touches: pd.DataFrame) -> pd.DataFrame:
             "scorer": e.robot or "",
             "robot": e.last_touch or "",
         }
+        scored = touches[touches["robot"] == e.robot] if e.robot else touches[:0]
+        if len(scored):
+            row |= {"scorer_team": scored["team"].iloc[0], "scorer_position": scored["position"].iloc[0]}
         toucher = e.last_touch
         mine = touches[(touches["robot"] == toucher) & (touches["step"] < e.step)] if toucher else touches[:0]
         if len(mine):
