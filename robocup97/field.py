@@ -131,10 +131,17 @@ class FieldSpec:
             (-hl, -hw + c),
         ]
 
-    def neutral_spots(self) -> tuple[tuple[float, float], ...]:
-        """Where a stuck ball is dropped again (L: centre spot and the four quarter spots)."""
+    def neutral_spots(self, kind: str = "quarter") -> tuple[tuple[float, float], ...]:
+        """Where a stuck ball may be dropped again (L): ``"quarter"``, the centre spot and the
+        four quarter spots (half way between the halfway line and each goal line, half way
+        to each side wall); ``"halfway"``, the centre spot and the two points of the halfway
+        line half way to the side walls."""
         qx, qy = self.half_length / 2.0, self.half_width / 2.0
-        return ((0.0, 0.0), (-qx, -qy), (-qx, qy), (qx, -qy), (qx, qy))
+        if kind == "quarter":
+            return ((0.0, 0.0), (-qx, -qy), (-qx, qy), (qx, -qy), (qx, qy))
+        if kind == "halfway":
+            return ((0.0, 0.0), (0.0, -qy), (0.0, qy))
+        raise ValueError(f"unknown neutral spots {kind!r}; expected 'quarter' or 'halfway'")
 
 
 @dataclass(frozen=True)

@@ -73,11 +73,19 @@ class MatchRules:
     home_defends: Side = Side.BLUE
     #: Stuck-ball rule (L; 1997 referees restarted a pinned ball by hand): if the ball
     #: stays within ``stuck_radius`` metres of one point for ``stuck_seconds``, it is
-    #: dropped on the nearest neutral spot and robots within ``stuck_clearance`` of the
+    #: dropped on the nearest neutral spot (``stuck_spots``) and robots within ``stuck_clearance`` of the
     #: spot are moved back to that distance.
     stuck_seconds: float = 10.0
     stuck_radius: float = 0.25
     stuck_clearance: float = 0.6
+    #: The neutral spots (:meth:`~robocup97.field.FieldSpec.neutral_spots`, L): ``"halfway"``,
+    #: the centre spot and two points of the halfway line, or ``"quarter"``, the centre and
+    #: the four quarter spots. A restart by hand should favour neither side, and a ball the
+    #: attackers pinned in a corner, dropped on the quarter spot 2 m in front of that goal
+    #: with only the robots near the spot moved back, is a free shot: with quarter spots, 43
+    #: of 177 goals of Table 1 x 16 (root seed 2024) came within 10 s of a restart there
+    #: (docs/fidelity.md, section 1c).
+    stuck_spots: str = "halfway"
     #: A touch counts as a shot when the ball then heads into the mouth of the goal the
     #: toucher attacks at no less than this speed (m/s) (L).
     shot_speed: float = 0.5
@@ -105,6 +113,10 @@ class MatchRules:
         for name, ok in checks.items():
             if not ok:
                 raise ValueError(f"MatchRules.{name} is {getattr(self, name)!r}: out of range")
+        if self.stuck_spots not in ("quarter", "halfway"):
+            raise ValueError(
+                f"MatchRules.stuck_spots must be 'quarter' or 'halfway', got {self.stuck_spots!r}"
+            )
         if not isinstance(self.halves, int) or isinstance(self.halves, bool) or self.halves < 1:
             raise ValueError(f"MatchRules.halves must be a whole number >= 1, got {self.halves!r}")
         if self.match_steps < self.halves:
@@ -354,7 +366,7 @@ class Referee:
         return [event, self._kickoff(physics, step, 1 - credited)]  # the conceding side kicks off
 
     def _restart(self, step: int, physics: Physics) -> Event:
-        spots = np.array(self.world.field.neutral_spots())
+        spots = np.array(self.world.field.neutral_spots(self.rules.stuck_spots))
         bx, by = physics.ball[0], physics.ball[1]
         sx, sy = spots[np.argmin(np.hypot(spots[:, 0] - bx, spots[:, 1] - by))]
         physics.place_ball(float(sx), float(sy))

@@ -139,11 +139,20 @@ def test_kickoff_formation_after_a_goal(env):
     assert near_centre.sum() == 1 and near_centre[5:].sum() == 1  # only the away kicker
 
 
-def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot():
-    rules = MatchRules(match_seconds=60.0, stuck_seconds=2.0)
+@pytest.mark.parametrize(
+    "spots, spot",
+    [
+        # Nearest quarter spot to (1.9, 1.2): (4.11 / 2, 2.2875 / 2) = (2.055, 1.14375).
+        ("quarter", (WORLD.field.half_length / 2, WORLD.field.half_width / 2)),
+        # On the halfway line, half way to the side wall nearer the ball.
+        ("halfway", (0.0, WORLD.field.half_width / 2)),
+    ],
+)
+def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot(spots, spot):
+    rules = MatchRules(match_seconds=60.0, stuck_seconds=2.0, stuck_spots=spots)
     env = robocup97.parallel_env(rules=rules, info_mode="rich")
     env.reset(seed=3)
-    env.physics.place_ball(1.9, 1.2)  # nearest neutral spot: (2.055, 1.14375)
+    env.physics.place_ball(1.9, 1.2)
     for i in range(10):  # park robots in their own half, away from the ball
         env.physics.place_robot(i, -3.0 + 0.3 * i, -1.8 if i % 2 else 1.8, 0.0)
     events = []
@@ -152,8 +161,14 @@ def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot():
         events += infos["home_0"]["events"]
     restarts = [e for e in events if e.kind is EventKind.STUCK_RESTART]
     assert len(restarts) == 1 and math.isclose(restarts[0].time, 2.0, abs_tol=0.05)
-    spot = (WORLD.field.half_length / 2, WORLD.field.half_width / 2)
     assert np.allclose(env.snapshot().ball[:2], spot, atol=0.02)
+
+
+def test_unknown_neutral_spots_are_refused_by_name():
+    with pytest.raises(ValueError, match="stuck_spots must be 'quarter' or 'halfway', got 'corner'"):
+        MatchRules(stuck_spots="corner")
+    with pytest.raises(ValueError, match="unknown neutral spots 'corner'"):
+        WORLD.field.neutral_spots("corner")
 
 
 def test_half_time_swaps_sides_and_full_time_ends(short_rules):
