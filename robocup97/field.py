@@ -72,6 +72,10 @@ class Side(StrEnum):
 # --- the field -------------------------------------------------------------------------------
 
 
+#: The kinds of neutral spots :meth:`FieldSpec.neutral_spots` knows.
+NEUTRAL_SPOTS: tuple[str, ...] = ("halfway", "quarter")
+
+
 @dataclass(frozen=True)
 class FieldSpec:
     """Geometry of the walled field and its two goals."""
@@ -141,7 +145,7 @@ class FieldSpec:
             return ((0.0, 0.0), (-qx, -qy), (-qx, qy), (qx, -qy), (qx, qy))
         if kind == "halfway":
             return ((0.0, 0.0), (0.0, -qy), (0.0, qy))
-        raise ValueError(f"unknown neutral spots {kind!r}; expected 'quarter' or 'halfway'")
+        raise ValueError(f"unknown neutral spots {kind!r}; expected one of {list(NEUTRAL_SPOTS)}")
 
 
 @dataclass(frozen=True)

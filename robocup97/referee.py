@@ -27,7 +27,7 @@ from enum import StrEnum
 import numpy as np
 from numba import njit
 
-from robocup97.field import MATCH_SECONDS, STEP_SECONDS, WORLD, RobotSpec, Role, Side, World
+from robocup97.field import MATCH_SECONDS, NEUTRAL_SPOTS, STEP_SECONDS, WORLD, RobotSpec, Role, Side, World
 from robocup97.world.physics import Physics, inside_field
 from robocup97.world.snapshot import AWAY, HOME
 
@@ -113,9 +113,9 @@ class MatchRules:
         for name, ok in checks.items():
             if not ok:
                 raise ValueError(f"MatchRules.{name} is {getattr(self, name)!r}: out of range")
-        if self.stuck_spots not in ("quarter", "halfway"):
+        if self.stuck_spots not in NEUTRAL_SPOTS:
             raise ValueError(
-                f"MatchRules.stuck_spots must be 'quarter' or 'halfway', got {self.stuck_spots!r}"
+                f"MatchRules.stuck_spots must be one of {list(NEUTRAL_SPOTS)}, got {self.stuck_spots!r}"
             )
         if not isinstance(self.halves, int) or isinstance(self.halves, bool) or self.halves < 1:
             raise ValueError(f"MatchRules.halves must be a whole number >= 1, got {self.halves!r}")

@@ -165,7 +165,7 @@ def test_stuck_ball_is_dropped_on_the_nearest_neutral_spot(spots, spot):
 
 
 def test_unknown_neutral_spots_are_refused_by_name():
-    with pytest.raises(ValueError, match="stuck_spots must be 'quarter' or 'halfway', got 'corner'"):
+    with pytest.raises(ValueError, match=r"stuck_spots must be one of \['halfway', 'quarter'\], got 'c"):
         MatchRules(stuck_spots="corner")
     with pytest.raises(ValueError, match="unknown neutral spots 'corner'"):
         WORLD.field.neutral_spots("corner")

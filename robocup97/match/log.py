@@ -76,11 +76,16 @@ def rules_to_dict(rules: MatchRules) -> dict[str, Any]:
     return {f.name: (v.value if isinstance(v, enum.Enum) else v) for f, v in _fields(rules)}
 
 
+#: Rules a log written before they existed was played by (their old behaviour).
+_BEFORE: dict[str, Any] = {"stuck_spots": "quarter"}
+
+
 def rules_from_dict(data: Mapping[str, Any]) -> MatchRules:
     from robocup97.referee import MatchRules
 
     defaults = MatchRules()
     kwargs = {}
+    data = {**_BEFORE, **data}
     for f, default in _fields(defaults):
         if f.name in data:
             value = data[f.name]

@@ -56,7 +56,6 @@ import robocup97
 from robocup97 import __version__, calibration
 from robocup97.atomic import atomic_write_text
 from robocup97.match import play_match
-from robocup97.referee import MatchRules
 from robocup97.teams import load_team
 from robocup97.tournament import run
 from robocup97.tournament import schedule as sched_mod
@@ -128,7 +127,7 @@ class SettingsPlay:
                 teams[0],
                 teams[1],
                 seed=task.seed,
-                rules=MatchRules(match_seconds=s.match_seconds, halves=s.halves),
+                rules=s.rules(),
                 noise=self.noise(s.noise),
                 vision_path=s.vision,
                 record=task.log_path is not None,

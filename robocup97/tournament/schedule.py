@@ -17,6 +17,7 @@ The file format::
     halves = 2                 # >= 1
     noise = "robocup97"        # transmission-noise profile
     vision = "geometric"       # vision path: "geometric" (the fast path) or "pixels" (render + track)
+    stuck_spots = "halfway"    # where a stuck ball is dropped again: "halfway" or "quarter"
 
     [[fixture]]                # any number, played in file order
     date = 1997-08-25          # optional; a TOML date or "YYYY-MM-DD"
@@ -50,9 +51,10 @@ from pathlib import Path
 from typing import Any
 
 from robocup97.errors import describe
-from robocup97.field import MATCH_SECONDS, STEP_SECONDS
+from robocup97.field import MATCH_SECONDS, NEUTRAL_SPOTS, STEP_SECONDS
 from robocup97.match import isolate
 from robocup97.match.play import MAX_MATCH_SECONDS
+from robocup97.referee import MatchRules
 from robocup97.teams import load_team
 from robocup97.vision import noise
 
@@ -104,10 +106,16 @@ class MatchSettings:
     #: Vision path: ``"geometric"`` (the fast path: blobs computed from the snapshot) or
     #: ``"pixels"`` (render each camera image, then the colour tracker).
     vision: str = "geometric"
+    #: The neutral spots a stuck ball is dropped on (:attr:`MatchRules.stuck_spots`).
+    stuck_spots: str = MatchRules.stuck_spots
 
     @property
     def match_steps(self) -> int:
         return round(self.match_seconds / STEP_SECONDS)
+
+    def rules(self) -> MatchRules:
+        """The referee's rules of every match of the schedule."""
+        return MatchRules(match_seconds=self.match_seconds, halves=self.halves, stuck_spots=self.stuck_spots)
 
 
 @dataclass(frozen=True)
@@ -346,7 +354,7 @@ def _count(table: Mapping[str, Any], key: str, source: str, where: str, default:
 
 
 def _settings(raw: Mapping[str, Any], source: str) -> MatchSettings:
-    allowed = {"match_seconds", "halves", "noise", "vision"}
+    allowed = {"match_seconds", "halves", "noise", "vision", "stuck_spots"}
     _only_keys(raw, allowed, source, "settings")
     values: dict[str, Any] = {}
     if "match_seconds" in raw:
@@ -359,7 +367,7 @@ def _settings(raw: Mapping[str, Any], source: str) -> MatchSettings:
         if isinstance(v, bool) or not isinstance(v, int):
             raise ScheduleError(source, "settings.halves", f"expected an integer >= 1, got {v!r}")
         values["halves"] = v
-    for key in ("noise", "vision"):
+    for key in ("noise", "vision", "stuck_spots"):
         if key in raw:
             values[key] = _string(raw, key, source, "settings", required=True)
     settings = MatchSettings(**values)
@@ -402,6 +410,12 @@ def _check_settings(s: MatchSettings, source: str, where: str) -> None:
             source,
             f"{where}.vision",
             f"unknown vision path {s.vision!r}; expected one of {list(VISION_PATHS)}",
+        )
+    if s.stuck_spots not in NEUTRAL_SPOTS:
+        raise ScheduleError(
+            source,
+            f"{where}.stuck_spots",
+            f"unknown neutral spots {s.stuck_spots!r}; expected one of {list(NEUTRAL_SPOTS)}",
         )
 
 

@@ -19,7 +19,6 @@ import numpy as np
 from robocup97.errors import describe
 from robocup97.match import isolate, play_match
 from robocup97.match.isolate import Death, marker
-from robocup97.referee import MatchRules
 from robocup97.teams import TeamLoadError
 from robocup97.tournament.results import RECORD_FORMAT, SIDES
 from robocup97.tournament.schedule import MatchSettings
@@ -67,7 +66,7 @@ def play_match_default(task: MatchTask, **options: Any) -> Any:
         task.home,
         task.away,
         seed=task.seed,
-        rules=MatchRules(match_seconds=s.match_seconds, halves=s.halves),
+        rules=s.rules(),
         noise=s.noise,
         vision_path=s.vision,
         record=task.log_path is not None,

@@ -7,6 +7,8 @@ import pytest
 
 from robocup97.field import ATTACKER, GOALIE
 from robocup97.match import MatchLog, MatchLogError, play_match
+from robocup97.match.log import rules_from_dict, rules_to_dict
+from robocup97.referee import MatchRules
 
 from ..files import damaged
 from .players import HOLO, SHORT, Faulty, Pusher
@@ -87,3 +89,12 @@ def test_a_log_whose_arrays_do_not_fit_its_configuration_is_refused(saved, tmp_p
         path = MatchLog(**(fields | change)).save(tmp_path / "odd.npz")
         with pytest.raises(MatchLogError, match=message):
             MatchLog.load(path)
+
+
+def test_rules_round_trip_and_an_older_log_keeps_the_quarter_spots():
+    # A log records every rule; one written before ``stuck_spots`` existed was played with
+    # the quarter spots, and must replay with them, not today's default.
+    rules = MatchRules(match_seconds=30.0, stuck_spots="quarter")
+    assert rules_from_dict(rules_to_dict(rules)) == rules
+    assert rules_from_dict({"match_seconds": 30.0}).stuck_spots == "quarter"
+    assert rules_from_dict(rules_to_dict(MatchRules())).stuck_spots == "halfway"

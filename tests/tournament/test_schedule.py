@@ -79,6 +79,7 @@ def test_a_good_schedule_and_string_dates():
         (GOOD.replace("match_seconds = 30.0", "halves = 0"), "settings.halves", ">= 1"),
         (GOOD.replace("match_seconds = 30.0", 'vision = "laser"'), "settings.vision", "geometric"),
         (GOOD.replace("match_seconds = 30.0", 'noise = "loud"'), "settings.noise", "robocup97"),
+        (GOOD.replace("match_seconds = 30.0", 'stuck_spots = "corner"'), "settings.stuck_spots", "'quarter'"),
         (GOOD + "[fixture.played_1997]\nhome_goals = 1\naway_goals = -1\n", "played_1997.away_goals", ">= 0"),
         (
             GOOD + "[fixture.played_1997]\nhome_goals = 1\naway_goals = 0\nhome_own_goals = 2\n",
@@ -124,6 +125,13 @@ def test_round_robin_two_legs_swaps_home_and_away():
         ("c", "a"),
         ("c", "b"),
     ]
+
+
+def test_the_stuck_ball_spots_reach_the_referees_rules():
+    assert parse(GOOD).settings.rules().stuck_spots == "halfway"
+    s = parse(GOOD.replace("match_seconds = 30.0", 'stuck_spots = "quarter"'))
+    rules = s.settings.rules()
+    assert (rules.stuck_spots, rules.match_seconds, rules.halves) == ("quarter", 600.0, 2)
 
 
 def test_settings_override_is_validated():
