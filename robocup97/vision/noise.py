@@ -154,14 +154,25 @@ class LinkChannel:
     outcome, so the sequence depends only on the seed.
     """
 
-    def __init__(self, link: LinkNoise, remote: np.ndarray, rng: np.random.Generator) -> None:
+    def __init__(
+        self,
+        link: LinkNoise,
+        remote: np.ndarray,
+        rng: np.random.Generator,
+        store: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
         self.link = link
         self.remote = np.asarray(remote, dtype=bool)
         self.rng = rng
         n = len(self.remote)
+        #: Each link's state (bad or not) and its corrupted frames so far: in ``store``, a
+        #: bool and an int64 array of ``n`` (views of a caller's buffers), when given.
+        self.bad, self.corrupted_frames = (
+            store if store is not None else (np.empty(n, bool), np.empty(n, np.int64))
+        )
         # Start in the stationary distribution so a match's first seconds are typical.
-        self.bad = (rng.random(n) < link.bad_fraction) & self.remote
-        self.corrupted_frames = np.zeros(n, dtype=np.int64)
+        self.bad[:] = (rng.random(n) < link.bad_fraction) & self.remote
+        self.corrupted_frames[:] = 0
         c = np.cumsum([link.black_and_white, link.snow, link.repeat])
         #: Cumulative shares of the bad-frame kinds (black and white, snow, repeat).
         self.cuts = c / c[-1]

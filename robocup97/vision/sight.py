@@ -38,6 +38,8 @@ jitcache.guard(__file__)
 VISION_PATHS: tuple[str, ...] = ("geometric", "pixels")
 #: Brightness steps at which the fast path decides whether the lit ball is still red.
 _GAIN_STEPS = 1024
+#: Numbers in a robot's state row (the compiled frame unpacks the states by it).
+_STATE_COUNT = len(st.STATE_FIELDS)
 
 
 class Sight:
@@ -95,7 +97,7 @@ class Sight:
         self._scales = (perspective.focal, mirror.pixels_per_radian)  # focal is computed (tan)
         self.blobs = np.zeros((n, g.N_SLOTS, g.BLOB_SIZE))
         self.prev_blobs = np.zeros_like(self.blobs)
-        self.states = np.zeros((n, len(st.STATE_FIELDS)), np.int64)
+        self.states = np.zeros((n, _STATE_COUNT), np.int64)
         self.memory = np.tile(np.array(st.FRESH_MEMORY, np.int64), (n, 1))
         self._cams = np.zeros((n, 7))
         self._cams[:, 6] = [int(r) not in self.states_only for r in self.robots]
@@ -139,6 +141,34 @@ class Sight:
         self.link: nz.LinkChannel | None = None
         self._snow_rng: np.random.Generator | None = None
         self.snapshot: Snapshot | None = None
+        self._pack_frame()
+
+    def _pack_frame(self) -> None:
+        """Move the compiled frame's arrays into one buffer per dtype, in the order
+        :func:`_geometric_frame` unpacks them; the attributes become views of the buffers."""
+        bearing, cos_b, sin_b, pix_bearing, pix_rho, start, slope, pixel = self._o_rays
+        n = len(self.robots)
+        head = [n, self.memory.shape[1], len(self._consts), len(bearing), len(pix_bearing), len(slope)]
+        self._ints, views = _pack(
+            [head, self.robots, self.kinds, np.zeros(n), self.memory, self.states, start, pixel], np.int64
+        )
+        self.robots, self.kinds, self._corrupted, self.memory, self.states = views[1:6]
+        floats = [
+            self._consts,
+            self._offset,
+            self._table,
+            self._cams,
+            self.blobs,
+            self.prev_blobs,
+            np.zeros(3),
+        ]
+        self._floats, views = _pack([*floats, bearing, cos_b, sin_b, pix_bearing, pix_rho, slope], np.float64)
+        self._consts, self._offset, self._table, self._cams, self.blobs, self.prev_blobs, self._cuts = views[
+            :7
+        ]
+        flags = [self.omni, self.remote, np.zeros(n), self._goals_lit, self._ball_visible]
+        self._flags, views = _pack(flags, np.bool_)
+        self.omni, self.remote, self._bad, self._goals_lit, self._ball_visible = views
 
     @property
     def scales(self) -> tuple[float, float]:
@@ -148,14 +178,14 @@ class Sight:
     def reset(self, rng: np.random.Generator) -> None:
         """Forget every frame and memory; the link and snow draw from children of ``rng``."""
         link_seq, snow_seq = np.random.SeedSequence(int(rng.integers(2**63))).spawn(2)
-        self.link = link = nz.LinkChannel(self.profile.link, self.remote, np.random.default_rng(link_seq))
-        # What the compiled frame reads and writes besides the snapshot: the same arrays
-        # every step (updated in place), gathered once per match.
-        self._frame_args = (
-            self.robots, self._offset, self._table, self._cams, self._consts, self._o_rays, link.bad,
-            link.remote, link.cuts, link.corrupted_frames, self._ball_visible, self._goals_lit, self.omni,
-            self.kinds, self.blobs, self.prev_blobs, self.memory, self.states,
-        )  # fmt: skip
+        # The links keep their state in the frame's buffers (see _pack_frame).
+        self.link = nz.LinkChannel(
+            self.profile.link,
+            self.remote,
+            np.random.default_rng(link_seq),
+            store=(self._bad, self._corrupted),
+        )
+        self._cuts[:] = self.link.cuts
         self._snow_rng = np.random.default_rng(snow_seq)
         self.memory[:] = np.array(st.FRESH_MEMORY, np.int64)
         self.kinds[:] = 0
@@ -209,7 +239,9 @@ class Sight:
 
     def _see_geometric(self, snapshot: Snapshot) -> None:
         self._aim(snapshot)
-        _geometric_frame(snapshot.robots, snapshot.ball, self.link.next_uniforms(), *self._frame_args)
+        _geometric_frame(
+            snapshot.robots, snapshot.ball, self.link.next_uniforms(), self._floats, self._ints, self._flags
+        )
 
     def render(self, snapshot: Snapshot, light_background: bool = True) -> None:
         """Draw every robot's camera into :attr:`stack` (lit, before link noise).
@@ -275,13 +307,79 @@ class Sight:
         return [self.stack[r : r + h, :c].copy() for r, h, c in zip(self.row0, self.rows, self.cols)]
 
 
+def _pack(parts: Sequence, dtype: type) -> tuple[np.ndarray, list[np.ndarray]]:
+    """One buffer of ``dtype`` holding ``parts`` one after another, and each part's view of it."""
+    buffer = np.concatenate([np.asarray(p, dtype).ravel() for p in parts])
+    views, at = [], 0
+    for p in parts:
+        size = int(np.size(p))
+        views.append(buffer[at : at + size].reshape(np.shape(p)))
+        at += size
+    return buffer, views
+
+
 @njit(cache=True)
-def _geometric_frame(
+def _take(buffer, at, size):
+    """``buffer[at:at + size]`` and the position after it."""
+    return buffer[at : at + size], at + size
+
+
+@njit(cache=True)
+def _geometric_frame(robots, ball, uniforms, floats, ints, flags):
+    """One frame of the geometric path for every observer, in place: cameras, blobs,
+    lighting, the links' noise, then the states.
+
+    Everything but the snapshot's ``robots`` and ``ball`` and the links' ``uniforms`` is in
+    three buffers, one per dtype, laid out by ``Sight._pack_frame`` (numba's dispatch
+    checks every array argument, about 65 ns each, and there were 28 of them):
+    ``ints`` = (observers n, memory width, consts, ray planes, mirror pixels, plane pixels),
+    observers, kinds, corrupted-frame counts, memory, states, the ray planes' starts and
+    pixels; ``floats`` = consts (see ``Sight._consts``), lens offsets, robot table, cams,
+    blobs, previous blobs, the link's kind cuts, the ray table's six float arrays;
+    ``flags`` = mirror, remote, link bad, goals lit, ball lit per gain step.
+    """
+    n, width, n_consts, n_planes, n_pix, n_plane_pix = ints[0], ints[1], ints[2], ints[3], ints[4], ints[5]
+    n_bodies = robots.shape[0]
+    observers, at = _take(ints, 6, n)
+    kinds, at = _take(ints, at, n)
+    corrupted, at = _take(ints, at, n)
+    memory, at = _take(ints, at, n * width)
+    states, at = _take(ints, at, n * _STATE_COUNT)
+    start, at = _take(ints, at, n_planes + 1)
+    pixel, at = _take(ints, at, n_plane_pix)
+    consts, at = _take(floats, 0, n_consts)
+    offset, at = _take(floats, at, n)
+    table, at = _take(floats, at, n_bodies * 6)
+    cams, at = _take(floats, at, n * 7)
+    blobs, at = _take(floats, at, n * g.N_SLOTS * g.BLOB_SIZE)
+    prev_blobs, at = _take(floats, at, n * g.N_SLOTS * g.BLOB_SIZE)
+    cuts, at = _take(floats, at, 3)
+    bearing, at = _take(floats, at, n_planes)
+    cos_b, at = _take(floats, at, n_planes)
+    sin_b, at = _take(floats, at, n_planes)
+    pix_bearing, at = _take(floats, at, n_pix)
+    pix_rho, at = _take(floats, at, n_pix)
+    slope, at = _take(floats, at, n_plane_pix)
+    omni, at = _take(flags, 0, n)
+    remote, at = _take(flags, at, n)
+    bad, at = _take(flags, at, n)
+    goals_lit, at = _take(flags, at, 2 * n)
+    ball_lit = flags[at:]
+    _frame(
+        robots, ball, uniforms, observers, offset, table.reshape((n_bodies, 6)), cams.reshape((n, 7)), consts,
+        (bearing, cos_b, sin_b, pix_bearing, pix_rho, start, slope, pixel), bad, remote, cuts, corrupted,
+        ball_lit, goals_lit.reshape((n, 2)), omni, kinds, blobs.reshape((n, g.N_SLOTS, g.BLOB_SIZE)),
+        prev_blobs.reshape((n, g.N_SLOTS, g.BLOB_SIZE)), memory.reshape((n, width)),
+        states.reshape((n, _STATE_COUNT)),
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def _frame(
     robots, ball, uniforms, observers, offset, table, cams, consts, rays, bad, remote, cuts, corrupted,
     ball_lit, goals_lit, omni, kinds, blobs, prev_blobs, memory, states,
 ):  # fmt: skip
-    """One frame of the geometric path for every observer, in place: cameras, blobs,
-    lighting, the links' noise, then the states (``consts``: see ``Sight._consts``)."""
+    """The frame itself, on the unpacked arrays (see :func:`_geometric_frame`)."""
     ball_r, goal_half_w, goal_h, half_length, half_width, depth = consts[0:6]
     density, p_bad, p_good, persp_scale, omni_scale = consts[6:11]
     persp = (consts[11], consts[12], consts[13], consts[14], consts[15])

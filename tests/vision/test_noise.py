@@ -173,3 +173,22 @@ def _golden_frames() -> tuple[str, ...]:
 
 def test_a_fixed_seed_channel_gives_the_golden_first_frames():
     assert _golden_frames() == GOLDEN_FRAMES
+
+
+def test_a_channel_given_a_store_keeps_its_state_there_with_the_golden_frames():
+    # The store (views of a caller's buffers, as Sight packs them for its compiled frame)
+    # holds the links' state and counts: the same golden stream, each link's count the
+    # number of its spoilt frames in that stream, and nothing written outside the views.
+    # Catches a channel that keeps its own arrays beside the store (the compiled frame
+    # would read stale links) or does not clear the counts it is handed.
+    link = nz.LinkNoise(p_bad=0.1, p_good=0.25, black_and_white=0.6, snow=0.3, repeat=0.1)
+    flags, counts = np.ones(6, bool), np.full(6, 99, np.int64)
+    store = (flags[1:5], counts[1:5])
+    channel = nz.LinkChannel(
+        link, np.array([True, True, True, False]), np.random.default_rng(1997), store=store
+    )
+    assert channel.bad is store[0] and channel.corrupted_frames is store[1]
+    frames = np.array([channel.step() for _ in range(40)])
+    assert tuple("".join(map(str, row)) for row in frames.T) == GOLDEN_FRAMES
+    assert counts[1:5].tolist() == [sum(c != "0" for c in row) for row in GOLDEN_FRAMES]
+    assert counts[0] == counts[5] == 99 and flags[0] and flags[5]
