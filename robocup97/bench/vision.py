@@ -3,8 +3,9 @@
 * Per robot-frame: a recorded match (snapshots of a ``truth`` run with random actions)
   is replayed through :class:`~robocup97.vision.sight.Sight` for all ten robots, on the
   geometric path and on the pixel path (render + noise + track; render and track also
-  alone, tracking the recorded match's own frames). Medians of repeats, CPU time of this
-  process and wall time.
+  alone, tracking the recorded match's own frames); the geometric path's two camera kinds
+  also alone (the goalies' two mirrors, the attackers' eight wide lenses). Medians of
+  repeats, CPU time of this process and wall time.
 * Full match: the same seeded match (same actions) in ``truth`` mode and with all ten
   robots in ``state`` mode on each vision path, in one run; the difference is what vision
   adds (for the geometric path the median over five alternating truth/state pairs).
@@ -20,12 +21,14 @@ from __future__ import annotations
 import os
 import statistics
 import time
+from collections.abc import Callable
 
 import cv2
 import numpy as np
 
 import robocup97
 from robocup97 import Lineup
+from robocup97.field import Role
 from robocup97.vision.agreement import LINEUP, compare_paths
 from robocup97.vision.sight import Sight
 
@@ -64,20 +67,37 @@ def _timed(fn, repeats: int) -> tuple[float, float]:
     return statistics.median(cpu), statistics.median(wall)
 
 
+def _replay(snapshots: list, robots, noise: str, path: str) -> tuple[Sight, Callable[[], None]]:
+    """A sight of ``robots`` as the state and blobs modes run it (the pixels mode also
+    lights carpet and walls), warmed up, and a function that replays ``snapshots`` through it."""
+    sight = Sight(LINEUP, robots, snapshots[0].world, noise, path, tracking_only=True)
+    sight.reset(np.random.default_rng(0))
+    sight.step(snapshots[0])  # compile / warm up
+
+    def replay():
+        for snap in snapshots:
+            sight.step(snap)
+
+    return sight, replay
+
+
+#: The geometric path's camera kinds timed alone: (label, the robots of LINEUP that carry it).
+CAMERA_KINDS = (
+    ("geometric: 2 mirrors", [i for i, s in enumerate(LINEUP) if s.role is Role.GOALIE]),
+    ("geometric: 8 lenses", [i for i, s in enumerate(LINEUP) if s.role is not Role.GOALIE]),
+)
+
+
 def per_frame(snapshots: list, repeats: int, noise: str = "robocup97") -> dict[str, tuple[float, float]]:
-    """Microseconds per step for ten robots: (cpu, wall) of each stage."""
+    """Microseconds per step for ten robots: (cpu, wall) of each stage; the geometric path's
+    camera kinds also alone (each in its own sight, so each carries the frame's fixed cost)."""
     out = {}
     for path in ("geometric", "pixels"):
-        # As the state and blobs modes run it (the pixels mode also lights carpet and walls).
-        sight = Sight(LINEUP, range(10), snapshots[0].world, noise, path, tracking_only=True)
-        sight.reset(np.random.default_rng(0))
-        sight.step(snapshots[0])  # compile / warm up
-
-        def replay(sight=sight):
-            for snap in snapshots:
-                sight.step(snap)
-
+        sight, replay = _replay(snapshots, range(10), noise, path)
         out[path] = _timed(replay, repeats)
+        if path == "geometric":
+            for label, robots in CAMERA_KINDS:
+                out[label] = _timed(_replay(snapshots, robots, noise, path)[1], repeats)
         if path == "pixels":
 
             def render(sight=sight):
@@ -148,9 +168,11 @@ def _run(quick: bool, default_threads: int) -> None:
     snaps = record(frames, seed=1)
     print(f"per step, all ten robots (8 wide-lens + 2 mirror), noise robocup97, {frames} recorded steps,")
     print(f"median of {repeats}; CPU time of this process / wall time:")
+    cameras = {label: len(robots) for label, robots in CAMERA_KINDS}
     for stage, (cpu, wall) in per_frame(snaps, repeats).items():
+        per_camera = cpu / cameras.get(stage, 10)
         print(
-            f"  {stage:16s} {cpu:8.1f} us/step  {cpu / 10:7.1f} us/robot-frame   (wall {wall:8.1f} us/step)"
+            f"  {stage:20s} {cpu:8.1f} us/step  {per_camera:7.1f} us/robot-frame   (wall {wall:8.1f} us/step)"
         )
     print(f"\nfull match of {steps} steps ({steps / 30:.0f} s of play), all ten robots seeing every step:")
     rows = {}

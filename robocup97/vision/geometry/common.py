@@ -35,6 +35,19 @@ def pixel_hi(b):
 
 
 @njit(cache=True)
+def _row_col(p, size, inv_size):
+    """Row and column of the flat pixel index ``p >= 0`` of an image ``size`` pixels wide,
+    ``inv_size = 1.0 / size``: ``divmod(p, size)`` without the integer division, which costs
+    twice to three times as much a pixel and the mirror's raster takes hundreds a frame.
+
+    Exact: (p + 0.5) / size lies at least 0.5 / size from a whole number, and the product's
+    rounding moves it by under p / size * 2**-52 (less than that below p = 2**50).
+    """
+    y = int((p + 0.5) * inv_size)
+    return y, p - y * size
+
+
+@njit(cache=True)
 def _subtract(lo, hi, n, a, b):
     """Remove [a, b] from the disjoint intervals lo/hi[:n] in place; returns the new count."""
     m = n

@@ -17,6 +17,7 @@ from robocup97.vision.geometry.common import (
     _near,
     _ray_box_2d,
     _rect_distance,
+    _row_col,
     _sil_boxes,
     _subtract,
     fast_atan2,
@@ -114,8 +115,9 @@ def omni_pixel_features(pixels, n, radius, emin, emax, polar, out, work, iwork):
     size = int(2 * radius)
     sx, sy = 0.0, 0.0
     bx0, bx1, by0, by1 = 1 << 30, -1, 1 << 30, -1
+    inv_size = 1.0 / size
     for i in range(n):
-        y, x = divmod(pixels[i], size)
+        y, x = _row_col(pixels[i], size, inv_size)
         sx += x
         sy += y
         bx0, bx1, by0, by1 = min(bx0, x), max(bx1, x + 1), min(by0, y), max(by1, y + 1)

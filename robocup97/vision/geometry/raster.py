@@ -8,7 +8,15 @@ import math
 from numba import njit
 
 from robocup97 import jitcache
-from robocup97.vision.geometry.common import _clear, _near, _ray_box_2d, _wrap, fast_atan2, fast_hypot
+from robocup97.vision.geometry.common import (
+    _clear,
+    _near,
+    _ray_box_2d,
+    _row_col,
+    _wrap,
+    fast_atan2,
+    fast_hypot,
+)
 from robocup97.vision.geometry.layout import (
     AREA,
     BEARING,
@@ -129,6 +137,7 @@ def omni_raster(
     bearing, cos_b, sin_b, pix_bearing, pix_rho, start, pslope, ppix = rays
     n_planes = bearing.shape[0]
     size = int(2 * radius)
+    inv_size = 1.0 / size
     x0, x1 = max(int(box[0]) - 1, 0), min(int(box[1]) + 2, size)
     y0, y1 = max(int(box[2]) - 1, 0), min(int(box[3]) + 2, size)
     c, sn = math.cos(heading), math.sin(heading)
@@ -225,7 +234,7 @@ def omni_raster(
         for i in range(i0, i1):
             p, s = ppix[i], pslope[i]
             if kind == 2:
-                y, x = divmod(p, size)
+                y, x = _row_col(p, size, inv_size)
                 if not (x0 <= x < x1 and y0 <= y < y1):
                     continue
                 for q in range(m):
