@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -145,30 +146,34 @@ class Sight:
 
     def _pack_frame(self) -> None:
         """Move the compiled frame's arrays into one buffer per dtype, in the order
-        :func:`_geometric_frame` unpacks them; the attributes become views of the buffers."""
+        :func:`_geometric_frame` unpacks them; the attributes (and the link's state) become
+        views of the buffers."""
         bearing, cos_b, sin_b, pix_bearing, pix_rho, start, slope, pixel = self._o_rays
-        n = len(self.robots)
+        n, link = len(self.robots), self.link
+        if link is not None:
+            bad, corrupted, cuts = link.bad, link.corrupted_frames, link.cuts
+        else:  # the link's state comes with the first reset
+            bad, corrupted, cuts = np.zeros(n), np.zeros(n), np.zeros(3)
         head = [n, self.memory.shape[1], len(self._consts), len(bearing), len(pix_bearing), len(slope)]
         self._ints, views = _pack(
-            [head, self.robots, self.kinds, np.zeros(n), self.memory, self.states, start, pixel], np.int64
+            [head, self.robots, self.kinds, corrupted, self.memory, self.states, start, pixel], np.int64
         )
         self.robots, self.kinds, self._corrupted, self.memory, self.states = views[1:6]
-        floats = [
-            self._consts,
-            self._offset,
-            self._table,
-            self._cams,
-            self.blobs,
-            self.prev_blobs,
-            np.zeros(3),
-        ]
+        floats = [self._consts, self._offset, self._table, self._cams, self.blobs, self.prev_blobs, cuts]
         self._floats, views = _pack([*floats, bearing, cos_b, sin_b, pix_bearing, pix_rho, slope], np.float64)
-        self._consts, self._offset, self._table, self._cams, self.blobs, self.prev_blobs, self._cuts = views[
-            :7
-        ]
-        flags = [self.omni, self.remote, np.zeros(n), self._goals_lit, self._ball_visible]
+        self._consts, self._offset, self._table, self._cams = views[:4]
+        self.blobs, self.prev_blobs, self._cuts = views[4:7]
+        flags = [self.omni, self.remote, bad, self._goals_lit, self._ball_visible]
         self._flags, views = _pack(flags, np.bool_)
         self.omni, self.remote, self._bad, self._goals_lit, self._ball_visible = views
+        if link is not None:
+            link.bad, link.corrupted_frames, link.remote = self._bad, self._corrupted, self.remote
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        # A copy (pickle, deepcopy) copies each view apart from its buffer: the copy's
+        # values go into new buffers of its own.
+        self.__dict__.update(state)
+        self._pack_frame()
 
     @property
     def scales(self) -> tuple[float, float]:

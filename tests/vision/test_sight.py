@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import copy
 import math
+import pickle
 
 import numpy as np
 
@@ -78,3 +80,30 @@ def test_the_packed_frame_sees_a_hand_placed_ball_where_it_is_and_as_the_kernels
     st.all_substates(blobs, mirrors, p.focal, m.pixels_per_radian, memory, states)
     assert np.array_equal(states, sight.states) and np.array_equal(memory, sight.memory)
     assert sight.prev_blobs.tobytes() == blobs.tobytes()  # the next frame's repeat
+
+
+def test_a_copy_of_a_sight_mid_match_sees_on_exactly_as_the_original():
+    # Its arrays are views of the packed buffers: a deep copy or a pickle must give the copy
+    # buffers of its own that its attributes still view (else the copy's kernel writes where
+    # its blobs, states and link counts no longer look, or into the original's).
+    rng = np.random.default_rng(3)
+    snaps = [
+        snapshot(
+            {0: (-3.0, 0.0, 0.0), 1: (*rng.uniform(-2, 2, 2), rng.uniform(-3, 3))}, rng.uniform(-2, 2, 2)
+        )
+        for _ in range(80)
+    ]
+    sight = Sight(SPECS, range(10), snaps[0].world, "robocup97")
+    sight.reset(np.random.default_rng(0))
+    for snap in snaps[:40]:
+        sight.step(snap)
+    copies = [copy.deepcopy(sight), pickle.loads(pickle.dumps(sight))]
+    for snap in snaps[40:]:
+        for s in (sight, *copies):
+            s.step(snap)
+        for c in copies:
+            assert c.blobs.tobytes() == sight.blobs.tobytes() and np.array_equal(c.states, sight.states)
+            assert np.array_equal(c.kinds, sight.kinds) and np.array_equal(
+                c.corrupted_frames, sight.corrupted_frames
+            )
+    assert sight.corrupted_frames.sum() > 0  # the link spoilt frames meanwhile: its state was copied too
