@@ -135,11 +135,11 @@ class FieldSpec:
             (-hl, -hw + c),
         ]
 
-    def neutral_spots(self, kind: str = "quarter") -> tuple[tuple[float, float], ...]:
+    def neutral_spots(self, kind: str) -> tuple[tuple[float, float], ...]:
         """Where a stuck ball may be dropped again (L): ``"quarter"``, the centre spot and the
         four quarter spots (half way between the halfway line and each goal line, half way
         to each side wall); ``"halfway"``, the centre spot and the two points of the halfway
-        line half way to the side walls."""
+        line half way to the side walls. The match's choice is ``MatchRules.stuck_spots``."""
         qx, qy = self.half_length / 2.0, self.half_width / 2.0
         if kind == "quarter":
             return ((0.0, 0.0), (-qx, -qy), (-qx, qy), (qx, -qy), (qx, qy))

@@ -6,10 +6,9 @@ in. A defender's touch of a ball that was already going into its goal (:func:`he
 just before the touch) does not take the goal over: a keeper who gets a hand to a shot
 that goes in concedes the shooter's goal, or its team-mate's own goal. So an *own goal*
 is a goal whose scorer is a defender: its touch sent in a ball that was not already
-going in. The last toucher is
-kept beside it (``Event.last_touch``, ``Event.last_touch_own_goal``), the convention
-this referee counted by before: it credits a keeper's touch of a goal-bound shot as an
-own goal.
+going in. The last toucher is kept beside it (``Event.last_touch``,
+``Event.last_touch_own_goal``), the convention this referee counted by before: it
+credits a keeper's touch of a goal-bound shot as an own goal.
 
 Pure match logic over the world: it reads the physics' numpy views and its last-touch
 record, and re-places bodies through :class:`~robocup97.world.physics.Physics` at
@@ -73,8 +72,8 @@ class MatchRules:
     home_defends: Side = Side.BLUE
     #: Stuck-ball rule (L; 1997 referees restarted a pinned ball by hand): if the ball
     #: stays within ``stuck_radius`` metres of one point for ``stuck_seconds``, it is
-    #: dropped on the nearest neutral spot (``stuck_spots``) and robots within ``stuck_clearance`` of the
-    #: spot are moved back to that distance.
+    #: dropped on the nearest neutral spot (``stuck_spots``) and robots within
+    #: ``stuck_clearance`` of the spot are moved back to that distance.
     stuck_seconds: float = 10.0
     stuck_radius: float = 0.25
     stuck_clearance: float = 0.6
