@@ -7,8 +7,9 @@ compiles what the main job compiles) while recording numba's ``numba:compile`` e
 Every kernel's compile is timed from its start and end events; a kernel compiled inside
 another's compile (a callee, typed and lowered on its caller's behalf) is counted once, in
 its own row: a row's *exclusive* time leaves its callees' compiles out. Printed: the
-child's CPU time, and the exclusive seconds per room (module) and for the slowest kernels,
-as shares of the sum (event times are wall time inside one single-threaded process).
+child's CPU time, and the exclusive seconds per area (a room of the package, or another
+package), per room (module) and for the slowest kernels, as shares of the sum (event
+times are wall time inside one single-threaded process).
 
 Issue target (with ``python -m robocup97.bench coldstart``): a first run within 2x a warm one.
 """
@@ -21,7 +22,7 @@ import os
 import subprocess
 import sys
 import tempfile
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -58,10 +59,23 @@ class Breakdown:
 
     def per_room(self) -> dict[str, float]:
         """Exclusive seconds per module (the kernel's name without its last part)."""
-        rooms: collections.Counter[str] = collections.Counter()
+        return self._grouped(lambda name: name.rsplit(".", 1)[0] if "." in name else name)
+
+    def per_area(self) -> dict[str, float]:
+        """Exclusive seconds per area: a room of the package (``robocup97.vision``, its
+        geometry included) or another top-level package (the teams, numba's own)."""
+
+        def area(name: str) -> str:
+            parts = name.split(".")
+            return ".".join(parts[:2]) if parts[0] == "robocup97" and len(parts) > 2 else parts[0]
+
+        return self._grouped(area)
+
+    def _grouped(self, key: Callable[[str], str]) -> dict[str, float]:
+        groups: collections.Counter[str] = collections.Counter()
         for name, seconds in self.exclusive.items():
-            rooms[name.rsplit(".", 1)[0] if "." in name else name] += seconds
-        return dict(rooms)
+            groups[key(name)] += seconds
+        return dict(groups)
 
 
 def breakdown(events: Iterable[tuple[float, bool, str]]) -> Breakdown:
@@ -111,6 +125,7 @@ def run(quick: bool = False) -> None:
     print(f"warm-up of Table 1 from an empty cache (load average before {load:.2f}): CPU {cpu:.1f} s")
     count = sum(b.compiles.values())
     print(f"  {count} compiles of {len(b.compiles)} kernels, {total:.1f} s of compile events")
+    _show("per area (exclusive)", b.per_area(), total, 8)
     _show("per room (exclusive)", b.per_room(), total, 8 if quick else 20)
     _show("slowest kernels (exclusive)", b.exclusive, total, 8 if quick else 20)
 

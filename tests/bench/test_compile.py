@@ -27,6 +27,21 @@ def test_a_callee_compiled_inside_its_caller_is_charged_to_itself_alone():
     assert b.per_room() == {"m": 7.0, "n": 3.0}
 
 
+def test_areas_are_the_packages_rooms_and_other_packages():
+    events = [
+        (0.0, True, "robocup97.vision.geometry.mirror.omni_goal"),
+        (1.0, False, "robocup97.vision.geometry.mirror.omni_goal"),
+        (1.0, True, "robocup97.vision.sight._frame"),
+        (3.0, False, "robocup97.vision.sight._frame"),
+        (3.0, True, "robocup97.env._pws_commands"),
+        (7.0, False, "robocup97.env._pws_commands"),
+        (7.0, True, "robocup97_teams.trackies.rule_goalie"),
+        (15.0, False, "robocup97_teams.trackies.rule_goalie"),
+    ]
+    expected = {"robocup97.vision": 3.0, "robocup97.env": 4.0, "robocup97_teams": 8.0}
+    assert breakdown(events).per_area() == expected
+
+
 @pytest.mark.parametrize(
     "events",
     [[(0.0, True, "a"), (1.0, True, "b"), (2.0, False, "a")], [(0.0, True, "a")], [(1.0, False, "a")]],
