@@ -39,6 +39,8 @@ INFO_MODES = ("numeric", "rich")
 RICH_INFO_KEYS = frozenset({"time", "score", "events", "frame_noise"})
 #: What the three numbers of a holonomic robot's action are (fractions of its maxima).
 HOLONOMIC_LABELS = ("forward", "leftward", "turn")
+#: The types of a step's PWS actions that the all-at-once check takes (none, or plain ints).
+_PLAIN_INT = frozenset({int})
 
 
 def agent_name(side: int, number: int) -> str:
@@ -209,6 +211,13 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         self._match_steps = self.rules.match_steps  # (a property: worked out once, not every step)
         self._half_steps = self._match_steps / self.rules.halves
         self._sides = (tuple(self.possible_agents[:TEAM_SIZE]), tuple(self.possible_agents[TEAM_SIZE:]))
+        # The step's reward and end dicts of almost every step, built once and copied: PettingZoo
+        # hands out fresh dicts a step, and a copy costs a fifth of building one. No goal: the
+        # home side's 0.0 and the away side's -0.0 (the -diff of a step's goal difference 0.0).
+        self._level_rewards = {**dict.fromkeys(self._sides[0], 0.0), **dict.fromkeys(self._sides[1], -0.0)}
+        self._flags = {flag: dict.fromkeys(self.possible_agents, flag) for flag in (False, True)}
+        # One mode for every robot, in agent order (the usual env): its lists are the env's.
+        self._single_mode = len(self.modes) == 1 and self.modes[0].robots == tuple(range(len(self.specs)))
         self.np_random: np.random.Generator | None = None
         self.physics: Physics | None = None
         self._viewer: Any = None
@@ -256,13 +265,16 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         events, (home_goals, away_goals) = self.referee.judge(self._step, self.physics)
         snapshot = self.snapshot()
         observations, infos = self._observe(snapshot, events)
-        diff = float(home_goals - away_goals)
-        rewards = dict.fromkeys(self._sides[0], diff)
-        rewards.update(dict.fromkeys(self._sides[1], -diff))
+        if home_goals == away_goals:
+            rewards = self._level_rewards.copy()
+        else:
+            diff = float(home_goals - away_goals)
+            rewards = dict.fromkeys(self._sides[0], diff)
+            rewards.update(dict.fromkeys(self._sides[1], -diff))
         ended = self.referee.ended  # a goal ended it (rules.first_goal_ends)
         over = self._step >= self._match_steps and not ended
-        terminations = dict.fromkeys(self.possible_agents, ended)
-        truncations = dict.fromkeys(self.possible_agents, over)
+        terminations = self._flags[ended].copy()
+        truncations = self._flags[over].copy()
         if over or ended:
             self.agents = []
         if self.render_mode == "human":
@@ -275,25 +287,31 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         if type(actions) is not dict or len(actions) != len(self.action_spaces) or self._holonomic_agents:
             self._check_agents(actions)  # else the look-ups below check the names of a dict of the right size
         try:
-            values = [actions[agent] for agent in self._pws_names]
+            values = list(map(actions.__getitem__, self._pws_names))
         except KeyError:
             self._check_agents(actions)
             raise
-        # The checked primitives go straight into this step's row of the action log (kept for
-        # copies); the row counts only once every action is valid.
+        # Plain ints in [0, 9), nearly every step, are checked all at once: as bytes (which
+        # refuses a negative int) whose largest is below 9. Anything else (numpy ints, 0-d
+        # integer arrays, bad values) is checked robot by robot; bool is an int subclass
+        # but no primitive.
+        try:
+            primitives = bytes(values) if {*map(type, values)} <= _PLAIN_INT else None
+        except ValueError:  # a negative int
+            primitives = None
+        if primitives is None or max(primitives, default=0) >= 9:
+            for k, action in enumerate(values):
+                if type(action) is not int or not 0 <= action < 9:
+                    values[k] = _primitive(action, self._pws_names[k])
+            primitives = bytes(values)
         log = self._log
-        for k, action in enumerate(values):
-            # Plain ints take the fast path; numpy ints and 0-d integer arrays are checked
-            # fully. bool is an int subclass but no primitive.
-            if type(action) is not int or not 0 <= action < 9:
-                values[k] = _primitive(action, self._pws_names[k])
-        primitives = log.primitives[log.steps]
-        primitives[:] = values
         if self._holonomic_agents:  # all rows in one numpy assignment
             held = [_holonomic(actions[a], a) for _, a in self._holonomic_agents]
             self._commands[self._holonomic_take] = held
             log.holonomic[log.steps] = self._commands[self._holonomic_take]
-        _pws_commands(primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
+        # The checked primitives go into this step's row of the action log (kept for copies);
+        # the row counts only once every action is valid.
+        _pws_commands(primitives, log.steps, log.primitives, self._pws_rows, PWS_PRIMITIVES, self._commands)
         log.steps += 1
 
     def _check_agents(self, actions: Mapping[str, Any]) -> None:
@@ -306,12 +324,15 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             raise ActionError(missing[0], None, "an action for every robot (missing)")
 
     def _observe(self, snapshot: Snapshot, events: list[Event]) -> tuple[dict[str, Any], dict[str, dict]]:
-        obs: list[Any] = [None] * len(self.specs)
-        extra: list[dict] = [None] * len(self.specs)
-        for mode in self.modes:
-            values, infos = mode.observe(snapshot)
-            for i, value, info in zip(mode.robots, values, infos):
-                obs[i], extra[i] = value, info
+        if self._single_mode:
+            obs, extra = self.modes[0].observe(snapshot)
+        else:
+            obs = [None] * len(self.specs)
+            extra = [None] * len(self.specs)
+            for mode in self.modes:
+                values, infos = mode.observe(snapshot)
+                for i, value, info in zip(mode.robots, values, infos):
+                    obs[i], extra[i] = value, info
         h, a = self.referee.score
         kickoff = bool(events) and any(e.kind is EventKind.KICKOFF for e in events)
         step, half, d = self._step, self.referee.half, self._info_defaults
@@ -526,8 +547,12 @@ def env(**kwargs: Any):
 
 
 @njit(cache=True)
-def _pws_commands(primitives, rows, table, commands):
-    """Each PWS robot's wheel speeds from its primitive (one pass, not two fancy indexings)."""
+def _pws_commands(primitives, step, log, rows, table, commands):
+    """The PWS robots' primitives (bytes) into row ``step`` of the action log, and each
+    robot's wheel speeds from its primitive (one pass, not a list conversion and two fancy
+    indexings)."""
     for k in range(rows.shape[0]):
-        commands[rows[k], 0] = table[primitives[k], 0]
-        commands[rows[k], 1] = table[primitives[k], 1]
+        primitive = primitives[k]
+        log[step, k] = primitive
+        commands[rows[k], 0] = table[primitive, 0]
+        commands[rows[k], 1] = table[primitive, 1]

@@ -31,6 +31,8 @@ from robocup97.world.physics import Physics, inside_field
 from robocup97.world.snapshot import AWAY, HOME
 
 TEAM_NAMES = ("home", "away")
+#: A step's goals (home, away) when nobody scored.
+_NO_GOALS = (0, 0)
 
 
 class EventKind(StrEnum):
@@ -230,6 +232,8 @@ class Referee:
         self.formation = formation or StandardKickoff(rules.kickoff_jitter)
         self._half_times = frozenset(rules.half_starts()[1:])
         self._stuck_steps = max(1, round(rules.stuck_seconds / STEP_SECONDS))
+        # Read at every step: worked out once (match_steps is a property of the rules).
+        self._match_steps, self._stuck_radius = rules.match_steps, rules.stuck_radius
         self._margin = np.array([s.radius for s in specs])
         self._prev_xy = np.zeros((len(specs), 2))
         # The ball (x, y, vx, vy) after the last step, and before the step of the last touch.
@@ -282,7 +286,7 @@ class Referee:
         Returns the step's events and the goals credited this step to (home, away).
         """
         events: list[Event] = []
-        goals = [0, 0]
+        goals = _NO_GOALS
         if _drive_on(
             physics.robots,
             self._prev_xy,
@@ -295,8 +299,10 @@ class Referee:
             self._count_touches(physics)
         bx, by = physics.ball[0].item(), physics.ball[1].item()
         if abs(bx) > self._goal_line and abs(by) < self._half_mouth:
-            events += self._goal(step, physics, Side.BLUE if bx < 0 else Side.YELLOW, goals)
-        elif math.hypot(bx - self._anchor[0], by - self._anchor[1]) > self.rules.stuck_radius:
+            credited = [0, 0]
+            events += self._goal(step, physics, Side.BLUE if bx < 0 else Side.YELLOW, credited)
+            goals = (credited[0], credited[1])
+        elif math.hypot(bx - self._anchor[0], by - self._anchor[1]) > self._stuck_radius:
             self._anchor, self._anchor_step = (bx, by), step
         elif step - self._anchor_step >= self._stuck_steps:
             events.append(self._restart(step, physics))
@@ -306,9 +312,9 @@ class Referee:
             events.append(self._event(step, EventKind.HALF_TIME))
             # The side that did not kick off the first half kicks off the next (L).
             events.append(self._kickoff(physics, step, self.half % 2))
-        if step >= self.rules.match_steps and not self.ended:
+        if step >= self._match_steps and not self.ended:
             events.append(self._event(step, EventKind.FULL_TIME))
-        return events, (goals[0], goals[1])
+        return events, goals
 
     def _placed(self, physics: Physics) -> None:
         """Bodies were re-placed: the next step starts from here."""

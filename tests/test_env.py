@@ -108,13 +108,25 @@ def test_bad_seed_is_refused(seed):
         robocup97.parallel_env().reset(seed=seed)
 
 
-@pytest.mark.parametrize("bad", [9, -1, 3.5, float("nan"), None, "4", True, np.array([1, 2])])
+@pytest.mark.parametrize("bad", [9, -1, 256, 3.5, float("nan"), None, "4", True, np.array([1, 2])])
 def test_bad_pws_action_names_robot_and_value(env, bad):
     actions = dict.fromkeys(env.possible_agents, 4)
     actions["away_3"] = bad
     with pytest.raises(ActionError) as info:
         env.step(actions)
     assert info.value.agent == "away_3" and "away_3" in str(info.value)
+
+
+def test_plain_int_actions_set_each_robots_wheels_and_its_log_row(env):
+    """The all-at-once path of plain ints: robot i's wheels are the table's row of its own
+    primitive, and the action log's row holds the ten primitives in agent order (a swapped
+    index, or the log written from another step's row, fails here)."""
+    chosen = [0, 1, 2, 3, 5, 6, 7, 8, 4, 8]
+    env.step(dict(zip(env.possible_agents, chosen)))
+    for i, primitive in enumerate(chosen):
+        assert np.array_equal(env._commands[i, :2], PWS_PRIMITIVES[primitive]), i
+    assert env._log.steps == 1 and env._log.primitives[0].tolist() == chosen
+    assert env._log.actions(0) == dict(zip(env.possible_agents, chosen))
 
 
 def test_numpy_integer_actions_are_accepted(env):
@@ -255,6 +267,27 @@ def test_truth_observation_is_in_attacking_frame():
         )
         assert cos > 0.9  # every kicker faces the goal it attacks, in its own frame
     assert env.observation_space("home_0").contains(obs["home_0"])
+
+
+def test_level_steps_hand_out_fresh_reward_and_end_dicts():
+    """A step without a goal rewards 0.0 a robot (-0.0 for the away side, the -diff of the
+    old formula: the results' bytes keep it), and its dicts are new each step: a caller that
+    writes into one does not change the next. Catches the env's per-step templates handed
+    out without their ``.copy()``, or a template of plain 0.0."""
+    env = robocup97.parallel_env(max_cycles=3)
+    env.reset(seed=0)
+    still = dict.fromkeys(env.possible_agents, 4)
+    _, rewards, terminations, truncations, _ = env.step(still)
+    assert list(rewards) == env.possible_agents and set(rewards.values()) == {0.0}
+    assert [math.copysign(1.0, rewards[a]) for a in ("home_0", "away_0")] == [1.0, -1.0]
+    assert not any(terminations.values()) and not any(truncations.values())
+    rewards["home_0"], terminations["home_1"], truncations["away_2"] = 7.0, True, True
+    _, again, terminations2, truncations2, _ = env.step(still)
+    assert again is not rewards and again["home_0"] == 0.0
+    assert not terminations2["home_1"] and not truncations2["away_2"]
+    _, _, terminations3, truncations3, _ = env.step(still)  # full time
+    assert all(truncations3.values()) and not any(terminations3.values())
+    assert not truncations2["away_0"]  # the last step's dicts are new ones too
 
 
 def test_step_after_full_time_is_refused():

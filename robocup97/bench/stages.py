@@ -48,9 +48,10 @@ INSIDE = {"vision": "observations", "trackies": "teams"}
 
 
 @contextlib.contextmanager
-def timed_stages(motion: list[Any]) -> Iterator[dict[str, int]]:
+def timed_stages(motion: list[Any] | None) -> Iterator[dict[str, int]]:
     """Wrap every :data:`TIMED` method with a CPU-time counter (yields ``{stage: ns}``) and
-    append to ``motion`` the physics, then each step's body state and written velocities."""
+    append to ``motion`` the physics, then each step's body state and written velocities
+    (``None``: record nothing, so the physics stage holds no copies)."""
     import importlib
 
     totals = dict.fromkeys([stage for stage, *_ in TIMED], 0)
@@ -59,7 +60,7 @@ def timed_stages(motion: list[Any]) -> Iterator[dict[str, int]]:
         cls = getattr(importlib.import_module(module), cls_name)
         original = cls.__dict__[method]
         saved.append((cls, method, original))
-        if method == "step" and cls_name == "Physics":
+        if method == "step" and cls_name == "Physics" and motion is not None:
             original = _recorder(original, motion)
         setattr(cls, method, _counter(original, stage, totals))
     try:

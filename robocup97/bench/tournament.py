@@ -6,13 +6,14 @@ Figures, all measured in one run of this module:
   schedule's length, the fast ``geometric`` vision path), median of repeats, with the
   runner's own overhead (wall time not spent inside ``play_match``).
 * **Throughput**: ``--replays R`` of Table 1 on 1 worker (in-process) and on 2 worker
-  processes, in matches per second, and their ratio (the issue's target: >= 1.8 on
+  processes, in matches per second, and their ratio (the issue's target: >= 1.9 on
   2 cores; spawning the two workers is included in their time).
+  ``--throughput R`` plays only this figure.
 * **Isolation**: Table 1 played in this process (``isolate=False``) and in a supervised
   match process (the default), alternately, median of repeats: the whole replay (the
   match process's start and warm-up included) and the median match, and their ratios.
 
-Issue targets: Table 1 (five 10-minute matches) under 15 s on one core; 2 workers >= 1.8x
+Issue targets: Table 1 (five 10-minute matches) under 15 s on one core; 2 workers >= 1.9x
 the throughput of one. ``quick`` shortens the matches (30 s) and the replays (4).
 ``python -m robocup97.bench.tournament --match-seconds S --replays R`` sets them by hand.
 """
@@ -82,7 +83,7 @@ def _throughput(match_seconds: float, replays: int) -> None:
             f"workers busy in matches {100 * busy:.0f}%; load average after {load:.2f}"
         )
     ratio = rates[2] / rates[1]
-    print(f"  2 workers / 1 worker throughput: {ratio:.2f}x (target >= 1.8x; cores here: {os.cpu_count()})")
+    print(f"  2 workers / 1 worker throughput: {ratio:.2f}x (target >= 1.9x; cores here: {os.cpu_count()})")
 
 
 def _isolation(match_seconds: float, repeats: int) -> None:
@@ -134,7 +135,18 @@ def main(argv: list[str] | None = None) -> int:
         metavar="PAIRS",
         help="only the isolation figure, from PAIRS in-process / supervised Table 1 replays",
     )
+    p.add_argument(
+        "--throughput",
+        type=int,
+        metavar="REPLAYS",
+        help="only the throughput figure: REPLAYS Table 1 replays on 1 worker, then on 2",
+    )
     args = p.parse_args(argv)
+    if args.throughput:
+        load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+        print(f"load average before: {load:.2f} on {os.cpu_count()} cores")
+        _throughput(args.match_seconds or MATCH_SECONDS, args.throughput)
+        return 0
     if args.isolation:
         _isolation(args.match_seconds or MATCH_SECONDS, args.isolation)
         return 0

@@ -9,7 +9,9 @@ time of the ``truth`` match is printed too.
 
 Rows: ``truth`` (the default env, clean), ``state`` and ``blobs`` (all ten robots seeing
 through their cameras on the geometric path, the 1997 link noise). Issue targets: a full
-``truth`` match under 2 s, and at most 1.5x the bare replay.
+``truth`` match under 2 s, and at most 1.5x the bare replay. Then the ``truth`` step by
+stage (:mod:`robocup97.bench.stages`' CPU counters, about a microsecond a call, which
+``loop`` holds with the step's reward and end dicts), beside the same run's bare replay.
 """
 
 from __future__ import annotations
@@ -85,6 +87,26 @@ def bare_pymunk(
     return clock() - start
 
 
+def truth_stages(steps: int, seed: int) -> dict[str, float]:
+    """CPU microseconds a step of each stage of one ``truth`` match (random actions): the
+    env's action checks, physics (drive, substeps, exchange), referee, snapshot, the
+    observations with their dicts, and ``loop`` (the rest of the step and the driver)."""
+    from robocup97.bench import stages
+
+    env = _env(steps)
+    env.reset(seed=seed)
+    agents = env.possible_agents
+    plan = [dict(zip(agents, row)) for row in _random_plan(steps, seed)]
+    with stages.timed_stages(None) as totals:
+        start = time.process_time_ns()
+        for actions in plan:
+            env.step(actions)
+        cpu = time.process_time_ns() - start
+    used = {stage: ns for stage, ns in totals.items() if ns}
+    used["loop"] = cpu - sum(used.values())
+    return {stage: ns / steps / 1e3 for stage, ns in used.items()}
+
+
 def run(quick: bool = False) -> None:
     steps = 3000 if quick else round(robocup97.MatchRules().match_seconds / STEP_SECONDS)
     repeats = 3 if quick else 5
@@ -110,5 +132,9 @@ def run(quick: bool = False) -> None:
             f"{statistics.median(ratios[mode]):5.2f}x bare (median of per-run ratios)"
         )
     print(f"  truth match wall time      {statistics.median(walls):7.3f} s")
+    staged = truth_stages(steps, 0)
+    print(f"  truth step by stage, CPU us a step (pymunk alone: {bare_s / steps * 1e6:.1f}):")
+    for stage, us in staged.items():
+        print(f"    {stage:14s} {us:6.1f}")
     if not quick:
         print("  targets: truth match < 2 s; truth <= 1.5x bare")
