@@ -41,6 +41,8 @@ RICH_INFO_KEYS = frozenset({"time", "score", "events", "frame_noise"})
 HOLONOMIC_LABELS = ("forward", "leftward", "turn")
 #: The types of a step's PWS actions that the all-at-once check takes (none, or plain ints).
 _PLAIN_INT = frozenset({int})
+#: The PWS primitive ids as bytes (deleting them from a step's primitives leaves the invalid ones).
+_PRIMITIVE_IDS = bytes(range(len(PWS_PRIMITIVE_NAMES)))
 
 
 def agent_name(side: int, number: int) -> str:
@@ -292,14 +294,14 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             self._check_agents(actions)
             raise
         # Plain ints in [0, 9), nearly every step, are checked all at once: as bytes (which
-        # refuses a negative int) whose largest is below 9. Anything else (numpy ints, 0-d
-        # integer arrays, bad values) is checked robot by robot; bool is an int subclass
-        # but no primitive.
+        # refuses a negative int) with no byte left once the valid ids are deleted. Anything
+        # else (numpy ints, 0-d integer arrays, bad values) is checked robot by robot; bool
+        # is an int subclass but no primitive.
         try:
             primitives = bytes(values) if {*map(type, values)} <= _PLAIN_INT else None
         except ValueError:  # a negative int
             primitives = None
-        if primitives is None or max(primitives, default=0) >= 9:
+        if primitives is None or primitives.translate(None, _PRIMITIVE_IDS):
             for k, action in enumerate(values):
                 if type(action) is not int or not 0 <= action < 9:
                     values[k] = _primitive(action, self._pws_names[k])
