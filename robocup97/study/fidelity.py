@@ -308,8 +308,8 @@ def league_checks(res: Any) -> tuple[list[Check], pd.DataFrame]:
                 "{:.0f} %",
             )
         )
-    table = res.standings()
-    top = {str(t) for t in table.index[:2]}
+    table = res.standings()  # best first, one row a team, its name in the "team" column
+    top = {str(t) for t in table["team"].iloc[:2]}
     checks.append(
         Check(
             f"{' and '.join(TOP_TWO)} in the top two on points",

@@ -34,7 +34,7 @@ def test_league_shares_count_a_team_home_and_away():
             "result": ["W", "L", "L", "W"],
         }
     )
-    res = SimpleNamespace(root_seed=1, matches=m, standings=lambda: pd.DataFrame())
+    res = SimpleNamespace(root_seed=1, matches=m, standings=lambda: pd.DataFrame({"team": [], "points": []}))
     checks, _ = fidelity.league_checks(res)
     by_name = {c.name.split(":")[0]: c for c in checks}
     assert by_name["RMIT Raiders"].value == pytest.approx(100 * 2 / 3)  # won at home, won away, lost at home
@@ -208,13 +208,14 @@ def test_the_per_fixture_checks_of_a_hand_made_table1():
     ],
 )
 def test_the_top_two_on_points_are_read_off_the_standings(order, met):
-    # standings() is sorted best first and indexed by team: the check passes when its first
-    # two rows are the Trackies and USC in either order. Catches a third row counted, or the
-    # columns read instead of the index.
+    # standings() is sorted best first, with the team's name in its "team" column and a plain
+    # row index (robocup97.tournament.views.standings): the check passes when its first two
+    # rows are the Trackies and USC in either order. Catches a third row counted, or the row
+    # index read instead of the names (which failed the 2026 record with "0 of 2").
     m = pd.DataFrame(
         {"replay": [0], "home_name": ["Trackies"], "away_name": ["USC Dreamteam"], "result": ["D"]}
     )
-    table = pd.DataFrame({"points": [9, 6, 3]}, index=pd.Index(order, name="team"))
+    table = pd.DataFrame({"team": order, "points": [9, 6, 3]})
     res = SimpleNamespace(root_seed=1, matches=m, standings=lambda: table)
     checks, _ = fidelity.league_checks(res)
     top = next(c for c in checks if "top two" in c.name)
