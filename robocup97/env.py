@@ -41,8 +41,10 @@ RICH_INFO_KEYS = frozenset({"time", "score", "events", "frame_noise"})
 HOLONOMIC_LABELS = ("forward", "leftward", "turn")
 #: The types of a step's PWS actions that the all-at-once check takes (none, or plain ints).
 _PLAIN_INT = frozenset({int})
+#: How many PWS primitives there are (ids 0 .. _N_PWS - 1: robocup97.world.drive).
+_N_PWS = len(PWS_PRIMITIVE_NAMES)
 #: The PWS primitive ids as bytes (deleting them from a step's primitives leaves the invalid ones).
-_PRIMITIVE_IDS = bytes(range(len(PWS_PRIMITIVE_NAMES)))
+_PRIMITIVE_IDS = bytes(range(_N_PWS))
 
 
 def agent_name(side: int, number: int) -> str:
@@ -293,7 +295,7 @@ class RoboCup97Env(Resimulated, ParallelEnv):
         except KeyError:
             self._check_agents(actions)
             raise
-        # Plain ints in [0, 9), nearly every step, are checked all at once: as bytes (which
+        # Plain ints in [0, _N_PWS), nearly every step, are checked all at once: as bytes (which
         # refuses a negative int) with no byte left once the valid ids are deleted. Anything
         # else (numpy ints, 0-d integer arrays, bad values) is checked robot by robot; bool
         # is an int subclass but no primitive.
@@ -303,7 +305,7 @@ class RoboCup97Env(Resimulated, ParallelEnv):
             primitives = None
         if primitives is None or primitives.translate(None, _PRIMITIVE_IDS):
             for k, action in enumerate(values):
-                if type(action) is not int or not 0 <= action < 9:
+                if type(action) is not int or not 0 <= action < _N_PWS:
                     values[k] = _primitive(action, self._pws_names[k])
             primitives = bytes(values)
         log = self._log
@@ -476,19 +478,19 @@ def check_action(agent: str, spec: RobotSpec, action: Any) -> Any:
     """``action`` of robot ``agent`` (body ``spec``) in the form the env's fast path takes (an
     int primitive, or three floats), or an :class:`~robocup97.errors.ActionError`."""
     if spec.drive is Drive.PWS:
-        return action if type(action) is int and 0 <= action < 9 else _primitive(action, agent)
+        return action if type(action) is int and 0 <= action < _N_PWS else _primitive(action, agent)
     return _holonomic(action, agent)
 
 
 def _primitive(action: Any, agent: str) -> int:
     """A PWS primitive id from an int, numpy int or 0-d integer array; else a clear error."""
-    if type(action) is np.int64 and 0 <= action < 9:  # what vector envs hand on, from int64 arrays
+    if type(action) is np.int64 and 0 <= action < _N_PWS:  # what vector envs hand on, from int64 arrays
         return int(action)
     if isinstance(action, np.ndarray) and action.shape == () and np.issubdtype(action.dtype, np.integer):
         action = action.item()
-    if isinstance(action, numbers.Integral) and not isinstance(action, bool) and 0 <= action < 9:
+    if isinstance(action, numbers.Integral) and not isinstance(action, bool) and 0 <= action < _N_PWS:
         return int(action)
-    raise ActionError(agent, action, "an int primitive id in [0, 9) (see robocup97.world.drive)")
+    raise ActionError(agent, action, f"an int primitive id in [0, {_N_PWS}) (see robocup97.world.drive)")
 
 
 def _holonomic(action: Any, agent: str) -> Sequence[float]:
