@@ -33,28 +33,43 @@ from robocup97.kit.brains import Brain, brain_dtype, kickoff_in
 from robocup97.kit.eyes import eyes_for
 from robocup97.kit.geometry import HALF_GOAL, HALF_LENGTH, clip, hypot, to_robot, to_world, wrap
 from robocup97.kit.localise import advance_pws, fix_pose
+from robocup97.kit.mirror import ranged_from
 from robocup97.kit.sightings import BALL_X, OWN, POINTS, complete, seen
 from robocup97.kit.skills import clearing_point, steer_pws
 from robocup97.learning.policy import MEMORY
 from robocup97.lineup import Lineup
 from robocup97.teams import Team
+from robocup97.vision.camera import GOALIE_CAMERA
 from robocup97.world.drive import PWS_STOP
 
 jitcache.guard(__file__)
+
+#: The nearest (m) the goalie's mirror ranges its own goal from (:func:`ranged_from`: 0.26 m).
+RANGED_FROM = ranged_from(GOALIE_CAMERA, GOALIE.camera_height)
 
 
 @dataclass(frozen=True)
 class GoalieRules:
     """Settings of the goalie's rules (all L: ours). Distances in metres, angles in rad."""
 
-    #: How far in front of the goal line the goalie keeps its centre (its kick-off spot).
-    line_offset: float = 0.25
+    #: How far in front of the goal line the goalie keeps its centre. Two bounds pin it:
+    #: nearer than :data:`RANGED_FROM` (0.26 m) its mirror cannot range its goal and reads
+    #: 0.26 m wherever it stands, so a goalie kept at 0.25 m and pushed back read "on my
+    #: line" and stayed deep for minutes (docs/fidelity.md, "the goalie's own goals"); with
+    #: its back more than a ball's width (0.21 m) from the goal line, a ball rolls through
+    #: behind it, from 0.15 + 0.21 = 0.36 m. 0.33 m leaves 0.07 m (L) to a push before it
+    #: loses the range, and reads any deeper stand as too deep (``back_distance``).
+    line_offset: float = 0.33
     #: Lateral error it tolerates before moving along the line.
     deadband: float = 0.06
     #: Heading error beyond which it stops and turns back along the line.
     realign: float = math.radians(35.0)
-    #: How strongly it steers back onto the line while moving (rad per metre off it).
+    #: How strongly it steers back onto the line while moving (rad per metre off it) ...
     line_gain: float = 1.5
+    #: ... with an arc on one track, whenever its heading is further than this from the one
+    #: that leads back (L: 5 degrees; a frame of that arc turns it 6.6, so one frame cannot
+    #: swing it past the tolerance the other way).
+    steer_tolerance: float = math.radians(5.0)
     #: Smoothing of the ball-velocity estimate from successive frames (0-1, 1 = none).
     velocity_smoothing: float = 0.5
     #: Ball speed (m/s) towards the goal above which it blocks the predicted crossing.
@@ -74,7 +89,8 @@ class GoalieRules:
     clear_steps: int = 60
     #: It neither turns on the spot nor drives towards a ball this close (m, centre to
     #: centre) that is not in front of it: a turning car's corners, or its end, knock the
-    #: ball along the goal line and in.
+    #: ball along the goal line and in. A ball this close in front of it is turned away
+    #: from, never towards the goal (:func:`_keep_off`).
     sweep_radius: float = 0.45
     #: Steps it keeps its last action when it cannot see its own goal.
     blind_hold: int = 5
@@ -86,8 +102,13 @@ class GoalieRules:
     #: is 1 s: the link's colour dropouts last 0.14 s on average (the calibrated burst).
     lost_after: int = 30
     lost_drive: int = 45
-    #: Further than this from its line (or beyond a post), it drives straight back.
+    #: Further than this in front of its line (or beyond a post), it drives straight back ...
     return_distance: float = 0.35
+    #: ... and so it does from further than this behind its line (nearer its goal line).
+    #: Its drive along the line cannot steer it back: the primitives have no turn gentler
+    #: than one track stopped, so a goalie pushed back stayed where it was pushed (L: 0.06 m,
+    #: its ``deadband`` along the line; a stand too deep to range reads 0.08 m behind).
+    back_distance: float = 0.06
 
 
 GOALIE_RULES = GoalieRules()
@@ -123,22 +144,24 @@ class RuleGoalie(Brain):
        sends the ball away from the goal), until the ball is ``clear_distance`` out or
        ``clear_steps`` have passed; then it returns to its line. A ball level with it or
        behind it is left alone: any push would send it goalwards.
-    3. **Return.** Further than ``return_distance`` from its line or beyond a post, it
-       turns to the nearest point of its line within the mouth and drives there; a ball
-       in its path nearer the goal than itself is passed wide on the side the goalie is
-       on, not driven into the goal.
+    3. **Return.** Further than ``return_distance`` in front of its line, ``back_distance``
+       behind it or ``return_distance`` beyond a post, it turns to the nearest point of its
+       line within the mouth and drives there; a ball in its path nearer the goal than
+       itself is passed wide on the side the goalie is on, not driven into the goal.
     4. **Realign.** Its heading must run along the goal line with the side plate facing
        the field; if it is off by more than ``realign``, it turns on the spot.
 
     While a ball that is not in front of it lies within ``sweep_radius`` it neither turns on
     the spot nor drives towards the ball (it stops instead): a turning car's corners, or
-    its end, knock a ball beside it along the goal line and in.
+    its end, knock a ball beside it along the goal line and in. A ball that close in front
+    of it is turned away from the goal, whichever way round is longer.
     5. **Block.** Otherwise it drives along its line (``line_offset`` in front of the
        goal line) to the point between the ball and the goal centre; when the ball comes
        at the goal faster than ``shot_speed`` it goes to where the ball will cross the
        line instead; a ball behind its line (between it and the goal line) and close by
        makes it hold where it is. Either target is kept within the goal mouth. It steers
-       back onto the line as it moves and stops within ``deadband`` of the target.
+       back onto the line as it moves, by arcs on one track (``steer_tolerance``), and
+       stops within ``deadband`` of the target.
 
     The rules are compiled (:func:`rule_goalie`); its record lives in :attr:`rows`.
     """
@@ -218,8 +241,9 @@ def rule_goalie(r, p):
     ball = to_world(pose, (p[BALL_X], p[BALL_X + 1])) if has_ball else (math.nan, math.nan)
     _track(r, has_ball, ball)
     line_x = -HALF_LENGTH + r.line_offset
-    # A ball beside or behind it, close enough for a turning car's corners to sweep it.
-    sweepable = has_ball and ball[0] < x + r.clear_ahead and hypot(ball[0] - x, ball[1] - y) < r.sweep_radius
+    # A ball close enough for a turning car's corners to sweep it; beside or behind it, or not.
+    near = has_ball and hypot(ball[0] - x, ball[1] - y) < r.sweep_radius
+    behind = near and ball[0] < x + r.clear_ahead
     if has_ball:
         speed = hypot(r.vx, r.vy)
         near = hypot(ball[0] - x, ball[1] - y) < r.clear_radius
@@ -233,21 +257,21 @@ def rule_goalie(r, p):
             else:
                 through = clearing_point(ball, r.clear_through)
                 forward, turn = steer_pws(to_robot(pose, through), CLEAR_CONE)
-                return _keep_off(pws_primitive(forward, turn), forward, pose, ball, sweepable)
+                return _keep_off(forward, turn, pose, ball, near, behind)
     else:
         r.clearing = 0
     # Drawn out of its area (after a clearance, or pushed): drive back to its line first.
     home_y = clip(y, -HALF_GOAL, HALF_GOAL)
-    if abs(x - line_x) > r.return_distance or abs(y - home_y) > r.return_distance:
+    if x - line_x > r.return_distance or line_x - x > r.back_distance or abs(y - home_y) > r.return_distance:
         goal = (line_x, home_y)
         if has_ball:
             goal = _round_ball(pose, goal, ball)
         forward, turn = steer_pws(to_robot(pose, goal), RETURN_CONE)
-        return _keep_off(pws_primitive(forward, turn), forward, pose, ball, sweepable)
+        return _keep_off(forward, turn, pose, ball, near, behind)
     # Along the line with the plate (left flank) to the field: heading -90 degrees.
     error = wrap(heading + math.pi / 2.0)
     if abs(error) > r.realign:
-        return _keep_off(pws_primitive(0.0, -1.0 if error > 0 else 1.0), 0.0, pose, ball, sweepable)
+        return _keep_off(0.0, -1.0 if error > 0 else 1.0, pose, ball, near, behind)
     target_y = _target_y(r, has_ball, ball, line_x)
     dy = target_y - y
     # Facing -y, driving forward moves towards -y.
@@ -255,24 +279,38 @@ def rule_goalie(r, p):
     # Steer back onto the line: facing -y, turning left (CCW) heads towards +x.
     moving = forward if forward != 0.0 else 1.0  # (forward or 1.0)
     wanted = -math.pi / 2.0 + clip(r.line_gain * (line_x - x), -0.6, 0.6) * moving
-    turn = clip(2.0 * wrap(wanted - heading))
+    miss = wrap(wanted - heading)
     if forward == 0.0:
-        turn = 0.0 if abs(error) < r.realign / 2 else turn
-    return _keep_off(pws_primitive(forward, turn * 0.6), forward, pose, ball, sweepable)
+        turn = 0.0 if abs(error) < r.realign / 2 else clip(2.0 * miss)
+    else:
+        # Its gentlest turn on the move is an arc on one track (a smaller turn rounds to
+        # none, and it drifted off its line unchecked): steer with it, or not at all.
+        turn = 0.0 if abs(miss) < r.steer_tolerance else 1.0 if miss > 0 else -1.0
+    return _keep_off(forward, turn * 0.6, pose, ball, near, behind)
 
 
 @njit(cache=True)
-def _keep_off(action, forward, pose, ball, sweepable):
-    """``action``, unless the ball is beside or behind the goalie and close (``sweepable``)
-    and the action would turn it on the spot or drive its body towards the ball: then stop.
-    Any touch from there can only knock the ball goalwards."""
-    if not sweepable:
-        return action
-    if forward == 0.0:
-        return PWS_STOP
-    c, s = math.cos(pose[2]), math.sin(pose[2])
-    towards = (ball[0] - pose[0]) * c + (ball[1] - pose[1]) * s
-    return PWS_STOP if towards * forward > 0.0 else action
+def _keep_off(forward, turn, pose, ball, near, behind):
+    """The primitive of ``(forward, turn)``, kept from knocking a ball within ``sweep_radius``
+    (``near``) goalwards.
+
+    Beside or behind the goalie (``behind``), any touch can only send the ball goalwards: it
+    stops instead of turning on the spot or driving its body towards the ball. In front of
+    it, a turn on the spot goes the way that meets the ball moving out of the goal: wherever
+    the car's corners touch it, a turn at rate w pushes a ball at (dx, dy) from the car's
+    centre along w x (dx, dy), towards the goal (-x) when w and dy have the same sign (seen
+    in logged matches: a clearance begun with the ball at the plate swung the car's back
+    corner into the ball and the ball into the goal)."""
+    if near and behind:
+        if forward == 0.0:
+            return PWS_STOP
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        towards = (ball[0] - pose[0]) * c + (ball[1] - pose[1]) * s
+        if towards * forward > 0.0:
+            return PWS_STOP
+    elif near and forward == 0.0 and turn * (ball[1] - pose[1]) > 0.0:
+        turn = -turn
+    return pws_primitive(forward, turn)
 
 
 #: Width (m) of the corridor along the goalie's way back in which a ball counts as in its

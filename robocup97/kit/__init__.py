@@ -6,7 +6,7 @@ A robot of a kit team works in three stages a frame, each a room here:
   ``truth`` while developing) into *sightings* (:mod:`~robocup97.kit.sightings`): one
   points row a robot, ball, both goals and the nearest robot in metres in its own frame;
   :mod:`~robocup97.kit.blobs` holds the camera optics, :mod:`~robocup97.kit.mirror` the
-  mirror's hand calibration;
+  mirror's hand calibration and how near its goal it still ranges it;
 * **localise and remember**: a pose from a goal's posts and odometry blended with those
   fixes (:mod:`~robocup97.kit.localise`), and where and when the ball and the goals were
   last seen (:mod:`~robocup97.kit.memory`);
@@ -54,7 +54,7 @@ from robocup97.kit.geometry import (
 from robocup97.kit.keeper import HolonomicKeeper, KeeperSettings, holonomic_keeper
 from robocup97.kit.localise import advance_holonomic, advance_pws, fix_pose, pose_from_goal, pose_from_posts
 from robocup97.kit.memory import MEMORY_FIELDS, ball_seconds_ago, forget, recalled_ball, remember
-from robocup97.kit.mirror import mirror_table
+from robocup97.kit.mirror import mirror_table, ranged_from
 from robocup97.kit.sightings import BALL_X, OWN, POINTS, ROBOT_X, TARGET, GoalSighting, View, complete, seen
 from robocup97.kit.skills import (
     attack_point,
@@ -78,6 +78,7 @@ __all__ = [
     "clearing_point", "clip", "complete", "distance", "eyes_for", "fix_pose", "forget", "has_mirror",
     "holonomic", "holonomic_actions", "holonomic_keeper", "holonomic_turn_begins", "holonomic_turn_ends",
     "hypot", "kickoff_in", "lined_up", "mirror_table", "own_goal_beyond", "pose_from_goal",
-    "pose_from_posts", "pws_actions", "pws_primitive", "recalled_ball", "remember", "round_the_ball",
-    "same_view", "seen", "stalled", "steer_pws", "striker", "to_robot", "to_world", "toward", "wrap",
+    "pose_from_posts", "pws_actions", "pws_primitive", "ranged_from", "recalled_ball", "remember",
+    "round_the_ball", "same_view", "seen", "stalled", "steer_pws", "striker", "to_robot", "to_world",
+    "toward", "wrap",
 ]  # fmt: skip

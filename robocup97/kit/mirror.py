@@ -2,7 +2,8 @@
 
 A goalie's mirror sees all round, so both goals are in view together: their blobs give
 its distance from its goal line, its heading and, read off a calibration table, its
-position along the line (:func:`mirror_pose`).
+position along the line (:func:`mirror_pose`). Closer to its goal line than
+:func:`ranged_from` the mirror cannot range the goal at all.
 """
 
 from __future__ import annotations
@@ -43,6 +44,28 @@ def _post_distance_omni(span_px, ppr, cz, height):
         return _NAN
     t = math.tan(min(s, 1.5))
     return (height + math.sqrt(height * height + 4.0 * t * t * (height - cz) * cz)) / (2.0 * t)
+
+
+def ranged_from(mirror: OmniCamera, camera_height: float) -> float:
+    """The nearest distance (m) from its goal line at which a mirror ``camera_height`` up still
+    ranges its own goal: both ends of the mouth's nearest strip (the carpet and the crossbar,
+    ``goal_height`` up) lie inside the mirror's elevation range.
+
+    Nearer, the crossbar is above the mirror's rim or the foot below its centre, the span
+    the distance is read from is clipped, and :func:`mirror_pose` reads about this distance
+    however deep the goalie stands (the build machine's mirror: 0.26 m, and 0.252 m read
+    from anywhere between the goal line and 0.23 m).
+    """
+    return max(_in_view_from(_GOAL_H - camera_height, mirror), _in_view_from(-camera_height, mirror))
+
+
+def _in_view_from(rise: float, mirror: OmniCamera) -> float:
+    """The nearest horizontal distance at which a point ``rise`` m above the mirror is in view."""
+    if rise == 0.0:
+        return 0.0
+    limit = mirror.elevation_max if rise > 0.0 else mirror.elevation_min
+    # Its elevation atan(rise / d) falls towards 0 with d: in view from where it reaches the limit.
+    return rise / math.tan(limit) if (limit > 0.0) == (rise > 0.0) else math.inf
 
 
 #: The hand calibration of a mirror's own-goal bearing (:func:`mirror_table`): the goalie
@@ -129,7 +152,8 @@ def mirror_pose(target: np.ndarray, own: np.ndarray, ppr: float, cz: float, tabl
     the far goal, whose centre is 8 m away and so small in the mirror that its blob centre
     is its centre; its position along the line from the own goal's bearing, read off the
     mirror's calibration ``table`` (:func:`mirror_table`). A few fixed-point rounds settle
-    the three together. Returns ``(nan, nan, nan)`` without both goals, or off the table.
+    the three together. Nearer its goal line than :func:`ranged_from` the span is clipped and
+    ``u`` reads that distance. Returns ``(nan, nan, nan)`` without both goals, or off the table.
     """
     if own[SEEN] < 0.5 or target[SEEN] < 0.5:
         return _NAN, _NAN, _NAN

@@ -168,3 +168,91 @@ def test_a_goalie_pushed_into_its_goal_drives_back_out(lost_after, comes_out):
     # Out: its camera 3 cm or more in front of the goal line sees its goal whole again.
     assert (xs[-1] > goal_line + 0.03) == comes_out, xs[-1]
     assert comes_out or xs[-1] < goal_line
+
+
+def test_its_line_is_where_its_mirror_ranges_its_goal_and_no_ball_passes_behind_it():
+    from robocup97_teams.trackies import GOALIE_RULES, RANGED_FROM
+
+    from robocup97.field import GOALIE
+
+    assert math.isclose(RANGED_FROM, GOALIE.camera_height / math.sqrt(3.0))  # foot at 60 degrees down
+    assert RANGED_FROM < GOALIE_RULES.line_offset < GOALIE.width / 2.0 + 2.0 * WORLD.ball.radius
+
+
+@pytest.mark.parametrize("gy, by", [(-0.4, 0.6), (0.4, -0.6), (0.0, 0.5), (0.3, -0.3)])
+def test_a_goalie_pushed_back_towards_its_goal_line_drives_back_out_to_its_line(gy, by):
+    """Pushed to 0.08 m from its goal line, nearer than its mirror ranges its goal, it reads
+    0.26 m and, with its line at 0.33 m, knows itself too deep: 4 s later it is back beyond
+    0.25 m (measured: 0.27-0.36). With its line at 0.25 m, as before, it read "on my line",
+    and it stood at 0.08 m in all four scenes."""
+    team = Trackies()
+    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
+                       noise="clean", info_mode="rich")  # fmt: skip
+    goal_line = -WORLD.field.half_length
+    observations, infos = env.reset(seed=0)
+    team.reset(0)
+    physics = env.physics
+    for i in range(1, 10):
+        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+    physics.place_ball(goal_line + 2.5, 0.0)
+    for step in range(150):
+        if step == 20:  # it has taken its line and a fix; now it is pushed back, the ball moved
+            physics.place_robot(0, goal_line + 0.08, gy, -math.pi / 2)
+            physics.place_ball(goal_line + 2.0, by)
+        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
+        actions = dict.fromkeys(env.agents, 4)
+        actions["home_0"] = home[0]
+        observations, _, _, _, infos = env.step(actions)
+    assert physics.robots[0, 0] - goal_line > 0.25
+
+
+def test_a_turn_on_the_spot_by_a_ball_in_front_goes_the_way_that_pushes_it_out():
+    """The goalie on its line facing -y (plate to the field, +x), a ball against its plate
+    towards its back (+y): a left turn swings its back corner goalwards into the ball, so the
+    turn is made to the right; with the ball towards its front (-y), a left turn is kept. A
+    ball behind it stops the turn; a ball out of reach changes nothing."""
+    from robocup97_teams.trackies import _keep_off
+
+    from robocup97.kit.actions import pws_primitive
+    from robocup97.world.drive import PWS_STOP
+
+    pose = (-3.76, -0.46, -math.pi / 2)
+    left, right = pws_primitive(0.0, 1.0), pws_primitive(0.0, -1.0)
+    assert _keep_off(0.0, 1.0, pose, (-3.48, -0.24), True, False) == right
+    assert _keep_off(0.0, -1.0, pose, (-3.48, -0.24), True, False) == right
+    assert _keep_off(0.0, 1.0, pose, (-3.48, -0.68), True, False) == left
+    assert _keep_off(0.0, -1.0, pose, (-3.48, -0.68), True, False) == left
+    assert _keep_off(0.0, 1.0, pose, (-3.9, -0.24), True, True) == PWS_STOP
+    assert _keep_off(0.0, 1.0, pose, (-2.0, -0.24), False, False) == left
+    # Driving along its line is left alone by a ball in front of it.
+    assert _keep_off(1.0, 0.0, pose, (-3.48, -0.24), True, False) == pws_primitive(1.0, 0.0)
+
+
+@pytest.mark.parametrize(
+    "gy, by, tilt", [(-0.5, 0.6, 0.0), (0.5, -0.6, 0.0), (-0.5, 0.6, -0.1), (0.5, -0.6, 0.1)]
+)
+def test_a_goalie_out_in_front_of_its_line_steers_back_onto_it_as_it_follows_the_ball(gy, by, tilt):
+    """0.15 m in front of its line, following a ball across the mouth, it arcs back to within
+    0.1 m in 3 s (measured: 0.06-0.07). When it steered in proportion, the turns rounded to
+    no turn at all: it stayed 0.15 m out, or drifted to 0.22 m out, heading 6 degrees off."""
+    from robocup97_teams.trackies import GOALIE_RULES
+
+    team = Trackies()
+    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
+                       noise="clean", info_mode="rich")  # fmt: skip
+    line = -WORLD.field.half_length + GOALIE_RULES.line_offset
+    observations, infos = env.reset(seed=0)
+    team.reset(0)
+    physics = env.physics
+    for i in range(1, 10):
+        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+    physics.place_ball(line + 2.2, 0.0)
+    for step in range(110):
+        if step == 20:
+            physics.place_robot(0, line + 0.15, gy, -math.pi / 2 + tilt)
+            physics.place_ball(line + 0.9, by)
+        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
+        actions = dict.fromkeys(env.agents, 4)
+        actions["home_0"] = home[0]
+        observations, _, _, _, infos = env.step(actions)
+    assert abs(physics.robots[0, 0] - line) < 0.1
