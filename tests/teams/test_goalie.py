@@ -179,31 +179,38 @@ def test_its_line_is_where_its_mirror_ranges_its_goal_and_no_ball_passes_behind_
     assert RANGED_FROM < GOALIE_RULES.line_offset < GOALIE.width / 2.0 + 2.0 * WORLD.ball.radius
 
 
+def _moved_goalie(steps: int, goalie: tuple[float, float, float], ball: tuple[float, float]) -> float:
+    """The goalie's x after ``steps`` of play in which, at step 20 (it has taken its line and a
+    fix), it was moved to pose ``goalie`` and the ball to ``ball``; nobody else near."""
+    team = Trackies()
+    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
+                       noise="clean", info_mode="rich")  # fmt: skip
+    observations, infos = env.reset(seed=0)
+    team.reset(0)
+    physics = env.physics
+    for i in range(1, 10):
+        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
+    physics.place_ball(-WORLD.field.half_length + 2.5, 0.0)
+    for step in range(steps):
+        if step == 20:
+            physics.place_robot(0, *goalie)
+            physics.place_ball(*ball)
+        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
+        actions = dict.fromkeys(env.agents, 4)
+        actions["home_0"] = home[0]
+        observations, _, _, _, infos = env.step(actions)
+    return float(physics.robots[0, 0])
+
+
 @pytest.mark.parametrize("gy, by", [(-0.4, 0.6), (0.4, -0.6), (0.0, 0.5), (0.3, -0.3)])
 def test_a_goalie_pushed_back_towards_its_goal_line_drives_back_out_to_its_line(gy, by):
     """Pushed to 0.08 m from its goal line, nearer than its mirror ranges its goal, it reads
     0.26 m and, with its line at 0.33 m, knows itself too deep: 4 s later it is back beyond
     0.25 m (measured: 0.27-0.36). With its line at 0.25 m, as before, it read "on my line",
     and it stood at 0.08 m in all four scenes."""
-    team = Trackies()
-    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
-                       noise="clean", info_mode="rich")  # fmt: skip
     goal_line = -WORLD.field.half_length
-    observations, infos = env.reset(seed=0)
-    team.reset(0)
-    physics = env.physics
-    for i in range(1, 10):
-        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
-    physics.place_ball(goal_line + 2.5, 0.0)
-    for step in range(150):
-        if step == 20:  # it has taken its line and a fix; now it is pushed back, the ball moved
-            physics.place_robot(0, goal_line + 0.08, gy, -math.pi / 2)
-            physics.place_ball(goal_line + 2.0, by)
-        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
-        actions = dict.fromkeys(env.agents, 4)
-        actions["home_0"] = home[0]
-        observations, _, _, _, infos = env.step(actions)
-    assert physics.robots[0, 0] - goal_line > 0.25
+    x = _moved_goalie(150, (goal_line + 0.08, gy, -math.pi / 2), (goal_line + 2.0, by))
+    assert x - goal_line > 0.25
 
 
 def test_a_turn_on_the_spot_by_a_ball_in_front_goes_the_way_that_pushes_it_out():
@@ -237,22 +244,6 @@ def test_a_goalie_out_in_front_of_its_line_steers_back_onto_it_as_it_follows_the
     no turn at all: it stayed 0.15 m out, or drifted to 0.22 m out, heading 6 degrees off."""
     from robocup97_teams.trackies import GOALIE_RULES
 
-    team = Trackies()
-    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
-                       noise="clean", info_mode="rich")  # fmt: skip
     line = -WORLD.field.half_length + GOALIE_RULES.line_offset
-    observations, infos = env.reset(seed=0)
-    team.reset(0)
-    physics = env.physics
-    for i in range(1, 10):
-        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
-    physics.place_ball(line + 2.2, 0.0)
-    for step in range(110):
-        if step == 20:
-            physics.place_robot(0, line + 0.15, gy, -math.pi / 2 + tilt)
-            physics.place_ball(line + 0.9, by)
-        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
-        actions = dict.fromkeys(env.agents, 4)
-        actions["home_0"] = home[0]
-        observations, _, _, _, infos = env.step(actions)
-    assert abs(physics.robots[0, 0] - line) < 0.1
+    x = _moved_goalie(110, (line + 0.15, gy, -math.pi / 2 + tilt), (line + 0.9, by))
+    assert abs(x - line) < 0.1
