@@ -21,12 +21,12 @@ SEED, SECONDS = 1997, 8.0
 
 #: team -> final state hash of its golden match, from :func:`golden`.
 GOLDEN = {
-    "trackies": "f1e3fbafc46e647a5936dd67acccfe63",
-    "usc_dreamteam": "866f9143cdaabb32997ffc5a78b6ae48",
-    "rmit_raiders": "2e343c1558963faf203ea27213319b28",
-    "uttori_united": "b3c1358922fddd56030a52018526278f",
-    "spirit_of_bolivia": "7c9c2d140f4209a7543a954f6bb14ac9",
-    "lone_keeper": "b35445edec7e4f37d0ce1e0d80c76d4f",
+    "trackies": "3076e067e0b59db61a081b6bf3cc93d3",
+    "usc_dreamteam": "014198e2869c18443085bbbf4db0b1cb",
+    "rmit_raiders": "664a6021c34b586b9ce7f94e47741c01",
+    "uttori_united": "12b442094d95c878f6c5a03474657f70",
+    "spirit_of_bolivia": "46817d0c27f7a27152da9db1515dca99",
+    "lone_keeper": "6f60f8202cb14c93b8693944487fb642",
 }
 
 
