@@ -428,6 +428,33 @@ def load_team(reference: str | Team, **params: Any) -> Team:
         if params:
             raise TeamLoadError(repr(reference), "parameters can only be given with a reference string")
         return check_team(reference)
+    return _resolved(reference, lambda target: _build(reference, target, params))
+
+
+def unbuilt_lineup(reference: str) -> Lineup | None:
+    """The line-up a reference's team declares, read without building the team (so none of
+    its kernels compile): a :class:`Team` subclass's ``lineup()`` called on an instance
+    whose ``__init__`` has not run, or a team instance's own. None when that cannot be
+    read so (a factory, or a ``lineup()`` that needs what the constructor sets); a bad
+    reference raises :class:`TeamLoadError` as :func:`load_team` does."""
+
+    def read(target: Any) -> Lineup | None:
+        if isinstance(target, type) and issubclass(target, Team) and not inspect.isabstract(target):
+            target = target.__new__(target)
+        elif not isinstance(target, Team):
+            return None
+        try:
+            lineup = target.lineup()
+        except Exception:  # it needs its constructor (or is broken: load_team says which)
+            return None
+        return lineup if isinstance(lineup, Lineup) else None
+
+    return _resolved(reference, read)
+
+
+def _resolved(reference: str, use: Callable[[Any], Any]) -> Any:
+    """``use(target)`` of what ``reference`` names (a class, factory or instance), found by
+    the routes of the module docstring; a reference that names nothing raises."""
     ref = reference.strip()
     if not ref:
         raise TeamLoadError(
@@ -439,9 +466,9 @@ def load_team(reference: str | Team, **params: Any) -> Team:
             raise TeamLoadError(reference, "nothing after ':'; expected module:attr or path/to/file.py:attr")
         if _is_file_reference(ref):
             module = _import_file(reference, where)
-            return _build(reference, _resolve_attr(reference, module, attr, f"file {where!r}"), params)
+            return use(_resolve_attr(reference, module, attr, f"file {where!r}"))
         module = _import_module(reference, where)
-        return _build(reference, _resolve_attr(reference, module, attr, f"module {where!r}"), params)
+        return use(_resolve_attr(reference, module, attr, f"module {where!r}"))
     if _is_file_reference(ref):
         raise TeamLoadError(reference, "a file reference needs the attribute: path/to/file.py:attr")
     entry_points = entry_point_teams()
@@ -450,8 +477,7 @@ def load_team(reference: str | Team, **params: Any) -> Team:
         module, _, attr = ep.value.partition(":")
         try:  # through the module:attr route, for its messages; name what the caller asked for
             imported = _import_module(reference, module)
-            target = _resolve_attr(reference, imported, attr, f"module {module!r}") if attr else imported
-            return _build(reference, target, params)
+            return use(_resolve_attr(reference, imported, attr, f"module {module!r}") if attr else imported)
         except TeamLoadError as exc:
             raise TeamLoadError(reference, f"{exc.reason} (entry point {ep.value!r})") from exc
     known = ", ".join(available_teams())

@@ -24,9 +24,10 @@ def env(short_rules):
 
 
 #: What the controller runs, side by side, before the test workers start on a clean clone:
-#: the kernels of a match (each of Table 1's pairings) and of the training world.
+#: the kernels of a match (each of Table 1's pairings; in one process, as the training world
+#: takes the other core) and of the training world.
 WARM_UPS = (
-    "from robocup97.tournament.warmup import warm_up; warm_up('robocup97')",
+    "from robocup97.tournament.warmup import warm_up; warm_up('robocup97', processes=1)",
     "from robocup97.learning.trainer import train_shooting; train_shooting(2_000, 0, 'lem')",
 )
 

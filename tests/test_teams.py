@@ -272,3 +272,57 @@ def test_the_1997_teams_on_board_are_marked(name):
     # on board; the Trackies and UTTORI send theirs over the radio link.
     on_board = name in ("usc_dreamteam", "rmit_raiders", "spirit_of_bolivia")
     assert lineup_marks(load_team(name).lineup()) == (("onboard",) if on_board else ())
+
+
+UNBUILT = """
+from robocup97.field import ATTACKER, GOALIE
+from robocup97.lineup import Lineup
+from robocup97.teams import Team
+
+BUILT = []
+
+
+class Declared(Team):
+    name = "Declared"
+
+    def __init__(self) -> None:
+        BUILT.append(self)  # building it would compile its kernels
+
+    def lineup(self):
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, ("blobs",) + ("state",) * 4)
+
+    def act(self, observations, infos):
+        return [0] * 5
+
+
+class Chosen(Declared):
+    name = "Chosen"
+
+    def __init__(self, mode: str = "truth") -> None:
+        super().__init__()
+        self.mode = mode
+
+    def lineup(self):
+        return Lineup(self.name, (GOALIE,) + (ATTACKER,) * 4, (self.mode,) * 5)
+
+
+def make():
+    return Declared()
+"""
+
+
+def test_an_unbuilt_line_up_is_read_without_running_the_constructor(tmp_path):
+    from robocup97.teams import unbuilt_lineup
+
+    path = _write(tmp_path, "unbuilt.py", UNBUILT)
+    lineup = unbuilt_lineup(f"{path}:Declared")
+    assert lineup.name == "Declared" and lineup.observations == ("blobs",) + ("state",) * 4
+    # A line-up that reads what the constructor sets, and a factory, cannot be read unbuilt.
+    assert unbuilt_lineup(f"{path}:Chosen") is None
+    assert unbuilt_lineup(f"{path}:make") is None
+    import unbuilt
+
+    assert unbuilt.BUILT == []
+    with pytest.raises(TeamLoadError, match="no attribute 'Missing'"):
+        unbuilt_lineup(f"{path}:Missing")
+    assert unbuilt_lineup("trackies") == load_team("trackies").lineup()

@@ -6,7 +6,10 @@ into a new venv whose ``.pth`` points at this interpreter's installed dependenci
 robocup97 and its numba cache are fresh, numpy and pymunk are not. Then the main job
 (``python -m robocup97.tournament``, or the ``--args`` given) runs twice. The first run
 compiles every kernel; the second loads them from the cache. Both are timed in wall and
-CPU time (the child's own), and the first run's announcement line is shown.
+CPU time (the child's own and its match processes'), and the first run's announcement line
+is shown. ``--warm-up-processes 1,2`` measures each warm-up (one process, then two at once:
+``python -m robocup97.tournament --warm-up-processes N``) in a fresh install of its own, one
+after the other in one run, so the two are compared at the same load.
 
 Issue target: the first run within 2x the second.
 """
@@ -23,6 +26,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Sequence
 from pathlib import Path
 
 _TREE = Path(__file__).resolve().parents[2]
@@ -87,16 +91,28 @@ def timed_run(python: Path, args: list[str], cwd: Path) -> tuple[float, float, s
     return wall, cpu, done.stderr
 
 
-def run(quick: bool = False, *, args: list[str] | None = None, tree: Path = _TREE) -> None:
+def run(
+    quick: bool = False,
+    *,
+    args: list[str] | None = None,
+    tree: Path = _TREE,
+    warm_ups: Sequence[int | None] = (None,),
+) -> None:
     job = args if args is not None else (["--match-seconds", "60"] if quick else [])
-    load = os.getloadavg()[0]
     print(f"main job: python -m robocup97.tournament {shlex.join(job)} from {tree}")
-    print(f"load average before {load:.2f}")
-    with tempfile.TemporaryDirectory(prefix="robocup97-coldstart-") as tmp:
-        folder = Path(tmp)
-        python = fresh_install(folder, tree)
-        first = timed_run(python, job, folder)
-        second = timed_run(python, job, folder)
+    for n in warm_ups:
+        warming = [] if n is None else ["--warm-up-processes", str(n)]
+        print(f"{'the default warm-up' if n is None else f'warm-up in {n} process(es)'}, in a fresh install:")
+        print(f"  load average before {os.getloadavg()[0]:.2f}")
+        with tempfile.TemporaryDirectory(prefix="robocup97-coldstart-") as tmp:
+            folder = Path(tmp)
+            python = fresh_install(folder, tree)
+            first = timed_run(python, [*job, *warming], folder)
+            second = timed_run(python, job, folder)
+        _report(first, second)
+
+
+def _report(first: tuple[float, float, str], second: tuple[float, float, str]) -> None:
     for name, (wall, cpu, _) in (("first run (compiles)", first), ("second run (cached)", second)):
         print(f"  {name:22s} wall {wall:7.1f} s   CPU {cpu:7.1f} s")
     print(
@@ -123,8 +139,19 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--quick", action="store_true", help="60 s matches instead of the main job's 600 s")
     p.add_argument("--args", help="the tournament's arguments instead (one quoted string)")
     p.add_argument("--tree", type=Path, default=_TREE, help="another checkout to measure")
+    p.add_argument(
+        "--warm-up-processes",
+        metavar="N[,N]",
+        help="measure each warm-up, e.g. 1,2 (one process, then two), each in a fresh install",
+    )
     a = p.parse_args(argv)
-    run(a.quick, args=shlex.split(a.args) if a.args is not None else None, tree=a.tree)
+    warm_ups: list[int | None] = [None]
+    if a.warm_up_processes:
+        try:
+            warm_ups = [int(n) for n in a.warm_up_processes.split(",")]
+        except ValueError:
+            p.error(f"--warm-up-processes: expected numbers such as 1,2, got {a.warm_up_processes!r}")
+    run(a.quick, args=shlex.split(a.args) if a.args is not None else None, tree=a.tree, warm_ups=warm_ups)
     return 0
 
 

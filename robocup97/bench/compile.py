@@ -11,6 +11,13 @@ child's CPU time, and the exclusive seconds per area (a room of the package, or 
 package), per room (module) and for the slowest kernels, as shares of the sum (event
 times are wall time inside one single-threaded process).
 
+``--halves`` checks the warm-up's split instead: with a new empty cache, the parent's part
+(reading the line-ups, which imports the team modules), then vision's half and the teams'
+half in two processes at once, each under the recorder, then a real 2 s match of each
+pairing in a fresh process. Printed: each half's CPU and wall time and its compiles, the
+cached kernels both halves compiled (two writers of one cache index: must be none) and
+what the fresh matches still compiled (must be nothing).
+
 Issue target (with ``python -m robocup97.bench coldstart``): a first run within 2x a warm one.
 """
 
@@ -22,23 +29,57 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
-#: What the child runs: the warm-up under numba's compile-event recorder; prints JSON.
+#: What a child runs under numba's compile-event recorder (``part``: the whole warm-up in
+#: one process, or one part of the split, see the module docstring); prints JSON.
 _CHILD = """
 import json, sys, time
 from numba.core import event
-from robocup97.bench.compile import kernel_name
-start = time.process_time()
+from robocup97.bench.compile import kernel_name, warm_up_part
+start, wall = time.process_time(), time.perf_counter()
 with event.install_recorder("numba:compile") as recorder:
-    from robocup97.tournament.warmup import warm_up
-    warm_up("robocup97", announce=lambda line: None)
-cpu = time.process_time() - start
-events = [(t, e.is_start, kernel_name(e.data)) for t, e in recorder.buffer]
-json.dump({"cpu": cpu, "events": events}, sys.stdout)
+    warm_up_part(sys.argv[1])
+cpu, wall = time.process_time() - start, time.perf_counter() - wall
+def cached(data):  # numba's own overloads compile with a NullCache: nothing written
+    return type(data["dispatcher"]._cache).__name__ != "NullCache"
+events = [(t, e.is_start, kernel_name(e.data), e.is_start and cached(e.data)) for t, e in recorder.buffer]
+json.dump({"cpu": cpu, "wall": wall, "events": events}, sys.stdout)
 """
+#: The parts of ``--halves``, in the warm-up's words.
+HALVES = ("vision", "teams")
+
+
+def warm_up_part(part: str) -> None:
+    """Run one part of Table 1's warm-up here: ``"all"`` (the whole of it, in this process),
+    ``"lineups"`` (the parent's), ``"vision"`` or ``"teams"`` (a half), or ``"matches"`` (a
+    real match of each pairing at the warm-up's length)."""
+    import dataclasses
+
+    from robocup97.match import play_match
+    from robocup97.tournament import warmup
+    from robocup97.tournament.schedule import load
+
+    if part == "all":
+        warmup.warm_up("robocup97", announce=lambda line: None, processes=1)
+        return
+    plan = load("robocup97", team_check=warmup._any_team)
+    settings = dataclasses.replace(plan.settings, match_seconds=warmup.WARM_UP_SECONDS)
+    pairings = list(dict.fromkeys((f.home, f.away) for f in plan.fixtures))
+    lineups = warmup._unbuilt_lineups(ref for pairing in pairings for ref in pairing)
+    if part == "vision":
+        warmup.vision_half([(lineups[h], lineups[a]) for h, a in pairings], settings)
+    elif part == "teams":
+        warmup.teams_half(list(lineups), settings)
+    elif part == "matches":
+        for home, away in pairings:
+            play_match(home, away, seed=warmup.WARM_UP_SEED, rules=settings.rules(), noise=settings.noise,
+                       vision_path=settings.vision)  # fmt: skip
+    elif part != "lineups":
+        raise ValueError(f"warm_up_part: part must be all, lineups, vision, teams or matches, got {part!r}")
 
 
 def kernel_name(data: Any) -> str:
@@ -101,21 +142,67 @@ def breakdown(events: Iterable[tuple[float, bool, str]]) -> Breakdown:
     return Breakdown(dict(exclusive), dict(compiles))
 
 
+def _start(part: str, cache: str) -> subprocess.Popen:
+    env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+    pipe = subprocess.PIPE
+    return subprocess.Popen(
+        [sys.executable, "-c", _CHILD, part], env=env, stdout=pipe, stderr=pipe, text=True
+    )
+
+
+def _finish(child: subprocess.Popen) -> dict[str, Any]:
+    out, err = child.communicate()
+    if child.returncode != 0:
+        raise RuntimeError(f"the compile run failed ({child.returncode}):\n{err}")
+    return json.loads(out)
+
+
+def _breakdown_of(out: dict[str, Any]) -> Breakdown:
+    return breakdown((t, s, n) for t, s, n, _ in out["events"])
+
+
 def record() -> tuple[float, Breakdown]:
     """The child's CPU seconds and the breakdown of its compiles (see the module docstring)."""
     with tempfile.TemporaryDirectory(prefix="robocup97-compile-") as cache:
-        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
-        done = subprocess.run([sys.executable, "-c", _CHILD], env=env, capture_output=True, text=True)
-    if done.returncode != 0:
-        raise RuntimeError(f"the compile run failed ({done.returncode}):\n{done.stderr}")
-    out = json.loads(done.stdout)
-    return out["cpu"], breakdown((t, s, n) for t, s, n in out["events"])
+        out = _finish(_start("all", cache))
+    return out["cpu"], _breakdown_of(out)
+
+
+def record_halves() -> dict[str, dict[str, Any]]:
+    """``--halves`` (module docstring): each part's output, the halves' with the names of the
+    cached kernels they compiled (``"cached"``)."""
+    with tempfile.TemporaryDirectory(prefix="robocup97-compile-") as cache:
+        parts = {"lineups": _finish(_start("lineups", cache))}
+        started = time.perf_counter()
+        children = {half: _start(half, cache) for half in HALVES}
+        parts.update((half, _finish(child)) for half, child in children.items())
+        parts["both"] = {"wall": time.perf_counter() - started}
+        parts["matches"] = _finish(_start("matches", cache))
+    for out in parts.values():
+        out["cached"] = {name for _, is_start, name, cached in out.get("events", ()) if is_start and cached}
+    return parts
 
 
 def _show(title: str, seconds: dict[str, float], total: float, top: int) -> None:
     print(f"  {title}")
     for name, s in sorted(seconds.items(), key=lambda kv: -kv[1])[:top]:
         print(f"    {s:6.2f} s  {100.0 * s / total:5.1f} %  {name}")
+
+
+def run_halves() -> None:
+    load = os.getloadavg()[0]
+    parts = record_halves()
+    print(f"the warm-up's split, Table 1, from an empty cache (load average before {load:.2f})")
+    for part in ("lineups", *HALVES, "matches"):
+        out = parts[part]
+        print(
+            f"  {part:8s} CPU {out['cpu']:6.1f} s  wall {out['wall']:6.1f} s  "
+            f"{sum(1 for e in out['events'] if e[1])} compiles of {len(out['cached'])} cached kernels"
+        )
+    print(f"  both halves at once: wall {parts['both']['wall']:.1f} s")
+    shared = sorted(parts["vision"]["cached"] & parts["teams"]["cached"])
+    print(f"  cached kernels both halves compiled: {len(shared)} {shared if shared else ''}")
+    print(f"  load average after {os.getloadavg()[0]:.2f}")
 
 
 def run(quick: bool = False) -> None:
@@ -131,4 +218,7 @@ def run(quick: bool = False) -> None:
 
 
 if __name__ == "__main__":
-    run(quick="--quick" in sys.argv[1:])
+    if "--halves" in sys.argv[1:]:
+        run_halves()
+    else:
+        run(quick="--quick" in sys.argv[1:])

@@ -2,7 +2,10 @@
 
 A goalie's mirror sees all round, so both goals are in view together: their blobs give
 its distance from its goal line, its heading and, read off a calibration table, its
-position along the line (:func:`mirror_pose`).
+position along the line (:func:`mirror_pose`). The shipped goalies' calibration tables
+are written down (:data:`TABLES`), as a 1997 team's were: building a team then runs no
+camera pass, so it compiles no vision kernel (the first run compiles the teams' kernels
+and vision's apart, :mod:`robocup97.tournament.warmup`).
 """
 
 from __future__ import annotations
@@ -10,6 +13,8 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+from collections.abc import Iterable
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -84,10 +89,41 @@ def mirror_table(mirror: OmniCamera, camera_height: float) -> np.ndarray:
     return table
 
 
+#: The calibration tables written down (:func:`write_tables`): one per mirror and camera
+#: height of a shipped goalie, keyed as :func:`_table_key` says.
+TABLES = Path(__file__).resolve().parents[1] / "data" / "mirror_tables.npz"
+
+
+def _table_key(mirror: OmniCamera, camera_height: float) -> str:
+    return f"{mirror!r} at {float(camera_height)!r} m"
+
+
+@functools.lru_cache(maxsize=1)
+def _written_tables() -> dict[str, np.ndarray]:
+    if not TABLES.is_file():
+        return {}
+    with np.load(TABLES) as data:
+        return dict(zip(data["keys"].tolist(), data["tables"], strict=True))
+
+
+def write_tables(cameras: Iterable[tuple[OmniCamera, float]], path: Path = TABLES) -> None:
+    """Measure :func:`mirror_table` for each ``(mirror, camera height)`` and write them
+    down in ``path`` (the shipped goalies': ``tests/kit/test_mirror.py`` says how)."""
+    pairs = list(dict.fromkeys((mirror, float(z)) for mirror, z in cameras))
+    keys = np.array([_table_key(m, z) for m, z in pairs])
+    np.savez(path, keys=keys, tables=np.stack([mirror_table(m, z) for m, z in pairs]))
+
+
 @functools.lru_cache(maxsize=8)
 def calibrated_mirror(mirror: OmniCamera, camera_height: float) -> np.ndarray:
-    """:func:`mirror_table`, made once per process for each mirror and height (read-only)."""
-    table = mirror_table(mirror, camera_height)
+    """:func:`mirror_table`, read from :data:`TABLES` when it is written down there, else
+    measured; once per process for each mirror and height (read-only)."""
+    written = _written_tables().get(_table_key(mirror, camera_height))
+    table = (
+        written.copy() if written is not None and written.shape == (len(MIRROR_U), len(MIRROR_Y)) else None
+    )
+    if table is None:
+        table = mirror_table(mirror, camera_height)
     table.flags.writeable = False
     return table
 

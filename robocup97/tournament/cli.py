@@ -76,6 +76,12 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--workers", type=int, default=1, metavar="N", help="local worker processes (default: 1)")
     p.add_argument(
+        "--warm-up-processes",
+        type=int,
+        choices=(1, 2),
+        help="processes that compile the kernels of a first run at once (default: 2 on two cores or more)",
+    )
+    p.add_argument(
         "--scheduler",
         metavar="ADDRESS",
         help="a Dask distributed scheduler (e.g. tcp://10.0.0.5:8786) to map the matches over",
@@ -135,7 +141,7 @@ def main(argv: Sequence[str] | None = None, *, play: Callable[[MatchTask], Any] 
     try:
         with stopped_by:
             if play is None and args.scheduler is None:  # compile the kernels once, before any worker
-                warm_up(args.schedule, vision=args.vision)
+                warm_up(args.schedule, vision=args.vision, processes=args.warm_up_processes)
             res = run(
                 args.schedule,
                 replays=args.replays,

@@ -1,25 +1,47 @@
-"""A run's first start: compile numba's kernels once, in the parent, and say so.
+"""A run's first start: compile numba's kernels once, before the workers, and say so.
 
 numba compiles a kernel on its first call and keeps it in its on-disk cache
 (:mod:`robocup97.jitcache` keeps that cache honest). On a fresh install every worker
 process would compile the same kernels at once; :func:`warm_up` notices the empty cache
 first, announces the wait with an estimate scaled from a probe compile timed now, and
-plays one short match of each of the schedule's pairings here, so the workers load them.
+compiles what the schedule's matches will run, so that the workers load it. The work has
+two independent halves, run at once in two match processes
+(:class:`robocup97.match.isolate.MatchProcess`, as the tournament's workers are) when the
+machine has two cores, one after the other here when it has one:
+
+* **vision's half** (:func:`vision_half`): a short match of each pairing between
+  stand-ins of the two line-ups that drive at random, through the real match loop: the
+  env, physics, referee, cameras, link noise and states, everything but the teams' code;
+* **the teams' half** (:func:`teams_half`): each team is built and its ``act`` fed the
+  observations of its line-up's observation spaces (the dtypes, shapes and layouts a
+  match hands it) with the infos of a match's keys, kick-offs where the halves start. No
+  env steps, so none of the env's kernels.
+
+The halves compile no kernel in common (``python -m robocup97.bench compile --halves``
+checks it), so each kernel of numba's cache has one writer. A half that fails or dies is
+reported in one line and the run goes on: its kernels then compile in the matches.
 """
 
 from __future__ import annotations
 
+import contextlib
+import dataclasses
 import importlib
 import math
+import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Sequence
+from multiprocessing.connection import wait
+from typing import Any
 
+import numpy as np
 from numba import njit
 
-from robocup97 import match
-from robocup97.referee import MatchRules
-from robocup97.tournament.schedule import Schedule, load
+from robocup97.errors import describe
+from robocup97.lineup import TEAM_SIZE, Lineup
+from robocup97.match import isolate
+from robocup97.tournament.schedule import MatchSettings, Schedule, load
 
 #: Kernels every match runs (env, physics, referee, the vision frame): when one of them has
 #: no usable cache entry the kernels are compiled this run.
@@ -32,11 +54,15 @@ SENTINELS: tuple[tuple[str, str], ...] = (
 #: Length (s) of the warm-up match of each pairing: enough steps to reach the kernels of
 #: the teams' and the env's usual paths (kick-off, play, the link's noise).
 WARM_UP_SECONDS = 2.0
-#: A first run's compile time in units of the probe kernel's compile time measured just
-#: before it (scaling a probe timed now lets the estimate follow the machine and its load).
-#: From ``python -m robocup97.bench coldstart`` on the 2-core build machine: 440 (60 s
-#: matches, load 12) and 579 (the main job, load 19-25) probe compiles.
-COMPILE_PER_PROBE = 500.0
+#: A first run's extra wall time (the compiling) in units of the probe kernel's compile
+#: time measured just before it, by the number of warm-up processes (scaling a probe timed
+#: now lets the estimate follow the machine and its load). From ``python -m
+#: robocup97.bench coldstart`` on the 2-core build machine: one process 440 (60 s
+#: matches, load 12) and 579 (the main job, load 19-25) probe compiles; two processes, see
+#: the README's "Measured speed".
+COMPILE_PER_PROBE: dict[int, float] = {1: 500.0, 2: 500.0}
+#: The seed of the stand-ins' random driving and of the teams' sampled observations.
+WARM_UP_SEED = 0
 
 
 def needs_compiling() -> bool:
@@ -50,6 +76,14 @@ def needs_compiling() -> bool:
         except (AttributeError, OSError, EOFError, ValueError):
             return True  # an unknown numba or an unreadable cache: assume it compiles
     return False
+
+
+def cores() -> int:
+    """The cores this process may run on (its affinity where the system says, else all)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
 
 
 def _probe_seconds() -> float:
@@ -66,36 +100,223 @@ def _probe_seconds() -> float:
     return time.perf_counter() - start
 
 
+def _any_team(ref: str) -> None:
+    """A schedule's team check that builds no team (building one compiles its kernels)."""
+    return None
+
+
 def warm_up(
-    schedule: object = "robocup97", vision: str | None = None, announce: Callable[[str], None] | None = None
+    schedule: object = "robocup97",
+    vision: str | None = None,
+    announce: Callable[[str], None] | None = None,
+    processes: int | None = None,
 ) -> float:
     """Before a run's matches start: if the kernels are not compiled yet, say so in one line
-    (with an estimate) and compile them here, once, by playing a short match of each of the
-    ``schedule``'s fixtures (a :class:`~robocup97.tournament.schedule.Schedule` or what
-    :func:`~robocup97.tournament.schedule.load` takes; ``vision`` overrides its path), so that worker
-    processes then load them from the cache instead of each compiling the same kernels.
-    Returns the seconds spent (0 when every kernel is cached). ``announce`` takes the line
-    (default: stderr)."""
+    (with an estimate) and compile what the ``schedule``'s matches run (a
+    :class:`~robocup97.tournament.schedule.Schedule` or what
+    :func:`~robocup97.tournament.schedule.load` takes; ``vision`` overrides its path): the
+    two halves of the module docstring, in ``processes`` processes at once (default: two
+    when this process may use two cores, else one, here). Returns the seconds spent (0 when
+    every kernel is cached). ``announce`` takes the lines (default: stderr)."""
     if not needs_compiling():
         return 0.0
     start = time.perf_counter()
-    estimate = COMPILE_PER_PROBE * _probe_seconds()
+    n = min(2, cores()) if processes is None else processes
+    estimate = COMPILE_PER_PROBE[2 if n > 1 else 1] * _probe_seconds()
     say = announce or (lambda line: print(line, file=sys.stderr, flush=True))
-    # Said before the schedule is loaded: loading builds its teams, which compiles their kernels
-    # (on a clean clone most of the wait; announced after it, the line came too late to help).
+    # Said before anything is built (building a team compiles its kernels).
+    where = "in two processes" if n > 1 else "in one process"
     say(
-        f"robocup97: compiling the numba kernels for their first run (about {estimate:.0f} s here; "
-        "later runs load them from the cache)"
+        f"robocup97: compiling the numba kernels for their first run (about {estimate:.0f} s here, "
+        f"{where}; later runs load them from the cache)"
     )
     try:
-        plan = schedule if isinstance(schedule, Schedule) else load(schedule)
+        plan = schedule if isinstance(schedule, Schedule) else load(schedule, team_check=_any_team)
     except Exception:  # the run itself reports a bad schedule, in its own words
         return time.perf_counter() - start
-    rules = MatchRules(match_seconds=WARM_UP_SECONDS, halves=plan.settings.halves)
-    path = vision or plan.settings.vision
-    for home, away in dict.fromkeys((f.home, f.away) for f in plan.fixtures):
-        try:
-            match.play_match(home, away, seed=0, rules=rules, noise=plan.settings.noise, vision_path=path)
-        except Exception:  # a team that cannot play is reported by the run itself
-            continue
+    settings = dataclasses.replace(plan.settings, match_seconds=WARM_UP_SECONDS)
+    if vision is not None:
+        settings = dataclasses.replace(settings, vision=vision)
+    pairings = list(dict.fromkeys((f.home, f.away) for f in plan.fixtures))
+    # Read here, not in a half: importing a team module may run (so compile) a kernel of its own.
+    lineups = _unbuilt_lineups(ref for pairing in pairings for ref in pairing)
+    known = [(h, a) for h, a in pairings if h in lineups and a in lineups]
+    ready = [(lineups[h], lineups[a]) for h, a in known if lineups[h] and lineups[a]]
+    halves = {
+        "vision's half": (vision_half, (ready, settings)),
+        "the teams' half": (teams_half, (list(lineups), settings)),
+    }
+    outcomes = (_in_processes if n > 1 else _here)(halves)
+    failed = [f"{name} ({why})" for name, (ok, why) in outcomes.items() if not ok]
+    if failed:
+        say(
+            f"robocup97: the warm-up's {' and '.join(failed)} failed; "
+            "the matches compile what it missed as they go"
+        )
+    from robocup97.match import play_match
+
+    for home, away in known:  # a line-up that needs its team built: a real match, alone, now
+        if not (lineups[home] and lineups[away]):
+            with contextlib.suppress(Exception):  # a team that cannot play is reported by the run itself
+                play_match(home, away, seed=WARM_UP_SEED, rules=settings.rules(), noise=settings.noise,
+                           vision_path=settings.vision)  # fmt: skip
     return time.perf_counter() - start
+
+
+def _unbuilt_lineups(refs: Iterable[str]) -> dict[str, Lineup | None]:
+    """:func:`robocup97.teams.unbuilt_lineup` of each reference that names a team (the run
+    reports the others)."""
+    from robocup97.teams import unbuilt_lineup
+
+    lineups = {}
+    for ref in dict.fromkeys(refs):
+        with contextlib.suppress(Exception):
+            lineups[ref] = unbuilt_lineup(ref)
+    return lineups
+
+
+def _here(halves: dict[str, tuple[Callable[..., Any], tuple]]) -> dict[str, tuple[bool, Any]]:
+    """Each half in this process, one after the other: ``(True, its value)`` or ``(False, why)``."""
+    out = {}
+    for name, (fn, args) in halves.items():
+        try:
+            out[name] = (True, fn(*args))
+        except Exception as exc:
+            out[name] = (False, describe(exc))
+    return out
+
+
+def _in_processes(halves: dict[str, tuple[Callable[..., Any], tuple]]) -> dict[str, tuple[bool, Any]]:
+    """Each half in a match process of its own, all at once (as :func:`_here` reports them)."""
+    procs: dict[str, isolate.MatchProcess] = {}
+    out: dict[str, tuple[bool, Any]] = {}
+    try:
+        for name, (fn, args) in halves.items():
+            try:
+                procs[name] = isolate.MatchProcess()
+                procs[name].submit(fn, *args)
+            except Exception as exc:  # no process (or nothing to send it): that half is lost
+                out[name] = (False, describe(exc))
+        while len(out) < len(halves):
+            for name, proc in procs.items():
+                if name in out or (answer := proc.poll()) is None:
+                    continue
+                kind, value = answer
+                if kind == "ok":
+                    out[name] = (True, value)
+                else:
+                    out[name] = (False, describe(value) if kind == "raised" else f"its process {value.how()}")
+            wait([p.conn for name, p in procs.items() if name not in out], timeout=isolate.POLL_S)
+    finally:
+        for proc in procs.values():
+            proc.close()  # a busy one (Ctrl-C) is killed
+    return out
+
+
+# --- vision's half -------------------------------------------------------------------------
+
+
+def vision_half(pairings: Sequence[tuple[Lineup, Lineup]], settings: MatchSettings) -> int:
+    """A ``settings`` match of each pairing of line-ups between :func:`stand_in` s; returns
+    how many were played."""
+    from robocup97.match import play_match
+
+    for lineups in pairings:
+        play_match(
+            *(stand_in(lineup, WARM_UP_SEED + k) for k, lineup in enumerate(lineups)),
+            seed=WARM_UP_SEED, rules=settings.rules(), noise=settings.noise, vision_path=settings.vision,
+        )  # fmt: skip
+    return len(pairings)
+
+
+def stand_in(lineup: Lineup, seed: int) -> Any:
+    """A team of ``lineup``'s robots that drives at random (seeded), sending its actions in the
+    forms a kit team does: Python ints (PWS primitives), tuples of floats (holonomic)."""
+    from robocup97 import parallel_env
+    from robocup97.teams import PolicyTeam
+
+    env = parallel_env(home=lineup)  # built, never reset: for the action spaces only
+    action_spaces = [env.action_space(agent) for agent in env.possible_agents[:TEAM_SIZE]]
+    env.close()
+    rng = np.random.default_rng(seed)
+
+    def drive(observations: Sequence[Any], infos: Sequence[Any]) -> list[Any]:
+        actions = []
+        for space in action_spaces:
+            if hasattr(space, "n"):  # Discrete: a PWS primitive id
+                actions.append(int(rng.integers(space.n)))
+            else:
+                actions.append(tuple(rng.uniform(space.low, space.high).tolist()))
+        return actions
+
+    return PolicyTeam(lineup, drive)
+
+
+# --- the teams' half -----------------------------------------------------------------------
+
+
+def teams_half(refs: Sequence[str], settings: MatchSettings) -> int:
+    """Build each team of ``refs`` and have it play a ``settings`` match's steps on
+    :func:`sampled_steps`; returns how many teams did (a reference that loads no team, or a
+    team that raises, is skipped: the run reports it)."""
+    from robocup97.teams import TeamLoadError, load_team
+
+    mark = isolate.marker()  # the heartbeat of this match process (if it is one)
+    played = 0
+    for ref in refs:
+        mark.enter(0, isolate.DOING.index("loading"), isolate.SETUP_LIMIT_S)
+        try:
+            team = load_team(ref)
+        except TeamLoadError:
+            continue
+        finally:
+            mark.leave()
+        try:
+            team.reset(WARM_UP_SEED)
+            for observations, infos in sampled_steps(team.lineup(), settings):
+                mark.enter(0, isolate.DOING.index("act()"), isolate.SETUP_LIMIT_S)
+                team.act(observations, infos)
+                mark.leave()
+            played += 1
+        except Exception:
+            mark.leave()
+        finally:
+            with contextlib.suppress(Exception):
+                team.close()
+    return played
+
+
+def sampled_steps(lineup: Lineup, settings: MatchSettings) -> Any:
+    """A ``settings`` match's steps as one team sees them, without an env stepping: each
+    robot's observation drawn (seeded) from its observation space, and the infos a match
+    gives (``info_mode="rich"``, see :class:`robocup97.env.RoboCup97Env`), a kick-off
+    event where each half starts, no goal, every frame clean."""
+    from robocup97 import parallel_env
+    from robocup97.field import STEP_SECONDS
+    from robocup97.observations import mode_class
+    from robocup97.referee import TEAM_NAMES, Event, EventKind
+    from robocup97.vision.noise import FRAME_KINDS
+
+    env = parallel_env(
+        home=lineup, noise=settings.noise, observation_options={"vision_path": settings.vision}
+    )
+    spaces = [env.observation_space(agent) for agent in env.possible_agents[:TEAM_SIZE]]
+    env.close()
+    for k, space in enumerate(spaces):
+        space.seed(WARM_UP_SEED + k)
+    defaults = [dict(mode_class(mode).info_defaults) for mode in lineup.observations]
+    rules = settings.rules()
+    starts = rules.half_starts()
+    for step in range(rules.match_steps):
+        half = sum(step >= s for s in starts) - 1  # 0-based, as the referee counts
+        time_s = step * STEP_SECONDS
+        events: tuple[Event, ...] = ()
+        if step in starts:  # the referee's kick-off (after its half-time, but at the start)
+            kickoff = Event(step, time_s, EventKind.KICKOFF, team=TEAM_NAMES[half % 2])
+            events = (Event(step, time_s, EventKind.HALF_TIME), kickoff) if step else (kickoff,)
+        common = {
+            "step": step, "half": half, "kickoff": bool(events), "goals_for": 0, "goals_against": 0,
+            "time": time_s, "score": {"home": 0, "away": 0}, "events": events,
+        }  # fmt: skip
+        infos = tuple({**d, **common, **({"frame_noise": FRAME_KINDS[0]} if d else {})} for d in defaults)
+        yield tuple(space.sample() for space in spaces), infos
