@@ -17,9 +17,14 @@ machine has two cores, one after the other here when it has one:
   match hands it) with the infos of a match's keys, kick-offs where the halves start. No
   env steps, so none of the env's kernels.
 
-The halves compile no kernel in common (``python -m robocup97.bench compile --halves``
-checks it), so each kernel of numba's cache has one writer. A half that fails or dies is
-reported in one line and the run goes on: its kernels then compile in the matches.
+The line-ups are read here first, without building the teams
+(:func:`robocup97.teams.unbuilt_lineup`; importing a team module may compile a kernel it
+runs at import, here, before the halves). The halves compile no kernel in common
+(``python -m robocup97.bench.compile --halves`` checks it: building a shipped team runs no
+camera pass, its goalie's mirror table is written down, :mod:`robocup97.kit.mirror`), so
+each kernel of numba's cache has one writer. A pairing with a line-up that needs its team
+built is played as a real short match here, after the halves. A half that fails or dies
+is reported in one line and the run goes on: its kernels then compile in the matches.
 """
 
 from __future__ import annotations
@@ -31,9 +36,9 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from multiprocessing.connection import wait
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numba import njit
@@ -42,6 +47,9 @@ from robocup97.errors import describe
 from robocup97.lineup import TEAM_SIZE, Lineup
 from robocup97.match import isolate
 from robocup97.tournament.schedule import MatchSettings, Schedule, load
+
+if TYPE_CHECKING:
+    from robocup97.teams import PolicyTeam
 
 #: Kernels every match runs (env, physics, referee, the vision frame): when one of them has
 #: no usable cache entry the kernels are compiled this run.
@@ -54,13 +62,14 @@ SENTINELS: tuple[tuple[str, str], ...] = (
 #: Length (s) of the warm-up match of each pairing: enough steps to reach the kernels of
 #: the teams' and the env's usual paths (kick-off, play, the link's noise).
 WARM_UP_SECONDS = 2.0
-#: A first run's extra wall time (the compiling) in units of the probe kernel's compile
-#: time measured just before it, by the number of warm-up processes (scaling a probe timed
-#: now lets the estimate follow the machine and its load). From ``python -m
-#: robocup97.bench coldstart`` on the 2-core build machine: one process 440 (60 s
-#: matches, load 12) and 579 (the main job, load 19-25) probe compiles; two processes, see
-#: the README's "Measured speed".
-COMPILE_PER_PROBE: dict[int, float] = {1: 500.0, 2: 500.0}
+#: A first run's extra wall time (the compiling) on an otherwise idle machine, in units of
+#: the CPU time a probe kernel's compile takes just before it (CPU time: one short wall-time
+#: sample swung 0.4-2.6 s with the load), by the number of warm-up processes. From
+#: ``python -m robocup97.bench coldstart --warm-up-processes 1,2`` on the 2-core build
+#: machine (the main job, probe 0.40-0.45 s CPU): one process, the first run's extra CPU
+#: 83 s; two, its longest path about 60 s (the extra CPU less the shorter half's share of
+#: the halves' CPU, ``python -m robocup97.bench.compile --halves``). A loaded machine waits longer.
+COMPILE_PER_PROBE: dict[int, float] = {1: 200.0, 2: 145.0}
 #: The seed of the stand-ins' random driving and of the teams' sampled observations.
 WARM_UP_SEED = 0
 
@@ -87,7 +96,7 @@ def cores() -> int:
 
 
 def _probe_seconds() -> float:
-    """Seconds this machine takes now to compile a small kernel (never cached)."""
+    """CPU seconds this process takes now to compile a small kernel (never cached)."""
 
     def probe(x, n):
         total = 0.0
@@ -95,9 +104,9 @@ def _probe_seconds() -> float:
             total += math.sin(x * k) / (1.0 + k)
         return total
 
-    start = time.perf_counter()
+    start = time.process_time()
     njit(cache=False)(probe)(0.5, 3)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def _any_team(ref: str) -> None:
@@ -229,7 +238,7 @@ def vision_half(pairings: Sequence[tuple[Lineup, Lineup]], settings: MatchSettin
     return len(pairings)
 
 
-def stand_in(lineup: Lineup, seed: int) -> Any:
+def stand_in(lineup: Lineup, seed: int) -> PolicyTeam:
     """A team of ``lineup``'s robots that drives at random (seeded), sending its actions in the
     forms a kit team does: Python ints (PWS primitives), tuples of floats (holonomic)."""
     from robocup97 import parallel_env
@@ -286,7 +295,7 @@ def teams_half(refs: Sequence[str], settings: MatchSettings) -> int:
     return played
 
 
-def sampled_steps(lineup: Lineup, settings: MatchSettings) -> Any:
+def sampled_steps(lineup: Lineup, settings: MatchSettings) -> Iterator[tuple[tuple, tuple]]:
     """A ``settings`` match's steps as one team sees them, without an env stepping: each
     robot's observation drawn (seeded) from its observation space, and the infos a match
     gives (``info_mode="rich"``, see :class:`robocup97.env.RoboCup97Env`), a kick-off
