@@ -66,7 +66,9 @@ Loading
 ``attr`` may be a :class:`Team` subclass (built with no arguments, or with the keyword
 ``params`` given to :func:`load_team`), a zero-argument factory returning a team, or a
 team instance. The result is checked (:func:`check_team`) so a broken team fails at load
-time, naming the reference, before any match runs.
+time, naming the reference, before any match runs. :func:`unbuilt_lineup` reads a
+reference's line-up without building the team (a first run's warm-up does, to compile
+vision's kernels beside the team's own).
 """
 
 from __future__ import annotations
