@@ -38,18 +38,21 @@ import sys
 import time
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from multiprocessing.connection import wait
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 from numba import njit
 
+from robocup97.env import parallel_env
 from robocup97.errors import describe
+from robocup97.field import STEP_SECONDS
 from robocup97.lineup import TEAM_SIZE, Lineup
-from robocup97.match import isolate
+from robocup97.match import isolate, play_match
+from robocup97.observations import mode_class
+from robocup97.referee import TEAM_NAMES, Event, EventKind
+from robocup97.teams import PolicyTeam, TeamLoadError, load_team, unbuilt_lineup
 from robocup97.tournament.schedule import MatchSettings, Schedule, load
-
-if TYPE_CHECKING:
-    from robocup97.teams import PolicyTeam
+from robocup97.vision.noise import FRAME_KINDS
 
 #: Kernels every match runs (env, physics, referee, the vision frame): when one of them has
 #: no usable cache entry the kernels are compiled this run.
@@ -162,8 +165,6 @@ def warm_up(
             f"robocup97: the warm-up's {' and '.join(failed)} failed; "
             "the matches compile what it missed as they go"
         )
-    from robocup97.match import play_match
-
     for home, away in known:  # a line-up that needs its team built: a real match, alone, now
         if not (lineups[home] and lineups[away]):
             with contextlib.suppress(Exception):  # a team that cannot play is reported by the run itself
@@ -175,8 +176,6 @@ def warm_up(
 def _unbuilt_lineups(refs: Iterable[str]) -> dict[str, Lineup | None]:
     """:func:`robocup97.teams.unbuilt_lineup` of each reference that names a team (the run
     reports the others)."""
-    from robocup97.teams import unbuilt_lineup
-
     lineups = {}
     for ref in dict.fromkeys(refs):
         with contextlib.suppress(Exception):
@@ -228,8 +227,6 @@ def _in_processes(halves: dict[str, tuple[Callable[..., Any], tuple]]) -> dict[s
 def vision_half(pairings: Sequence[tuple[Lineup, Lineup]], settings: MatchSettings) -> int:
     """A ``settings`` match of each pairing of line-ups between :func:`stand_in` s; returns
     how many were played."""
-    from robocup97.match import play_match
-
     for lineups in pairings:
         play_match(
             *(stand_in(lineup, WARM_UP_SEED + k) for k, lineup in enumerate(lineups)),
@@ -241,9 +238,6 @@ def vision_half(pairings: Sequence[tuple[Lineup, Lineup]], settings: MatchSettin
 def stand_in(lineup: Lineup, seed: int) -> PolicyTeam:
     """A team of ``lineup``'s robots that drives at random (seeded), sending its actions in the
     forms a kit team does: Python ints (PWS primitives), tuples of floats (holonomic)."""
-    from robocup97 import parallel_env
-    from robocup97.teams import PolicyTeam
-
     env = parallel_env(home=lineup)  # built, never reset: for the action spaces only
     action_spaces = [env.action_space(agent) for agent in env.possible_agents[:TEAM_SIZE]]
     env.close()
@@ -268,12 +262,12 @@ def teams_half(refs: Sequence[str], settings: MatchSettings) -> int:
     """Build each team of ``refs`` and have it play a ``settings`` match's steps on
     :func:`sampled_steps`; returns how many teams did (a reference that loads no team, or a
     team that raises, is skipped: the run reports it)."""
-    from robocup97.teams import TeamLoadError, load_team
-
-    mark = isolate.marker()  # the heartbeat of this match process (if it is one)
+    # The heartbeat of this match process (if it is one), allowed what the simulator is between
+    # steps: a team's first build compiles for as long as vision's first step does.
+    mark = isolate.marker()
     played = 0
     for ref in refs:
-        mark.enter(0, isolate.DOING.index("loading"), isolate.SETUP_LIMIT_S)
+        mark.enter(0, isolate.DOING.index("loading"), isolate.ENGINE_LIMIT_S)
         try:
             team = load_team(ref)
         except TeamLoadError:
@@ -283,7 +277,7 @@ def teams_half(refs: Sequence[str], settings: MatchSettings) -> int:
         try:
             team.reset(WARM_UP_SEED)
             for observations, infos in sampled_steps(team.lineup(), settings):
-                mark.enter(0, isolate.DOING.index("act()"), isolate.SETUP_LIMIT_S)
+                mark.enter(0, isolate.DOING.index("act()"), isolate.ENGINE_LIMIT_S)
                 team.act(observations, infos)
                 mark.leave()
             played += 1
@@ -300,12 +294,6 @@ def sampled_steps(lineup: Lineup, settings: MatchSettings) -> Iterator[tuple[tup
     robot's observation drawn (seeded) from its observation space, and the infos a match
     gives (``info_mode="rich"``, see :class:`robocup97.env.RoboCup97Env`), a kick-off
     event where each half starts, no goal, every frame clean."""
-    from robocup97 import parallel_env
-    from robocup97.field import STEP_SECONDS
-    from robocup97.observations import mode_class
-    from robocup97.referee import TEAM_NAMES, Event, EventKind
-    from robocup97.vision.noise import FRAME_KINDS
-
     env = parallel_env(
         home=lineup, noise=settings.noise, observation_options={"vision_path": settings.vision}
     )
