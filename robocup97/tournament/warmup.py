@@ -163,7 +163,7 @@ def warm_up(
     if failed:
         say(
             f"robocup97: the warm-up's {' and '.join(failed)} failed; "
-            "the matches compile what it missed as they go"
+            "the matches compile what was missed as they go"
         )
     for home, away in known:  # a line-up that needs its team built: a real match, alone, now
         if not (lineups[home] and lineups[away]):
@@ -178,7 +178,7 @@ def _unbuilt_lineups(refs: Iterable[str]) -> dict[str, Lineup | None]:
     reports the others)."""
     lineups = {}
     for ref in dict.fromkeys(refs):
-        with contextlib.suppress(Exception):
+        with contextlib.suppress(Exception, SystemExit):  # a team module may call sys.exit() as it loads
             lineups[ref] = unbuilt_lineup(ref)
     return lineups
 

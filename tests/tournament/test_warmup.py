@@ -213,3 +213,10 @@ def test_the_teams_half_loads_exactly_the_kernels_a_match_of_that_team_runs_of_i
         "robocup97.kit.blobs.observed_points",
         "robocup97_teams.trackies._goalie_step",
     }
+
+
+def test_a_team_module_that_exits_as_it_loads_is_left_to_the_run(tmp_path):
+    # A faulty team never ends a tournament: reading its line-up here must not either.
+    path = tmp_path / "exits_at_import.py"
+    path.write_text("import sys\nsys.exit(3)\n")
+    assert warmup._unbuilt_lineups([f"{path}:Team", "trackies"]).keys() == {"trackies"}
