@@ -54,13 +54,17 @@ from robocup97.teams import PolicyTeam, TeamLoadError, load_team, unbuilt_lineup
 from robocup97.tournament.schedule import MatchSettings, Schedule, load
 from robocup97.vision.noise import FRAME_KINDS
 
-#: Kernels every match runs (env, physics, referee, the vision frame): when one of them has
-#: no usable cache entry the kernels are compiled this run.
+#: Kernels every match runs (env, physics, referee, the vision frame) and the kit's eyes
+#: every shipped team sees through: when one of them has no usable cache entry the kernels
+#: are compiled this run. (An edit of the kit alone drops the kit's and the teams' caches and
+#: none of the others': without the kit's sentinel the warm-up was skipped and every worker
+#: compiled the teams' kernels at once.)
 SENTINELS: tuple[tuple[str, str], ...] = (
     ("robocup97.env", "_pws_commands"),
     ("robocup97.world.physics", "_prepare_velocities"),
     ("robocup97.referee", "_drive_on"),
     ("robocup97.vision.sight", "_geometric_frame"),
+    ("robocup97.kit.blobs", "observed_points5"),
 )
 #: Length (s) of the warm-up match of each pairing: enough steps to reach the kernels of
 #: the teams' and the env's usual paths (kick-off, play, the link's noise).

@@ -34,8 +34,9 @@ def _with_indexes(monkeypatch, entries_of):
 def test_needs_compiling_when_any_sentinel_kernel_has_no_cache_entry(monkeypatch):
     _with_indexes(monkeypatch, lambda name: {"signature": "entry"})
     assert not warmup.needs_compiling()
-    _with_indexes(monkeypatch, lambda name: {} if name == "_geometric_frame" else {"signature": "entry"})
-    assert warmup.needs_compiling()
+    for stale in ("_geometric_frame", "observed_points5"):  # vision's frame; the kit's eyes
+        _with_indexes(monkeypatch, lambda name, stale=stale: {} if name == stale else {"signature": "entry"})
+        assert warmup.needs_compiling(), stale
 
 
 def test_warm_up_does_nothing_when_every_kernel_is_cached(monkeypatch):
