@@ -145,25 +145,10 @@ def test_a_goalie_pushed_into_its_goal_drives_back_out(lost_after, comes_out):
     the rule off it stands blind in the goal, as it did for minutes in 1997 replays."""
     from robocup97_teams.trackies import GoalieRules
 
-    team = Trackies(goalie=GoalieRules(lost_after=lost_after))
-    env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
-                       noise="clean", info_mode="rich")  # fmt: skip
-    observations, infos = env.reset(seed=0)
-    team.reset(0)
-    physics = env.physics
-    for i in range(1, 10):
-        physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
-    physics.place_ball(2.0, 0.0)
     goal_line = -WORLD.field.half_length
-    xs = []
-    for step in range(30 + 150):
-        if step == 30:  # it has taken its line and a fix; now it is pushed over the goal line
-            physics.place_robot(0, goal_line - 0.03, 0.1, -math.pi / 2)
-        home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
-        actions = dict.fromkeys(env.agents, 4)
-        actions["home_0"] = home[0]
-        observations, _, _, _, infos = env.step(actions)
-        xs.append(float(physics.robots[0, 0]))
+    # At step 30 it has taken its line and a fix; now it is pushed over the goal line.
+    xs = _moved_goalie(30 + 150, (goal_line - 0.03, 0.1, -math.pi / 2), at=30, start_ball=(2.0, 0.0),
+                       team=Trackies(goalie=GoalieRules(lost_after=lost_after)))  # fmt: skip
     assert xs[30] < goal_line  # in the goal
     # Out: its camera 3 cm or more in front of the goal line sees its goal whole again.
     assert (xs[-1] > goal_line + 0.03) == comes_out, xs[-1]
@@ -179,10 +164,19 @@ def test_its_line_is_where_its_mirror_ranges_its_goal_and_no_ball_passes_behind_
     assert RANGED_FROM < GOALIE_RULES.line_offset < GOALIE.width / 2.0 + 2.0 * WORLD.ball.radius
 
 
-def _moved_goalie(steps: int, goalie: tuple[float, float, float], ball: tuple[float, float]) -> float:
-    """The goalie's x after ``steps`` of play in which, at step 20 (it has taken its line and a
-    fix), it was moved to pose ``goalie`` and the ball to ``ball``; nobody else near."""
-    team = Trackies()
+def _moved_goalie(
+    steps: int,
+    goalie: tuple[float, float, float],
+    ball: tuple[float, float] | None = None,
+    *,
+    at: int = 20,
+    start_ball: tuple[float, float] = (-WORLD.field.half_length + 2.5, 0.0),
+    team: Trackies | None = None,
+) -> list[float]:
+    """The goalie's x after each of ``steps`` of play in which, at step ``at`` (it has taken
+    its line and a fix), it was moved to pose ``goalie`` and the ball (at ``start_ball``
+    until then) to ``ball``; nobody else near."""
+    team = Trackies() if team is None else team
     env = parallel_env(home=team.lineup(), away=team.lineup(), rules=MatchRules(stuck_seconds=60),
                        noise="clean", info_mode="rich")  # fmt: skip
     observations, infos = env.reset(seed=0)
@@ -190,16 +184,19 @@ def _moved_goalie(steps: int, goalie: tuple[float, float, float], ball: tuple[fl
     physics = env.physics
     for i in range(1, 10):
         physics.place_robot(i, 1.0 + 0.5 * (i % 5), -1.8 if i < 5 else 1.8, 0.0)
-    physics.place_ball(-WORLD.field.half_length + 2.5, 0.0)
+    physics.place_ball(*start_ball)
+    xs = []
     for step in range(steps):
-        if step == 20:
+        if step == at:
             physics.place_robot(0, *goalie)
-            physics.place_ball(*ball)
+            if ball is not None:
+                physics.place_ball(*ball)
         home = team.act([observations[f"home_{j}"] for j in range(5)], [infos[f"home_{j}"] for j in range(5)])
         actions = dict.fromkeys(env.agents, 4)
         actions["home_0"] = home[0]
         observations, _, _, _, infos = env.step(actions)
-    return float(physics.robots[0, 0])
+        xs.append(float(physics.robots[0, 0]))
+    return xs
 
 
 @pytest.mark.parametrize("gy, by", [(-0.4, 0.6), (0.4, -0.6), (0.0, 0.5), (0.3, -0.3)])
@@ -209,8 +206,8 @@ def test_a_goalie_pushed_back_towards_its_goal_line_drives_back_out_to_its_line(
     0.25 m (measured: 0.27-0.36). With its line at 0.25 m, as before, it read "on my line",
     and it stood at 0.08 m in all four scenes."""
     goal_line = -WORLD.field.half_length
-    x = _moved_goalie(150, (goal_line + 0.08, gy, -math.pi / 2), (goal_line + 2.0, by))
-    assert x - goal_line > 0.25
+    xs = _moved_goalie(150, (goal_line + 0.08, gy, -math.pi / 2), (goal_line + 2.0, by))
+    assert xs[-1] - goal_line > 0.25
 
 
 def test_a_turn_on_the_spot_by_a_ball_in_front_goes_the_way_that_pushes_it_out():
@@ -245,5 +242,5 @@ def test_a_goalie_out_in_front_of_its_line_steers_back_onto_it_as_it_follows_the
     from robocup97_teams.trackies import GOALIE_RULES
 
     line = -WORLD.field.half_length + GOALIE_RULES.line_offset
-    x = _moved_goalie(110, (line + 0.15, gy, -math.pi / 2 + tilt), (line + 0.9, by))
-    assert abs(x - line) < 0.1
+    xs = _moved_goalie(110, (line + 0.15, gy, -math.pi / 2 + tilt), (line + 0.9, by))
+    assert abs(xs[-1] - line) < 0.1
